@@ -1,0 +1,79 @@
+// specaa: geometric specular antialiasing by NDF filtering, GLSL drop-in header.
+// SPDX-License-Identifier: MIT
+//
+// Widens GGX roughness by the spread of the half vector (forward shading) or of the normal
+// (deferred shading) over a pixel, estimated from screen-space differences:
+//   Kaplanyan, Hill, Patney, Lefohn 2016, "Filtering Distributions of Normals for Shading Antialiasing";
+//   Tokuyoshi, Kaplanyan 2019, "Improved Geometric Specular Antialiasing" (I3D);
+//   Tokuyoshi, Kaplanyan 2021, "Stable Geometric Specular Antialiasing with Projected-Space NDF
+//   Filtering" (JCGT 10(2)).
+//
+// INPUT CONTRACT (all functions)
+//   * Roughness is passed in the domain named by the argument: `alpha2` is GGX alpha squared
+//     (alpha = perceptualRoughness^2), never perceptual roughness or smoothness. Convert with the
+//     specaa*From* helpers below; adding the kernel to the wrong domain is the most common bug.
+//   * `deltaU`/`deltaV` are screen-space differences over one pixel step in x and y (ddx/ddy) of the
+//     quantity named by the function; units: that quantity per pixel.
+//   * `sigma2` is the variance of the Gaussian pixel filter in pixels^2, `kappa` the clamp on the
+//     kernel's contribution to alpha2. Presets: SPECAA_SIGMA2_I3D2019, SPECAA_SIGMA2_JCGT2021,
+//     SPECAA_KAPPA_DEFAULT. Overloads without them use SPECAA_DEFAULT_SIGMA2 / SPECAA_DEFAULT_KAPPA.
+//   * Tangent-space vectors (suffix TS) are (dot(t, w), dot(b, w), dot(n, w)) for a world vector w.
+//   * Stateless: no uniforms, no globals; every name starts with specaa / SPECAA_.
+//
+// INCLUDE
+//   #extension GL_GOOGLE_include_directive : require
+//   #include "specaa.glsl"            // core forms: explicit derivatives, any shader stage
+//   #include "specaa_fragment.glsl"   // fragment forms: derivatives through SPECAA_DDX / SPECAA_DDY
+// Or paste this file and specaa_body.glsl (which it includes) into the shader.
+//
+// OPTIONS (#define before including)
+//   SPECAA_DEFAULT_SIGMA2   sigma^2 used by the short overloads (default SPECAA_SIGMA2_JCGT2021)
+//   SPECAA_DEFAULT_KAPPA    kappa used by the short overloads (default SPECAA_KAPPA_DEFAULT = 0.18)
+//   SPECAA_ENABLE_FLOAT16   also declare every function for float16_t / f16vec* / f16mat2, as
+//                           overloads of the same names (needs
+//                           GL_EXT_shader_explicit_arithmetic_types_float16 enabled by the shader)
+//
+// NaN/Inf: a NaN or Inf argument is outside every contract; results are then unspecified (GLSL's
+// min/max/clamp may return either operand for NaN) unless a function says otherwise. Finite
+// in-contract arguments never produce NaN or Inf.
+
+#ifndef SPECAA_GLSL
+#define SPECAA_GLSL 1
+
+// sigma^2 of the Gaussian pixel filter, pixels^2.
+#define SPECAA_SIGMA2_I3D2019 0.25                  // sigma = 1/2 pixel (I3D 2019 slides)
+#define SPECAA_SIGMA2_JCGT2021 0.159154943091895336 // 1/(2 pi): unit peak, like a 1-pixel box (JCGT 2021)
+// Clamp on the kernel's contribution to alpha^2 (I3D 2019 and JCGT 2021).
+#define SPECAA_KAPPA_DEFAULT 0.18
+
+#ifndef SPECAA_DEFAULT_SIGMA2
+#define SPECAA_DEFAULT_SIGMA2 SPECAA_SIGMA2_JCGT2021
+#endif
+#ifndef SPECAA_DEFAULT_KAPPA
+#define SPECAA_DEFAULT_KAPPA SPECAA_KAPPA_DEFAULT
+#endif
+
+// The body is written once over these type names and included once per precision.
+#define SPECAA_T float
+#define SPECAA_T2 vec2
+#define SPECAA_T3 vec3
+#define SPECAA_T2X2 mat2
+#include "specaa_body.glsl"
+#undef SPECAA_T
+#undef SPECAA_T2
+#undef SPECAA_T3
+#undef SPECAA_T2X2
+
+#ifdef SPECAA_ENABLE_FLOAT16
+#define SPECAA_T float16_t
+#define SPECAA_T2 f16vec2
+#define SPECAA_T3 f16vec3
+#define SPECAA_T2X2 f16mat2
+#include "specaa_body.glsl"
+#undef SPECAA_T
+#undef SPECAA_T2
+#undef SPECAA_T3
+#undef SPECAA_T2X2
+#endif
+
+#endif // SPECAA_GLSL

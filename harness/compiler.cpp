@@ -1,0 +1,143 @@
+#include "compiler.hpp"
+
+#include "error.hpp"
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+#include <glslang/SPIRV/GlslangToSpv.h>
+
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+namespace specaa {
+
+const char* languageName(Language language) { return language == Language::Glsl ? "glsl" : "hlsl"; }
+
+namespace {
+
+void initializeGlslangOnce()
+{
+    static std::once_flag once;
+    std::call_once(once, [] {
+        glslang::InitializeProcess();
+        std::atexit([] { glslang::FinalizeProcess(); });
+    });
+}
+
+EShLanguage toGlslang(Stage stage)
+{
+    switch (stage) {
+    case Stage::Compute: return EShLangCompute;
+    case Stage::Vertex: return EShLangVertex;
+    case Stage::Fragment: return EShLangFragment;
+    }
+    return EShLangCompute;
+}
+
+// Resolves #include "x" next to the including file first, then in the configured directories;
+// each result carries the resolved path so diagnostics name the real file.
+class DirectoryIncluder : public glslang::TShader::Includer {
+public:
+    explicit DirectoryIncluder(std::vector<std::filesystem::path> dirs) : dirs_(std::move(dirs)) {}
+
+    IncludeResult* includeLocal(const char* headerName, const char* includerName, size_t) override
+    {
+        std::vector<std::filesystem::path> candidates;
+        std::filesystem::path includer(includerName ? includerName : "");
+        if (includer.has_parent_path()) candidates.push_back(includer.parent_path() / headerName);
+        for (const auto& dir : dirs_) candidates.push_back(dir / headerName);
+        for (const auto& candidate : candidates) {
+            std::ifstream file(candidate, std::ios::binary);
+            if (!file) continue;
+            std::ostringstream text;
+            text << file.rdbuf();
+            auto* storage = new std::string(text.str());
+            return new IncludeResult(candidate.lexically_normal().string(), storage->data(), storage->size(), storage);
+        }
+        return nullptr; // glslang reports "Cannot find or open include file" with file:line
+    }
+    IncludeResult* includeSystem(const char* headerName, const char* includerName, size_t depth) override
+    {
+        return includeLocal(headerName, includerName, depth);
+    }
+    void releaseInclude(IncludeResult* result) override
+    {
+        if (!result) return;
+        delete static_cast<std::string*>(result->userData);
+        delete result;
+    }
+
+private:
+    std::vector<std::filesystem::path> dirs_;
+};
+
+// glslang logs "ERROR: file:line: message"; keep the first error as the one-line summary.
+std::string firstDiagnostic(const std::string& log, int& errorCount)
+{
+    std::istringstream lines(log);
+    std::string line;
+    std::string first;
+    errorCount = 0;
+    while (std::getline(lines, line)) {
+        const std::string prefix = "ERROR: ";
+        if (line.rfind(prefix, 0) != 0) continue;
+        std::string message = line.substr(prefix.size());
+        if (message.find("compilation terminated") != std::string::npos) continue;
+        if (message.rfind("Linking", 0) == 0 && !first.empty()) continue;
+        ++errorCount;
+        if (first.empty()) first = message;
+    }
+    if (first.empty()) {
+        std::string flat = log;
+        for (char& c : flat) {
+            if (c == '\n') c = ' ';
+        }
+        first = flat.empty() ? "unknown glslang error" : flat;
+    }
+    return first;
+}
+
+} // namespace
+
+std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
+{
+    initializeGlslangOnce();
+    const EShLanguage stage = toGlslang(source.stage);
+    glslang::TShader shader(stage);
+    const char* text = source.text.c_str();
+    const char* name = source.name.c_str();
+    shader.setStringsWithLengthsAndNames(&text, nullptr, &name, 1);
+    const bool hlsl = source.language == Language::Hlsl;
+    shader.setEnvInput(hlsl ? glslang::EShSourceHlsl : glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
+    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_1);
+    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_3);
+    shader.setEntryPoint("main");
+    int messages = EShMsgSpvRules | EShMsgVulkanRules;
+    if (hlsl) messages |= EShMsgReadHlsl | EShMsgHlslOffsets;
+    if (hlsl && source.enable16BitTypes) messages |= EShMsgHlslEnable16BitTypes;
+
+    DirectoryIncluder includer(source.includeDirs);
+    int errorCount = 0;
+    if (!shader.parse(GetDefaultResources(), 450, false, static_cast<EShMessages>(messages), includer)) {
+        std::string first = firstDiagnostic(shader.getInfoLog(), errorCount);
+        throw Error("shader compile error: " + first +
+                    (errorCount > 1 ? " (and " + std::to_string(errorCount - 1) + " more)" : ""));
+    }
+    glslang::TProgram program;
+    program.addShader(&shader);
+    if (!program.link(static_cast<EShMessages>(messages))) {
+        throw Error("shader link error in " + source.name + ": " + firstDiagnostic(program.getInfoLog(), errorCount));
+    }
+    std::vector<std::uint32_t> spirv;
+    spv::SpvBuildLogger logger;
+    glslang::SpvOptions options;
+    options.validate = true;
+    glslang::GlslangToSpv(*program.getIntermediate(stage), spirv, &logger, &options);
+    const std::string messagesText = logger.getAllMessages();
+    if (spirv.empty()) throw Error("SPIR-V generation failed for " + source.name + ": " + messagesText);
+    return spirv;
+}
+
+} // namespace specaa

@@ -1,0 +1,29 @@
+// Compiles the shipped headers (GLSL or HLSL) to SPIR-V at run time with the glslang library.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace specaa {
+
+enum class Language { Glsl, Hlsl };
+enum class Stage { Compute, Vertex, Fragment };
+
+[[nodiscard]] const char* languageName(Language language);
+
+struct ShaderSource {
+    Language language = Language::Glsl;
+    Stage stage = Stage::Compute;
+    std::string text;
+    std::string name;                                // shown in diagnostics, e.g. "wrapper:specaaFilterIsotropic"
+    std::vector<std::filesystem::path> includeDirs;  // searched for #include "..."
+    bool enable16BitTypes = false;                   // HLSL: real half (glslang's -enable-16bit-types)
+};
+
+// Returns SPIR-V words; throws specaa::Error whose message starts with the first diagnostic
+// ("file:line: message") when compilation fails.
+[[nodiscard]] std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source);
+
+} // namespace specaa

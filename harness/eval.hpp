@@ -1,0 +1,21 @@
+// specaa eval: one function on given inputs, on the device, printed as JSON.
+#pragma once
+
+#include "conform.hpp"
+
+#include <filesystem>
+#include <ostream>
+
+namespace specaa {
+
+struct EvalOptions {
+    RunOptions run;
+    std::string function;
+    Language language = Language::Glsl;
+    std::filesystem::path inputPath;
+};
+
+// Returns the process exit status: 0 when every output lies in its allowed interval.
+int runEval(const EvalOptions& options, std::ostream& out);
+
+} // namespace specaa

@@ -1,0 +1,155 @@
+#include "functions.hpp"
+
+#include "specaa/model.hpp"
+
+#include <array>
+#include <utility>
+
+namespace specaa {
+
+namespace {
+
+template <class T, int Width> auto loadArgument(const T* values)
+{
+    if constexpr (Width == 1) return values[0];
+    else if constexpr (Width == 2) return model::Vec2<T>(values[0], values[1]);
+    else return model::Vec3<T>(values[0], values[1], values[2]);
+}
+
+template <class T> void storeResult(const T& value, T* out) { out[0] = value; }
+template <class T> void storeResult(const model::Vec2<T>& value, T* out)
+{
+    out[0] = value.x;
+    out[1] = value.y;
+}
+template <class T> void storeResult(const model::Vec3<T>& value, T* out)
+{
+    out[0] = value.x;
+    out[1] = value.y;
+    out[2] = value.z;
+}
+// Row-major entries (GLM indexes [column][row]); the wrappers write the same order.
+template <class T> void storeResult(const model::Mat2<T>& value, T* out)
+{
+    out[0] = value[0][0];
+    out[1] = value[1][0];
+    out[2] = value[0][1];
+    out[3] = value[1][1];
+}
+
+// Unpacks a flat argument array into the model function's typed arguments.
+template <class Model, int... Widths> struct Adapter {
+    template <class T> static void evaluate(const T* inputs, T* outputs)
+    {
+        call(inputs, outputs, std::make_index_sequence<sizeof...(Widths)>{});
+    }
+    template <class T, std::size_t... Index> static void call(const T* inputs, T* outputs, std::index_sequence<Index...>)
+    {
+        constexpr std::array<int, sizeof...(Widths)> widths{Widths...};
+        constexpr auto offsets = [&] {
+            std::array<int, sizeof...(Widths)> result{};
+            int offset = 0;
+            for (std::size_t i = 0; i < widths.size(); ++i) {
+                result[i] = offset;
+                offset += widths[i];
+            }
+            return result;
+        }();
+        storeResult(Model{}(loadArgument<T, Widths>(inputs + offsets[Index])...), outputs);
+    }
+};
+
+template <int... Widths, class Model>
+FunctionSpec makeFunction(std::string name, Model, std::vector<ArgSpec> args, int resultWidth, bool matrix = false)
+{
+    FunctionSpec spec;
+    spec.name = std::move(name);
+    spec.args = std::move(args);
+    spec.resultWidth = resultWidth;
+    spec.resultIsMatrix = matrix;
+    for (const ArgSpec& arg : spec.args) spec.hasFrameArgs = spec.hasFrameArgs || arg.domain == Domain::FrameAxis;
+    spec.evaluateDouble = &Adapter<Model, Widths...>::template evaluate<double>;
+    spec.evaluateFloat = &Adapter<Model, Widths...>::template evaluate<float>;
+    spec.evaluateInterval32 = &Adapter<Model, Widths...>::template evaluate<Interval32>;
+    return spec;
+}
+
+#define SPECAA_MODEL(function) [](auto... arguments) { return model::function(arguments...); }
+
+std::vector<FunctionSpec> buildRegistry()
+{
+    using D = Domain;
+    const ArgSpec sigma2{"sigma2", 1, D::Sigma2};
+    const ArgSpec kappa{"kappa", 1, D::Kappa};
+    const ArgSpec alpha2{"alpha2", 1, D::UnitInterval};
+    const ArgSpec alpha2XY{"alpha2XY", 2, D::UnitInterval};
+    const ArgSpec deltaU{"deltaU", 2, D::Derivative};
+    const ArgSpec deltaV{"deltaV", 2, D::Derivative};
+    const ArgSpec dndx{"dndx", 3, D::Derivative};
+    const ArgSpec dndy{"dndy", 3, D::Derivative};
+    std::vector<FunctionSpec> r;
+    r.push_back(makeFunction<1>("specaaAlphaFromPerceptualRoughness", SPECAA_MODEL(alphaFromPerceptualRoughness),
+                                {{"perceptualRoughness", 1, D::UnitInterval}}, 1));
+    r.push_back(makeFunction<1>("specaaPerceptualRoughnessFromAlpha", SPECAA_MODEL(perceptualRoughnessFromAlpha),
+                                {{"alpha", 1, D::UnitInterval}}, 1));
+    r.push_back(makeFunction<1>("specaaAlpha2FromAlpha", SPECAA_MODEL(alpha2FromAlpha), {{"alpha", 1, D::UnitInterval}}, 1));
+    r.push_back(makeFunction<1>("specaaAlphaFromAlpha2", SPECAA_MODEL(alphaFromAlpha2), {alpha2}, 1));
+    r.push_back(makeFunction<1>("specaaAlpha2FromPerceptualRoughness", SPECAA_MODEL(alpha2FromPerceptualRoughness),
+                                {{"perceptualRoughness", 1, D::UnitInterval}}, 1));
+    r.push_back(makeFunction<1>("specaaPerceptualRoughnessFromAlpha2", SPECAA_MODEL(perceptualRoughnessFromAlpha2), {alpha2}, 1));
+    r.push_back(makeFunction<1>("specaaAlpha2FromSmoothness", SPECAA_MODEL(alpha2FromSmoothness),
+                                {{"smoothness", 1, D::UnitInterval}}, 1));
+    r.push_back(makeFunction<1>("specaaSmoothnessFromAlpha2", SPECAA_MODEL(smoothnessFromAlpha2), {alpha2}, 1));
+    r.push_back(makeFunction<3>("specaaProjectedHalfvector", SPECAA_MODEL(projectedHalfvector),
+                                {{"halfvectorTS", 3, D::UnitVector}}, 2));
+    r.push_back(makeFunction<3>("specaaSlopeHalfvector", SPECAA_MODEL(slopeHalfvector), {{"halfvectorTS", 3, D::UnitVector}}, 2));
+    r.push_back(makeFunction<3, 3, 3, 3, 3>("specaaHalfvectorTS", SPECAA_MODEL(halfvectorTS),
+                                            {{"tangentWS", 3, D::FrameAxis},
+                                             {"bitangentWS", 3, D::FrameAxis},
+                                             {"normalWS", 3, D::FrameAxis},
+                                             {"viewWS", 3, D::Direction},
+                                             {"lightWS", 3, D::Direction}},
+                                            3));
+    r.push_back(makeFunction<2, 2, 2, 1>("specaaFilterAnisotropic", SPECAA_MODEL(filterAnisotropic),
+                                         {alpha2XY, deltaU, deltaV, sigma2}, 4, true));
+    r.push_back(makeFunction<2, 2, 2, 1, 1>("specaaFilterAxisAligned", SPECAA_MODEL(filterAxisAligned),
+                                            {alpha2XY, deltaU, deltaV, sigma2, kappa}, 2));
+    r.push_back(makeFunction<2, 2, 2, 1, 1>("specaaFilterKaplanyan2016", SPECAA_MODEL(filterKaplanyan2016),
+                                            {alpha2XY, {"deltaUSlope", 2, D::Derivative}, {"deltaVSlope", 2, D::Derivative},
+                                             sigma2, kappa},
+                                            2));
+    r.push_back(makeFunction<1, 3, 3, 1, 1>("specaaFilterIsotropic", SPECAA_MODEL(filterIsotropic),
+                                            {alpha2, dndx, dndy, sigma2, kappa}, 1));
+    r.push_back(makeFunction<1, 3, 3, 1, 1>("specaaFilterIsotropicMaxEigenvalue", SPECAA_MODEL(filterIsotropicMaxEigenvalue),
+                                            {alpha2, dndx, dndy, sigma2, kappa}, 1));
+    r.push_back(makeFunction<1, 3, 3, 1, 1>("specaaFilterIsotropicSumEigenvalues", SPECAA_MODEL(filterIsotropicSumEigenvalues),
+                                            {alpha2, dndx, dndy, sigma2, kappa}, 1));
+    r.push_back(makeFunction<1, 2, 2, 1, 1>("specaaFilterKaplanyan2016Deferred", SPECAA_MODEL(filterKaplanyan2016Deferred),
+                                            {alpha2, deltaU, deltaV, sigma2, kappa}, 1));
+    return r;
+}
+
+} // namespace
+
+int FunctionSpec::inputStride() const
+{
+    int stride = 0;
+    for (const ArgSpec& arg : args) stride += arg.width;
+    return stride;
+}
+
+const std::vector<FunctionSpec>& functionRegistry()
+{
+    static const std::vector<FunctionSpec> registry = buildRegistry();
+    return registry;
+}
+
+const FunctionSpec* findFunction(const std::string& name)
+{
+    for (const FunctionSpec& spec : functionRegistry()) {
+        if (spec.name == name) return &spec;
+    }
+    return nullptr;
+}
+
+} // namespace specaa

@@ -1,0 +1,47 @@
+// The registry of shader functions under test: their arguments, result shape and model.
+#pragma once
+
+#include "specaa/interval.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace specaa {
+
+// What an argument means; decides its random distribution, its extreme values and its contract.
+enum class Domain {
+    UnitInterval, // alpha2, alpha, perceptual roughness, smoothness: [0, 1]
+    Derivative,   // a screen-space difference: any finite value
+    UnitVector,   // a unit tangent-space vector (half vector)
+    Direction,    // a unit world-space direction (view, light)
+    FrameAxis,    // one row of an orthonormal tangent frame
+    Sigma2,       // pixel-filter variance: > 0
+    Kappa,        // clamp on the kernel: [0, 1]
+};
+
+struct ArgSpec {
+    std::string name;
+    int width = 1; // 1: scalar, 2: vec2, 3: vec3
+    Domain domain = Domain::UnitInterval;
+};
+
+struct FunctionSpec {
+    std::string name; // the shader function's name, the same in GLSL and HLSL
+    std::vector<ArgSpec> args;
+    int resultWidth = 1;         // number of floats written: 1, 2, 3 or 4 (a 2x2 matrix, row-major)
+    bool resultIsMatrix = false; // a 2x2 matrix result
+    bool hasFrameArgs = false;   // FrameAxis arguments form one orthonormal frame, drawn together
+
+    void (*evaluateDouble)(const double* inputs, double* outputs) = nullptr;
+    void (*evaluateFloat)(const float* inputs, float* outputs) = nullptr;
+    void (*evaluateInterval32)(const Interval32* inputs, Interval32* outputs) = nullptr;
+
+    [[nodiscard]] int inputStride() const;
+};
+
+[[nodiscard]] const std::vector<FunctionSpec>& functionRegistry();
+// nullptr when no function has that name.
+[[nodiscard]] const FunctionSpec* findFunction(const std::string& name);
+
+} // namespace specaa

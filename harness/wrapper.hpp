@@ -1,0 +1,19 @@
+// Generates the compute shader that wraps one header function: it includes the shipped header
+// unchanged, reads each invocation's arguments from buffer 0 and writes the result to buffer 1.
+#pragma once
+
+#include "compiler.hpp"
+#include "functions.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace specaa {
+
+inline constexpr std::uint32_t kWorkgroupSize = 64;
+
+[[nodiscard]] std::string computeWrapperSource(const FunctionSpec& spec, Language language);
+// The type of an argument or result of the given width in the given language ("vec3", "float2x2").
+[[nodiscard]] std::string shaderTypeName(Language language, int width, bool matrix = false);
+
+} // namespace specaa

@@ -1,0 +1,148 @@
+// specaa reference model: every shader function of glsl/ and hlsl/, op for op.
+// SPDX-License-Identifier: MIT
+//
+// Templated on the scalar type T so that one expression of each function serves three purposes:
+//   T = double              the ideal value (the reference);
+//   T = float               a CPU evaluation of the same op sequence (algorithm error);
+//   T = specaa::Interval<F> every result a conforming Vulkan implementation may return for the
+//                           op sequence in format F (the conformance gate; see interval.hpp).
+// Scalar primitives (sqrt, inverseSqrt, abs, min, max, saturate, sum3, dot, normalize) are found by
+// unqualified lookup, so an interval type supplies its own through argument-dependent lookup.
+// Keep each function identical in operation order to its shader twin: a reordering here changes
+// what the gate accepts.
+#pragma once
+
+#include <glm/mat2x2.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <cmath>
+#include <concepts>
+#include <numbers>
+
+namespace specaa::model {
+
+template <class T> using Vec2 = glm::vec<2, T, glm::defaultp>;
+template <class T> using Vec3 = glm::vec<3, T, glm::defaultp>;
+template <class T> using Mat2 = glm::mat<2, 2, T, glm::defaultp>;
+
+// Presets, as the shader headers define them (the shader rounds them to its float format).
+inline constexpr double kSigma2I3D2019 = 0.25;
+inline constexpr double kSigma2JCGT2021 = 0.5 * std::numbers::inv_pi;
+inline constexpr double kKappaDefault = 0.18;
+inline constexpr double kDefaultSigma2 = kSigma2JCGT2021;
+inline constexpr double kDefaultKappa = kKappaDefault;
+
+// ---- scalar primitives for built-in floating-point types (GLSL/HLSL semantics) -------------------
+template <std::floating_point T> T sqrt(T x) { return std::sqrt(x); }
+template <std::floating_point T> T inverseSqrt(T x) { return T(1) / std::sqrt(x); }
+template <std::floating_point T> T abs(T x) { return std::fabs(x); }
+template <std::floating_point T> T min(T a, T b) { return b < a ? b : a; }
+template <std::floating_point T> T max(T a, T b) { return a < b ? b : a; }
+template <std::floating_point T> T floor(T x) { return std::floor(x); }
+// The summation order of a three-term sum (dot) is the compiler's choice; floats use this one.
+template <std::floating_point T> T sum3(T a, T b, T c) { return (a + b) + c; }
+
+template <class T> T saturate(T x) { return min(max(x, T(0)), T(1)); }
+template <class T> Vec2<T> abs(Vec2<T> v) { return {abs(v.x), abs(v.y)}; }
+template <class T> Vec2<T> min(Vec2<T> a, Vec2<T> b) { return {min(a.x, b.x), min(a.y, b.y)}; }
+template <class T> Vec2<T> saturate(Vec2<T> v) { return {saturate(v.x), saturate(v.y)}; }
+template <class T> T dot(Vec2<T> a, Vec2<T> b) { return a.x * b.x + a.y * b.y; }
+template <class T> T dot(Vec3<T> a, Vec3<T> b) { return sum3(a.x * b.x, a.y * b.y, a.z * b.z); }
+// GLSL/HLSL normalize is specified as v / length(v); v * inverseSqrt(dot(v, v)) is what GPUs run.
+// Intervals provide an overload covering both.
+template <std::floating_point T> Vec3<T> normalize(Vec3<T> v) { return v / sqrt(dot(v, v)); }
+
+// ---- roughness domains ------------------------------------------------------------------------
+template <class T> T alphaFromPerceptualRoughness(T perceptualRoughness) { return perceptualRoughness * perceptualRoughness; }
+template <class T> T perceptualRoughnessFromAlpha(T alpha) { return sqrt(max(alpha, T(0))); }
+template <class T> T alpha2FromAlpha(T alpha) { return alpha * alpha; }
+template <class T> T alphaFromAlpha2(T alpha2) { return sqrt(max(alpha2, T(0))); }
+template <class T> T alpha2FromPerceptualRoughness(T perceptualRoughness)
+{
+    T alpha = perceptualRoughness * perceptualRoughness;
+    return alpha * alpha;
+}
+template <class T> T perceptualRoughnessFromAlpha2(T alpha2) { return sqrt(sqrt(max(alpha2, T(0)))); }
+template <class T> T alpha2FromSmoothness(T smoothness)
+{
+    T perceptualRoughness = T(1) - smoothness;
+    T alpha = perceptualRoughness * perceptualRoughness;
+    return alpha * alpha;
+}
+template <class T> T smoothnessFromAlpha2(T alpha2) { return T(1) - sqrt(sqrt(max(alpha2, T(0)))); }
+
+// ---- half-vector parameterisations --------------------------------------------------------------
+template <class T> Vec2<T> projectedHalfvector(Vec3<T> halfvectorTS) { return {halfvectorTS.x, halfvectorTS.y}; }
+template <class T> Vec2<T> slopeHalfvector(Vec3<T> halfvectorTS)
+{
+    T z = abs(halfvectorTS.z);
+    return {halfvectorTS.x / z, halfvectorTS.y / z};
+}
+template <class T>
+Vec3<T> halfvectorTS(Vec3<T> tangentWS, Vec3<T> bitangentWS, Vec3<T> normalWS, Vec3<T> viewWS, Vec3<T> lightWS)
+{
+    Vec3<T> halfvectorWS = normalize(viewWS + lightWS);
+    return {dot(tangentWS, halfvectorWS), dot(bitangentWS, halfvectorWS), dot(normalWS, halfvectorWS)};
+}
+
+// ---- forward filters ----------------------------------------------------------------------------
+// Returns A' with A'[0][1] == A'[1][0]; GLM is column-major, and the matrix is symmetric.
+template <class T> Mat2<T> filterAnisotropic(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, T sigma2)
+{
+    T twoSigma2 = T(2) * sigma2;
+    T alpha2XX = alpha2XY.x + twoSigma2 * (deltaU.x * deltaU.x + deltaV.x * deltaV.x);
+    T alpha2XYOff = twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y);
+    T alpha2YY = alpha2XY.y + twoSigma2 * (deltaU.y * deltaU.y + deltaV.y * deltaV.y);
+    return Mat2<T>(Vec2<T>(alpha2XX, alpha2XYOff), Vec2<T>(alpha2XYOff, alpha2YY));
+}
+
+template <class T> Vec2<T> filterAxisAligned(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, T sigma2, T kappa)
+{
+    Vec2<T> boundingRectangle = abs(deltaU) + abs(deltaV);
+    T twoSigma2 = T(2) * sigma2;
+    Vec2<T> kernelAlpha2 = min(Vec2<T>(twoSigma2 * (boundingRectangle.x * boundingRectangle.x),
+                                       twoSigma2 * (boundingRectangle.y * boundingRectangle.y)),
+                               Vec2<T>(kappa, kappa));
+    return saturate(alpha2XY + kernelAlpha2);
+}
+
+template <class T> Vec2<T> filterKaplanyan2016(Vec2<T> alpha2XY, Vec2<T> deltaUSlope, Vec2<T> deltaVSlope, T sigma2, T kappa)
+{
+    return filterAxisAligned(alpha2XY, deltaUSlope, deltaVSlope, sigma2, kappa);
+}
+
+// ---- isotropic normal-based filters -------------------------------------------------------------
+template <class T> T addClampedKernel(T alpha2, T kernelAlpha2, T kappa) { return saturate(alpha2 + min(kernelAlpha2, kappa)); }
+
+template <class T> T filterIsotropic(T alpha2, Vec3<T> dndx, Vec3<T> dndy, T sigma2, T kappa)
+{
+    T variance = sigma2 * (dot(dndx, dndx) + dot(dndy, dndy));
+    return addClampedKernel(alpha2, variance, kappa);
+}
+
+template <class T> T filterIsotropicMaxEigenvalue(T alpha2, Vec3<T> dndx, Vec3<T> dndy, T sigma2, T kappa)
+{
+    T gramXX = dot(dndx, dndx);
+    T gramYY = dot(dndy, dndy);
+    T gramXY = dot(dndx, dndy);
+    T halfDifference = T(0.5) * (gramXX - gramYY);
+    T lambdaMax = T(0.5) * (gramXX + gramYY) + sqrt(halfDifference * halfDifference + gramXY * gramXY);
+    return addClampedKernel(alpha2, (T(2) * sigma2) * lambdaMax, kappa);
+}
+
+template <class T> T filterIsotropicSumEigenvalues(T alpha2, Vec3<T> dndx, Vec3<T> dndy, T sigma2, T kappa)
+{
+    T trace = dot(dndx, dndx) + dot(dndy, dndy);
+    return addClampedKernel(alpha2, (T(2) * sigma2) * trace, kappa);
+}
+
+template <class T> T filterKaplanyan2016Deferred(T alpha2, Vec2<T> deltaU, Vec2<T> deltaV, T sigma2, T kappa)
+{
+    Vec2<T> boundingRectangle = abs(deltaU) + abs(deltaV);
+    T maxWidth = max(boundingRectangle.x, boundingRectangle.y);
+    T variance = sigma2 * (maxWidth * maxWidth);
+    return addClampedKernel(alpha2, T(2) * variance, kappa);
+}
+
+} // namespace specaa::model
