@@ -31,7 +31,9 @@
 //   SPECAA_ENABLE_FLOAT16   also declare every function for half / half2 / half3 / half2x2, as
 //                           overloads of the same names (needs real 16-bit types: DXC
 //                           -enable-16bit-types, glslang -D with 16-bit types enabled; without
-//                           them half is float and the overloads would collide)
+//                           them half is float and the overloads would collide). Not yet
+//                           verified: glslang 12's HLSL front end returns float from its 16-bit
+//                           intrinsics (max(half, half)), so this path is not compiled in tests.
 //
 // NaN/Inf: a NaN or Inf argument is outside every contract; results are then unspecified (min/max/
 // saturate may return either operand for NaN) unless a function says otherwise. Finite

@@ -18,7 +18,7 @@ SPECAA_T specaaAlphaFromPerceptualRoughness(SPECAA_T perceptualRoughness)
 // alpha in [0, 1] -> perceptualRoughness in [0, 1]; alpha < 0 gives 0.
 SPECAA_T specaaPerceptualRoughnessFromAlpha(SPECAA_T alpha)
 {
-    return sqrt(max(alpha, SPECAA_T(0)));
+    return sqrt(max(alpha, SPECAA_T(0.0)));
 }
 
 // alpha in [0, 1] -> alpha2 in [0, 1].
@@ -30,7 +30,7 @@ SPECAA_T specaaAlpha2FromAlpha(SPECAA_T alpha)
 // alpha2 in [0, 1] -> alpha in [0, 1]; alpha2 < 0 gives 0.
 SPECAA_T specaaAlphaFromAlpha2(SPECAA_T alpha2)
 {
-    return sqrt(max(alpha2, SPECAA_T(0)));
+    return sqrt(max(alpha2, SPECAA_T(0.0)));
 }
 
 // perceptualRoughness in [0, 1] -> alpha2 = perceptualRoughness^4 in [0, 1].
@@ -43,13 +43,13 @@ SPECAA_T specaaAlpha2FromPerceptualRoughness(SPECAA_T perceptualRoughness)
 // alpha2 in [0, 1] -> perceptualRoughness = alpha2^(1/4) in [0, 1]; alpha2 < 0 gives 0.
 SPECAA_T specaaPerceptualRoughnessFromAlpha2(SPECAA_T alpha2)
 {
-    return sqrt(sqrt(max(alpha2, SPECAA_T(0))));
+    return sqrt(sqrt(max(alpha2, SPECAA_T(0.0))));
 }
 
 // smoothness in [0, 1] (Unity) -> alpha2 = (1 - smoothness)^4 in [0, 1].
 SPECAA_T specaaAlpha2FromSmoothness(SPECAA_T smoothness)
 {
-    SPECAA_T perceptualRoughness = SPECAA_T(1) - smoothness;
+    SPECAA_T perceptualRoughness = SPECAA_T(1.0) - smoothness;
     SPECAA_T alpha = perceptualRoughness * perceptualRoughness;
     return alpha * alpha;
 }
@@ -57,7 +57,7 @@ SPECAA_T specaaAlpha2FromSmoothness(SPECAA_T smoothness)
 // alpha2 in [0, 1] -> smoothness = 1 - alpha2^(1/4) in [0, 1]; alpha2 < 0 gives 1.
 SPECAA_T specaaSmoothnessFromAlpha2(SPECAA_T alpha2)
 {
-    return SPECAA_T(1) - sqrt(sqrt(max(alpha2, SPECAA_T(0))));
+    return SPECAA_T(1.0) - sqrt(sqrt(max(alpha2, SPECAA_T(0.0))));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -106,7 +106,7 @@ SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_
 // column-major mat2 computes D D^T; one explicit form serves both languages.
 SPECAA_T2X2 specaaFilterAnisotropic(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2)
 {
-    SPECAA_T twoSigma2 = SPECAA_T(2) * sigma2;
+    SPECAA_T twoSigma2 = SPECAA_T(2.0) * sigma2;
     SPECAA_T alpha2XX = alpha2XY.x + twoSigma2 * (deltaU.x * deltaU.x + deltaV.x * deltaV.x);
     SPECAA_T alpha2XYOff = twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y);
     SPECAA_T alpha2YY = alpha2XY.y + twoSigma2 * (deltaU.y * deltaU.y + deltaV.y * deltaV.y);
@@ -127,7 +127,7 @@ SPECAA_T2X2 specaaFilterAnisotropic(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA
 SPECAA_T2 specaaFilterAxisAligned(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
     SPECAA_T2 boundingRectangle = abs(deltaU) + abs(deltaV);
-    SPECAA_T2 kernelAlpha2 = min((SPECAA_T(2) * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
+    SPECAA_T2 kernelAlpha2 = min((SPECAA_T(2.0) * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
     return saturate(alpha2XY + kernelAlpha2);
 }
 
@@ -190,7 +190,7 @@ SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPE
     SPECAA_T gramXY = dot(dndx, dndy);
     SPECAA_T halfDifference = SPECAA_T(0.5) * (gramXX - gramYY);
     SPECAA_T lambdaMax = SPECAA_T(0.5) * (gramXX + gramYY) + sqrt(halfDifference * halfDifference + gramXY * gramXY);
-    return specaaAddClampedKernel(alpha2, (SPECAA_T(2) * sigma2) * lambdaMax, kappa);
+    return specaaAddClampedKernel(alpha2, (SPECAA_T(2.0) * sigma2) * lambdaMax, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -203,7 +203,7 @@ SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPE
 SPECAA_T specaaFilterIsotropicSumEigenvalues(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
     SPECAA_T trace = dot(dndx, dndx) + dot(dndy, dndy);
-    return specaaAddClampedKernel(alpha2, (SPECAA_T(2) * sigma2) * trace, kappa);
+    return specaaAddClampedKernel(alpha2, (SPECAA_T(2.0) * sigma2) * trace, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -223,7 +223,7 @@ SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SP
     SPECAA_T2 boundingRectangle = abs(deltaU) + abs(deltaV);
     SPECAA_T maxWidth = max(boundingRectangle.x, boundingRectangle.y);
     SPECAA_T variance = sigma2 * (maxWidth * maxWidth);
-    return specaaAddClampedKernel(alpha2, SPECAA_T(2) * variance, kappa);
+    return specaaAddClampedKernel(alpha2, SPECAA_T(2.0) * variance, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.

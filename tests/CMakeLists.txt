@@ -1,1 +1,22 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
 
+# Mesa and the validation layers cache under ~/.cache by default; keep tests inside the build tree.
+set(SPECAA_TEST_ENVIRONMENT
+  "MESA_SHADER_CACHE_DIR=${PROJECT_BINARY_DIR}/cache/mesa"
+  "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/cache")
+
+add_executable(specaa_model_tests model_test.cpp interval_test.cpp)
+target_link_libraries(specaa_model_tests PRIVATE specaa_model GTest::gtest_main)
+target_compile_options(specaa_model_tests PRIVATE -Wall -Wextra -Wpedantic)
+gtest_discover_tests(specaa_model_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
+
+# These need a Vulkan device (lavapipe in CI) and the validation layers; a missing one fails them.
+add_executable(specaa_harness_tests headers_test.cpp cli_test.cpp conform_test.cpp)
+target_link_libraries(specaa_harness_tests PRIVATE specaa_harness GTest::gtest_main)
+target_compile_options(specaa_harness_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(specaa_harness_tests PRIVATE
+  SPECAA_BINARY="$<TARGET_FILE:specaa>"
+  SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+add_dependencies(specaa_harness_tests specaa)
+gtest_discover_tests(specaa_harness_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)

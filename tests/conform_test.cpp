@@ -1,0 +1,99 @@
+// specaa conform end to end on the default device (lavapipe in CI), validation layers on: it
+// passes on the shipped headers and fails on headers with the bugs found in the wild.
+#include "process.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+namespace {
+
+using specaa::test::readFile;
+using specaa::test::runSpecaa;
+using specaa::test::scratchDirectory;
+
+std::filesystem::path copyOfHeaders(const std::string& name)
+{
+    const std::filesystem::path dir = scratchDirectory(name);
+    for (const char* language : {"glsl", "hlsl"}) {
+        std::filesystem::copy(std::filesystem::path(SPECAA_SOURCE_DIR) / language, dir / language);
+    }
+    return dir;
+}
+
+void replaceInFile(const std::filesystem::path& path, const std::string& from, const std::string& to)
+{
+    std::string text = readFile(path);
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from << " not in " << path;
+    text.replace(at, from.size(), to);
+    std::ofstream(path) << text;
+}
+
+TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
+{
+    const auto dir = scratchDirectory("conform-default");
+    const auto result = runSpecaa("conform --validation --json " + (dir / "report.json").string());
+    ASSERT_EQ(result.exitCode, 0) << result.out << result.err;
+    EXPECT_NE(result.out.find("PASS: "), std::string::npos);
+    const auto report = nlohmann::json::parse(readFile(dir / "report.json"));
+    EXPECT_TRUE(report["passed"].get<bool>());
+    EXPECT_TRUE(report["validationEnabled"].get<bool>());
+    EXPECT_TRUE(report["validationMessages"].empty());
+    EXPECT_FALSE(report["device"]["name"].get<std::string>().empty());
+    int glsl = 0, hlsl = 0, fragment = 0;
+    for (const auto& c : report["cases"]) {
+        EXPECT_EQ(c["failures"].get<int>(), 0) << c["function"];
+        if (c["kind"] == "fragment") {
+            ++fragment;
+            EXPECT_EQ(c["gatedInputs"].get<int>(), 64 * 64) << c["function"]; // every pixel drawn and gated
+            continue;
+        }
+        // 2^20 random inputs plus the extreme cases, per function and language.
+        EXPECT_GE(c["inputs"].get<std::uint64_t>(), (1ULL << 20) + c["extremeInputs"].get<std::uint64_t>());
+        EXPECT_GT(c["extremeInputs"].get<int>(), 10);
+        (c["language"] == "glsl" ? glsl : hlsl)++;
+    }
+    EXPECT_EQ(glsl, hlsl);
+    EXPECT_GE(glsl, 18);
+    EXPECT_EQ(fragment, 14);
+}
+
+TEST(Conform, CatchesTheColumnMajorTransposeInTheAnisotropicFilter)
+{
+    // D D^T instead of D^T D: the off-diagonal mixes the x and y derivatives the wrong way.
+    const auto root = copyOfHeaders("mutant-transpose");
+    replaceInFile(root / "glsl" / "specaa_body.glsl", "twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y)",
+                  "twoSigma2 * (deltaU.x * deltaV.x + deltaU.y * deltaV.y)");
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterAnisotropic --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropic glsl"), std::string::npos) << result.out;
+    EXPECT_EQ(result.out.find("FAIL specaaFilterAnisotropic hlsl"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("inputs failed"), std::string::npos);
+}
+
+TEST(Conform, CatchesAFactorTwoInTheIsotropicKernel)
+{
+    // The factor 2 some ports add to the average-eigenvalue kernel (coefficient 0.5 instead of 0.25).
+    const auto root = copyOfHeaders("mutant-factor-two");
+    replaceInFile(root / "hlsl" / "specaa_body.hlsl", "SPECAA_T variance = sigma2 * (dot(dndx, dndx) + dot(dndy, dndy));",
+                  "SPECAA_T variance = SPECAA_T(2) * sigma2 * (dot(dndx, dndx) + dot(dndy, dndy));");
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterIsotropic --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterIsotropic hlsl"), std::string::npos) << result.out;
+}
+
+TEST(Conform, CatchesAWrongDerivativeInAFragmentForm)
+{
+    // Godot once shipped dndv = dFdx(n): only the fragment pass can see such a typo.
+    const auto root = copyOfHeaders("mutant-derivative");
+    replaceInFile(root / "glsl" / "specaa_fragment.glsl",
+                  "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), sigma2, kappa);",
+                  "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDX(normalWS), sigma2, kappa);");
+    const auto result = runSpecaa("conform --language glsl --count 0 --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterIsotropicFragment glsl fragment"), std::string::npos) << result.out;
+}
+
+} // namespace

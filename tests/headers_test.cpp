@@ -1,0 +1,117 @@
+// Each public header compiles on its own, in its language, with and without fp16; GLSL and HLSL
+// declare the same public functions; the harness's registry covers what the headers declare.
+#include "compiler.hpp"
+#include "error.hpp"
+#include "functions.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace {
+
+using specaa::Language;
+using specaa::ShaderSource;
+using specaa::Stage;
+
+const std::filesystem::path kRoot = SPECAA_SOURCE_DIR;
+
+std::vector<std::uint32_t> compile(Language language, Stage stage, const std::string& text, bool half = false)
+{
+    ShaderSource source;
+    source.language = language;
+    source.stage = stage;
+    source.text = text;
+    source.name = "header-test";
+    source.includeDirs = {kRoot / specaa::languageName(language)};
+    source.enable16BitTypes = half;
+    return specaa::compileToSpirv(source);
+}
+
+TEST(Headers, GlslCoreCompilesAloneInCompute)
+{
+    EXPECT_FALSE(compile(Language::Glsl, Stage::Compute,
+                         "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa.glsl\"\n"
+                         "layout(local_size_x = 1) in;\nvoid main() {}\n")
+                     .empty());
+}
+
+TEST(Headers, GlslCoreCompilesWithFloat16Overloads)
+{
+    EXPECT_FALSE(compile(Language::Glsl, Stage::Compute,
+                         "#version 450\n#extension GL_GOOGLE_include_directive : require\n"
+                         "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n"
+                         "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.glsl\"\n"
+                         "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { float v[]; };\n"
+                         "void main() { v[0] = float(specaaFilterIsotropic(float16_t(v[1]), f16vec3(v[2]), f16vec3(v[3]))); }\n")
+                     .empty());
+}
+
+TEST(Headers, GlslFragmentCompilesAlone)
+{
+    EXPECT_FALSE(compile(Language::Glsl, Stage::Fragment,
+                         "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa_fragment.glsl\"\n"
+                         "void main() {}\n")
+                     .empty());
+}
+
+TEST(Headers, HlslCoreCompilesAloneInCompute)
+{
+    EXPECT_FALSE(compile(Language::Hlsl, Stage::Compute, "#include \"specaa.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n").empty());
+}
+
+TEST(Headers, HlslFragmentCompilesAlone)
+{
+    EXPECT_FALSE(compile(Language::Hlsl, Stage::Fragment,
+                         "#include \"specaa_fragment.hlsl\"\nfloat4 main(float4 p : SV_Position) : SV_Target { return p; }\n")
+                     .empty());
+}
+
+TEST(Headers, FragmentFormsRefuseToCompileInCompute)
+{
+    // Derivatives do not exist in compute here: the fragment header must not be mistaken for core.
+    EXPECT_THROW((void)compile(Language::Glsl, Stage::Compute,
+                               "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa_fragment.glsl\"\n"
+                               "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { float v[]; };\n"
+                               "void main() { v[0] = specaaFilterIsotropicFragment(v[1], vec3(v[2])); }\n"),
+                 specaa::Error);
+}
+
+std::set<std::string> publicFunctions(Language language)
+{
+    std::set<std::string> names;
+    const std::regex definition(R"(^\s*[A-Za-z0-9_]+\s+(specaa[A-Za-z0-9_]*)\s*\()");
+    for (const auto& entry : std::filesystem::directory_iterator(kRoot / specaa::languageName(language))) {
+        std::ifstream file(entry.path());
+        std::string line;
+        while (std::getline(file, line)) {
+            std::smatch match;
+            if (std::regex_search(line, match, definition)) names.insert(match[1]);
+        }
+    }
+    return names;
+}
+
+TEST(Headers, GlslAndHlslDeclareTheSameFunctions)
+{
+    const auto glsl = publicFunctions(Language::Glsl);
+    const auto hlsl = publicFunctions(Language::Hlsl);
+    EXPECT_GE(glsl.size(), 20U);
+    EXPECT_EQ(glsl, hlsl);
+}
+
+TEST(Headers, EveryCoreFunctionIsInTheConformanceRegistry)
+{
+    std::set<std::string> registered;
+    for (const auto& spec : specaa::functionRegistry()) registered.insert(spec.name);
+    for (const std::string& name : publicFunctions(Language::Glsl)) {
+        if (name.find("Fragment") != std::string::npos) continue; // the fragment pass covers these
+        if (name == "specaaAddClampedKernel") continue;           // shared tail, covered through every isotropic filter
+        EXPECT_TRUE(registered.count(name)) << name << " is public but not checked by specaa conform";
+    }
+}
+
+} // namespace

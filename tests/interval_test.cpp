@@ -1,0 +1,158 @@
+// The interval type: exact where the spec is exact, the spec's bound where it is not, and a float
+// evaluation of the model's op sequence always inside the model's interval.
+#include "specaa/interval.hpp"
+#include "specaa/model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace {
+
+using specaa::Interval32;
+using specaa::kFloat32;
+using namespace specaa::model;
+
+constexpr double kUlpOfOne = 1.0 / (1 << 23);
+
+double widthInUlps(const Interval32& interval, double at) { return (interval.hi - interval.lo) / kFloat32.ulp(at); }
+
+TEST(Interval, ExactOperationsGivePoints)
+{
+    const Interval32 sum = Interval32(0.5) + Interval32(0.25);
+    EXPECT_EQ(sum.lo, 0.75);
+    EXPECT_EQ(sum.hi, 0.75);
+    const Interval32 product = Interval32(3.0) * Interval32(0.125);
+    EXPECT_EQ(product.lo, 0.375);
+    EXPECT_EQ(product.hi, 0.375);
+    EXPECT_FALSE(product.maybeNaN);
+    const Interval32 smaller = min(Interval32(0.5), Interval32(0.25));
+    EXPECT_EQ(smaller.lo, 0.25);
+    EXPECT_EQ(smaller.hi, 0.25);
+}
+
+TEST(Interval, InexactAdditionAdmitsBothNeighbours)
+{
+    // 1 + 2^-30 lies strictly between 1 and the next float: either rounding direction is allowed.
+    const Interval32 sum = Interval32(1.0) + Interval32(std::ldexp(1.0, -30));
+    EXPECT_EQ(sum.lo, 1.0);
+    EXPECT_EQ(sum.hi, 1.0 + kUlpOfOne);
+}
+
+TEST(Interval, DivisionAllowsTwoAndAHalfUlp)
+{
+    const Interval32 third = Interval32(1.0) / Interval32(3.0);
+    EXPECT_TRUE(third.contains(static_cast<float>(1.0 / 3.0)));
+    // [x - 2.5 ulp, x + 2.5 ulp] holds exactly 5 floats around a non-representable x.
+    EXPECT_LE(widthInUlps(third, 1.0 / 3.0), 5.0);
+    EXPECT_GE(widthInUlps(third, 1.0 / 3.0), 4.0);
+    // A divisor outside [2^-126, 2^126] has no bound.
+    const Interval32 unbounded = Interval32(1.0) / Interval32(std::ldexp(1.0, 127));
+    EXPECT_TRUE(std::isinf(unbounded.lo) && std::isinf(unbounded.hi));
+}
+
+TEST(Interval, SqrtIsInheritedFromInverseSqrtAndExactAtZero)
+{
+    const Interval32 root = sqrt(Interval32(2.0));
+    EXPECT_TRUE(root.contains(static_cast<float>(std::sqrt(2.0))));
+    // inverseSqrt (2 ulp) then a division (2.5 ulp): at most about 2 * (2 + 2.5) + 1 ulp wide.
+    EXPECT_LE(widthInUlps(root, std::sqrt(2.0)), 10.0);
+    const Interval32 zero = sqrt(Interval32(0.0));
+    EXPECT_EQ(zero.lo, 0.0);
+    EXPECT_EQ(zero.hi, 0.0);
+    EXPECT_TRUE(sqrt(Interval32(-1.0)).maybeNaN);
+}
+
+TEST(Interval, DenormalsMayBeFlushed)
+{
+    const Interval32 denormal(1e-40);
+    EXPECT_TRUE(denormal.contains(0.0));
+    EXPECT_TRUE(denormal.contains(static_cast<float>(1e-40)));
+    const Interval32 underflow = Interval32(1e-20) * Interval32(1e-20);
+    EXPECT_TRUE(underflow.contains(0.0));
+    EXPECT_FALSE(Interval32(1e-30).contains(0.0)); // a normal value is never flushed
+}
+
+TEST(Interval, NaNWhereTheOperationsMakeIt)
+{
+    const double inf = std::numeric_limits<double>::infinity();
+    EXPECT_TRUE((Interval32(0.0) * Interval32(inf)).maybeNaN);
+    EXPECT_TRUE((Interval32(inf) - Interval32(inf)).maybeNaN);
+    EXPECT_FALSE((Interval32(2.0) * Interval32(inf)).maybeNaN);
+    // min with a NaN operand may return either operand.
+    const Interval32 either = min(Interval32(std::nan("")), Interval32(0.5));
+    EXPECT_TRUE(either.maybeNaN);
+    EXPECT_TRUE(either.contains(0.5));
+    // Overflow rounds to the largest float or to +Inf.
+    const Interval32 big = Interval32(1e30) * Interval32(1e30);
+    EXPECT_TRUE(big.contains(std::numeric_limits<double>::infinity()));
+    EXPECT_TRUE(big.contains(std::numeric_limits<float>::max()));
+}
+
+TEST(Interval, ThreeTermSumsCoverEveryAssociation)
+{
+    const double a = 1.0, b = std::ldexp(1.0, -24), c = std::ldexp(1.0, -24);
+    const Interval32 sum = sum3(Interval32(a), Interval32(b), Interval32(c));
+    const float leftToRight = (1.0F + std::ldexp(1.0F, -24)) + std::ldexp(1.0F, -24); // ties to even: 1
+    const float rightFirst = 1.0F + (std::ldexp(1.0F, -24) + std::ldexp(1.0F, -24));  // 1 + 2^-23
+    EXPECT_TRUE(sum.contains(leftToRight));
+    EXPECT_TRUE(sum.contains(rightFirst));
+}
+
+// The float CPU evaluation of the same op sequence is one of the executions the spec allows, so
+// it must lie in the interval; so must the ideal (real) value, approximated by double. The width
+// check guards against a gate that accepts everything: ~12 roundings of positive terms (each at
+// most 1 ulp of the running value, which never exceeds the result), plus the hull over the three
+// summation orders of each dot, stay below 32 ulp of the result.
+TEST(Interval, FloatEvaluationsOfTheFiltersLieInsideNarrowIntervals)
+{
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<float> unit(0.0F, 1.0F);
+    std::uniform_real_distribution<float> derivative(-0.3F, 0.3F);
+    for (int trial = 0; trial < 20000; ++trial) {
+        const float alpha2 = unit(rng), sigma2 = 0.25F, kappa = 1.0F;
+        const Vec3<float> dndx(derivative(rng), derivative(rng), derivative(rng)), dndy(derivative(rng), derivative(rng), derivative(rng));
+        const auto asInterval = [](const Vec3<float>& v) { return Vec3<Interval32>(Interval32(v.x), Interval32(v.y), Interval32(v.z)); };
+        const auto asDouble = [](const Vec3<float>& v) { return Vec3<double>(v.x, v.y, v.z); };
+
+        const Interval32 allowed = filterIsotropic(Interval32(alpha2), asInterval(dndx), asInterval(dndy), Interval32(sigma2), Interval32(kappa));
+        const float cpu = filterIsotropic(alpha2, dndx, dndy, sigma2, kappa);
+        const double ideal = filterIsotropic<double>(alpha2, asDouble(dndx), asDouble(dndy), sigma2, kappa);
+        ASSERT_TRUE(allowed.contains(cpu)) << trial;
+        ASSERT_TRUE(allowed.contains(ideal)) << trial;
+        if (ideal < 1.0) {
+            EXPECT_LE(widthInUlps(allowed, ideal), 32.0) << trial;
+        }
+
+        const Interval32 allowedMax =
+            filterIsotropicMaxEigenvalue(Interval32(alpha2), asInterval(dndx), asInterval(dndy), Interval32(sigma2), Interval32(kappa));
+        ASSERT_TRUE(allowedMax.contains(filterIsotropicMaxEigenvalue(alpha2, dndx, dndy, sigma2, kappa))) << trial;
+        ASSERT_TRUE(allowedMax.contains(filterIsotropicMaxEigenvalue<double>(alpha2, asDouble(dndx), asDouble(dndy), sigma2, kappa)));
+
+        const Vec2<float> du(dndx.x, dndx.y), dv(dndy.x, dndy.y), a2(alpha2, unit(rng));
+        const Vec2<Interval32> duI(Interval32(du.x), Interval32(du.y)), dvI(Interval32(dv.x), Interval32(dv.y)),
+            a2I(Interval32(a2.x), Interval32(a2.y));
+        const Mat2<Interval32> allowedA = filterAnisotropic(a2I, duI, dvI, Interval32(sigma2));
+        const Mat2<float> cpuA = filterAnisotropic(a2, du, dv, sigma2);
+        for (int col = 0; col < 2; ++col) {
+            for (int row = 0; row < 2; ++row) ASSERT_TRUE(allowedA[col][row].contains(cpuA[col][row])) << trial;
+        }
+    }
+}
+
+TEST(Interval, NormalizeCoversDivisionAndInverseSqrtForms)
+{
+    const Vec3<float> v(0.3F, -1.7F, 2.2F);
+    const Vec3<Interval32> allowed = normalize(Vec3<Interval32>(Interval32(v.x), Interval32(v.y), Interval32(v.z)));
+    const float squared = (v.x * v.x + v.y * v.y) + v.z * v.z;
+    const Vec3<float> divided = v / std::sqrt(squared);
+    const Vec3<float> multiplied = v * (1.0F / std::sqrt(squared));
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_TRUE(allowed[i].contains(divided[i]));
+        EXPECT_TRUE(allowed[i].contains(multiplied[i]));
+    }
+}
+
+} // namespace
