@@ -5,6 +5,7 @@ include(GoogleTest)
 set(SPECAA_TEST_ENVIRONMENT
   "MESA_SHADER_CACHE_DIR=${PROJECT_BINARY_DIR}/cache/mesa"
   "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/cache")
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/cache/mesa) # Mesa prints a warning when it is missing
 
 add_executable(specaa_model_tests model_test.cpp interval_test.cpp)
 target_link_libraries(specaa_model_tests PRIVATE specaa_model GTest::gtest_main)
