@@ -30,6 +30,7 @@ mat2 specaaFilterAnisotropicFragment(vec2 alpha2XY, vec3 halfvectorTS, float sig
     return specaaFilterAnisotropic(alpha2XY, SPECAA_DDX(halfvector2D), SPECAA_DDY(halfvector2D), sigma2);
 }
 
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2.
 mat2 specaaFilterAnisotropicFragment(vec2 alpha2XY, vec3 halfvectorTS)
 {
     return specaaFilterAnisotropicFragment(alpha2XY, halfvectorTS, float(SPECAA_DEFAULT_SIGMA2));
@@ -42,6 +43,7 @@ vec2 specaaFilterAxisAlignedFragment(vec2 alpha2XY, vec3 halfvectorTS, float sig
     return specaaFilterAxisAligned(alpha2XY, SPECAA_DDX(halfvector2D), SPECAA_DDY(halfvector2D), sigma2, kappa);
 }
 
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
 vec2 specaaFilterAxisAlignedFragment(vec2 alpha2XY, vec3 halfvectorTS)
 {
     return specaaFilterAxisAlignedFragment(alpha2XY, halfvectorTS, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
@@ -54,6 +56,7 @@ vec2 specaaFilterKaplanyan2016Fragment(vec2 alpha2XY, vec3 halfvectorTS, float s
     return specaaFilterKaplanyan2016(alpha2XY, SPECAA_DDX(halfvectorSlope), SPECAA_DDY(halfvectorSlope), sigma2, kappa);
 }
 
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
 vec2 specaaFilterKaplanyan2016Fragment(vec2 alpha2XY, vec3 halfvectorTS)
 {
     return specaaFilterKaplanyan2016Fragment(alpha2XY, halfvectorTS, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
@@ -66,6 +69,7 @@ float specaaFilterIsotropicFragment(float alpha2, vec3 normalWS, float sigma2, f
     return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), sigma2, kappa);
 }
 
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
 float specaaFilterIsotropicFragment(float alpha2, vec3 normalWS)
 {
     return specaaFilterIsotropicFragment(alpha2, normalWS, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
@@ -76,6 +80,7 @@ float specaaFilterIsotropicMaxEigenvalueFragment(float alpha2, vec3 normalWS, fl
     return specaaFilterIsotropicMaxEigenvalue(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), sigma2, kappa);
 }
 
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
 float specaaFilterIsotropicMaxEigenvalueFragment(float alpha2, vec3 normalWS)
 {
     return specaaFilterIsotropicMaxEigenvalueFragment(alpha2, normalWS, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
@@ -86,6 +91,7 @@ float specaaFilterIsotropicSumEigenvaluesFragment(float alpha2, vec3 normalWS, f
     return specaaFilterIsotropicSumEigenvalues(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), sigma2, kappa);
 }
 
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
 float specaaFilterIsotropicSumEigenvaluesFragment(float alpha2, vec3 normalWS)
 {
     return specaaFilterIsotropicSumEigenvaluesFragment(alpha2, normalWS, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
@@ -109,6 +115,7 @@ float specaaFilterKaplanyan2016DeferredFragment(float alpha2, vec3 normalWS, vec
     return specaaFilterKaplanyan2016Deferred(alpha2, SPECAA_DDX(quadAverageNormalSlope), SPECAA_DDY(quadAverageNormalSlope), sigma2, kappa);
 }
 
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
 float specaaFilterKaplanyan2016DeferredFragment(float alpha2, vec3 normalWS, vec3 tangentWS, vec3 bitangentWS, vec3 frameNormalWS, vec2 fragCoord)
 {
     return specaaFilterKaplanyan2016DeferredFragment(alpha2, normalWS, tangentWS, bitangentWS, frameNormalWS, fragCoord,

@@ -9,6 +9,7 @@ namespace {
 
 using specaa::test::lineCount;
 using specaa::test::runSpecaa;
+using specaa::test::copyOfHeaders;
 using specaa::test::scratchDirectory;
 
 constexpr int kUsageOrSetupError = 2;
@@ -19,16 +20,6 @@ void expectOneLineError(const specaa::test::ProcessResult& result, const std::st
     EXPECT_EQ(lineCount(result.err), 1) << result.err;
     EXPECT_NE(result.err.find("specaa: error: "), std::string::npos) << result.err;
     EXPECT_NE(result.err.find(expected), std::string::npos) << result.err;
-}
-
-// Copies glsl/ and hlsl/ so a test can break a header without touching the real ones.
-std::filesystem::path copyOfHeaders(const std::string& name)
-{
-    const std::filesystem::path dir = scratchDirectory(name);
-    for (const char* language : {"glsl", "hlsl"}) {
-        std::filesystem::copy(std::filesystem::path(SPECAA_SOURCE_DIR) / language, dir / language);
-    }
-    return dir;
 }
 
 TEST(Cli, UnknownOption)

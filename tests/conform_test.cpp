@@ -11,16 +11,8 @@ namespace {
 
 using specaa::test::readFile;
 using specaa::test::runSpecaa;
+using specaa::test::copyOfHeaders;
 using specaa::test::scratchDirectory;
-
-std::filesystem::path copyOfHeaders(const std::string& name)
-{
-    const std::filesystem::path dir = scratchDirectory(name);
-    for (const char* language : {"glsl", "hlsl"}) {
-        std::filesystem::copy(std::filesystem::path(SPECAA_SOURCE_DIR) / language, dir / language);
-    }
-    return dir;
-}
 
 void replaceInFile(const std::filesystem::path& path, const std::string& from, const std::string& to)
 {

@@ -34,6 +34,16 @@ inline std::filesystem::path scratchDirectory(const std::string& name)
     return dir;
 }
 
+// Copies glsl/ and hlsl/ so a test can break a header without touching the real ones.
+inline std::filesystem::path copyOfHeaders(const std::string& name)
+{
+    const std::filesystem::path dir = scratchDirectory(name);
+    for (const char* language : {"glsl", "hlsl"}) {
+        std::filesystem::copy(std::filesystem::path(SPECAA_SOURCE_DIR) / language, dir / language);
+    }
+    return dir;
+}
+
 // `arguments` and `environment` ("NAME=value ...") are shell words; tests pass fixed strings.
 inline ProcessResult runSpecaa(const std::string& arguments, const std::string& environment = "")
 {
