@@ -82,8 +82,8 @@ SPECAA_T2 specaaSlopeHalfvector(SPECAA_T3 halfvectorTS)
 
 // Tangent-space half vector from world-space vectors.
 // In:  tangentWS, bitangentWS, normalWS an orthonormal frame; viewWS, lightWS unit vectors from
-//      the shading point towards the eye and the light. viewWS == -lightWS is out of contract
-//      (the half vector is undefined; the result is NaN).
+//      the shading point towards the eye and the light, with |viewWS + lightWS| >= 1/16 (at most
+//      ~176 degrees apart; nearer to opposite the half vector is undefined, and NaN at viewWS == -lightWS).
 // Out: unit half vector in tangent space.
 SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_T3 normalWS, SPECAA_T3 viewWS, SPECAA_T3 lightWS)
 {
@@ -99,8 +99,10 @@ SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_
 // In:  alpha2XY  (alphaX^2, alphaY^2), each in [0, 1];
 //      deltaU, deltaV  ddx and ddy of specaaProjectedHalfvector(hTS), finite, per pixel;
 //      sigma2  pixel-filter variance > 0 in pixels^2.
-// Out: the symmetric positive semidefinite 2x2 slope-space roughness matrix A'; A'[0][1] == A'[1][0] exactly; no clamp, so
-//      entries may exceed 1 and overflow to +Inf for derivatives beyond ~1e19.
+//      Derivatives within the contract limit (see the header banner: |d| <= 4.6e18 in fp32, 64 in
+//      fp16) keep every entry finite; beyond it entries may be +Inf, and the off-diagonal NaN.
+// Out: the symmetric 2x2 slope-space roughness matrix A' (A'[0][1] == A'[1][0] exactly), positive
+//      semidefinite up to rounding; no clamp, so entries may exceed 1.
 // The entries are written out one by one on purpose: mat2(deltaU, deltaV) holds the deltas as
 // columns in GLSL, so porting the seed's HLSL mul(transpose(delta), delta) computes D D^T instead.
 SPECAA_T2X2 specaaFilterAnisotropic(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2)
@@ -155,8 +157,10 @@ SPECAA_T2 specaaFilterKaplanyan2016(SPECAA_T2 alpha2XY, SPECAA_T2 deltaUSlope, S
 // Isotropic normal-based filters (deferred, or forward at one cost for any number of lights).
 // In (all three): alpha2 in [0, 1]; dndx, dndy ddx/ddy of the world-space shading normal
 // (unnormalised differences are fine; world space stands in for tangent space, so no tangent frame
-// is needed), finite (an overflowing squared norm saturates to kappa); sigma2 > 0; kappa in [0, 1].
-// Out (all three): alpha2' in [alpha2, 1].
+// is needed), within the contract limit; sigma2 in [1/256, 1]; kappa in [0, 1].
+// Out (all three): alpha2' in [alpha2, 1]. With SignedZeroInfNanPreserve, an infinite derivative
+// saturates the kernel to kappa; a NaN argument gives NaN or a value in [0, 1] (min and clamp may
+// return either operand for NaN).
 // ---------------------------------------------------------------------------------------------
 
 // Shared tail: alpha2' = saturate(alpha2 + min(kernelAlpha2, kappa)).
@@ -187,9 +191,13 @@ SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPE
     SPECAA_T gramXX = dot(dndx, dndx);
     SPECAA_T gramYY = dot(dndy, dndy);
     SPECAA_T gramXY = dot(dndx, dndy);
+    SPECAA_T trace = gramXX + gramYY;
     SPECAA_T halfDifference = SPECAA_T(0.5) * (gramXX - gramYY);
-    SPECAA_T lambdaMax = SPECAA_T(0.5) * (gramXX + gramYY) + sqrt(halfDifference * halfDifference + gramXY * gramXY);
-    return specaaAddClampedKernel(alpha2, (SPECAA_T(2.0) * sigma2) * lambdaMax, kappa);
+    SPECAA_T lambdaMax = SPECAA_T(0.5) * trace + sqrt(halfDifference * halfDifference + gramXY * gramXY);
+    // lambdaMax >= trace / 2, so once sigma2 * trace reaches kappa the kernel is clamped anyway; the
+    // select also keeps Inf - Inf (huge finite derivatives) from becoming NaN.
+    SPECAA_T kernelAlpha2 = (sigma2 * trace >= kappa) ? kappa : (SPECAA_T(2.0) * sigma2) * lambdaMax;
+    return specaaAddClampedKernel(alpha2, kernelAlpha2, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.

@@ -6,6 +6,7 @@ add_library(specaa_harness STATIC
   wrapper.cpp
   conform.cpp
   fragment_check.cpp
+  float_controls.cpp
   eval.cpp
   report.cpp)
 target_include_directories(specaa_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

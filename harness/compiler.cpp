@@ -135,8 +135,14 @@ std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
     glslang::SpvOptions options;
     options.validate = true;
     glslang::GlslangToSpv(*program.getIntermediate(stage), spirv, &logger, &options);
-    const std::string messagesText = logger.getAllMessages();
-    if (spirv.empty()) throw Error("SPIR-V generation failed for " + source.name + ": " + messagesText);
+    // With options.validate, SPIRV-Tools' verdict lands in the logger; glslang still returns words.
+    std::string messagesText = logger.getAllMessages();
+    for (char& c : messagesText) {
+        if (c == '\n') c = ' ';
+    }
+    if (spirv.empty() || messagesText.find("error") != std::string::npos) {
+        throw Error("SPIR-V generation failed for " + source.name + ": " + messagesText);
+    }
     return spirv;
 }
 

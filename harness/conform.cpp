@@ -1,16 +1,20 @@
 #include "conform.hpp"
 
 #include "error.hpp"
+#include "float_controls.hpp"
 #include "fragment_check.hpp"
 #include "inputs.hpp"
 #include "parallel.hpp"
 #include "wrapper.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <future>
 #include <map>
+#include <mutex>
+#include <tuple>
 
 namespace specaa {
 
@@ -20,14 +24,190 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// Inputs per submission: bounds host memory (the interval results are 24 bytes a value) and lets
-// the CPU model run while the device works on the same chunk.
+// Inputs per submission: bounds host memory and lets the CPU model run while the device works on
+// the same chunk.
 constexpr std::uint64_t kChunkInputs = 1ULL << 18;
+
+using PipelineKey = std::tuple<Language, Precision, bool>; // bool: SignedZeroInfNanPreserve
 
 struct CompiledFunction {
     const FunctionSpec* spec = nullptr;
-    std::map<Language, ComputePipeline> pipelines;
+    std::map<PipelineKey, ComputePipeline> pipelines;
 };
+
+// The CPU types of one precision: the format evaluation and the interval.
+template <Precision P> struct PrecisionTypes;
+template <> struct PrecisionTypes<Precision::Fp32> {
+    using Cpu = float;
+    using Allowed = Interval32;
+    static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { spec.evaluateFloat(in, out); }
+    static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateInterval32(in, out); }
+    static double toDouble(Cpu value) { return value; }
+};
+template <> struct PrecisionTypes<Precision::Fp16> {
+    using Cpu = Half;
+    using Allowed = Interval16;
+    static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { spec.evaluateHalf(in, out); }
+    static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateInterval16(in, out); }
+    static double toDouble(Cpu value) { return value.value; }
+};
+
+float roundToFormat(float value, Precision precision)
+{
+    return precision == Precision::Fp32 ? value : Half::round(value);
+}
+
+// Adds a partial tally of later inputs to `total`.
+void mergeInto(CaseResult& total, CaseResult& part)
+{
+    total.inputs += part.inputs;
+    total.gatedInputs += part.gatedInputs;
+    total.inContractInputs += part.inContractInputs;
+    total.failures += part.failures;
+    total.maxUlp = std::max(total.maxUlp, part.maxUlp);
+    total.maxAbsError = std::max(total.maxAbsError, part.maxAbsError);
+    total.algorithmMaxUlp = std::max(total.algorithmMaxUlp, part.algorithmMaxUlp);
+    total.algorithmMaxAbs = std::max(total.algorithmMaxAbs, part.algorithmMaxAbs);
+    total.deviceMaxUlp = std::max(total.deviceMaxUlp, part.deviceMaxUlp);
+    total.deviceMaxAbs = std::max(total.deviceMaxAbs, part.deviceMaxAbs);
+    for (Failure& failure : part.firstFailures) {
+        if (total.firstFailures.size() < kMaxLoggedFailures) total.firstFailures.push_back(std::move(failure));
+    }
+    for (ExtremeOutcome& outcome : part.extremes) total.extremes.push_back(std::move(outcome));
+}
+
+
+// Runs every chunk of one function in one precision on both languages.
+template <Precision P>
+void runFunction(const VulkanContext& context, const CompiledFunction& function, const ConformOptions& options, bool preserve,
+                 std::vector<CaseResult>& out)
+{
+    using Types = PrecisionTypes<P>;
+    const FunctionSpec& spec = *function.spec;
+    const FloatFormat& format = formatOf(P);
+    const int stride = spec.inputStride();
+    const int width = spec.resultWidth;
+    std::vector<ExtremeCase> extremes = extremeCases(spec);
+    for (ExtremeCase& c : extremes) {
+        for (float& v : c.values) v = roundToFormat(v, P);
+    }
+    const std::uint64_t total = extremes.size() + (preserve ? options.randomCount / 16 : options.randomCount);
+
+    std::map<Language, CaseResult> results;
+    for (Language language : options.languages) {
+        CaseResult& r = results[language];
+        r.function = spec.name;
+        r.language = language;
+        r.precision = P;
+        r.preserveNanInf = preserve;
+        r.extremeInputs = extremes.size();
+    }
+
+    const std::uint64_t chunkCapacity = std::min(kChunkInputs, total);
+    const std::uint64_t paddedCapacity = (chunkCapacity + kWorkgroupSize - 1) / kWorkgroupSize * kWorkgroupSize;
+    HostBuffer inputBuffer = context.createHostBuffer(paddedCapacity * stride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+    std::map<Language, HostBuffer> outputBuffers;
+    for (Language language : options.languages) {
+        outputBuffers[language] = context.createHostBuffer(paddedCapacity * width * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+    }
+    std::vector<float> inputs(paddedCapacity * stride, 0.0F);
+    std::vector<double> ideal(chunkCapacity * width);
+    std::vector<double> cpu(chunkCapacity * width);
+    std::vector<AllowedRange> allowed(chunkCapacity * width);
+    std::vector<char> gated(chunkCapacity), contract(chunkCapacity);
+
+    for (std::uint64_t chunkStart = 0; chunkStart < total; chunkStart += chunkCapacity) {
+        const std::uint64_t chunkCount = std::min(chunkCapacity, total - chunkStart);
+        // Extreme cases come first, then the random stream, all rounded to the target format.
+        std::uint64_t filled = 0;
+        for (; chunkStart + filled < extremes.size() && filled < chunkCount; ++filled) {
+            const auto& values = extremes[chunkStart + filled].values;
+            std::copy(values.begin(), values.end(), inputs.begin() + static_cast<std::ptrdiff_t>(filled * stride));
+        }
+        if (filled < chunkCount) {
+            const std::uint64_t randomFirst = chunkStart + filled - extremes.size();
+            float* randomStart = inputs.data() + filled * stride;
+            randomInputs(spec, options.seed, randomFirst, chunkCount - filled, randomStart);
+            if (P != Precision::Fp32) {
+                for (std::uint64_t k = 0; k < (chunkCount - filled) * stride; ++k) randomStart[k] = roundToFormat(randomStart[k], P);
+            }
+        }
+        std::memcpy(inputBuffer.mapped, inputs.data(), paddedCapacity * stride * sizeof(float));
+
+        VulkanContext::Submission submission(context);
+        const auto groups = static_cast<std::uint32_t>((chunkCount + kWorkgroupSize - 1) / kWorkgroupSize);
+        for (Language language : options.languages) {
+            submission.dispatch(function.pipelines.at({language, P, preserve}), {&inputBuffer, &outputBuffers.at(language)}, groups);
+        }
+        submission.submit();
+
+        // The model, while the device runs: ideal, CPU format evaluation and interval.
+        parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
+            std::vector<double> inDouble(stride);
+            std::vector<typename Types::Cpu> inCpu(stride), outCpu(width);
+            std::vector<typename Types::Allowed> inAllowed(stride), outAllowed(width);
+            for (std::size_t i = begin; i < end; ++i) {
+                const float* in = inputs.data() + i * stride;
+                for (int k = 0; k < stride; ++k) {
+                    inDouble[k] = in[k];
+                    inCpu[k] = typename Types::Cpu(in[k]);
+                    inAllowed[k] = typename Types::Allowed(in[k]);
+                }
+                spec.evaluateDouble(inDouble.data(), ideal.data() + i * width);
+                Types::evaluate(spec, inCpu.data(), outCpu.data());
+                Types::evaluate(spec, inAllowed.data(), outAllowed.data());
+                for (int j = 0; j < width; ++j) {
+                    cpu[i * width + j] = Types::toDouble(outCpu[j]);
+                    allowed[i * width + j] = AllowedRange::of(outAllowed[j]);
+                }
+                // Without SignedZeroInfNanPreserve, NaN and Inf operands (inputs or intermediates) are
+                // undefined values: the gate applies only where none can occur. With it, they follow
+                // IEEE rules and everything is gated.
+                bool finiteThroughout = allFinite(in, stride);
+                for (int j = 0; j < width; ++j) {
+                    const AllowedRange& range = allowed[i * width + j];
+                    finiteThroughout = finiteThroughout && !range.maybeNaN && !range.reachedInfinity;
+                }
+                gated[i] = preserve || finiteThroughout;
+                contract[i] = inContract(spec, in, format);
+            }
+        });
+        submission.wait();
+
+        for (Language language : options.languages) {
+            const auto* device = static_cast<const float*>(outputBuffers.at(language).mapped);
+            // Tally on all cores: one partial result per contiguous range, merged in input order.
+            std::mutex partsMutex;
+            std::map<std::size_t, CaseResult> parts;
+            parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
+                CaseResult part;
+                part.precision = P;
+                for (std::size_t i = begin; i < end; ++i) {
+                    const std::uint64_t index = chunkStart + i;
+                    const bool isExtreme = index < extremes.size();
+                    OutputCheck check;
+                    check.inputIndex = index;
+                    check.label = isExtreme ? &extremes[index].label : nullptr;
+                    check.inputs = inputs.data() + i * stride;
+                    check.inputCount = stride;
+                    check.outputs = device + i * width;
+                    check.ideal = ideal.data() + i * width;
+                    check.cpu = cpu.data() + i * width;
+                    check.allowed = allowed.data() + i * width;
+                    check.outputCount = width;
+                    check.gated = gated[i] != 0;
+                    check.inContract = contract[i] != 0;
+                    const bool passed = recordOutput(part, check);
+                    if (isExtreme) part.extremes.push_back({extremes[index].label, check.gated, passed, {check.outputs, check.outputs + width}});
+                }
+                std::lock_guard lock(partsMutex);
+                parts.emplace(begin, std::move(part));
+            });
+            for (auto& [begin, part] : parts) mergeInto(results[language], part);
+        }
+    }
+    for (Language language : options.languages) out.push_back(std::move(results[language]));
+}
 
 } // namespace
 
@@ -35,6 +215,12 @@ bool ConformReport::passed() const
 {
     if (!validationMessages.empty()) return false;
     return std::all_of(results.begin(), results.end(), [](const CaseResult& r) { return r.failures == 0; });
+}
+
+std::string variantName(const CaseResult& result)
+{
+    if (result.kind != "compute") return result.kind;
+    return std::string(precisionName(result.precision)) + (result.preserveNanInf ? "/preserve" : "");
 }
 
 std::filesystem::path headerDirectory(const RunOptions& options, Language language)
@@ -46,44 +232,68 @@ std::filesystem::path headerDirectory(const RunOptions& options, Language langua
     return dir;
 }
 
-std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, const RunOptions& options)
+std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
+                                                 const RunOptions& options, bool preserveNanInf)
 {
     ShaderSource source;
     source.language = language;
     source.stage = Stage::Compute;
-    source.text = computeWrapperSource(spec, language);
-    source.name = "wrapper-" + spec.name + "." + languageName(language);
+    source.text = computeWrapperSource(spec, language, precision);
+    source.name = "wrapper-" + spec.name + "-" + precisionName(precision) + "." + languageName(language);
     source.includeDirs = {headerDirectory(options, language)};
-    return compileToSpirv(source);
+    source.enable16BitTypes = precision == Precision::Fp16;
+    std::vector<std::uint32_t> spirv = compileToSpirv(source);
+    if (!preserveNanInf) return spirv;
+    std::vector<std::uint32_t> widths{32};
+    if (precision == Precision::Fp16) widths.push_back(16);
+    return withSignedZeroInfNanPreserve(spirv, widths);
 }
 
-void recordOutput(CaseResult& result, std::uint64_t inputIndex, const std::string& label, const float* inputs, int inputCount,
-                  const float* outputs, const double* ideal, const Interval32* allowed, int outputCount, bool gated)
+bool recordOutput(CaseResult& result, const OutputCheck& check)
 {
     ++result.inputs;
-    if (!gated) return; // non-finite inputs: only "it ran and came back" is required here
-    ++result.gatedInputs;
-    bool failed = false;
-    for (int j = 0; j < outputCount; ++j) {
-        const double gpu = outputs[j];
-        if (!allowed[j].contains(gpu)) failed = true;
-        if (std::isfinite(gpu) && std::isfinite(ideal[j])) {
-            const double error = std::fabs(gpu - ideal[j]);
-            result.maxAbsError = std::max(result.maxAbsError, error);
-            result.maxUlp = std::max(result.maxUlp, error / kFloat32.ulp(ideal[j]));
-        }
+    if (check.inContract) ++result.inContractInputs;
+    const FloatFormat& format = formatOf(result.precision);
+    bool outside = false;
+    bool nonFinite = false;
+    bool contractUnsafe = false; // some conforming implementation could overflow on an in-contract input
+    for (int j = 0; j < check.outputCount; ++j) {
+        if (!check.inContract) continue;
+        if (!std::isfinite(check.outputs[j])) nonFinite = true;
+        if (check.allowed[j].maybeNaN || check.allowed[j].reachedInfinity) contractUnsafe = true;
     }
-    if (!failed) return;
+    if (check.gated) ++result.gatedInputs;
+    for (int j = 0; j < check.outputCount && check.gated; ++j) {
+        const double device = check.outputs[j];
+        if (!check.allowed[j].contains(device)) outside = true;
+        if (!std::isfinite(device) || !std::isfinite(check.ideal[j]) || !std::isfinite(check.cpu[j])) continue;
+        const double ulpIdeal = format.ulp(check.ideal[j]);
+        const double error = std::fabs(device - check.ideal[j]);
+        result.maxAbsError = std::max(result.maxAbsError, error);
+        result.maxUlp = std::max(result.maxUlp, error / ulpIdeal);
+        const double algorithm = std::fabs(check.cpu[j] - check.ideal[j]);
+        result.algorithmMaxAbs = std::max(result.algorithmMaxAbs, algorithm);
+        result.algorithmMaxUlp = std::max(result.algorithmMaxUlp, algorithm / ulpIdeal);
+        const double deviceError = std::fabs(device - check.cpu[j]);
+        result.deviceMaxAbs = std::max(result.deviceMaxAbs, deviceError);
+        result.deviceMaxUlp = std::max(result.deviceMaxUlp, deviceError / format.ulp(check.cpu[j]));
+    }
+    if (!outside && !nonFinite && !contractUnsafe) return true;
     ++result.failures;
-    if (result.firstFailures.size() >= kMaxLoggedFailures) return;
-    Failure failure;
-    failure.inputIndex = inputIndex;
-    failure.label = label;
-    failure.inputs.assign(inputs, inputs + inputCount);
-    failure.outputs.assign(outputs, outputs + outputCount);
-    failure.ideal.assign(ideal, ideal + outputCount);
-    failure.allowed.assign(allowed, allowed + outputCount);
-    result.firstFailures.push_back(std::move(failure));
+    if (result.firstFailures.size() < kMaxLoggedFailures) {
+        Failure failure;
+        failure.inputIndex = check.inputIndex;
+        failure.label = check.label ? *check.label : std::string();
+        failure.inputs.assign(check.inputs, check.inputs + check.inputCount);
+        failure.outputs.assign(check.outputs, check.outputs + check.outputCount);
+        failure.ideal.assign(check.ideal, check.ideal + check.outputCount);
+        failure.allowed.assign(check.allowed, check.allowed + check.outputCount);
+        failure.reason = outside      ? "outside the allowed interval"
+                         : nonFinite  ? "non-finite result for an in-contract input"
+                                      : "in contract, yet the model admits Inf or NaN on the way (a contract error)";
+        result.firstFailures.push_back(std::move(failure));
+    }
+    return false;
 }
 
 ConformReport runConform(const ConformOptions& options)
@@ -102,123 +312,99 @@ ConformReport runConform(const ConformOptions& options)
     for (Language language : options.languages) (void)headerDirectory(options.run, language); // fail early, clearly
 
     VulkanContext context({options.run.device, options.run.validation});
+    const bool wantsHalf = std::find(options.precisions.begin(), options.precisions.end(), Precision::Fp16) != options.precisions.end();
+    if (wantsHalf && !context.info().shaderFloat16) {
+        throw Error("device " + context.info().name + " lacks shaderFloat16: rerun with --precision fp32");
+    }
     ConformReport report;
     report.device = context.info();
     report.seed = options.seed;
     report.randomCount = options.randomCount;
     report.validationEnabled = options.run.validation;
 
+    // The variants to run: each language and precision, with and without SignedZeroInfNanPreserve
+    // where the device supports it (where not, the case is reported as unsupported).
+    const DeviceInfo& device = context.info();
+    auto preserveSupported = [&](Precision precision) {
+        return precision == Precision::Fp32 ? device.signedZeroInfNanPreserve32
+                                            : device.signedZeroInfNanPreserve16 && device.signedZeroInfNanPreserve32;
+    };
+    std::vector<PipelineKey> variants;
+    for (Precision precision : options.precisions) {
+        for (bool preserve : {false, true}) {
+            if (preserve && !options.preserveNanInf) continue;
+            for (Language language : options.languages) {
+                if (preserve && !preserveSupported(precision)) {
+                    for (const FunctionSpec* spec : selected) {
+                        CaseResult r;
+                        r.function = spec->name;
+                        r.language = language;
+                        r.precision = precision;
+                        r.preserveNanInf = true;
+                        r.unsupported = true;
+                        report.results.push_back(r);
+                    }
+                    continue;
+                }
+                variants.emplace_back(language, precision, preserve);
+            }
+        }
+    }
+
     // Compile every wrapper (glslang, then the driver) on all cores; pipeline creation included.
     std::vector<CompiledFunction> compiled(selected.size());
     {
-        std::vector<std::future<void>> jobs;
+        struct Job {
+            std::size_t function;
+            PipelineKey key;
+        };
+        std::vector<Job> work;
         for (std::size_t i = 0; i < selected.size(); ++i) {
             compiled[i].spec = selected[i];
-            for (Language language : options.languages) compiled[i].pipelines.emplace(language, ComputePipeline{});
-        }
-        std::vector<std::pair<std::size_t, Language>> work;
-        for (std::size_t i = 0; i < selected.size(); ++i) {
-            for (Language language : options.languages) work.emplace_back(i, language);
+            for (const PipelineKey& key : variants) {
+                compiled[i].pipelines.emplace(key, ComputePipeline{});
+                work.push_back({i, key});
+            }
         }
         std::atomic<std::size_t> next{0};
-        std::mutex errorMutex;
+        std::mutex mutex;
         std::string firstError;
         auto worker = [&] {
             for (std::size_t w = next++; w < work.size(); w = next++) {
-                auto [index, language] = work[w];
+                const Job& job = work[w];
                 try {
-                    auto spirv = compileComputeWrapper(*selected[index], language, options.run);
+                    const auto [language, precision, preserve] = job.key;
+                    auto spirv = compileComputeWrapper(*selected[job.function], language, precision, options.run, preserve);
                     ComputePipeline pipeline = context.createComputePipeline(spirv, 2);
-                    std::lock_guard lock(errorMutex);
-                    compiled[index].pipelines[language] = std::move(pipeline);
+                    std::lock_guard lock(mutex);
+                    compiled[job.function].pipelines[job.key] = std::move(pipeline);
                 } catch (const std::exception& e) {
-                    std::lock_guard lock(errorMutex);
+                    std::lock_guard lock(mutex);
                     if (firstError.empty()) firstError = e.what();
                 }
             }
         };
+        std::vector<std::future<void>> jobs;
         for (unsigned t = 0; t < std::max(1U, std::thread::hardware_concurrency()); ++t) jobs.push_back(std::async(std::launch::async, worker));
         for (auto& job : jobs) job.get();
         if (!firstError.empty()) throw Error(firstError);
     }
     report.compileSeconds = secondsSince(start);
 
-    for (CompiledFunction& function : compiled) {
-        const FunctionSpec& spec = *function.spec;
-        const int stride = spec.inputStride();
-        const int width = spec.resultWidth;
-        const std::vector<ExtremeCase> extremes = extremeCases(spec);
-        const std::uint64_t total = extremes.size() + options.randomCount;
-
-        std::map<Language, CaseResult> results;
-        for (Language language : options.languages) {
-            CaseResult& r = results[language];
-            r.function = spec.name;
-            r.language = language;
-            r.extremeInputs = extremes.size();
+    std::vector<std::pair<Precision, bool>> runs; // languages run together on one input buffer
+    for (const auto& [language, precision, preserve] : variants) {
+        if (std::find(runs.begin(), runs.end(), std::pair{precision, preserve}) == runs.end()) runs.emplace_back(precision, preserve);
+    }
+    for (const auto& [precision, preserve] : runs) {
+        ConformOptions runOptions = options;
+        runOptions.languages.clear();
+        for (const auto& [language, p, q] : variants) {
+            if (p == precision && q == preserve) runOptions.languages.push_back(language);
         }
-
-        const std::uint64_t chunkCapacity = std::min(kChunkInputs, total);
-        const std::uint64_t paddedCapacity = (chunkCapacity + kWorkgroupSize - 1) / kWorkgroupSize * kWorkgroupSize;
-        HostBuffer inputBuffer = context.createHostBuffer(paddedCapacity * stride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
-        std::map<Language, HostBuffer> outputBuffers;
-        for (Language language : options.languages) {
-            outputBuffers[language] =
-                context.createHostBuffer(paddedCapacity * width * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+        for (const CompiledFunction& function : compiled) {
+            if (precision == Precision::Fp32) runFunction<Precision::Fp32>(context, function, runOptions, preserve, report.results);
+            else runFunction<Precision::Fp16>(context, function, runOptions, preserve, report.results);
         }
-        std::vector<float> inputs(paddedCapacity * stride, 0.0F);
-        std::vector<double> ideal(chunkCapacity * width);
-        std::vector<Interval32> allowed(chunkCapacity * width);
-
-        for (std::uint64_t chunkStart = 0; chunkStart < total; chunkStart += chunkCapacity) {
-            const std::uint64_t chunkCount = std::min(chunkCapacity, total - chunkStart);
-            // Extreme cases come first, then the random stream.
-            std::uint64_t filled = 0;
-            for (; chunkStart + filled < extremes.size() && filled < chunkCount; ++filled) {
-                const auto& values = extremes[chunkStart + filled].values;
-                std::copy(values.begin(), values.end(), inputs.begin() + static_cast<std::ptrdiff_t>(filled * stride));
-            }
-            if (filled < chunkCount) {
-                const std::uint64_t randomFirst = chunkStart + filled - extremes.size();
-                randomInputs(spec, options.seed, randomFirst, chunkCount - filled, inputs.data() + filled * stride);
-            }
-            std::memcpy(inputBuffer.mapped, inputs.data(), paddedCapacity * stride * sizeof(float));
-
-            VulkanContext::Submission submission(context);
-            const auto groups = static_cast<std::uint32_t>((chunkCount + kWorkgroupSize - 1) / kWorkgroupSize);
-            for (Language language : options.languages) {
-                submission.dispatch(function.pipelines.at(language), {&inputBuffer, &outputBuffers.at(language)}, groups);
-            }
-            submission.submit();
-
-            parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
-                std::vector<Interval32> argumentIntervals(static_cast<std::size_t>(stride));
-                for (std::size_t i = begin; i < end; ++i) {
-                    const float* in = inputs.data() + i * stride;
-                    double inDouble[32];
-                    for (int k = 0; k < stride; ++k) {
-                        inDouble[k] = in[k];
-                        argumentIntervals[k] = Interval32(in[k]);
-                    }
-                    spec.evaluateDouble(inDouble, ideal.data() + i * width);
-                    spec.evaluateInterval32(argumentIntervals.data(), allowed.data() + i * width);
-                }
-            });
-            submission.wait();
-
-            for (Language language : options.languages) {
-                const auto* out = static_cast<const float*>(outputBuffers.at(language).mapped);
-                CaseResult& r = results[language];
-                for (std::uint64_t i = 0; i < chunkCount; ++i) {
-                    const std::uint64_t index = chunkStart + i;
-                    const float* in = inputs.data() + i * stride;
-                    recordOutput(r, index, index < extremes.size() ? extremes[index].label : std::string(), in, stride,
-                                 out + i * width, ideal.data() + i * width, allowed.data() + i * width, width,
-                                 allFinite(in, stride));
-                }
-            }
-        }
-        for (Language language : options.languages) report.results.push_back(std::move(results[language]));
     }
 
     if (options.fragment && options.functions.empty()) {

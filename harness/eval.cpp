@@ -60,6 +60,8 @@ int runEval(const EvalOptions& options, std::ostream& out)
 
     const int stride = spec->inputStride();
     const std::size_t count = document.size();
+    constexpr std::size_t kMaxInputs = std::size_t{65535} * kWorkgroupSize; // one dispatch, the guaranteed group count
+    if (count > kMaxInputs) throw Error("--input: at most " + std::to_string(kMaxInputs) + " inputs per call (use specaa conform for more)");
     std::vector<float> inputs;
     for (std::size_t i = 0; i < count; ++i) {
         const nlohmann::json& input = document[i];
@@ -81,8 +83,14 @@ int runEval(const EvalOptions& options, std::ostream& out)
         }
     }
 
+    const bool half = options.precision == Precision::Fp16;
+    if (half) {
+        for (float& value : inputs) value = Half::round(value); // the target format first, as conform does
+    }
     VulkanContext context({options.run.device, options.run.validation});
-    ComputePipeline pipeline = context.createComputePipeline(compileComputeWrapper(*spec, options.language, options.run), 2);
+    if (half && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
+    ComputePipeline pipeline =
+        context.createComputePipeline(compileComputeWrapper(*spec, options.language, options.precision, options.run), 2);
     const std::size_t padded = (count + kWorkgroupSize - 1) / kWorkgroupSize * kWorkgroupSize;
     HostBuffer inputBuffer = context.createHostBuffer(std::max<std::size_t>(padded, 1) * stride * sizeof(float),
                                                       vk::BufferUsageFlagBits::eStorageBuffer);
@@ -105,11 +113,18 @@ int runEval(const EvalOptions& options, std::ostream& out)
     for (std::size_t i = 0; i < count; ++i) {
         const float* in = inputs.data() + i * stride;
         std::vector<double> inDouble(in, in + stride);
-        std::vector<Interval32> inInterval(in, in + stride);
         std::vector<double> ideal(width);
-        std::vector<Interval32> allowed(width);
+        std::vector<AllowedRange> allowed(width);
         spec->evaluateDouble(inDouble.data(), ideal.data());
-        spec->evaluateInterval32(inInterval.data(), allowed.data());
+        if (half) {
+            std::vector<Interval16> inInterval(in, in + stride), outInterval(width);
+            spec->evaluateInterval16(inInterval.data(), outInterval.data());
+            for (int j = 0; j < width; ++j) allowed[j] = AllowedRange::of(outInterval[j]);
+        } else {
+            std::vector<Interval32> inInterval(in, in + stride), outInterval(width);
+            spec->evaluateInterval32(inInterval.data(), outInterval.data());
+            for (int j = 0; j < width; ++j) allowed[j] = AllowedRange::of(outInterval[j]);
+        }
         const bool gated = allFinite(in, stride);
         bool passed = true;
         std::vector<nlohmann::json> device, model, bounds;
@@ -130,6 +145,7 @@ int runEval(const EvalOptions& options, std::ostream& out)
     const auto messages = context.validationMessages();
     nlohmann::json report = {{"function", spec->name},
                              {"language", languageName(options.language)},
+                             {"precision", precisionName(options.precision)},
                              {"device", context.info().name},
                              {"results", result},
                              {"validationMessages", messages}};

@@ -12,6 +12,7 @@ struct EvalOptions {
     RunOptions run;
     std::string function;
     Language language = Language::Glsl;
+    Precision precision = Precision::Fp32;
     std::filesystem::path inputPath;
 };
 

@@ -148,8 +148,8 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     const auto bitangent = load3(kBitangent);
     const auto halfvector = load3(kHalfvector);
     const Vec2<T> alpha2XY{T(kAlpha2X), T(kAlpha2Y)};
-    const T sigma2{kSigma2}, kappa{kKappa}, alpha2{kAlpha2};
-    const T defaultSigma2{model::kDefaultSigma2}, defaultKappa{model::kDefaultKappa};
+    const T sigma2 = T(kSigma2), kappa = T(kKappa), alpha2 = T(kAlpha2);
+    const T defaultSigma2 = T(model::kDefaultSigma2), defaultKappa = T(model::kDefaultKappa);
     model::Mat2<T> anisotropic = model::filterAnisotropicFragment(alpha2XY, halfvector, pixel, sigma2);
     Vec2<T> axisAligned = model::filterAxisAlignedFragment(alpha2XY, halfvector, pixel, sigma2, kappa);
     Vec2<T> kaplanyan = model::filterKaplanyan2016Fragment(alpha2XY, halfvector, pixel, defaultSigma2, defaultKappa);
@@ -246,15 +246,36 @@ std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const Run
     for (std::uint32_t y = 0; y < kImageSize; ++y) {
         for (std::uint32_t x = 0; x < kImageSize; ++x) {
             double ideal[12];
-            Interval32 allowed[12];
+            float cpuFloat[12];
+            double cpu[12];
+            Interval32 intervals[12];
+            AllowedRange allowed[12];
             evaluateModel<double>(data, x, y, ideal);
-            evaluateModel<Interval32>(data, x, y, allowed);
+            evaluateModel<float>(data, x, y, cpuFloat);
+            evaluateModel<Interval32>(data, x, y, intervals);
+            for (int i = 0; i < 12; ++i) {
+                cpu[i] = cpuFloat[i];
+                allowed[i] = AllowedRange::of(intervals[i]);
+            }
             const float* pixel = data + (y * kImageSize + x) * stride;
+            const std::string label = "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ")";
             int offset = 0;
             for (std::size_t f = 0; f < kForms.size(); ++f) {
-                recordOutput(results[f], y * kImageSize + x, "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ")", pixel,
-                             kResults, pixel + kResults + offset, ideal + offset, allowed + offset, kForms[f].width,
-                             allFinite(pixel, kResults));
+                OutputCheck check;
+                check.inputIndex = y * kImageSize + x;
+                check.label = &label;
+                check.inputs = pixel;
+                check.inputCount = kResults;
+                check.outputs = pixel + kResults + offset;
+                check.ideal = ideal + offset;
+                check.cpu = cpu + offset;
+                check.allowed = allowed + offset;
+                check.outputCount = kForms[f].width;
+                // A smooth surface, unit normals, a fixed light: every pixel is in contract, and one
+                // the draw missed (still NaN) fails as a non-finite result.
+                check.gated = allFinite(pixel, kResults);
+                check.inContract = true;
+                (void)recordOutput(results[f], check);
                 offset += kForms[f].width;
             }
         }

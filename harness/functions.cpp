@@ -3,6 +3,7 @@
 #include "specaa/model.hpp"
 
 #include <array>
+#include <cmath>
 #include <utility>
 
 namespace specaa {
@@ -71,6 +72,8 @@ FunctionSpec makeFunction(std::string name, Model, std::vector<ArgSpec> args, in
     spec.evaluateDouble = &Adapter<Model, Widths...>::template evaluate<double>;
     spec.evaluateFloat = &Adapter<Model, Widths...>::template evaluate<float>;
     spec.evaluateInterval32 = &Adapter<Model, Widths...>::template evaluate<Interval32>;
+    spec.evaluateHalf = &Adapter<Model, Widths...>::template evaluate<Half>;
+    spec.evaluateInterval16 = &Adapter<Model, Widths...>::template evaluate<Interval16>;
     return spec;
 }
 
@@ -103,6 +106,7 @@ std::vector<FunctionSpec> buildRegistry()
     r.push_back(makeFunction<3>("specaaProjectedHalfvector", SPECAA_MODEL(projectedHalfvector),
                                 {{"halfvectorTS", 3, D::UnitVector}}, 2));
     r.push_back(makeFunction<3>("specaaSlopeHalfvector", SPECAA_MODEL(slopeHalfvector), {{"halfvectorTS", 3, D::UnitVector}}, 2));
+    r.back().needsNonzeroZ = true;
     r.push_back(makeFunction<3, 3, 3, 3, 3>("specaaHalfvectorTS", SPECAA_MODEL(halfvectorTS),
                                             {{"tangentWS", 3, D::FrameAxis},
                                              {"bitangentWS", 3, D::FrameAxis},
@@ -110,6 +114,7 @@ std::vector<FunctionSpec> buildRegistry()
                                              {"viewWS", 3, D::Direction},
                                              {"lightWS", 3, D::Direction}},
                                             3));
+    r.back().needsHalfvector = true;
     r.push_back(makeFunction<2, 2, 2, 1>("specaaFilterAnisotropic", SPECAA_MODEL(filterAnisotropic),
                                          {alpha2XY, deltaU, deltaV, sigma2}, 4, true));
     r.push_back(makeFunction<2, 2, 2, 1, 1>("specaaFilterAxisAligned", SPECAA_MODEL(filterAxisAligned),
@@ -130,6 +135,60 @@ std::vector<FunctionSpec> buildRegistry()
 }
 
 } // namespace
+
+const char* precisionName(Precision precision) { return precision == Precision::Fp32 ? "fp32" : "fp16"; }
+const FloatFormat& formatOf(Precision precision) { return precision == Precision::Fp32 ? kFloat32 : kFloat16; }
+
+bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat& format)
+{
+    // Squared derivatives, summed and scaled by 2 sigma2 <= 2, stay finite below sqrt(max) / 4.
+    const double derivativeLimit = std::sqrt(format.maxFinite()) / 4.0;
+    const float* view = nullptr;
+    const float* light = nullptr;
+    for (const ArgSpec& arg : spec.args) {
+        const float* v = input;
+        input += arg.width;
+        for (int i = 0; i < arg.width; ++i) {
+            if (!std::isfinite(v[i])) return false;
+        }
+        switch (arg.domain) {
+        case Domain::UnitInterval:
+            for (int i = 0; i < arg.width; ++i) {
+                if (v[i] < 0.0F || v[i] > 1.0F) return false;
+            }
+            break;
+        case Domain::Derivative:
+            for (int i = 0; i < arg.width; ++i) {
+                if (std::fabs(v[i]) > derivativeLimit) return false;
+            }
+            break;
+        case Domain::UnitVector:
+        case Domain::Direction:
+        case Domain::FrameAxis: {
+            const double length = std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]);
+            if (std::fabs(length - 1.0) > 1e-2) return false; // "unit": what a normalize in fp16 gives
+            if (spec.needsNonzeroZ && std::fabs(v[2]) < format.minNormal()) return false;
+            if (arg.domain == Domain::Direction) (view ? light : view) = v;
+            break;
+        }
+        case Domain::Sigma2:
+            // From 1/256: in fp16 the max-eigenvalue kernel's squared half difference stays below
+            // 65504 while sigma2 * trace < kappa <= 1.
+            if (v[0] < 1.0F / 256.0F || v[0] > 1.0F) return false;
+            break;
+        case Domain::Kappa:
+            if (v[0] < 0.0F || v[0] > 1.0F) return false;
+            break;
+        }
+    }
+    if (spec.needsHalfvector && view && light) {
+        double sum[3] = {double(view[0]) + light[0], double(view[1]) + light[1], double(view[2]) + light[2]};
+        // |v + l| >= 1/16 (v and l at most ~176 degrees apart): its squared length stays a normal
+        // fp16 value, so normalize never divides by a flushed denormal.
+        if (std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) < 1.0 / 16.0) return false;
+    }
+    return true;
+}
 
 int FunctionSpec::inputStride() const
 {

@@ -1,6 +1,7 @@
 // The registry of shader functions under test: their arguments, result shape and model.
 #pragma once
 
+#include "specaa/half.hpp"
 #include "specaa/interval.hpp"
 
 #include <cstddef>
@@ -20,6 +21,11 @@ enum class Domain {
     Kappa,        // clamp on the kernel: [0, 1]
 };
 
+// The arithmetic the shader runs in: float32, or binary16 (float16_t, half) where the device has it.
+enum class Precision { Fp32, Fp16 };
+[[nodiscard]] const char* precisionName(Precision precision);
+[[nodiscard]] const FloatFormat& formatOf(Precision precision);
+
 struct ArgSpec {
     std::string name;
     int width = 1; // 1: scalar, 2: vec2, 3: vec3
@@ -32,13 +38,22 @@ struct FunctionSpec {
     int resultWidth = 1;         // number of floats written: 1, 2, 3 or 4 (a 2x2 matrix, row-major)
     bool resultIsMatrix = false; // a 2x2 matrix result
     bool hasFrameArgs = false;   // FrameAxis arguments form one orthonormal frame, drawn together
+    // Contract refinements beyond each argument's domain (see inContract):
+    bool needsNonzeroZ = false;      // divides by |z| of its unit vector: |z| >= the smallest normal
+    bool needsHalfvector = false;    // view and light must not be opposite
 
     void (*evaluateDouble)(const double* inputs, double* outputs) = nullptr;
     void (*evaluateFloat)(const float* inputs, float* outputs) = nullptr;
     void (*evaluateInterval32)(const Interval32* inputs, Interval32* outputs) = nullptr;
+    void (*evaluateHalf)(const Half* inputs, Half* outputs) = nullptr;
+    void (*evaluateInterval16)(const Interval16* inputs, Interval16* outputs) = nullptr;
 
     [[nodiscard]] int inputStride() const;
 };
+
+// True when the input lies inside the function's documented contract for the given format; there
+// the output must be finite (and in its interval).
+[[nodiscard]] bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat& format);
 
 [[nodiscard]] const std::vector<FunctionSpec>& functionRegistry();
 // nullptr when no function has that name.

@@ -2,6 +2,7 @@
 
 #include "parallel.hpp"
 
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -16,6 +17,26 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kDenormal = 1e-40F;
 constexpr float kSmallestNormal = std::numeric_limits<float>::min();
+
+// SplitMix64 (Steele, Lea, Flood 2014): a small, fast, well-mixed stream; seeded per block below.
+class SplitMix64 {
+public:
+    using result_type = std::uint64_t;
+    explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+    static constexpr result_type min() { return 0; }
+    static constexpr result_type max() { return ~result_type{0}; }
+    result_type operator()()
+    {
+        std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return z ^ (z >> 31);
+    }
+
+private:
+    std::uint64_t state_;
+};
+using Rng = SplitMix64;
 
 struct Value {
     float value;
@@ -110,33 +131,37 @@ std::string formatValue(float value)
 
 const char* componentName(int i) { return i == 0 ? "x" : (i == 1 ? "y" : "z"); }
 
-// Magnitude 2^e with e mostly near 0 (|N(0, 6)| below 1), sometimes up to 2^20, random sign.
-float randomDerivative(std::mt19937_64& rng)
+// Magnitude 2^e with e weighted toward 0 (a geometric number of 3-exponent steps down: half the
+// values within a factor 8 of 1, one in a thousand below 2^-30), one in sixteen up to 2^20, one in
+// sixteen exactly 0; random sign and mantissa.
+float randomDerivative(Rng& rng)
 {
-    std::normal_distribution<float> exponentSpread(0.0F, 6.0F);
-    std::uniform_real_distribution<float> mantissa(1.0F, 2.0F);
-    std::uniform_int_distribution<int> coin(0, 15);
-    int exponent = -static_cast<int>(std::fabs(exponentSpread(rng)));
-    if (coin(rng) == 0) exponent = std::uniform_int_distribution<int>(0, 20)(rng);
-    if (coin(rng) == 1) return 0.0F;
-    float value = std::ldexp(mantissa(rng), exponent - 1);
-    return (rng() & 1U) ? -value : value;
+    const std::uint64_t bits = rng();
+    const auto choice = static_cast<unsigned>(bits & 15U);
+    if (choice == 1) return 0.0F;
+    int exponent = -3 * std::countr_zero((bits >> 8) | (1ULL << 40)) - static_cast<int>((bits >> 4) % 3U);
+    if (choice == 0) exponent = static_cast<int>((bits >> 56) % 21U);
+    const float mantissa = 1.0F + static_cast<float>(rng() >> 40) * 0x1p-24F; // [1, 2)
+    const float value = std::ldexp(mantissa, exponent - 1);
+    return (bits & (1ULL << 63)) ? -value : value;
 }
 
-void randomUnitVector(std::mt19937_64& rng, float* out, bool upperHemisphereMostly)
+// Uniform on the sphere by rejection from the cube; mostly the upper hemisphere when asked.
+void randomUnitVector(Rng& rng, float* out, bool upperHemisphereMostly)
 {
-    std::normal_distribution<float> gaussian(0.0F, 1.0F);
+    auto coordinate = [&] { return static_cast<float>(rng() >> 40) * 0x1p-23F - 1.0F; }; // [-1, 1)
     float v[3];
-    float length = 0.0F;
+    float squaredLength = 0.0F;
     do {
-        for (float& c : v) c = gaussian(rng);
-        length = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    } while (length < 1e-3F);
-    for (int i = 0; i < 3; ++i) out[i] = v[i] / length;
+        for (float& c : v) c = coordinate();
+        squaredLength = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    } while (squaredLength > 1.0F || squaredLength < 1e-6F);
+    const float inverseLength = 1.0F / std::sqrt(squaredLength);
+    for (int i = 0; i < 3; ++i) out[i] = v[i] * inverseLength;
     if (upperHemisphereMostly && out[2] < 0.0F && (rng() % 8) != 0) out[2] = -out[2];
 }
 
-void randomFrame(std::mt19937_64& rng, float* tangent, float* bitangent, float* normal)
+void randomFrame(Rng& rng, float* tangent, float* bitangent, float* normal)
 {
     randomUnitVector(rng, normal, false);
     float helper[3];
@@ -156,7 +181,7 @@ void randomFrame(std::mt19937_64& rng, float* tangent, float* bitangent, float* 
     bitangent[2] = normal[0] * tangent[1] - normal[1] * tangent[0];
 }
 
-void randomArgument(const ArgSpec& arg, std::mt19937_64& rng, float* out)
+void randomArgument(const ArgSpec& arg, Rng& rng, float* out)
 {
     std::uniform_real_distribution<float> unit(0.0F, 1.0F);
     switch (arg.domain) {
@@ -182,7 +207,7 @@ void randomArgument(const ArgSpec& arg, std::mt19937_64& rng, float* out)
 }
 
 // Replaces one argument (or one component of it) by one of its extreme values.
-void applyRandomSpecial(const FunctionSpec& spec, std::mt19937_64& rng, float* input)
+void applyRandomSpecial(const FunctionSpec& spec, Rng& rng, float* input)
 {
     std::size_t argIndex = rng() % spec.args.size();
     const ArgSpec& arg = spec.args[argIndex];
@@ -280,10 +305,8 @@ void randomInputs(const FunctionSpec& spec, std::uint64_t seed, std::uint64_t fi
     const std::uint64_t blockCount = (first + count + kBlock - 1) / kBlock - firstBlock;
     parallelFor(static_cast<std::size_t>(blockCount) * kBlock, [&](std::size_t begin, std::size_t end) {
     for (std::uint64_t block = firstBlock + (begin + kBlock - 1) / kBlock; block < firstBlock + (end + kBlock - 1) / kBlock; ++block) {
-        std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                               static_cast<std::uint32_t>(nameHash), static_cast<std::uint32_t>(nameHash >> 32),
-                               static_cast<std::uint32_t>(block), static_cast<std::uint32_t>(block >> 32)};
-        std::mt19937_64 rng(sequence);
+        Rng mixer(seed ^ (nameHash * 0x9e3779b97f4a7c15ULL) ^ (block * 0xd1b54a32d192ed03ULL));
+        Rng rng(mixer());
         for (std::uint64_t index = block * kBlock; index < (block + 1) * kBlock; ++index) {
             float input[32];
             int offset = 0;

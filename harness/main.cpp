@@ -49,6 +49,12 @@ int main(int argc, char** argv)
     conformCommand->add_option("--language", conformLanguage, "glsl, hlsl or both (default)")
         ->check(CLI::IsMember({"glsl", "hlsl", "both"}));
     conformCommand->add_flag("!--no-fragment", conform.fragment, "skip the fragment-form pass");
+    conformCommand->add_flag("!--no-preserve", conform.preserveNanInf, "skip the SignedZeroInfNanPreserve runs");
+    std::string conformPrecision = "both";
+    conformCommand->add_option("--precision", conformPrecision, "fp32, fp16 or both (default)")
+        ->check(CLI::IsMember({"fp32", "fp16", "both"}));
+    std::string conformJunit;
+    conformCommand->add_option("--junit", conformJunit, "write a JUnit XML report to this file");
 
     specaa::EvalOptions eval;
     std::string evalLanguage;
@@ -56,6 +62,8 @@ int main(int argc, char** argv)
     addRunOptions(*evalCommand, eval.run);
     evalCommand->add_option("--function", eval.function, "the function's name, e.g. specaaFilterIsotropic")->required();
     evalCommand->add_option("--lang", evalLanguage, "glsl or hlsl")->required()->check(CLI::IsMember({"glsl", "hlsl"}));
+    std::string evalPrecision = "fp32";
+    evalCommand->add_option("--precision", evalPrecision, "fp32 (default) or fp16")->check(CLI::IsMember({"fp32", "fp16"}));
     evalCommand->add_option("--input", eval.inputPath,
                             "JSON array of inputs; each an array of the function's arguments in order, vectors as arrays")
         ->required();
@@ -87,12 +95,16 @@ int main(int argc, char** argv)
         }
         if (*evalCommand) {
             eval.language = parseLanguage(evalLanguage);
+            eval.precision = evalPrecision == "fp16" ? specaa::Precision::Fp16 : specaa::Precision::Fp32;
             return specaa::runEval(eval, std::cout) == 0 ? 0 : kExitFailed;
         }
         if (conformLanguage != "both") conform.languages = {parseLanguage(conformLanguage)};
+        if (conformPrecision == "fp32") conform.precisions = {specaa::Precision::Fp32};
+        if (conformPrecision == "fp16") conform.precisions = {specaa::Precision::Fp16};
         specaa::ConformReport report = specaa::runConform(conform);
         specaa::printReport(report, std::cout);
         if (!conformJson.empty()) specaa::writeJsonReport(report, conformJson);
+        if (!conformJunit.empty()) specaa::writeJunitReport(report, conformJunit);
         return report.passed() ? 0 : kExitFailed;
     } catch (const specaa::Error& e) {
         std::cerr << "specaa: error: " << e.what() << "\n";

@@ -12,8 +12,9 @@ namespace specaa {
 
 inline constexpr std::uint32_t kWorkgroupSize = 64;
 
-[[nodiscard]] std::string computeWrapperSource(const FunctionSpec& spec, Language language);
-// The type of an argument or result of the given width in the given language ("vec3", "float2x2").
-[[nodiscard]] std::string shaderTypeName(Language language, int width, bool matrix = false);
+[[nodiscard]] std::string computeWrapperSource(const FunctionSpec& spec, Language language, Precision precision);
+// The type of an argument or result of the given width in the given language and precision
+// ("vec3", "f16vec3", "float2x2", "half2x2").
+[[nodiscard]] std::string shaderTypeName(Language language, Precision precision, int width, bool matrix = false);
 
 } // namespace specaa

@@ -1,6 +1,8 @@
 // specaa function bodies, written over SPECAA_T / SPECAA_T2 / SPECAA_T3 / SPECAA_T2X2.
 // SPDX-License-Identifier: MIT
 // Do not include directly: specaa.hlsl includes it once per precision (no include guard on purpose).
+// Intrinsic results are cast back to SPECAA_T: glslang's HLSL front end returns float from
+// intrinsics on half, and cannot convert implicitly; for float (and for DXC) the casts are no-ops.
 // Every function here has a twin of the same name and contract in glsl/specaa_body.glsl and an
 // op-for-op model in include/specaa/model.hpp; change all three together.
 
@@ -18,7 +20,7 @@ SPECAA_T specaaAlphaFromPerceptualRoughness(SPECAA_T perceptualRoughness)
 // alpha in [0, 1] -> perceptualRoughness in [0, 1]; alpha < 0 gives 0.
 SPECAA_T specaaPerceptualRoughnessFromAlpha(SPECAA_T alpha)
 {
-    return sqrt(max(alpha, SPECAA_T(0.0)));
+    return SPECAA_T(sqrt(max(alpha, SPECAA_T(0.0))));
 }
 
 // alpha in [0, 1] -> alpha2 in [0, 1].
@@ -30,7 +32,7 @@ SPECAA_T specaaAlpha2FromAlpha(SPECAA_T alpha)
 // alpha2 in [0, 1] -> alpha in [0, 1]; alpha2 < 0 gives 0.
 SPECAA_T specaaAlphaFromAlpha2(SPECAA_T alpha2)
 {
-    return sqrt(max(alpha2, SPECAA_T(0.0)));
+    return SPECAA_T(sqrt(max(alpha2, SPECAA_T(0.0))));
 }
 
 // perceptualRoughness in [0, 1] -> alpha2 = perceptualRoughness^4 in [0, 1].
@@ -43,7 +45,7 @@ SPECAA_T specaaAlpha2FromPerceptualRoughness(SPECAA_T perceptualRoughness)
 // alpha2 in [0, 1] -> perceptualRoughness = alpha2^(1/4) in [0, 1]; alpha2 < 0 gives 0.
 SPECAA_T specaaPerceptualRoughnessFromAlpha2(SPECAA_T alpha2)
 {
-    return sqrt(sqrt(max(alpha2, SPECAA_T(0.0))));
+    return SPECAA_T(sqrt(sqrt(max(alpha2, SPECAA_T(0.0)))));
 }
 
 // smoothness in [0, 1] (Unity) -> alpha2 = (1 - smoothness)^4 in [0, 1].
@@ -57,7 +59,7 @@ SPECAA_T specaaAlpha2FromSmoothness(SPECAA_T smoothness)
 // alpha2 in [0, 1] -> smoothness = 1 - alpha2^(1/4) in [0, 1]; alpha2 < 0 gives 1.
 SPECAA_T specaaSmoothnessFromAlpha2(SPECAA_T alpha2)
 {
-    return SPECAA_T(1.0) - sqrt(sqrt(max(alpha2, SPECAA_T(0.0))));
+    return SPECAA_T(1.0) - SPECAA_T(sqrt(sqrt(max(alpha2, SPECAA_T(0.0)))));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -77,18 +79,18 @@ SPECAA_T2 specaaProjectedHalfvector(SPECAA_T3 halfvectorTS)
 // z != 0; z = +-0 returns +-Inf (or NaN for a zero xy component).
 SPECAA_T2 specaaSlopeHalfvector(SPECAA_T3 halfvectorTS)
 {
-    return halfvectorTS.xy / abs(halfvectorTS.z);
+    return halfvectorTS.xy / SPECAA_T(abs(halfvectorTS.z));
 }
 
 // Tangent-space half vector from world-space vectors.
 // In:  tangentWS, bitangentWS, normalWS an orthonormal frame; viewWS, lightWS unit vectors from
-//      the shading point towards the eye and the light. viewWS == -lightWS is out of contract
-//      (the half vector is undefined; the result is NaN).
+//      the shading point towards the eye and the light, with |viewWS + lightWS| >= 1/16 (at most
+//      ~176 degrees apart; nearer to opposite the half vector is undefined, and NaN at viewWS == -lightWS).
 // Out: unit half vector in tangent space.
 SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_T3 normalWS, SPECAA_T3 viewWS, SPECAA_T3 lightWS)
 {
-    SPECAA_T3 halfvectorWS = normalize(viewWS + lightWS);
-    return SPECAA_T3(dot(tangentWS, halfvectorWS), dot(bitangentWS, halfvectorWS), dot(normalWS, halfvectorWS));
+    SPECAA_T3 halfvectorWS = SPECAA_T3(normalize(viewWS + lightWS));
+    return SPECAA_T3(SPECAA_T(dot(tangentWS, halfvectorWS)), SPECAA_T(dot(bitangentWS, halfvectorWS)), SPECAA_T(dot(normalWS, halfvectorWS)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -99,8 +101,10 @@ SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_
 // In:  alpha2XY  (alphaX^2, alphaY^2), each in [0, 1];
 //      deltaU, deltaV  ddx and ddy of specaaProjectedHalfvector(hTS), finite, per pixel;
 //      sigma2  pixel-filter variance > 0 in pixels^2.
-// Out: the symmetric positive semidefinite 2x2 slope-space roughness matrix A'; A'[0][1] == A'[1][0] exactly; no clamp, so
-//      entries may exceed 1 and overflow to +Inf for derivatives beyond ~1e19.
+//      Derivatives within the contract limit (see the header banner: |d| <= 4.6e18 in fp32, 64 in
+//      fp16) keep every entry finite; beyond it entries may be +Inf, and the off-diagonal NaN.
+// Out: the symmetric 2x2 slope-space roughness matrix A' (A'[0][1] == A'[1][0] exactly), positive
+//      semidefinite up to rounding; no clamp, so entries may exceed 1.
 // The entries are written out one by one on purpose: the seed's float2x2 delta = { deltaU, deltaV }
 // with mul(transpose(delta), delta) is right in HLSL (rows), but the same code ported to GLSL's
 // column-major mat2 computes D D^T; one explicit form serves both languages.
@@ -126,9 +130,9 @@ SPECAA_T2X2 specaaFilterAnisotropic(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA
 // Out: (alphaX'^2, alphaY'^2) in [alpha2XY, 1]^2.
 SPECAA_T2 specaaFilterAxisAligned(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T2 boundingRectangle = abs(deltaU) + abs(deltaV);
-    SPECAA_T2 kernelAlpha2 = min((SPECAA_T(2.0) * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
-    return saturate(alpha2XY + kernelAlpha2);
+    SPECAA_T2 boundingRectangle = SPECAA_T2(abs(deltaU)) + SPECAA_T2(abs(deltaV));
+    SPECAA_T2 kernelAlpha2 = SPECAA_T2(min((SPECAA_T(2.0) * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa)));
+    return SPECAA_T2(saturate(alpha2XY + kernelAlpha2));
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -156,14 +160,16 @@ SPECAA_T2 specaaFilterKaplanyan2016(SPECAA_T2 alpha2XY, SPECAA_T2 deltaUSlope, S
 // Isotropic normal-based filters (deferred, or forward at one cost for any number of lights).
 // In (all three): alpha2 in [0, 1]; dndx, dndy ddx/ddy of the world-space shading normal
 // (unnormalised differences are fine; world space stands in for tangent space, so no tangent frame
-// is needed), finite (an overflowing squared norm saturates to kappa); sigma2 > 0; kappa in [0, 1].
-// Out (all three): alpha2' in [alpha2, 1].
+// is needed), within the contract limit; sigma2 in [1/256, 1]; kappa in [0, 1].
+// Out (all three): alpha2' in [alpha2, 1]. With SignedZeroInfNanPreserve, an infinite derivative
+// saturates the kernel to kappa; a NaN argument gives NaN or a value in [0, 1] (min and clamp may
+// return either operand for NaN).
 // ---------------------------------------------------------------------------------------------
 
 // Shared tail: alpha2' = saturate(alpha2 + min(kernelAlpha2, kappa)).
 SPECAA_T specaaAddClampedKernel(SPECAA_T alpha2, SPECAA_T kernelAlpha2, SPECAA_T kappa)
 {
-    return saturate(alpha2 + min(kernelAlpha2, kappa));
+    return SPECAA_T(saturate(alpha2 + SPECAA_T(min(kernelAlpha2, kappa))));
 }
 
 // Average-eigenvalue kernel (I3D 2019, recommended): k = sigma2 (|dndx|^2 + |dndy|^2), the trace
@@ -171,7 +177,7 @@ SPECAA_T specaaAddClampedKernel(SPECAA_T alpha2, SPECAA_T kernelAlpha2, SPECAA_T
 // cancel).
 SPECAA_T specaaFilterIsotropic(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T variance = sigma2 * (dot(dndx, dndx) + dot(dndy, dndy));
+    SPECAA_T variance = sigma2 * (SPECAA_T(dot(dndx, dndx)) + SPECAA_T(dot(dndy, dndy)));
     return specaaAddClampedKernel(alpha2, variance, kappa);
 }
 
@@ -185,12 +191,16 @@ SPECAA_T specaaFilterIsotropic(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy)
 // dndx and dndy (its eigenvalues are the nonzero ones of dndx dndx^T + dndy dndy^T).
 SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T gramXX = dot(dndx, dndx);
-    SPECAA_T gramYY = dot(dndy, dndy);
-    SPECAA_T gramXY = dot(dndx, dndy);
+    SPECAA_T gramXX = SPECAA_T(dot(dndx, dndx));
+    SPECAA_T gramYY = SPECAA_T(dot(dndy, dndy));
+    SPECAA_T gramXY = SPECAA_T(dot(dndx, dndy));
+    SPECAA_T trace = gramXX + gramYY;
     SPECAA_T halfDifference = SPECAA_T(0.5) * (gramXX - gramYY);
-    SPECAA_T lambdaMax = SPECAA_T(0.5) * (gramXX + gramYY) + sqrt(halfDifference * halfDifference + gramXY * gramXY);
-    return specaaAddClampedKernel(alpha2, (SPECAA_T(2.0) * sigma2) * lambdaMax, kappa);
+    SPECAA_T lambdaMax = SPECAA_T(0.5) * trace + SPECAA_T(sqrt(halfDifference * halfDifference + gramXY * gramXY));
+    // lambdaMax >= trace / 2, so once sigma2 * trace reaches kappa the kernel is clamped anyway; the
+    // select also keeps Inf - Inf (huge finite derivatives) from becoming NaN.
+    SPECAA_T kernelAlpha2 = (sigma2 * trace >= kappa) ? kappa : (SPECAA_T(2.0) * sigma2) * lambdaMax;
+    return specaaAddClampedKernel(alpha2, kernelAlpha2, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -202,7 +212,7 @@ SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPE
 // Sum-of-eigenvalues kernel, for comparison: k = 2 sigma2 (|dndx|^2 + |dndy|^2), twice the average.
 SPECAA_T specaaFilterIsotropicSumEigenvalues(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T trace = dot(dndx, dndx) + dot(dndy, dndy);
+    SPECAA_T trace = SPECAA_T(dot(dndx, dndx)) + SPECAA_T(dot(dndy, dndy));
     return specaaAddClampedKernel(alpha2, (SPECAA_T(2.0) * sigma2) * trace, kappa);
 }
 
@@ -220,8 +230,8 @@ SPECAA_T specaaFilterIsotropicSumEigenvalues(SPECAA_T alpha2, SPECAA_T3 dndx, SP
 // Out: alpha2' in [alpha2, 1].
 SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T2 boundingRectangle = abs(deltaU) + abs(deltaV);
-    SPECAA_T maxWidth = max(boundingRectangle.x, boundingRectangle.y);
+    SPECAA_T2 boundingRectangle = SPECAA_T2(abs(deltaU)) + SPECAA_T2(abs(deltaV));
+    SPECAA_T maxWidth = SPECAA_T(max(boundingRectangle.x, boundingRectangle.y));
     SPECAA_T variance = sigma2 * (maxWidth * maxWidth);
     return specaaAddClampedKernel(alpha2, SPECAA_T(2.0) * variance, kappa);
 }

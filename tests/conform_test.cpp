@@ -14,13 +14,16 @@ using specaa::test::runSpecaa;
 using specaa::test::copyOfHeaders;
 using specaa::test::scratchDirectory;
 
-void replaceInFile(const std::filesystem::path& path, const std::string& from, const std::string& to)
+// False (and a test failure) when `from` is not in the file: a stale mutant must not run the real headers.
+bool replaceInFile(const std::filesystem::path& path, const std::string& from, const std::string& to)
 {
     std::string text = readFile(path);
     const std::size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from << " not in " << path;
+    EXPECT_NE(at, std::string::npos) << from << " not in " << path;
+    if (at == std::string::npos) return false;
     text.replace(at, from.size(), to);
     std::ofstream(path) << text;
+    return true;
 }
 
 TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
@@ -56,11 +59,12 @@ TEST(Conform, CatchesTheColumnMajorTransposeInTheAnisotropicFilter)
 {
     // D D^T instead of D^T D: the off-diagonal mixes the x and y derivatives the wrong way.
     const auto root = copyOfHeaders("mutant-transpose");
-    replaceInFile(root / "glsl" / "specaa_body.glsl", "twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y)",
-                  "twoSigma2 * (deltaU.x * deltaV.x + deltaU.y * deltaV.y)");
+    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y)",
+                              "twoSigma2 * (deltaU.x * deltaV.x + deltaU.y * deltaV.y)"));
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterAnisotropic --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
-    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropic glsl"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropic glsl fp32"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropic glsl fp16"), std::string::npos) << result.out;
     EXPECT_EQ(result.out.find("FAIL specaaFilterAnisotropic hlsl"), std::string::npos) << result.out;
     EXPECT_NE(result.out.find("inputs failed"), std::string::npos);
 }
@@ -69,20 +73,20 @@ TEST(Conform, CatchesAFactorTwoInTheIsotropicKernel)
 {
     // The factor 2 some ports add to the average-eigenvalue kernel (coefficient 0.5 instead of 0.25).
     const auto root = copyOfHeaders("mutant-factor-two");
-    replaceInFile(root / "hlsl" / "specaa_body.hlsl", "SPECAA_T variance = sigma2 * (dot(dndx, dndx) + dot(dndy, dndy));",
-                  "SPECAA_T variance = SPECAA_T(2) * sigma2 * (dot(dndx, dndx) + dot(dndy, dndy));");
+    ASSERT_TRUE(replaceInFile(root / "hlsl" / "specaa_body.hlsl", "SPECAA_T variance = sigma2 * (",
+                              "SPECAA_T variance = SPECAA_T(2.0) * sigma2 * ("));
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterIsotropic --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
-    EXPECT_NE(result.out.find("FAIL specaaFilterIsotropic hlsl"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("FAIL specaaFilterIsotropic hlsl fp32"), std::string::npos) << result.out;
 }
 
 TEST(Conform, CatchesAWrongDerivativeInAFragmentForm)
 {
     // Godot once shipped dndv = dFdx(n): only the fragment pass can see such a typo.
     const auto root = copyOfHeaders("mutant-derivative");
-    replaceInFile(root / "glsl" / "specaa_fragment.glsl",
-                  "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), sigma2, kappa);",
-                  "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDX(normalWS), sigma2, kappa);");
+    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_fragment.glsl",
+                              "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), sigma2, kappa);",
+                              "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDX(normalWS), sigma2, kappa);"));
     const auto result = runSpecaa("conform --language glsl --count 0 --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
     EXPECT_NE(result.out.find("FAIL specaaFilterIsotropicFragment glsl fragment"), std::string::npos) << result.out;

@@ -65,6 +65,29 @@ TEST(Interval, SqrtIsInheritedFromInverseSqrtAndExactAtZero)
     EXPECT_TRUE(sqrt(Interval32(-1.0)).maybeNaN);
 }
 
+TEST(Interval, SlackIsTakenWhereTheUlpIsLargestAcrossAPowerOfTwo)
+{
+    // inverseSqrt(1) may return 1 - 2 ulp(1) = 1 - 2^-22, even inside an interval whose endpoints
+    // map to values just below 1, where the ulp is half as large.
+    const Interval32 operand = Interval32::bounds(1.0 - std::ldexp(1.0, -24), 1.0 + std::ldexp(1.0, -23));
+    EXPECT_TRUE(inverseSqrt(operand).contains(1.0 - std::ldexp(1.0, -22)));
+    // 2 / 2 may return 1 - 2.5 ulp(1), rounded inward: 1 - 2^-22.
+    const Interval32 quotient = Interval32::bounds(2.0 - std::ldexp(1.0, -22), 2.0 + std::ldexp(1.0, -22)) / Interval32(2.0);
+    EXPECT_TRUE(quotient.contains(1.0 - std::ldexp(1.0, -22)));
+    EXPECT_TRUE(sqrt(Interval32::bounds(4.0 - std::ldexp(1.0, -21), 4.0 + std::ldexp(1.0, -21))).contains(2.0 + 4.0 * std::ldexp(1.0, -22)));
+    // A quotient beyond the largest float may come back as the largest float or as Inf.
+    const Interval32 overflow = Interval32(3e38) / Interval32(0.5);
+    EXPECT_LE(overflow.lo, overflow.hi);
+    EXPECT_TRUE(overflow.contains(std::numeric_limits<double>::infinity()));
+    // 0 / 3 is 0: the ulp of 0 is the smallest denormal, not 2^-24.
+    const Interval32 zero = Interval32(0.0) / Interval32(3.0);
+    EXPECT_LE(zero.hi, 1e-44);
+    // The square root of a denormal stays finite and small (sqrt is 1 / inverseSqrt over the positive part).
+    const Interval32 root = sqrt(sqrt(Interval32(1e-40)));
+    EXPECT_FALSE(root.reachedInfinity);
+    EXPECT_LE(root.hi, 1e-9);
+}
+
 TEST(Interval, DenormalsMayBeFlushed)
 {
     const Interval32 denormal(1e-40);
@@ -73,6 +96,43 @@ TEST(Interval, DenormalsMayBeFlushed)
     const Interval32 underflow = Interval32(1e-20) * Interval32(1e-20);
     EXPECT_TRUE(underflow.contains(0.0));
     EXPECT_FALSE(Interval32(1e-30).contains(0.0)); // a normal value is never flushed
+}
+
+TEST(Interval, HalfRoundingAndFlushFollowBinary16)
+{
+    using specaa::Interval16;
+    using specaa::kFloat16;
+    // 1 + 2^-12 lies between 1 and 1 + 2^-10, the next binary16 value.
+    const Interval16 sum = Interval16(1.0) + Interval16(std::ldexp(1.0, -12));
+    EXPECT_EQ(sum.lo, 1.0);
+    EXPECT_EQ(sum.hi, 1.0 + std::ldexp(1.0, -10));
+    // Below the smallest denormal (2^-24) a positive value rounds to 0 or to 2^-24.
+    EXPECT_EQ(kFloat16.roundDown(2.5e-8), 0.0);
+    EXPECT_EQ(kFloat16.roundUp(2.5e-8), std::ldexp(1.0, -24));
+    EXPECT_EQ(kFloat16.roundDown(-2.5e-8), -std::ldexp(1.0, -24));
+    // Denormal (below 2^-14) results may be flushed; 65504 is the largest finite value.
+    EXPECT_TRUE((Interval16(1e-3) * Interval16(1e-3)).contains(0.0));
+    EXPECT_FALSE((Interval16(1e-2) * Interval16(1e-2)).contains(0.0));
+    const Interval16 big = Interval16(300.0) * Interval16(300.0);
+    EXPECT_TRUE(big.contains(65504.0));
+    EXPECT_TRUE(big.contains(std::numeric_limits<double>::infinity()));
+}
+
+TEST(Interval, Binary16RoundingAgreesWithTheCompilersFloat16)
+{
+    // The bit-level rounding against GCC's _Float16 conversion (round to nearest even), over
+    // magnitudes from below the smallest denormal to beyond the largest finite value.
+    std::mt19937_64 rng(16);
+    std::uniform_real_distribution<double> exponent(-30.0, 17.0);
+    for (int i = 0; i < 200000; ++i) {
+        const double x = (rng() & 1U ? -1.0 : 1.0) * std::exp2(exponent(rng));
+        const double reference = static_cast<double>(static_cast<_Float16>(x));
+        ASSERT_EQ(specaa::kFloat16.roundNearest(x), reference) << x;
+        const double down = specaa::kFloat16.roundDown(x), up = specaa::kFloat16.roundUp(x);
+        ASSERT_LE(down, x);
+        ASSERT_GE(up, x);
+        ASSERT_TRUE(reference == down || reference == up) << x;
+    }
 }
 
 TEST(Interval, NaNWhereTheOperationsMakeIt)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -49,8 +50,9 @@ inline ProcessResult runSpecaa(const std::string& arguments, const std::string& 
 {
     const std::filesystem::path dir = std::filesystem::path(SPECAA_TEST_TMP);
     std::filesystem::create_directories(dir);
+    // ctest may run tests in parallel, each in its own process: pid and counter keep names apart.
     static int counter = 0;
-    const std::string stem = (dir / ("process-" + std::to_string(++counter))).string();
+    const std::string stem = (dir / ("process-" + std::to_string(getpid()) + "-" + std::to_string(++counter))).string();
     const std::string command = (environment.empty() ? "" : "env " + environment + " ") + std::string(SPECAA_BINARY) + " " +
                                 arguments + " >" + stem + ".out 2>" + stem + ".err </dev/null";
     const int status = std::system(command.c_str());

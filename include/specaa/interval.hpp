@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 namespace specaa {
 
@@ -31,19 +32,23 @@ inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // A binary floating-point format with `mantissaBits` stored fraction bits and smallest normal
 // exponent `minExponent` (IEEE 754 binary32 and binary16).
+// 2^exponent for exponents of normal doubles, exactly and at compile time.
+constexpr double powerOfTwo(int exponent) { return std::bit_cast<double>(static_cast<std::uint64_t>(1023 + exponent) << 52); }
+
 struct FloatFormat {
     int mantissaBits;
     int minExponent;
     int maxExponent;
 
-    [[nodiscard]] constexpr double minNormal() const { return std::ldexp(1.0, minExponent); }
-    [[nodiscard]] double maxFinite() const { return std::ldexp(2.0 - std::ldexp(1.0, -mantissaBits), maxExponent); }
-    // Spacing of format values at |x| (the ULP of x), denormal range included.
+    [[nodiscard]] constexpr double minNormal() const { return powerOfTwo(minExponent); }
+    [[nodiscard]] constexpr double maxFinite() const { return (2.0 - powerOfTwo(-mantissaBits)) * powerOfTwo(maxExponent); }
+    // Spacing of format values at |x| (the ULP of x), denormal range included; ulp(0) is the
+    // smallest denormal. Read off the exponent bits of x.
     [[nodiscard]] double ulp(double x) const
     {
-        int exponent = 0;
-        std::frexp(x, &exponent); // |x| = m 2^exponent, m in [0.5, 1)
-        return std::ldexp(1.0, std::max(exponent - 1, minExponent) - mantissaBits);
+        const auto bits = std::bit_cast<std::uint64_t>(x);
+        const int exponent = static_cast<int>((bits >> 52) & 0x7ffU) - 1023; // |x| in [2^exponent, 2^(exponent+1))
+        return powerOfTwo(std::max(exponent, minExponent) - mantissaBits);
     }
     // Largest format value <= x (residualSign < 0 means the exact value is slightly below x).
     [[nodiscard]] double roundDown(double x, int residualSign = 0) const
@@ -57,8 +62,13 @@ struct FloatFormat {
             }
             return down;
         }
-        double spacing = ulp(x);
-        double down = std::floor(x / spacing) * spacing;
+        const double spacing = ulp(x);
+        // x / spacing < 2^(mantissaBits + 2) in magnitude: an integer conversion floors it exactly
+        // (spacing is a power of two, so the scaling is exact too).
+        const double scaled = x / spacing;
+        auto whole = static_cast<double>(static_cast<std::int64_t>(scaled));
+        if (whole > scaled) whole -= 1.0;
+        double down = whole * spacing;
         if (down == x && residualSign < 0) down = x - ulp(std::nextafter(x, -kInfinity));
         if (down > maxFinite()) return maxFinite();
         if (down < -maxFinite()) return -kInfinity;
@@ -66,6 +76,16 @@ struct FloatFormat {
     }
     // Smallest format value >= x.
     [[nodiscard]] double roundUp(double x, int residualSign = 0) const { return -roundDown(-x, -residualSign); }
+    // The format value nearest to x, ties to even (IEEE round to nearest); beyond the largest finite
+    // value by half a spacing or more, +-Inf.
+    [[nodiscard]] double roundNearest(double x) const
+    {
+        if (std::isnan(x) || std::isinf(x)) return x;
+        const double spacing = ulp(x);
+        const double nearest = std::nearbyint(x / spacing) * spacing;
+        if (std::fabs(nearest) > maxFinite()) return std::copysign(kInfinity, x);
+        return nearest;
+    }
     // The next float below a finite or +Inf value (nextafterf without the library call).
     static float previousFloat(float value)
     {
@@ -86,6 +106,9 @@ public:
     double lo;
     double hi;
     bool maybeNaN;
+    // Some operand or intermediate result of the expression may be +-Inf. Without
+    // SignedZeroInfNanPreserve such a value is undefined, so the gate does not apply there.
+    bool reachedInfinity;
 
     Interval() = default;
     // A constant or an input: every format value the compiler may round it to, flushed or not.
@@ -98,7 +121,9 @@ public:
         lo = Format.roundDown(value);
         hi = Format.roundUp(value);
         maybeNaN = false;
+        reachedInfinity = false;
         admitFlush();
+        reachedInfinity = containsInf();
     }
     static Interval bounds(double lower, double upper, bool nan = false)
     {
@@ -106,6 +131,7 @@ public:
         r.lo = lower;
         r.hi = upper;
         r.maybeNaN = nan;
+        r.reachedInfinity = std::isinf(lower) || std::isinf(upper);
         return r;
     }
     static Interval anything() { return bounds(-kInfinity, kInfinity, true); }
@@ -117,12 +143,120 @@ public:
     }
     [[nodiscard]] Interval hull(const Interval& other) const
     {
-        return bounds(std::min(lo, other.lo), std::max(hi, other.hi), maybeNaN || other.maybeNaN);
+        Interval r = bounds(std::min(lo, other.lo), std::max(hi, other.hi), maybeNaN || other.maybeNaN);
+        r.reachedInfinity = reachedInfinity || other.reachedInfinity;
+        return r;
     }
 
-    friend Interval operator-(const Interval& a) { return bounds(-a.hi, -a.lo, a.maybeNaN); }
+    friend Interval operator-(const Interval& a) { return from(bounds(-a.hi, -a.lo, a.maybeNaN), a); }
+    friend Interval operator+(const Interval& a, const Interval& b) { return from(add(a, b), a, b); }
+    friend Interval operator-(const Interval& a, const Interval& b) { return a + (-b); }
+    friend Interval operator*(const Interval& a, const Interval& b) { return from(multiply(a, b), a, b); }
+    friend Interval operator/(const Interval& a, const Interval& b) { return from(divide(a, b), a, b); }
 
-    friend Interval operator+(const Interval& a, const Interval& b)
+    friend Interval inverseSqrt(const Interval& a)
+    {
+        const bool nan = a.maybeNaN || a.lo < 0.0;
+        if (a.hi < 0.0) return from(bounds(kInfinity, -kInfinity, true), a);
+        const double lower = std::max(a.lo, 0.0);
+        // Decreasing; 1/sqrt(+-0) = +Inf and 1/sqrt(Inf) = 0 exactly. 1.0 / std::sqrt is within a
+        // double ULP or so of the exact value: bound it by its neighbours.
+        const double smallest = std::isinf(a.hi) ? 0.0 : std::nextafter(1.0 / std::sqrt(a.hi), -kInfinity);
+        const double largest = lower == 0.0 ? kInfinity : std::nextafter(1.0 / std::sqrt(lower), kInfinity);
+        auto [low, high] = ulpSlack(smallest, largest, 2.0);
+        Interval r = bounds(std::isinf(a.hi) ? 0.0 : std::max(0.0, Format.roundUp(low)), lower == 0.0 ? kInfinity : Format.roundDown(high), nan);
+        if (r.lo > r.hi) r = bounds(Format.roundDown(low), Format.roundUp(high), nan);
+        r.admitFlush();
+        return from(r, a);
+    }
+
+    // sqrt(x) is specified as 1 / inverseSqrt(x), over the whole operand interval; sqrt(0) = 0 and
+    // sqrt(Inf) = Inf are exact.
+    friend Interval sqrt(const Interval& a)
+    {
+        const bool nan = a.maybeNaN || a.lo < 0.0;
+        if (a.hi < 0.0) return from(bounds(kInfinity, -kInfinity, true), a);
+        const double lower = std::max(a.lo, 0.0);
+        if (lower == 0.0 && a.hi == 0.0) return from(bounds(0.0, 0.0, nan), a);
+        if (std::isinf(lower)) return from(bounds(kInfinity, kInfinity, nan), a);
+        // The positive part, with its endpoints at 0 and Inf replaced by the nearest format values.
+        const double positiveLo = lower == 0.0 ? std::ldexp(1.0, Format.minExponent - Format.mantissaBits) : lower;
+        const double positiveHi = std::isinf(a.hi) ? Format.maxFinite() : a.hi;
+        Interval r = Interval(1.0) / inverseSqrt(bounds(positiveLo, positiveHi));
+        if (lower == 0.0) r.lo = 0.0;
+        if (std::isinf(a.hi)) r.hi = kInfinity;
+        r.maybeNaN = nan;
+        r.admitFlush();
+        return from(r, a);
+    }
+
+    // x * x: one operand, so never negative (an interval product of x with itself would say otherwise).
+    friend Interval square(const Interval& a)
+    {
+        if (a.lo >= 0.0 || a.hi <= 0.0 || a.maybeNaN) return a * a;
+        const double magnitude = std::max(-a.lo, a.hi);
+        Interval r = bounds(0.0, roundedProduct(magnitude, magnitude, true), false);
+        return from(r, a);
+    }
+
+    friend Interval abs(const Interval& a)
+    {
+        if (a.lo >= 0.0) return a;
+        if (a.hi <= 0.0) return -a;
+        return from(bounds(0.0, std::max(-a.lo, a.hi), a.maybeNaN), a);
+    }
+    // min/max are exact. With a NaN operand GLSL and HLSL return either operand, so the other
+    // operand's values (and NaN) become possible.
+    friend Interval min(const Interval& a, const Interval& b)
+    {
+        Interval r = bounds(std::min(a.lo, b.lo), std::min(a.hi, b.hi), a.maybeNaN || b.maybeNaN);
+        if (a.maybeNaN) r = r.hull(b);
+        if (b.maybeNaN) r = r.hull(a);
+        return from(r, a, b);
+    }
+    friend Interval max(const Interval& a, const Interval& b) { return -min(-a, -b); }
+    // x >= threshold ? ifTrue : ifFalse; where the comparison can go either way, either side.
+    // A NaN comparison is false.
+    friend Interval selectIfGreaterEqual(const Interval& x, const Interval& threshold, const Interval& ifTrue, const Interval& ifFalse)
+    {
+        const bool canBeTrue = x.hi >= threshold.lo;
+        const bool canBeFalse = x.lo < threshold.hi || x.maybeNaN || threshold.maybeNaN;
+        // Only a side that can be selected passes on its history: an Inf in a discarded side is harmless.
+        Interval r = (canBeTrue && canBeFalse) ? ifTrue.hull(ifFalse) : (canBeTrue ? ifTrue : ifFalse);
+        return from(r, x, threshold);
+    }
+    friend Interval floor(const Interval& a) { return from(bounds(std::floor(a.lo), std::floor(a.hi), a.maybeNaN), a); }
+
+    // Any association order of a + b + c (a compiler may reassociate a dot product).
+    friend Interval sum3(const Interval& a, const Interval& b, const Interval& c)
+    {
+        return ((a + b) + c).hull((a + c) + b).hull((b + c) + a);
+    }
+    // v / length(v) as the specification defines it, or v * inverseSqrt(dot(v, v)) as GPUs run it.
+    friend model::Vec3<Interval> normalize(const model::Vec3<Interval>& v)
+    {
+        Interval squaredLength = model::dotSelf(v);
+        Interval length = sqrt(squaredLength);
+        Interval inverseLength = inverseSqrt(squaredLength);
+        return {(v.x / length).hull(v.x * inverseLength), (v.y / length).hull(v.y * inverseLength),
+                (v.z / length).hull(v.z * inverseLength)};
+    }
+
+private:
+    [[nodiscard]] bool empty() const { return lo > hi; }
+    [[nodiscard]] bool containsZero() const { return lo <= 0.0 && hi >= 0.0; }
+    [[nodiscard]] bool containsInf() const { return std::isinf(lo) || std::isinf(hi); }
+    static int sign(double x) { return (x > 0.0) - (x < 0.0); }
+
+    // A result remembers whether anything it was computed from reached infinity.
+    static Interval from(Interval r, const Interval& a)
+    {
+        r.reachedInfinity = r.reachedInfinity || a.reachedInfinity || r.containsInf();
+        return r;
+    }
+    static Interval from(Interval r, const Interval& a, const Interval& b) { return from(from(r, a), b); }
+
+    static Interval add(const Interval& a, const Interval& b)
     {
         bool nan = a.maybeNaN || b.maybeNaN || (a.lo == -kInfinity && b.hi == kInfinity) || (a.hi == kInfinity && b.lo == -kInfinity);
         if (a.empty() || b.empty()) return bounds(kInfinity, -kInfinity, nan);
@@ -131,9 +265,8 @@ public:
         r.admitFlush();
         return r;
     }
-    friend Interval operator-(const Interval& a, const Interval& b) { return a + (-b); }
 
-    friend Interval operator*(const Interval& a, const Interval& b)
+    static Interval multiply(const Interval& a, const Interval& b)
     {
         bool nan = a.maybeNaN || b.maybeNaN || (a.containsZero() && b.containsInf()) || (a.containsInf() && b.containsZero());
         if (a.empty() || b.empty()) return bounds(kInfinity, -kInfinity, nan);
@@ -147,10 +280,8 @@ public:
         for (double x : {a.lo, a.hi}) {
             for (double y : {b.lo, b.hi}) {
                 if ((x == 0.0 && std::isinf(y)) || (std::isinf(x) && y == 0.0)) continue; // NaN, flagged above
-                double product = x * y;
-                int residual = std::isinf(product) ? 0 : sign(std::fma(x, y, -product));
-                lower = std::min(lower, Format.roundDown(product, residual));
-                upper = std::max(upper, Format.roundUp(product, residual));
+                lower = std::min(lower, roundedProduct(x, y, false));
+                upper = std::max(upper, roundedProduct(x, y, true));
             }
         }
         if (lower > upper) { // only 0 * Inf combinations: the result is NaN alone
@@ -163,110 +294,56 @@ public:
         return r;
     }
 
-    friend Interval operator/(const Interval& a, const Interval& b)
+    static Interval divide(const Interval& a, const Interval& b)
     {
         bool nan = a.maybeNaN || b.maybeNaN || (a.containsZero() && b.containsZero()) || (a.containsInf() && b.containsInf());
         if (a.empty() || b.empty()) return bounds(kInfinity, -kInfinity, nan);
-        double bound = Format.minNormal();
-        double magnitudeLo = b.containsZero() ? 0.0 : std::min(std::fabs(b.lo), std::fabs(b.hi));
-        double magnitudeHi = std::max(std::fabs(b.lo), std::fabs(b.hi));
+        const double bound = Format.minNormal();
+        const double magnitudeLo = b.containsZero() ? 0.0 : std::min(std::fabs(b.lo), std::fabs(b.hi));
+        const double magnitudeHi = std::max(std::fabs(b.lo), std::fabs(b.hi));
         // Divisors outside [2^emin, 2^-emin] have no precision requirement at all.
         if (magnitudeLo < bound || magnitudeHi > 1.0 / bound) return anything();
-        double lower = kInfinity;
-        double upper = -kInfinity;
+        // 2.5 ULP of the exact quotient. Division is monotone in each operand here (the divisor has
+        // one sign), so the quotients lie between the corners'; each corner quotient is within a
+        // double ULP of the exact one, so its neighbours bound it.
+        double smallest = kInfinity;
+        double largest = -kInfinity;
         for (double x : {a.lo, a.hi}) {
             for (double y : {b.lo, b.hi}) {
-                double quotient = x / y; // finite y here; x may be infinite
-                if (std::isinf(quotient)) {
-                    lower = std::min(lower, quotient);
-                    upper = std::max(upper, quotient);
-                    continue;
-                }
-                // 2.5 ULP of the exact quotient; quotient is within one double ULP of it, so the
-                // bound is taken from the double neighbours outward (never narrower than the spec).
-                double slack = 2.5 * Format.ulp(quotient);
-                lower = std::min(lower, Format.roundUp(std::nextafter(quotient, -kInfinity) - slack));
-                upper = std::max(upper, Format.roundDown(std::nextafter(quotient, kInfinity) + slack));
+                const double quotient = x / y; // finite y here; x may be infinite
+                smallest = std::min(smallest, std::isinf(quotient) ? quotient : std::nextafter(quotient, -kInfinity));
+                largest = std::max(largest, std::isinf(quotient) ? quotient : std::nextafter(quotient, kInfinity));
             }
+        }
+        auto [low, high] = ulpSlack(smallest, largest, 2.5);
+        double lower = std::isinf(smallest) ? smallest : Format.roundUp(low);
+        double upper = std::isinf(largest) ? largest : Format.roundDown(high);
+        if (lower > upper) { // the quotient overflows the format: the largest value or Inf
+            lower = Format.roundDown(low);
+            upper = Format.roundUp(high);
         }
         Interval r = bounds(lower, upper, nan);
         r.admitFlush();
         return r;
     }
 
-    friend Interval inverseSqrt(const Interval& a)
+    // [lowest, highest] of v -+ k ulp(v) over every v in [smallest, largest]. The ULP doubles at each
+    // power of two, so a value just above one reaches lower than smallest - k ulp(smallest) can.
+    static std::pair<double, double> ulpSlack(double smallest, double largest, double k)
     {
-        constexpr double kInf = std::numeric_limits<double>::infinity();
-        const bool nan = a.maybeNaN || a.lo < 0.0;
-        if (a.hi < 0.0) return bounds(kInf, -kInf, true);
-        // Decreasing: the upper bound comes from the smallest operand. 1/sqrt(+-0) = +Inf exactly.
-        auto bound = [](double x, bool upper) -> double {
-            if (x == 0.0) return kInf;
-            if (std::isinf(x)) return 0.0;
-            const double value = 1.0 / std::sqrt(x); // within ~1 double ULP of the exact value
-            const double slack = 2.0 * Format.ulp(value);
-            return upper ? Format.roundDown(std::nextafter(value, kInf) + slack)
-                         : Format.roundUp(std::nextafter(value, -kInf) - slack);
+        auto lowest = [k](double from, double to) {
+            if (std::isinf(from)) return from;
+            double result = from - k * Format.ulp(from);
+            if (from > 0.0) {
+                int exponent = 0;
+                std::frexp(from, &exponent);
+                const double power = std::ldexp(1.0, exponent); // the smallest power of two above `from`
+                if (power <= to) result = std::min(result, power - k * Format.ulp(power));
+            }
+            return result; // for v <= 0, v - k ulp(v) grows with v
         };
-        Interval r = bounds(bound(a.hi, false), bound(std::max(a.lo, 0.0), true), nan);
-        r.admitFlush();
-        return r;
+        return {lowest(smallest, largest), -lowest(-largest, -smallest)};
     }
-
-    // sqrt(x) is specified as 1 / inverseSqrt(x); sqrt(0) = 0 and sqrt(Inf) = Inf are exact.
-    friend Interval sqrt(const Interval& a)
-    {
-        constexpr double kInf = std::numeric_limits<double>::infinity();
-        const bool nan = a.maybeNaN || a.lo < 0.0;
-        if (a.hi < 0.0) return bounds(kInf, -kInf, true);
-        auto bound = [](double x, bool upper) -> double {
-            if (x == 0.0 || std::isinf(x)) return x;
-            const Interval inherited = Interval(1.0) / inverseSqrt(bounds(x, x));
-            return upper ? inherited.hi : inherited.lo;
-        };
-        Interval r = bounds(bound(std::max(a.lo, 0.0), false), bound(a.hi, true), nan);
-        r.admitFlush();
-        return r;
-    }
-
-    friend Interval abs(const Interval& a)
-    {
-        if (a.lo >= 0.0) return a;
-        if (a.hi <= 0.0) return -a;
-        return bounds(0.0, std::max(-a.lo, a.hi), a.maybeNaN);
-    }
-    // min/max are exact. With a NaN operand GLSL and HLSL return either operand, so the other
-    // operand's values (and NaN) become possible.
-    friend Interval min(const Interval& a, const Interval& b)
-    {
-        Interval r = bounds(std::min(a.lo, b.lo), std::min(a.hi, b.hi), a.maybeNaN || b.maybeNaN);
-        if (a.maybeNaN) r = r.hull(b);
-        if (b.maybeNaN) r = r.hull(a);
-        return r;
-    }
-    friend Interval max(const Interval& a, const Interval& b) { return -min(-a, -b); }
-    friend Interval floor(const Interval& a) { return bounds(std::floor(a.lo), std::floor(a.hi), a.maybeNaN); }
-
-    // Any association order of a + b + c (a compiler may reassociate a dot product).
-    friend Interval sum3(const Interval& a, const Interval& b, const Interval& c)
-    {
-        return ((a + b) + c).hull((a + c) + b).hull((b + c) + a);
-    }
-    // v / length(v) as the specification defines it, or v * inverseSqrt(dot(v, v)) as GPUs run it.
-    friend model::Vec3<Interval> normalize(const model::Vec3<Interval>& v)
-    {
-        Interval squaredLength = model::dot(v, v);
-        Interval length = sqrt(squaredLength);
-        Interval inverseLength = inverseSqrt(squaredLength);
-        return {(v.x / length).hull(v.x * inverseLength), (v.y / length).hull(v.y * inverseLength),
-                (v.z / length).hull(v.z * inverseLength)};
-    }
-
-private:
-    [[nodiscard]] bool empty() const { return lo > hi; }
-    [[nodiscard]] bool containsZero() const { return lo <= 0.0 && hi >= 0.0; }
-    [[nodiscard]] bool containsInf() const { return std::isinf(lo) || std::isinf(hi); }
-    static int sign(double x) { return (x > 0.0) - (x < 0.0); }
 
     static double roundedProduct(double x, double y, bool upper)
     {

@@ -40,8 +40,17 @@ template <std::floating_point T> T abs(T x) { return std::fabs(x); }
 template <std::floating_point T> T min(T a, T b) { return b < a ? b : a; }
 template <std::floating_point T> T max(T a, T b) { return a < b ? b : a; }
 template <std::floating_point T> T floor(T x) { return std::floor(x); }
+// x >= threshold ? ifTrue : ifFalse (a select: both sides are evaluated, as on the GPU).
+template <std::floating_point T> T selectIfGreaterEqual(T x, T threshold, T ifTrue, T ifFalse)
+{
+    return x >= threshold ? ifTrue : ifFalse;
+}
 // The summation order of a three-term sum (dot) is the compiler's choice; floats use this one.
 template <std::floating_point T> T sum3(T a, T b, T c) { return (a + b) + c; }
+
+// x * x and dot(v, v), named so that an interval knows both factors are the same value (and the
+// product cannot be negative); the shader writes them as x * x and dot(v, v).
+template <std::floating_point T> T square(T x) { return x * x; }
 
 template <class T> T saturate(T x) { return min(max(x, T(0)), T(1)); }
 template <class T> Vec2<T> abs(Vec2<T> v) { return {abs(v.x), abs(v.y)}; }
@@ -49,9 +58,10 @@ template <class T> Vec2<T> min(Vec2<T> a, Vec2<T> b) { return {min(a.x, b.x), mi
 template <class T> Vec2<T> saturate(Vec2<T> v) { return {saturate(v.x), saturate(v.y)}; }
 template <class T> T dot(Vec2<T> a, Vec2<T> b) { return a.x * b.x + a.y * b.y; }
 template <class T> T dot(Vec3<T> a, Vec3<T> b) { return sum3(a.x * b.x, a.y * b.y, a.z * b.z); }
+template <class T> T dotSelf(Vec3<T> v) { return sum3(square(v.x), square(v.y), square(v.z)); }
 // GLSL/HLSL normalize is specified as v / length(v); v * inverseSqrt(dot(v, v)) is what GPUs run.
 // Intervals provide an overload covering both.
-template <std::floating_point T> Vec3<T> normalize(Vec3<T> v) { return v / sqrt(dot(v, v)); }
+template <std::floating_point T> Vec3<T> normalize(Vec3<T> v) { return v / sqrt(dotSelf(v)); }
 
 // ---- roughness domains ------------------------------------------------------------------------
 template <class T> T alphaFromPerceptualRoughness(T perceptualRoughness) { return perceptualRoughness * perceptualRoughness; }
@@ -91,9 +101,9 @@ Vec3<T> halfvectorTS(Vec3<T> tangentWS, Vec3<T> bitangentWS, Vec3<T> normalWS, V
 template <class T> Mat2<T> filterAnisotropic(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, T sigma2)
 {
     T twoSigma2 = T(2) * sigma2;
-    T alpha2XX = alpha2XY.x + twoSigma2 * (deltaU.x * deltaU.x + deltaV.x * deltaV.x);
+    T alpha2XX = alpha2XY.x + twoSigma2 * (square(deltaU.x) + square(deltaV.x));
     T alpha2XYOff = twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y);
-    T alpha2YY = alpha2XY.y + twoSigma2 * (deltaU.y * deltaU.y + deltaV.y * deltaV.y);
+    T alpha2YY = alpha2XY.y + twoSigma2 * (square(deltaU.y) + square(deltaV.y));
     return Mat2<T>(Vec2<T>(alpha2XX, alpha2XYOff), Vec2<T>(alpha2XYOff, alpha2YY));
 }
 
@@ -101,8 +111,7 @@ template <class T> Vec2<T> filterAxisAligned(Vec2<T> alpha2XY, Vec2<T> deltaU, V
 {
     Vec2<T> boundingRectangle = abs(deltaU) + abs(deltaV);
     T twoSigma2 = T(2) * sigma2;
-    Vec2<T> kernelAlpha2 = min(Vec2<T>(twoSigma2 * (boundingRectangle.x * boundingRectangle.x),
-                                       twoSigma2 * (boundingRectangle.y * boundingRectangle.y)),
+    Vec2<T> kernelAlpha2 = min(Vec2<T>(twoSigma2 * square(boundingRectangle.x), twoSigma2 * square(boundingRectangle.y)),
                                Vec2<T>(kappa, kappa));
     return saturate(alpha2XY + kernelAlpha2);
 }
@@ -117,23 +126,25 @@ template <class T> T addClampedKernel(T alpha2, T kernelAlpha2, T kappa) { retur
 
 template <class T> T filterIsotropic(T alpha2, Vec3<T> dndx, Vec3<T> dndy, T sigma2, T kappa)
 {
-    T variance = sigma2 * (dot(dndx, dndx) + dot(dndy, dndy));
+    T variance = sigma2 * (dotSelf(dndx) + dotSelf(dndy));
     return addClampedKernel(alpha2, variance, kappa);
 }
 
 template <class T> T filterIsotropicMaxEigenvalue(T alpha2, Vec3<T> dndx, Vec3<T> dndy, T sigma2, T kappa)
 {
-    T gramXX = dot(dndx, dndx);
-    T gramYY = dot(dndy, dndy);
+    T gramXX = dotSelf(dndx);
+    T gramYY = dotSelf(dndy);
     T gramXY = dot(dndx, dndy);
+    T trace = gramXX + gramYY;
     T halfDifference = T(0.5) * (gramXX - gramYY);
-    T lambdaMax = T(0.5) * (gramXX + gramYY) + sqrt(halfDifference * halfDifference + gramXY * gramXY);
-    return addClampedKernel(alpha2, (T(2) * sigma2) * lambdaMax, kappa);
+    T lambdaMax = T(0.5) * trace + sqrt(square(halfDifference) + square(gramXY));
+    T kernelAlpha2 = selectIfGreaterEqual(sigma2 * trace, kappa, kappa, (T(2) * sigma2) * lambdaMax);
+    return addClampedKernel(alpha2, kernelAlpha2, kappa);
 }
 
 template <class T> T filterIsotropicSumEigenvalues(T alpha2, Vec3<T> dndx, Vec3<T> dndy, T sigma2, T kappa)
 {
-    T trace = dot(dndx, dndx) + dot(dndy, dndy);
+    T trace = dotSelf(dndx) + dotSelf(dndy);
     return addClampedKernel(alpha2, (T(2) * sigma2) * trace, kappa);
 }
 
@@ -141,7 +152,7 @@ template <class T> T filterKaplanyan2016Deferred(T alpha2, Vec2<T> deltaU, Vec2<
 {
     Vec2<T> boundingRectangle = abs(deltaU) + abs(deltaV);
     T maxWidth = max(boundingRectangle.x, boundingRectangle.y);
-    T variance = sigma2 * (maxWidth * maxWidth);
+    T variance = sigma2 * square(maxWidth);
     return addClampedKernel(alpha2, T(2) * variance, kappa);
 }
 
