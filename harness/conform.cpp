@@ -78,9 +78,35 @@ void mergeInto(CaseResult& total, CaseResult& part)
 
 
 // Runs every chunk of one function in one precision on both languages.
+// The random inputs of one function, generated once and shared by its precisions and variants
+// when they fit in memory (the default 2^20 does); larger runs generate each chunk as they go.
+struct RandomInputCache {
+    static constexpr std::uint64_t kMaxCachedFloats = std::uint64_t{1} << 25; // 128 MiB
+    std::vector<float> values;
+
+    void fill(const FunctionSpec& spec, std::uint64_t seed, std::uint64_t first, std::uint64_t count, float* out)
+    {
+        const std::uint64_t stride = static_cast<std::uint64_t>(spec.inputStride());
+        if (first + count <= values.size() / stride) {
+            std::copy(values.begin() + static_cast<std::ptrdiff_t>(first * stride),
+                      values.begin() + static_cast<std::ptrdiff_t>((first + count) * stride), out);
+            return;
+        }
+        randomInputs(spec, seed, first, count, out);
+    }
+    void prepare(const FunctionSpec& spec, std::uint64_t seed, std::uint64_t count)
+    {
+        const std::uint64_t floats = count * static_cast<std::uint64_t>(spec.inputStride());
+        values.clear();
+        if (floats > kMaxCachedFloats) return;
+        values.resize(floats);
+        randomInputs(spec, seed, 0, count, values.data());
+    }
+};
+
 template <Precision P>
 void runFunction(const VulkanContext& context, const CompiledFunction& function, const ConformOptions& options, bool preserve,
-                 std::vector<CaseResult>& out)
+                 RandomInputCache& cache, std::vector<CaseResult>& out)
 {
     using Types = PrecisionTypes<P>;
     const FunctionSpec& spec = *function.spec;
@@ -127,7 +153,7 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
         if (filled < chunkCount) {
             const std::uint64_t randomFirst = chunkStart + filled - extremes.size();
             float* randomStart = inputs.data() + filled * stride;
-            randomInputs(spec, options.seed, randomFirst, chunkCount - filled, randomStart);
+            cache.fill(spec, options.seed, randomFirst, chunkCount - filled, randomStart);
             if (P != Precision::Fp32) {
                 for (std::uint64_t k = 0; k < (chunkCount - filled) * stride; ++k) randomStart[k] = roundToFormat(randomStart[k], P);
             }
@@ -151,7 +177,7 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
                 for (int k = 0; k < stride; ++k) {
                     inDouble[k] = in[k];
                     inCpu[k] = typename Types::Cpu(in[k]);
-                    inAllowed[k] = typename Types::Allowed(in[k]);
+                    inAllowed[k] = Types::Allowed::ofFormatValue(in[k]);
                 }
                 spec.evaluateDouble(inDouble.data(), ideal.data() + i * width);
                 Types::evaluate(spec, inCpu.data(), outCpu.data());
@@ -395,17 +421,25 @@ ConformReport runConform(const ConformOptions& options)
     for (const auto& [language, precision, preserve] : variants) {
         if (std::find(runs.begin(), runs.end(), std::pair{precision, preserve}) == runs.end()) runs.emplace_back(precision, preserve);
     }
-    for (const auto& [precision, preserve] : runs) {
-        ConformOptions runOptions = options;
-        runOptions.languages.clear();
-        for (const auto& [language, p, q] : variants) {
-            if (p == precision && q == preserve) runOptions.languages.push_back(language);
-        }
-        for (const CompiledFunction& function : compiled) {
-            if (precision == Precision::Fp32) runFunction<Precision::Fp32>(context, function, runOptions, preserve, report.results);
-            else runFunction<Precision::Fp16>(context, function, runOptions, preserve, report.results);
+    std::vector<CaseResult> computeResults;
+    RandomInputCache cache;
+    for (const CompiledFunction& function : compiled) {
+        cache.prepare(*function.spec, options.seed, options.randomCount);
+        for (const auto& [precision, preserve] : runs) {
+            ConformOptions runOptions = options;
+            runOptions.languages.clear();
+            for (const auto& [language, p, q] : variants) {
+                if (p == precision && q == preserve) runOptions.languages.push_back(language);
+            }
+            if (precision == Precision::Fp32) runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, computeResults);
+            else runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, computeResults);
         }
     }
+    // Report by variant, then in registry order, as the runs were grouped by function.
+    std::stable_sort(computeResults.begin(), computeResults.end(), [](const CaseResult& a, const CaseResult& b) {
+        return std::pair{a.preserveNanInf, a.precision} < std::pair{b.preserveNanInf, b.precision};
+    });
+    for (CaseResult& r : computeResults) report.results.push_back(std::move(r));
 
     if (options.fragment && options.functions.empty()) {
         for (Language language : options.languages) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <map>
 
 namespace {
 
@@ -37,7 +38,9 @@ TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
     EXPECT_TRUE(report["validationEnabled"].get<bool>());
     EXPECT_TRUE(report["validationMessages"].empty());
     EXPECT_FALSE(report["device"]["name"].get<std::string>().empty());
-    int glsl = 0, hlsl = 0, fragment = 0;
+    std::map<std::string, int> casesPerVariant; // "glsl fp32", "hlsl fp16/preserve", ...
+    int fragment = 0;
+    bool sawOverflowCase = false;
     for (const auto& c : report["cases"]) {
         EXPECT_EQ(c["failures"].get<int>(), 0) << c["function"];
         if (c["kind"] == "fragment") {
@@ -45,14 +48,37 @@ TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
             EXPECT_EQ(c["gatedInputs"].get<int>(), 64 * 64) << c["function"]; // every pixel drawn and gated
             continue;
         }
-        // 2^20 random inputs plus the extreme cases, per function and language.
-        EXPECT_GE(c["inputs"].get<std::uint64_t>(), (1ULL << 20) + c["extremeInputs"].get<std::uint64_t>());
+        EXPECT_FALSE(c["unsupported"].get<bool>()) << "lavapipe supports SignedZeroInfNanPreserve";
+        const bool preserve = c["signedZeroInfNanPreserve"].get<bool>();
+        // 2^20 random inputs plus the extreme cases per function, language and precision; the
+        // SignedZeroInfNanPreserve runs take the extremes plus 2^20 / 16.
+        const std::uint64_t random = preserve ? (1ULL << 16) : (1ULL << 20);
+        EXPECT_EQ(c["inputs"].get<std::uint64_t>(), random + c["extremeInputs"].get<std::uint64_t>());
         EXPECT_GT(c["extremeInputs"].get<int>(), 10);
-        (c["language"] == "glsl" ? glsl : hlsl)++;
+        EXPECT_EQ(c["extremeCases"].size(), c["extremeInputs"].get<std::size_t>());
+        EXPECT_GT(c["inContractInputs"].get<std::uint64_t>(), random / 2) << c["function"];
+        for (const auto& extreme : c["extremeCases"]) {
+            EXPECT_TRUE(extreme["passed"].get<bool>()) << extreme["name"];
+            if (extreme["name"].get<std::string>().find("=1e+19") != std::string::npos) sawOverflowCase = true;
+        }
+        ++casesPerVariant[c["language"].get<std::string>() + " " + c["precision"].get<std::string>() + (preserve ? "/preserve" : "")];
     }
-    EXPECT_EQ(glsl, hlsl);
-    EXPECT_GE(glsl, 18);
+    EXPECT_TRUE(sawOverflowCase);
+    ASSERT_EQ(casesPerVariant.size(), 8U); // 2 languages x 2 precisions x with and without preserve
+    for (const auto& [variant, count] : casesPerVariant) EXPECT_EQ(count, casesPerVariant.begin()->second) << variant;
+    EXPECT_GE(casesPerVariant.begin()->second, 18);
     EXPECT_EQ(fragment, 14);
+}
+
+TEST(Conform, WritesJunitWithOneTestcasePerCase)
+{
+    const auto dir = scratchDirectory("conform-junit");
+    const auto result = runSpecaa("conform --count 256 --no-fragment --function specaaFilterIsotropic --junit " + (dir / "report.xml").string());
+    ASSERT_EQ(result.exitCode, 0) << result.out << result.err;
+    const std::string xml = readFile(dir / "report.xml");
+    EXPECT_NE(xml.find("<testsuites name=\"specaa conform\" tests=\"9\" failures=\"0\""), std::string::npos) << xml;
+    EXPECT_NE(xml.find("<testsuite name=\"specaa.hlsl.fp16/preserve\""), std::string::npos) << xml;
+    EXPECT_NE(xml.find("name=\"specaaFilterIsotropic\""), std::string::npos);
 }
 
 TEST(Conform, CatchesTheColumnMajorTransposeInTheAnisotropicFilter)

@@ -125,6 +125,15 @@ public:
         admitFlush();
         reachedInfinity = containsInf();
     }
+    // An input that is already a value of the format (the harness rounds inputs first): no rounding,
+    // but a denormal may still be flushed.
+    static Interval ofFormatValue(double value)
+    {
+        if (std::isnan(value)) return anything();
+        Interval r = bounds(value, value);
+        r.admitFlush();
+        return r;
+    }
     static Interval bounds(double lower, double upper, bool nan = false)
     {
         Interval r; // NOLINT: every member is set below
