@@ -8,7 +8,8 @@ add_library(specaa_harness STATIC
   fragment_check.cpp
   float_controls.cpp
   eval.cpp
-  report.cpp)
+  report.cpp
+  study.cpp)
 target_include_directories(specaa_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(specaa_harness PUBLIC
   SPECAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -44,6 +44,30 @@ nlohmann::json shaped(const FunctionSpec& spec, const std::vector<nlohmann::json
 
 } // namespace
 
+std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language, Precision precision,
+                                    const RunOptions& options, const std::vector<float>& inputs)
+{
+    const auto stride = static_cast<std::size_t>(spec.inputStride());
+    const std::size_t count = inputs.size() / stride;
+    constexpr std::size_t kMaxInputs = std::size_t{65535} * kWorkgroupSize; // one dispatch, the guaranteed group count
+    if (count > kMaxInputs) throw Error("at most " + std::to_string(kMaxInputs) + " inputs per evaluation (use specaa conform for more)");
+    ComputePipeline pipeline = context.createComputePipeline(compileComputeWrapper(spec, language, precision, options), 2);
+    const std::size_t padded = std::max<std::size_t>(1, (count + kWorkgroupSize - 1) / kWorkgroupSize) * kWorkgroupSize;
+    HostBuffer inputBuffer = context.createHostBuffer(padded * stride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+    HostBuffer outputBuffer =
+        context.createHostBuffer(padded * static_cast<std::size_t>(spec.resultWidth) * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+    std::memset(inputBuffer.mapped, 0, inputBuffer.size);
+    if (!inputs.empty()) std::memcpy(inputBuffer.mapped, inputs.data(), inputs.size() * sizeof(float));
+    if (count > 0) {
+        VulkanContext::Submission submission(context);
+        submission.dispatch(pipeline, {&inputBuffer, &outputBuffer}, static_cast<std::uint32_t>(padded / kWorkgroupSize));
+        submission.submit();
+        submission.wait();
+    }
+    const auto* outputs = static_cast<const float*>(outputBuffer.mapped);
+    return {outputs, outputs + count * static_cast<std::size_t>(spec.resultWidth)};
+}
+
 int runEval(const EvalOptions& options, std::ostream& out)
 {
     const FunctionSpec* spec = findFunction(options.function);
@@ -60,8 +84,6 @@ int runEval(const EvalOptions& options, std::ostream& out)
 
     const int stride = spec->inputStride();
     const std::size_t count = document.size();
-    constexpr std::size_t kMaxInputs = std::size_t{65535} * kWorkgroupSize; // one dispatch, the guaranteed group count
-    if (count > kMaxInputs) throw Error("--input: at most " + std::to_string(kMaxInputs) + " inputs per call (use specaa conform for more)");
     std::vector<float> inputs;
     for (std::size_t i = 0; i < count; ++i) {
         const nlohmann::json& input = document[i];
@@ -89,24 +111,10 @@ int runEval(const EvalOptions& options, std::ostream& out)
     }
     VulkanContext context({options.run.device, options.run.validation});
     if (half && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
-    ComputePipeline pipeline =
-        context.createComputePipeline(compileComputeWrapper(*spec, options.language, options.precision, options.run), 2);
-    const std::size_t padded = (count + kWorkgroupSize - 1) / kWorkgroupSize * kWorkgroupSize;
-    HostBuffer inputBuffer = context.createHostBuffer(std::max<std::size_t>(padded, 1) * stride * sizeof(float),
-                                                      vk::BufferUsageFlagBits::eStorageBuffer);
-    HostBuffer outputBuffer = context.createHostBuffer(std::max<std::size_t>(padded, 1) * spec->resultWidth * sizeof(float),
-                                                       vk::BufferUsageFlagBits::eStorageBuffer);
-    std::memset(inputBuffer.mapped, 0, inputBuffer.size);
-    if (!inputs.empty()) std::memcpy(inputBuffer.mapped, inputs.data(), inputs.size() * sizeof(float));
-    if (count > 0) {
-        VulkanContext::Submission submission(context);
-        submission.dispatch(pipeline, {&inputBuffer, &outputBuffer}, static_cast<std::uint32_t>(padded / kWorkgroupSize));
-        submission.submit();
-        submission.wait();
-    }
+    const std::vector<float> deviceOutputs = evaluateOnDevice(context, *spec, options.language, options.precision, options.run, inputs);
     context.device().waitIdle();
 
-    const auto* outputs = static_cast<const float*>(outputBuffer.mapped);
+    const float* outputs = deviceOutputs.data();
     nlohmann::json result = nlohmann::json::array();
     bool allPassed = true;
     const int width = spec->resultWidth;

@@ -1,12 +1,14 @@
 // specaa: conformance harness for the specaa shader headers.
 //   specaa conform   every function, both languages, against the model's interval gate
 //   specaa eval      one function on inputs from a JSON file, printed as JSON
+//   specaa study     the measured tables of docs/conformance.md
 //   specaa list      the functions under test
 // Exit status: 0 pass, 1 conformance failure or validation message, 2 usage or setup error.
 #include "conform.hpp"
 #include "error.hpp"
 #include "eval.hpp"
 #include "functions.hpp"
+#include "study.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -68,6 +70,10 @@ int main(int argc, char** argv)
                             "JSON array of inputs; each an array of the function's arguments in order, vectors as arrays")
         ->required();
 
+    specaa::RunOptions study;
+    CLI::App* studyCommand = app.add_subcommand("study", "print the measured tables of docs/conformance.md (grazing angles, fp16 ranges)");
+    addRunOptions(*studyCommand, study);
+
     CLI::App* listCommand = app.add_subcommand("list", "list the functions under test with their arguments");
 
     try {
@@ -91,6 +97,10 @@ int main(int argc, char** argv)
                 }
                 std::cout << ") -> " << (spec.resultIsMatrix ? "2x2" : std::to_string(spec.resultWidth)) << "\n";
             }
+            return 0;
+        }
+        if (*studyCommand) {
+            specaa::runStudy(study, std::cout);
             return 0;
         }
         if (*evalCommand) {
