@@ -31,9 +31,9 @@
 //   SPECAA_ENABLE_FLOAT16   also declare every function for half / half2 / half3 / half2x2, as
 //                           overloads of the same names (needs real 16-bit types: DXC
 //                           -enable-16bit-types, glslang -D with 16-bit types enabled; without
-//                           them half is float and the overloads would collide). Not yet
-//                           verified: glslang 12's HLSL front end returns float from its 16-bit
-//                           intrinsics (max(half, half)), so this path is not compiled in tests.
+//                           them half is float and the overloads would collide). glslang's HLSL
+//                           front end evaluates intrinsics on half in fp32, hence the casts in
+//                           specaa_body.hlsl; results stay within fp16's bounds (specaa conform).
 //
 // CONTRACT LIMITS AND NaN/Inf (checked by specaa conform for every conforming implementation)
 //   Inside each function's contract (roughness in [0, 1], derivatives finite with
