@@ -32,6 +32,9 @@
 //   SPECAA_ENABLE_FLOAT16   also declare every function for float16_t / f16vec* / f16mat2, as
 //                           overloads of the same names (needs
 //                           GL_EXT_shader_explicit_arithmetic_types_float16 enabled by the shader)
+//   (relaxed precision)     `precision mediump float;` before the include makes every function
+//                           here relaxed (each operation may run in fp16 or fp32), as HLSL's
+//                           SPECAA_HLSL_MIN16FLOAT does.
 //
 // CONTRACT LIMITS AND NaN/Inf (checked by specaa conform for every conforming implementation)
 //   Inside each function's contract (roughness in [0, 1], derivatives finite with

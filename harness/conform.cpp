@@ -44,17 +44,20 @@ template <> struct PrecisionTypes<Precision::Fp32> {
     static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateInterval32(in, out); }
     static double toDouble(Cpu value) { return value; }
 };
-template <> struct PrecisionTypes<Precision::Fp16> {
+template <Precision P> struct HalfTypes {
     using Cpu = Half;
     using Allowed = Interval16;
     static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { spec.evaluateHalf(in, out); }
     static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateInterval16(in, out); }
     static double toDouble(Cpu value) { return value.value; }
 };
+template <> struct PrecisionTypes<Precision::Fp16> : HalfTypes<Precision::Fp16> {};
+template <> struct PrecisionTypes<Precision::Relaxed> : HalfTypes<Precision::Relaxed> {};
+
 
 float roundToFormat(float value, Precision precision)
 {
-    return precision == Precision::Fp32 ? value : Half::round(value);
+    return precision == Precision::Fp32 ? value : Half::round(value); // relaxed inputs may be narrowed too
 }
 
 // Adds a partial tally of later inputs to `total`.
@@ -117,7 +120,9 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
     for (ExtremeCase& c : extremes) {
         for (float& v : c.values) v = roundToFormat(v, P);
     }
-    const std::uint64_t total = extremes.size() + (preserve ? options.randomCount / 16 : options.randomCount);
+    // The preserve-mode and relaxed-precision runs take a sixteenth of the random inputs.
+    const bool reduced = preserve || P == Precision::Relaxed;
+    const std::uint64_t total = extremes.size() + (reduced ? options.randomCount / 16 : options.randomCount);
 
     std::map<Language, CaseResult> results;
     for (Language language : options.languages) {
@@ -269,6 +274,7 @@ std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Langu
     source.includeDirs = {headerDirectory(options, language)};
     source.enable16BitTypes = precision == Precision::Fp16;
     std::vector<std::uint32_t> spirv = compileToSpirv(source);
+    // Relaxed precision declares no 16-bit type: its execution modes name float32 only.
     if (!preserveNanInf) return spirv;
     std::vector<std::uint32_t> widths{32};
     if (precision == Precision::Fp16) widths.push_back(16);
@@ -352,8 +358,8 @@ ConformReport runConform(const ConformOptions& options)
     // where the device supports it (where not, the case is reported as unsupported).
     const DeviceInfo& device = context.info();
     auto preserveSupported = [&](Precision precision) {
-        return precision == Precision::Fp32 ? device.signedZeroInfNanPreserve32
-                                            : device.signedZeroInfNanPreserve16 && device.signedZeroInfNanPreserve32;
+        return precision == Precision::Fp16 ? device.signedZeroInfNanPreserve16 && device.signedZeroInfNanPreserve32
+                                            : device.signedZeroInfNanPreserve32;
     };
     std::vector<PipelineKey> variants;
     for (Precision precision : options.precisions) {
@@ -431,8 +437,11 @@ ConformReport runConform(const ConformOptions& options)
             for (const auto& [language, p, q] : variants) {
                 if (p == precision && q == preserve) runOptions.languages.push_back(language);
             }
-            if (precision == Precision::Fp32) runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, computeResults);
-            else runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, computeResults);
+            switch (precision) {
+            case Precision::Fp32: runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, computeResults); break;
+            case Precision::Fp16: runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, computeResults); break;
+            case Precision::Relaxed: runFunction<Precision::Relaxed>(context, function, runOptions, preserve, cache, computeResults); break;
+            }
         }
     }
     // Report by variant, then in registry order, as the runs were grouped by function.

@@ -25,7 +25,7 @@ struct ConformOptions {
     std::uint64_t seed = 1;
     std::vector<std::string> functions;      // empty: all
     std::vector<Language> languages{Language::Glsl, Language::Hlsl};
-    std::vector<Precision> precisions{Precision::Fp32, Precision::Fp16};
+    std::vector<Precision> precisions{Precision::Fp32, Precision::Fp16, Precision::Relaxed};
     // Also run each wrapper with SignedZeroInfNanPreserve, where non-finite inputs are gated too
     // (on the extreme cases plus randomCount / 16 random inputs).
     bool preserveNanInf = true;

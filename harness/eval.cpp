@@ -105,12 +105,12 @@ int runEval(const EvalOptions& options, std::ostream& out)
         }
     }
 
-    const bool half = options.precision == Precision::Fp16;
+    const bool half = options.precision != Precision::Fp32; // gated against binary16
     if (half) {
         for (float& value : inputs) value = Half::round(value); // the target format first, as conform does
     }
     VulkanContext context({options.run.device, options.run.validation});
-    if (half && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
+    if (options.precision == Precision::Fp16 && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
     const std::vector<float> deviceOutputs = evaluateOnDevice(context, *spec, options.language, options.precision, options.run, inputs);
     context.device().waitIdle();
 

@@ -136,7 +136,15 @@ std::vector<FunctionSpec> buildRegistry()
 
 } // namespace
 
-const char* precisionName(Precision precision) { return precision == Precision::Fp32 ? "fp32" : "fp16"; }
+const char* precisionName(Precision precision)
+{
+    switch (precision) {
+    case Precision::Fp32: return "fp32";
+    case Precision::Fp16: return "fp16";
+    case Precision::Relaxed: return "relaxed";
+    }
+    return "?";
+}
 const FloatFormat& formatOf(Precision precision) { return precision == Precision::Fp32 ? kFloat32 : kFloat16; }
 
 bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat& format)

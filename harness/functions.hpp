@@ -21,8 +21,10 @@ enum class Domain {
     Kappa,        // clamp on the kernel: [0, 1]
 };
 
-// The arithmetic the shader runs in: float32, or binary16 (float16_t, half) where the device has it.
-enum class Precision { Fp32, Fp16 };
+// The arithmetic the shader runs in: float32; binary16 (float16_t, half) where the device has it;
+// or relaxed precision (GLSL mediump, HLSL min16float), where each operation may run in binary16
+// or float32 and is gated against binary16's bounds, which contain float32's.
+enum class Precision { Fp32, Fp16, Relaxed };
 [[nodiscard]] const char* precisionName(Precision precision);
 [[nodiscard]] const FloatFormat& formatOf(Precision precision);
 

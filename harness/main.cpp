@@ -52,9 +52,9 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({"glsl", "hlsl", "both"}));
     conformCommand->add_flag("!--no-fragment", conform.fragment, "skip the fragment-form pass");
     conformCommand->add_flag("!--no-preserve", conform.preserveNanInf, "skip the SignedZeroInfNanPreserve runs");
-    std::string conformPrecision = "both";
-    conformCommand->add_option("--precision", conformPrecision, "fp32, fp16 or both (default)")
-        ->check(CLI::IsMember({"fp32", "fp16", "both"}));
+    std::string conformPrecision = "all";
+    conformCommand->add_option("--precision", conformPrecision, "fp32, fp16, relaxed (mediump/min16float) or all (default)")
+        ->check(CLI::IsMember({"fp32", "fp16", "relaxed", "all"}));
     std::string conformJunit;
     conformCommand->add_option("--junit", conformJunit, "write a JUnit XML report to this file");
 
@@ -65,7 +65,7 @@ int main(int argc, char** argv)
     evalCommand->add_option("--function", eval.function, "the function's name, e.g. specaaFilterIsotropic")->required();
     evalCommand->add_option("--lang", evalLanguage, "glsl or hlsl")->required()->check(CLI::IsMember({"glsl", "hlsl"}));
     std::string evalPrecision = "fp32";
-    evalCommand->add_option("--precision", evalPrecision, "fp32 (default) or fp16")->check(CLI::IsMember({"fp32", "fp16"}));
+    evalCommand->add_option("--precision", evalPrecision, "fp32 (default), fp16 or relaxed")->check(CLI::IsMember({"fp32", "fp16", "relaxed"}));
     evalCommand->add_option("--input", eval.inputPath,
                             "JSON array of inputs; each an array of the function's arguments in order, vectors as arrays")
         ->required();
@@ -105,12 +105,15 @@ int main(int argc, char** argv)
         }
         if (*evalCommand) {
             eval.language = parseLanguage(evalLanguage);
-            eval.precision = evalPrecision == "fp16" ? specaa::Precision::Fp16 : specaa::Precision::Fp32;
+            eval.precision = evalPrecision == "fp16"      ? specaa::Precision::Fp16
+                             : evalPrecision == "relaxed" ? specaa::Precision::Relaxed
+                                                          : specaa::Precision::Fp32;
             return specaa::runEval(eval, std::cout) == 0 ? 0 : kExitFailed;
         }
         if (conformLanguage != "both") conform.languages = {parseLanguage(conformLanguage)};
         if (conformPrecision == "fp32") conform.precisions = {specaa::Precision::Fp32};
         if (conformPrecision == "fp16") conform.precisions = {specaa::Precision::Fp16};
+        if (conformPrecision == "relaxed") conform.precisions = {specaa::Precision::Relaxed};
         specaa::ConformReport report = specaa::runConform(conform);
         specaa::printReport(report, std::cout);
         if (!conformJson.empty()) specaa::writeJsonReport(report, conformJson);

@@ -7,22 +7,28 @@ namespace specaa {
 std::string shaderTypeName(Language language, Precision precision, int width, bool matrix)
 {
     const bool glsl = language == Language::Glsl;
-    const bool half = precision == Precision::Fp16;
-    if (matrix) return glsl ? (half ? "f16mat2" : "mat2") : (half ? "half2x2" : "float2x2");
-    if (width == 1) return glsl ? (half ? "float16_t" : "float") : (half ? "half" : "float");
-    return (glsl ? (half ? "f16vec" : "vec") : (half ? "half" : "float")) + std::to_string(width);
+    // GLSL relaxed precision is plain float under `precision mediump float;`.
+    const std::string scalar = glsl ? (precision == Precision::Fp16 ? "float16_t" : "float")
+                                    : (precision == Precision::Fp16 ? "half" : (precision == Precision::Relaxed ? "min16float" : "float"));
+    const std::string vector = glsl ? (precision == Precision::Fp16 ? "f16vec" : "vec") : scalar;
+    if (matrix) return glsl ? (precision == Precision::Fp16 ? "f16mat2" : "mat2") : (precision == Precision::Relaxed ? "float2x2" : scalar + "2x2");
+    if (width == 1) return scalar;
+    return vector + std::to_string(width);
 }
 
 std::string computeWrapperSource(const FunctionSpec& spec, Language language, Precision precision)
 {
     const bool glsl = language == Language::Glsl;
-    const bool half = precision == Precision::Fp16;
+    const bool half = precision != Precision::Fp32; // inputs converted to the argument type
     const int stride = spec.inputStride();
     std::ostringstream s;
     if (glsl) {
         s << "#version 450\n"
              "#extension GL_GOOGLE_include_directive : require\n";
-        if (half) s << "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#define SPECAA_ENABLE_FLOAT16 1\n";
+        if (precision == Precision::Fp16) {
+            s << "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#define SPECAA_ENABLE_FLOAT16 1\n";
+        }
+        if (precision == Precision::Relaxed) s << "precision mediump float;\n";
         s << "#include \"specaa.glsl\"\n"
              "layout(local_size_x = "
           << kWorkgroupSize
@@ -32,7 +38,8 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
              "void main()\n{\n"
              "    uint invocation = gl_GlobalInvocationID.x;\n";
     } else {
-        if (half) s << "#define SPECAA_ENABLE_FLOAT16 1\n";
+        if (precision == Precision::Fp16) s << "#define SPECAA_ENABLE_FLOAT16 1\n";
+        if (precision == Precision::Relaxed) s << "#define SPECAA_HLSL_MIN16FLOAT 1\n";
         s << "#include \"specaa.hlsl\"\n"
              "[[vk::binding(0, 0)]] StructuredBuffer<float> specaaInputs;\n"
              "[[vk::binding(1, 0)]] RWStructuredBuffer<float> specaaOutputs;\n"

@@ -34,6 +34,11 @@
 //                           them half is float and the overloads would collide). glslang's HLSL
 //                           front end evaluates intrinsics on half in fp32, hence the casts in
 //                           specaa_body.hlsl; results stay within fp16's bounds (specaa conform).
+//   SPECAA_HLSL_MIN16FLOAT  declare the default set over min16float instead of float (relaxed
+//                           precision: each operation may run in fp16 or fp32). glslang treats
+//                           min16float as float when resolving overloads, so it replaces the float
+//                           set rather than adding to it. In GLSL the same is `precision mediump float;`
+//                           before the include.
 //
 // CONTRACT LIMITS AND NaN/Inf (checked by specaa conform for every conforming implementation)
 //   Inside each function's contract (roughness in [0, 1], derivatives finite with
@@ -61,10 +66,17 @@
 #endif
 
 // The body is written once over these type names and included once per precision.
+#ifdef SPECAA_HLSL_MIN16FLOAT
+#define SPECAA_T min16float
+#define SPECAA_T2 min16float2
+#define SPECAA_T3 min16float3
+#define SPECAA_T2X2 float2x2 // glslang has no min16float matrices; the entries are computed in min16float
+#else
 #define SPECAA_T float
 #define SPECAA_T2 float2
 #define SPECAA_T3 float3
 #define SPECAA_T2X2 float2x2
+#endif
 #include "specaa_body.hlsl"
 #undef SPECAA_T
 #undef SPECAA_T2

@@ -51,8 +51,9 @@ TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
         EXPECT_FALSE(c["unsupported"].get<bool>()) << "lavapipe supports SignedZeroInfNanPreserve";
         const bool preserve = c["signedZeroInfNanPreserve"].get<bool>();
         // 2^20 random inputs plus the extreme cases per function, language and precision; the
-        // SignedZeroInfNanPreserve runs take the extremes plus 2^20 / 16.
-        const std::uint64_t random = preserve ? (1ULL << 16) : (1ULL << 20);
+        // SignedZeroInfNanPreserve and relaxed-precision runs take the extremes plus 2^20 / 16.
+        const bool reduced = preserve || c["precision"] == "relaxed";
+        const std::uint64_t random = reduced ? (1ULL << 16) : (1ULL << 20);
         EXPECT_EQ(c["inputs"].get<std::uint64_t>(), random + c["extremeInputs"].get<std::uint64_t>());
         EXPECT_GT(c["extremeInputs"].get<int>(), 10);
         EXPECT_EQ(c["extremeCases"].size(), c["extremeInputs"].get<std::size_t>());
@@ -64,7 +65,7 @@ TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
         ++casesPerVariant[c["language"].get<std::string>() + " " + c["precision"].get<std::string>() + (preserve ? "/preserve" : "")];
     }
     EXPECT_TRUE(sawOverflowCase);
-    ASSERT_EQ(casesPerVariant.size(), 8U); // 2 languages x 2 precisions x with and without preserve
+    ASSERT_EQ(casesPerVariant.size(), 12U); // 2 languages x 3 precisions x with and without preserve
     for (const auto& [variant, count] : casesPerVariant) EXPECT_EQ(count, casesPerVariant.begin()->second) << variant;
     EXPECT_GE(casesPerVariant.begin()->second, 18);
     EXPECT_EQ(fragment, 14);
@@ -76,7 +77,7 @@ TEST(Conform, WritesJunitWithOneTestcasePerCase)
     const auto result = runSpecaa("conform --count 256 --no-fragment --function specaaFilterIsotropic --junit " + (dir / "report.xml").string());
     ASSERT_EQ(result.exitCode, 0) << result.out << result.err;
     const std::string xml = readFile(dir / "report.xml");
-    EXPECT_NE(xml.find("<testsuites name=\"specaa conform\" tests=\"9\" failures=\"0\""), std::string::npos) << xml;
+    EXPECT_NE(xml.find("<testsuites name=\"specaa conform\" tests=\"13\" failures=\"0\""), std::string::npos) << xml;
     EXPECT_NE(xml.find("<testsuite name=\"specaa.hlsl.fp16/preserve\""), std::string::npos) << xml;
     EXPECT_NE(xml.find("name=\"specaaFilterIsotropic\""), std::string::npos);
 }
