@@ -295,10 +295,15 @@ bool recordOutput(CaseResult& result, const OutputCheck& check)
         if (check.allowed[j].maybeNaN || check.allowed[j].reachedInfinity) contractUnsafe = true;
     }
     if (check.gated) ++result.gatedInputs;
+    // Error figures leave out denormal inputs and results below the smallest normal: there a device
+    // may flush, which the gate allows, and a ULP of a denormal says nothing about accuracy.
+    bool denormalInput = false;
+    for (int k = 0; k < check.inputCount; ++k) denormalInput = denormalInput || format.isDenormal(check.inputs[k]);
     for (int j = 0; j < check.outputCount && check.gated; ++j) {
         const double device = check.outputs[j];
         if (!check.allowed[j].contains(device)) outside = true;
         if (!std::isfinite(device) || !std::isfinite(check.ideal[j]) || !std::isfinite(check.cpu[j])) continue;
+        if (denormalInput || format.isDenormal(check.ideal[j]) || format.isDenormal(check.cpu[j])) continue;
         const double ulpIdeal = format.ulp(check.ideal[j]);
         const double error = std::fabs(device - check.ideal[j]);
         result.maxAbsError = std::max(result.maxAbsError, error);

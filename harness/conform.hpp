@@ -76,7 +76,8 @@ struct CaseResult {
     std::uint64_t gatedInputs = 0;      // all-finite inputs, where the interval gate applies
     std::uint64_t inContractInputs = 0; // inputs inside the documented contract: the result must be finite
     std::uint64_t failures = 0;
-    // Error figures over gated inputs with finite results, ULPs of the target format:
+    // Error figures over gated inputs with finite results, ULPs of the target format (leaving out
+    // denormal inputs and denormal results, where flushing is allowed):
     double maxUlp = 0.0; // device against the ideal (double) value
     double maxAbsError = 0.0;
     double algorithmMaxUlp = 0.0; // the CPU evaluation of the same op sequence in the format against the ideal
