@@ -63,6 +63,25 @@ TEST(Headers, HlslCoreCompilesAloneInCompute)
     EXPECT_FALSE(compile(Language::Hlsl, Stage::Compute, "#include \"specaa.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n").empty());
 }
 
+TEST(Headers, HlslCoreCompilesWithHalfOverloads)
+{
+    EXPECT_FALSE(compile(Language::Hlsl, Stage::Compute,
+                         "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.hlsl\"\nRWStructuredBuffer<float> v;\n"
+                         "[numthreads(1, 1, 1)] void main() { v[0] = float(specaaFilterIsotropic(half(v[1]), half3(v[2], v[2], v[2]), "
+                         "half3(v[3], v[3], v[3]))) + specaaFilterIsotropic(v[1], float3(v[2], v[2], v[2]), float3(v[3], v[3], v[3])); }\n",
+                         true)
+                     .empty());
+}
+
+TEST(Headers, HlslCoreCompilesOverMin16float)
+{
+    EXPECT_FALSE(compile(Language::Hlsl, Stage::Compute,
+                         "#define SPECAA_HLSL_MIN16FLOAT 1\n#include \"specaa.hlsl\"\nRWStructuredBuffer<float> v;\n"
+                         "[numthreads(1, 1, 1)] void main() { min16float3 n = min16float3(v[2], v[2], v[2]);\n"
+                         "v[0] = specaaFilterIsotropic((min16float)v[1], n, n); }\n")
+                     .empty());
+}
+
 TEST(Headers, HlslFragmentCompilesAlone)
 {
     EXPECT_FALSE(compile(Language::Hlsl, Stage::Fragment,
