@@ -44,15 +44,21 @@ template <> struct PrecisionTypes<Precision::Fp32> {
     static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateInterval32(in, out); }
     static double toDouble(Cpu value) { return value; }
 };
-template <Precision P> struct HalfTypes {
+template <> struct PrecisionTypes<Precision::Fp16> {
     using Cpu = Half;
     using Allowed = Interval16;
     static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { spec.evaluateHalf(in, out); }
     static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateInterval16(in, out); }
     static double toDouble(Cpu value) { return value.value; }
 };
-template <> struct PrecisionTypes<Precision::Fp16> : HalfTypes<Precision::Fp16> {};
-template <> struct PrecisionTypes<Precision::Relaxed> : HalfTypes<Precision::Relaxed> {};
+// Relaxed: binary16 arithmetic on the CPU, the narrower relaxed range for the gate.
+template <> struct PrecisionTypes<Precision::Relaxed> {
+    using Cpu = Half;
+    using Allowed = IntervalRelaxed;
+    static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { spec.evaluateHalf(in, out); }
+    static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateIntervalRelaxed(in, out); }
+    static double toDouble(Cpu value) { return value.value; }
+};
 
 
 float roundToFormat(float value, Precision precision)
@@ -274,6 +280,7 @@ std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Langu
     source.includeDirs = {headerDirectory(options, language)};
     source.enable16BitTypes = precision == Precision::Fp16;
     std::vector<std::uint32_t> spirv = compileToSpirv(source);
+    if (options.precise) spirv = withNoContraction(spirv);
     // Relaxed precision declares no 16-bit type: its execution modes name float32 only.
     if (!preserveNanInf) return spirv;
     std::vector<std::uint32_t> widths{32};
@@ -295,16 +302,21 @@ bool recordOutput(CaseResult& result, const OutputCheck& check)
         if (check.allowed[j].maybeNaN || check.allowed[j].reachedInfinity) contractUnsafe = true;
     }
     if (check.gated) ++result.gatedInputs;
-    // Error figures leave out denormal inputs and results below the smallest normal: there a device
-    // may flush, which the gate allows, and a ULP of a denormal says nothing about accuracy.
+    // Error figures leave out denormal inputs (a device may flush them, which the gate allows) and
+    // count ULPs no finer than those of the smallest normal.
     bool denormalInput = false;
     for (int k = 0; k < check.inputCount; ++k) denormalInput = denormalInput || format.isDenormal(check.inputs[k]);
     for (int j = 0; j < check.outputCount && check.gated; ++j) {
         const double device = check.outputs[j];
         if (!check.allowed[j].contains(device)) outside = true;
         if (!std::isfinite(device) || !std::isfinite(check.ideal[j]) || !std::isfinite(check.cpu[j])) continue;
-        if (denormalInput || format.isDenormal(check.ideal[j]) || format.isDenormal(check.cpu[j])) continue;
-        const double ulpIdeal = format.ulp(check.ideal[j]);
+        // ULPs are counted in the normal range: at 0 (or below the smallest normal) the spacing of
+        // the denormals would turn any flushed or cancelled result into astronomic figures.
+        const double ulpFloor = format.minNormal();
+        if (denormalInput) continue;
+        const double referenceMagnitude = std::max(std::fabs(check.ideal[j]), ulpFloor);
+        const double cpuMagnitude = std::max(std::fabs(check.cpu[j]), ulpFloor);
+        const double ulpIdeal = format.ulp(referenceMagnitude);
         const double error = std::fabs(device - check.ideal[j]);
         result.maxAbsError = std::max(result.maxAbsError, error);
         result.maxUlp = std::max(result.maxUlp, error / ulpIdeal);
@@ -313,7 +325,7 @@ bool recordOutput(CaseResult& result, const OutputCheck& check)
         result.algorithmMaxUlp = std::max(result.algorithmMaxUlp, algorithm / ulpIdeal);
         const double deviceError = std::fabs(device - check.cpu[j]);
         result.deviceMaxAbs = std::max(result.deviceMaxAbs, deviceError);
-        result.deviceMaxUlp = std::max(result.deviceMaxUlp, deviceError / format.ulp(check.cpu[j]));
+        result.deviceMaxUlp = std::max(result.deviceMaxUlp, deviceError / format.ulp(cpuMagnitude));
     }
     if (!outside && !nonFinite && !contractUnsafe) return true;
     ++result.failures;
@@ -358,6 +370,7 @@ ConformReport runConform(const ConformOptions& options)
     report.seed = options.seed;
     report.randomCount = options.randomCount;
     report.validationEnabled = options.run.validation;
+    report.precise = options.run.precise;
 
     // The variants to run: each language and precision, with and without SignedZeroInfNanPreserve
     // where the device supports it (where not, the case is reported as unsupported).

@@ -16,6 +16,9 @@ namespace specaa {
 struct RunOptions {
     std::string device;
     bool validation = false;
+    // Decorate the wrappers' arithmetic NoContraction: no rearrangement beyond what the interval
+    // models (Vulkan otherwise allows associativity and distributivity rewrites).
+    bool precise = false;
     std::filesystem::path shaderRoot; // holds glsl/ and hlsl/
 };
 
@@ -97,6 +100,7 @@ struct ConformReport {
     std::vector<CaseResult> results;
     std::vector<std::string> validationMessages;
     bool validationEnabled = false;
+    bool precise = false;
     double compileSeconds = 0.0;
     double totalSeconds = 0.0;
     [[nodiscard]] bool passed() const;

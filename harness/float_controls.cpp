@@ -2,7 +2,9 @@
 
 #include "error.hpp"
 
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <string>
 
 namespace specaa {
@@ -31,14 +33,16 @@ std::vector<std::uint32_t> literalString(const std::string& text)
 std::vector<std::uint32_t> withSignedZeroInfNanPreserve(const std::vector<std::uint32_t>& spirv, const std::vector<std::uint32_t>& widths)
 {
     if (spirv.size() < kHeaderWords || spirv[0] != 0x07230203) throw Error("internal: not a SPIR-V module");
-    std::size_t afterCapabilities = kHeaderWords;
+    std::size_t afterCapabilities = kHeaderWords; // capabilities come first, then extensions
+    std::size_t afterExtensions = 0;
     std::size_t afterEntryPoints = 0;
     std::vector<std::uint32_t> entryPoints;
     for (std::size_t at = kHeaderWords; at < spirv.size();) {
         const std::uint32_t wordCount = spirv[at] >> 16;
         const std::uint32_t opcode = spirv[at] & 0xffffU;
         if (wordCount == 0 || at + wordCount > spirv.size()) throw Error("internal: malformed SPIR-V module");
-        if (opcode == kOpCapability || opcode == kOpExtension) afterCapabilities = at + wordCount;
+        if (opcode == kOpCapability) afterCapabilities = at + wordCount;
+        if (opcode == kOpExtension) afterExtensions = at + wordCount;
         if (opcode == kOpEntryPoint) {
             entryPoints.push_back(spirv[at + 2]);
             afterEntryPoints = at + wordCount;
@@ -53,17 +57,55 @@ std::vector<std::uint32_t> withSignedZeroInfNanPreserve(const std::vector<std::u
             modes.insert(modes.end(), {instruction(4, kOpExecutionMode), entry, kExecutionModeSignedZeroInfNanPreserve, width});
         }
     }
-    std::vector<std::uint32_t> header{instruction(2, kOpCapability), kCapabilitySignedZeroInfNanPreserve};
+    if (afterExtensions == 0) afterExtensions = afterCapabilities;
+    const std::vector<std::uint32_t> capability{instruction(2, kOpCapability), kCapabilitySignedZeroInfNanPreserve};
     const auto name = literalString("SPV_KHR_float_controls");
-    header.push_back(instruction(static_cast<std::uint32_t>(1 + name.size()), kOpExtension));
-    header.insert(header.end(), name.begin(), name.end());
+    std::vector<std::uint32_t> extension{instruction(static_cast<std::uint32_t>(1 + name.size()), kOpExtension)};
+    extension.insert(extension.end(), name.begin(), name.end());
 
-    std::vector<std::uint32_t> result(spirv.begin(), spirv.begin() + static_cast<std::ptrdiff_t>(afterCapabilities));
-    result.insert(result.end(), header.begin(), header.end());
-    result.insert(result.end(), spirv.begin() + static_cast<std::ptrdiff_t>(afterCapabilities),
-                  spirv.begin() + static_cast<std::ptrdiff_t>(afterEntryPoints));
+    auto copy = [&](std::vector<std::uint32_t>& to, std::size_t from, std::size_t until) {
+        to.insert(to.end(), spirv.begin() + static_cast<std::ptrdiff_t>(from), spirv.begin() + static_cast<std::ptrdiff_t>(until));
+    };
+    std::vector<std::uint32_t> result;
+    copy(result, 0, afterCapabilities);
+    result.insert(result.end(), capability.begin(), capability.end());
+    copy(result, afterCapabilities, afterExtensions);
+    result.insert(result.end(), extension.begin(), extension.end());
+    copy(result, afterExtensions, afterEntryPoints);
     result.insert(result.end(), modes.begin(), modes.end());
     result.insert(result.end(), spirv.begin() + static_cast<std::ptrdiff_t>(afterEntryPoints), spirv.end());
+    return result;
+}
+
+std::vector<std::uint32_t> withNoContraction(const std::vector<std::uint32_t>& spirv)
+{
+    constexpr std::uint32_t kOpDecorate = 71;
+    constexpr std::uint32_t kOpMemberDecorate = 72;
+    constexpr std::uint32_t kDecorationNoContraction = 42;
+    // OpFNegate, OpFAdd, OpFSub, OpFMul, OpFDiv, OpFRem, OpFMod, OpVectorTimesScalar,
+    // OpMatrixTimesScalar, OpVectorTimesMatrix, OpMatrixTimesVector, OpMatrixTimesMatrix, OpDot.
+    auto isArithmetic = [](std::uint32_t opcode) {
+        constexpr std::uint32_t kOpcodes[] = {127, 129, 131, 133, 136, 140, 141, 142, 143, 144, 145, 146, 148};
+        return std::find(std::begin(kOpcodes), std::end(kOpcodes), opcode) != std::end(kOpcodes);
+    };
+    if (spirv.size() < kHeaderWords || spirv[0] != 0x07230203) throw Error("internal: not a SPIR-V module");
+    std::size_t afterAnnotations = 0;
+    std::size_t firstType = 0;
+    std::vector<std::uint32_t> decorations;
+    for (std::size_t at = kHeaderWords; at < spirv.size();) {
+        const std::uint32_t wordCount = spirv[at] >> 16;
+        const std::uint32_t opcode = spirv[at] & 0xffffU;
+        if (wordCount == 0 || at + wordCount > spirv.size()) throw Error("internal: malformed SPIR-V module");
+        if (opcode == kOpDecorate || opcode == kOpMemberDecorate) afterAnnotations = at + wordCount;
+        if (firstType == 0 && opcode >= 19 && opcode <= 39) firstType = at; // OpTypeVoid .. OpTypeForwardPointer
+        if (isArithmetic(opcode) && wordCount >= 3) decorations.insert(decorations.end(), {instruction(3, kOpDecorate), spirv[at + 2], kDecorationNoContraction});
+        at += wordCount;
+    }
+    const std::size_t insertAt = afterAnnotations ? afterAnnotations : firstType;
+    if (insertAt == 0) throw Error("internal: SPIR-V module without types");
+    std::vector<std::uint32_t> result(spirv.begin(), spirv.begin() + static_cast<std::ptrdiff_t>(insertAt));
+    result.insert(result.end(), decorations.begin(), decorations.end());
+    result.insert(result.end(), spirv.begin() + static_cast<std::ptrdiff_t>(insertAt), spirv.end());
     return result;
 }
 

@@ -13,4 +13,8 @@ namespace specaa {
 [[nodiscard]] std::vector<std::uint32_t> withSignedZeroInfNanPreserve(const std::vector<std::uint32_t>& spirv,
                                                                        const std::vector<std::uint32_t>& widths);
 
+// Decorates the result of every floating-point arithmetic instruction NoContraction, which in
+// Vulkan forbids both fusion and rearrangement (associativity, distributivity) of that operation.
+[[nodiscard]] std::vector<std::uint32_t> withNoContraction(const std::vector<std::uint32_t>& spirv);
+
 } // namespace specaa

@@ -74,6 +74,7 @@ FunctionSpec makeFunction(std::string name, Model, std::vector<ArgSpec> args, in
     spec.evaluateInterval32 = &Adapter<Model, Widths...>::template evaluate<Interval32>;
     spec.evaluateHalf = &Adapter<Model, Widths...>::template evaluate<Half>;
     spec.evaluateInterval16 = &Adapter<Model, Widths...>::template evaluate<Interval16>;
+    spec.evaluateIntervalRelaxed = &Adapter<Model, Widths...>::template evaluate<IntervalRelaxed>;
     return spec;
 }
 
@@ -145,7 +146,15 @@ const char* precisionName(Precision precision)
     }
     return "?";
 }
-const FloatFormat& formatOf(Precision precision) { return precision == Precision::Fp32 ? kFloat32 : kFloat16; }
+const FloatFormat& formatOf(Precision precision)
+{
+    switch (precision) {
+    case Precision::Fp32: return kFloat32;
+    case Precision::Fp16: return kFloat16;
+    case Precision::Relaxed: return kRelaxed16;
+    }
+    return kFloat32;
+}
 
 bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat& format)
 {

@@ -49,6 +49,7 @@ struct FunctionSpec {
     void (*evaluateInterval32)(const Interval32* inputs, Interval32* outputs) = nullptr;
     void (*evaluateHalf)(const Half* inputs, Half* outputs) = nullptr;
     void (*evaluateInterval16)(const Interval16* inputs, Interval16* outputs) = nullptr;
+    void (*evaluateIntervalRelaxed)(const IntervalRelaxed* inputs, IntervalRelaxed* outputs) = nullptr;
 
     [[nodiscard]] int inputStride() const;
 };

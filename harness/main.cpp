@@ -29,6 +29,8 @@ void addRunOptions(CLI::App& command, specaa::RunOptions& run)
     command.add_option("--device", run.device, "Vulkan device: index or part of its name (default: the first)");
     command.add_flag("--validation", run.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
     command.add_option("--shader-root", run.shaderRoot, "folder holding glsl/ and hlsl/ (default: this source tree)");
+    command.add_flag("--precise", run.precise,
+                     "decorate the wrappers' arithmetic NoContraction, so the compiler may not rearrange it (see docs/conformance.md)");
 }
 
 } // namespace

@@ -56,6 +56,7 @@ nlohmann::json intervalJson(const AllowedRange& interval)
 
 void printReport(const ConformReport& report, std::ostream& out)
 {
+    bool anyFailure = false;
     for (const CaseResult& r : report.results) {
         if (r.failures == 0) continue;
         for (const Failure& f : r.firstFailures) {
@@ -70,7 +71,8 @@ void printReport(const ConformReport& report, std::ostream& out)
                     << "  ideal " << hexFloat(f.ideal[j]) << "\n";
             }
         }
-        out << caseName(r) << ": " << r.failures << "/" << r.gatedInputs << " inputs failed\n";
+        out << caseName(r) << ": " << r.failures << "/" << r.inputs << " inputs failed\n";
+        anyFailure = true;
     }
     char line[320];
     std::snprintf(line, sizeof line, "%-44s %-4s %-13s %9s %8s %10s %10s %10s %11s\n", "function", "lang", "variant", "inputs",
@@ -91,6 +93,10 @@ void printReport(const ConformReport& report, std::ostream& out)
         out << line;
     }
     for (const std::string& message : report.validationMessages) out << "validation: " << message << "\n";
+    if (anyFailure && !report.precise) {
+        out << "note: Vulkan lets a compiler rearrange (reassociate, distribute) arithmetic that is not NoContraction; "
+               "if a failure goes away with --precise, it is such a rearrangement rather than a precision bug\n";
+    }
     std::uint64_t failures = 0;
     for (const CaseResult& r : report.results) failures += r.failures;
     std::snprintf(line, sizeof line, "%s: %zu cases, %" PRIu64 " failures, %zu validation messages on %s (%s) in %.1f s (compile %.1f s)\n",
@@ -123,6 +129,7 @@ void writeJsonReport(const ConformReport& report, const std::filesystem::path& p
     json["seed"] = report.seed;
     json["randomInputsPerFunction"] = report.randomCount;
     json["validationEnabled"] = report.validationEnabled;
+    json["precise"] = report.precise;
     json["validationMessages"] = report.validationMessages;
     json["compileSeconds"] = report.compileSeconds;
     json["totalSeconds"] = report.totalSeconds;
@@ -210,7 +217,7 @@ void writeJunitReport(const ConformReport& report, const std::filesystem::path& 
             file << "    <testcase classname=\"" << xmlEscape(name) << "\" name=\"" << xmlEscape(r->function) << "\">\n";
             if (r->unsupported) file << "      <skipped message=\"the device lacks SignedZeroInfNanPreserve\"/>\n";
             if (r->failures) {
-                file << "      <failure message=\"" << r->failures << "/" << r->gatedInputs << " inputs failed\">";
+                file << "      <failure message=\"" << r->failures << "/" << r->inputs << " inputs failed\">";
                 for (const Failure& f : r->firstFailures) {
                     file << xmlEscape("input #" + std::to_string(f.inputIndex) + (f.label.empty() ? "" : " (" + f.label + ")") + ": " +
                                       f.reason)

@@ -1,6 +1,8 @@
 // Each public header compiles on its own, in its language, with and without fp16; GLSL and HLSL
 // declare the same public functions; the harness's registry covers what the headers declare.
 #include "compiler.hpp"
+#include "conform.hpp"
+#include "float_controls.hpp"
 #include "error.hpp"
 #include "functions.hpp"
 
@@ -97,6 +99,34 @@ TEST(Headers, FragmentFormsRefuseToCompileInCompute)
                                "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { float v[]; };\n"
                                "void main() { v[0] = specaaFilterIsotropicFragment(v[1], vec3(v[2])); }\n"),
                  specaa::Error);
+}
+
+// Counts instructions with `opcode` whose word `operandIndex` equals `operand`.
+int countInstructions(const std::vector<std::uint32_t>& spirv, std::uint32_t opcode, std::size_t operandIndex, std::uint32_t operand)
+{
+    int count = 0;
+    for (std::size_t at = 5; at < spirv.size(); at += spirv[at] >> 16) {
+        if ((spirv[at] & 0xffffU) == opcode && (spirv[at] >> 16) > operandIndex && spirv[at + operandIndex] == operand) ++count;
+    }
+    return count;
+}
+
+TEST(Headers, WrapperPatchesAddFloatControlsAndNoContraction)
+{
+    const specaa::FunctionSpec* spec = specaa::findFunction("specaaFilterIsotropic");
+    ASSERT_NE(spec, nullptr);
+    specaa::RunOptions options;
+    const auto plain = specaa::compileComputeWrapper(*spec, Language::Glsl, specaa::Precision::Fp16, options, false);
+    const auto preserve = specaa::compileComputeWrapper(*spec, Language::Glsl, specaa::Precision::Fp16, options, true);
+    options.precise = true;
+    const auto precise = specaa::compileComputeWrapper(*spec, Language::Hlsl, specaa::Precision::Fp32, options, false);
+    EXPECT_EQ(countInstructions(plain, 17, 1, 4466), 0);    // OpCapability SignedZeroInfNanPreserve
+    EXPECT_EQ(countInstructions(preserve, 17, 1, 4466), 1);
+    EXPECT_EQ(countInstructions(preserve, 16, 2, 4461), 2); // OpExecutionMode ... SignedZeroInfNanPreserve, widths 32 and 16
+    EXPECT_EQ(countInstructions(plain, 71, 2, 42), 0);      // OpDecorate ... NoContraction
+    // Two OpDot, their sum, the product by sigma2 and the addition of alpha2 (min and clamp are
+    // GLSL.std.450 calls, which NoContraction does not apply to).
+    EXPECT_EQ(countInstructions(precise, 71, 2, 42), 5);
 }
 
 std::set<std::string> publicFunctions(Language language)

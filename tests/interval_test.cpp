@@ -79,6 +79,10 @@ TEST(Interval, SlackIsTakenWhereTheUlpIsLargestAcrossAPowerOfTwo)
     const Interval32 overflow = Interval32(3e38) / Interval32(0.5);
     EXPECT_LE(overflow.lo, overflow.hi);
     EXPECT_TRUE(overflow.contains(std::numeric_limits<double>::infinity()));
+    // Just below the largest binary16 value, 2.5 ULP may already overflow: Inf is allowed.
+    const specaa::Interval16 nearOverflow = specaa::Interval16(16736.0) / specaa::Interval16(0.2548828125);
+    EXPECT_TRUE(nearOverflow.contains(std::numeric_limits<double>::infinity()));
+    EXPECT_TRUE(nearOverflow.contains(65504.0));
     // 0 / 3 is 0: the ulp of 0 is the smallest denormal, not 2^-24.
     const Interval32 zero = Interval32(0.0) / Interval32(3.0);
     EXPECT_LE(zero.hi, 1e-44);

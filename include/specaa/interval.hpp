@@ -99,6 +99,9 @@ struct FloatFormat {
 
 inline constexpr FloatFormat kFloat32{23, -126, 127};
 inline constexpr FloatFormat kFloat16{10, -14, 15};
+// Relaxed precision (RelaxedPrecision, mediump, min16float): binary16's precision, but SPIR-V only
+// promises the range (-2^14, 2^14), so the largest finite value is (2 - 2^-10) 2^13.
+inline constexpr FloatFormat kRelaxed16{10, -14, 13};
 
 template <const FloatFormat& Format> class Interval {
 public:
@@ -170,8 +173,11 @@ public:
         const double lower = std::max(a.lo, 0.0);
         // Decreasing; 1/sqrt(+-0) = +Inf and 1/sqrt(Inf) = 0 exactly. 1.0 / std::sqrt is within a
         // double ULP or so of the exact value: bound it by its neighbours.
-        const double smallest = std::isinf(a.hi) ? 0.0 : std::nextafter(1.0 / std::sqrt(a.hi), -kInfinity);
-        const double largest = lower == 0.0 ? kInfinity : std::nextafter(1.0 / std::sqrt(lower), kInfinity);
+        // 1.0 / std::sqrt rounds twice: two double ULPs either side bracket the exact value.
+        auto below = [](double v) { return std::nextafter(std::nextafter(v, -kInfinity), -kInfinity); };
+        auto above = [](double v) { return std::nextafter(std::nextafter(v, kInfinity), kInfinity); };
+        const double smallest = std::isinf(a.hi) ? 0.0 : below(1.0 / std::sqrt(a.hi));
+        const double largest = lower == 0.0 ? kInfinity : above(1.0 / std::sqrt(lower));
         auto [low, high] = ulpSlack(smallest, largest, 2.0);
         Interval r = bounds(std::isinf(a.hi) ? 0.0 : std::max(0.0, Format.roundUp(low)), lower == 0.0 ? kInfinity : Format.roundDown(high), nan);
         if (r.lo > r.hi) r = bounds(Format.roundDown(low), Format.roundUp(high), nan);
@@ -327,10 +333,10 @@ private:
         auto [low, high] = ulpSlack(smallest, largest, 2.5);
         double lower = std::isinf(smallest) ? smallest : Format.roundUp(low);
         double upper = std::isinf(largest) ? largest : Format.roundDown(high);
-        if (lower > upper) { // the quotient overflows the format: the largest value or Inf
-            lower = Format.roundDown(low);
-            upper = Format.roundUp(high);
-        }
+        // Beyond the largest finite value a result may overflow to Inf (roundDown stops at the
+        // largest finite value, so widen explicitly).
+        if (high > Format.maxFinite()) upper = kInfinity;
+        if (low < -Format.maxFinite()) lower = -kInfinity;
         Interval r = bounds(lower, upper, nan);
         r.admitFlush();
         return r;
@@ -385,5 +391,6 @@ private:
 
 using Interval32 = Interval<kFloat32>;
 using Interval16 = Interval<kFloat16>;
+using IntervalRelaxed = Interval<kRelaxed16>;
 
 } // namespace specaa
