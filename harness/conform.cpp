@@ -151,7 +151,7 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
     std::vector<double> ideal(chunkCapacity * width);
     std::vector<double> cpu(chunkCapacity * width);
     std::vector<AllowedRange> allowed(chunkCapacity * width);
-    std::vector<char> gated(chunkCapacity), contract(chunkCapacity);
+    std::vector<char> gated(chunkCapacity), contract(chunkCapacity), denormal(chunkCapacity);
 
     for (std::uint64_t chunkStart = 0; chunkStart < total; chunkStart += chunkCapacity) {
         const std::uint64_t chunkCount = std::min(chunkCapacity, total - chunkStart);
@@ -207,6 +207,9 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
                 }
                 gated[i] = preserve || finiteThroughout;
                 contract[i] = inContract(spec, in, format);
+                bool anyDenormal = false;
+                for (int k = 0; k < stride; ++k) anyDenormal = anyDenormal || format.isDenormal(in[k]);
+                denormal[i] = anyDenormal;
             }
         });
         submission.wait();
@@ -234,6 +237,7 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
                     check.outputCount = width;
                     check.gated = gated[i] != 0;
                     check.inContract = contract[i] != 0;
+                    check.denormalInput = denormal[i] != 0;
                     const bool passed = recordOutput(part, check);
                     if (isExtreme) part.extremes.push_back({extremes[index].label, check.gated, passed, {check.outputs, check.outputs + width}});
                 }
@@ -304,8 +308,6 @@ bool recordOutput(CaseResult& result, const OutputCheck& check)
     if (check.gated) ++result.gatedInputs;
     // Error figures leave out denormal inputs (a device may flush them, which the gate allows) and
     // count ULPs no finer than those of the smallest normal.
-    bool denormalInput = false;
-    for (int k = 0; k < check.inputCount; ++k) denormalInput = denormalInput || format.isDenormal(check.inputs[k]);
     for (int j = 0; j < check.outputCount && check.gated; ++j) {
         const double device = check.outputs[j];
         if (!check.allowed[j].contains(device)) outside = true;
@@ -313,7 +315,7 @@ bool recordOutput(CaseResult& result, const OutputCheck& check)
         // ULPs are counted in the normal range: at 0 (or below the smallest normal) the spacing of
         // the denormals would turn any flushed or cancelled result into astronomic figures.
         const double ulpFloor = format.minNormal();
-        if (denormalInput) continue;
+        if (check.denormalInput) continue;
         const double referenceMagnitude = std::max(std::fabs(check.ideal[j]), ulpFloor);
         const double cpuMagnitude = std::max(std::fabs(check.cpu[j]), ulpFloor);
         const double ulpIdeal = format.ulp(referenceMagnitude);

@@ -127,6 +127,7 @@ struct OutputCheck {
     int outputCount = 0;
     bool gated = false;      // the interval applies (finite operands throughout, or SignedZeroInfNanPreserve)
     bool inContract = false; // the result must also be finite, for every conforming implementation
+    bool denormalInput = false; // some argument is denormal in the format: left out of the error figures
 };
 
 // Tallies one output against the gate; shared by the compute and fragment passes. Returns pass.

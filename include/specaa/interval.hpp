@@ -173,9 +173,10 @@ public:
         const double lower = std::max(a.lo, 0.0);
         // Decreasing; 1/sqrt(+-0) = +Inf and 1/sqrt(Inf) = 0 exactly. 1.0 / std::sqrt is within a
         // double ULP or so of the exact value: bound it by its neighbours.
-        // 1.0 / std::sqrt rounds twice: two double ULPs either side bracket the exact value.
-        auto below = [](double v) { return std::nextafter(std::nextafter(v, -kInfinity), -kInfinity); };
-        auto above = [](double v) { return std::nextafter(std::nextafter(v, kInfinity), kInfinity); };
+        // 1.0 / std::sqrt rounds twice: two double ULPs either side bracket the exact value. For a
+        // positive v, v (1 -+ 2^-51) moves by 2 to 4 of v's ULPs (and needs no library call).
+        auto below = [](double v) { return v * (1.0 - 0x1p-51); };
+        auto above = [](double v) { return v * (1.0 + 0x1p-51); };
         const double smallest = std::isinf(a.hi) ? 0.0 : below(1.0 / std::sqrt(a.hi));
         const double largest = lower == 0.0 ? kInfinity : above(1.0 / std::sqrt(lower));
         auto [low, high] = ulpSlack(smallest, largest, 2.0);
