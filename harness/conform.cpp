@@ -35,30 +35,34 @@ struct CompiledFunction {
     std::map<PipelineKey, ComputePipeline> pipelines;
 };
 
-// The CPU types of one precision: the format evaluation and the interval.
+// The CPU types of one precision: the format evaluation and the interval, with the registry's
+// evaluators for them.
+template <class CpuType, class AllowedType, auto EvaluateCpu, auto EvaluateAllowed> struct PrecisionTypesOf {
+    using Cpu = CpuType;
+    using Allowed = AllowedType;
+    static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { (spec.*EvaluateCpu)(in, out); }
+    static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { (spec.*EvaluateAllowed)(in, out); }
+    static double toDouble(Cpu value) { return static_cast<double>(value); }
+};
 template <Precision P> struct PrecisionTypes;
-template <> struct PrecisionTypes<Precision::Fp32> {
-    using Cpu = float;
-    using Allowed = Interval32;
-    static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { spec.evaluateFloat(in, out); }
-    static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateInterval32(in, out); }
-    static double toDouble(Cpu value) { return value; }
-};
-template <> struct PrecisionTypes<Precision::Fp16> {
-    using Cpu = Half;
-    using Allowed = Interval16;
-    static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { spec.evaluateHalf(in, out); }
-    static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateInterval16(in, out); }
-    static double toDouble(Cpu value) { return value.value; }
-};
+template <>
+struct PrecisionTypes<Precision::Fp32>
+    : PrecisionTypesOf<float, Interval32, &FunctionSpec::evaluateFloat, &FunctionSpec::evaluateInterval32> {};
+template <>
+struct PrecisionTypes<Precision::Fp16> : PrecisionTypesOf<Half, Interval16, &FunctionSpec::evaluateHalf, &FunctionSpec::evaluateInterval16> {};
 // Relaxed: binary16 arithmetic on the CPU, the narrower relaxed range for the gate.
-template <> struct PrecisionTypes<Precision::Relaxed> {
-    using Cpu = Half;
-    using Allowed = IntervalRelaxed;
-    static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { spec.evaluateHalf(in, out); }
-    static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { spec.evaluateIntervalRelaxed(in, out); }
-    static double toDouble(Cpu value) { return value.value; }
-};
+template <>
+struct PrecisionTypes<Precision::Relaxed>
+    : PrecisionTypesOf<Half, IntervalRelaxed, &FunctionSpec::evaluateHalf, &FunctionSpec::evaluateIntervalRelaxed> {};
+
+template <Precision P> void evaluateAllowedAs(const FunctionSpec& spec, const float* input, AllowedRange* out)
+{
+    using Allowed = typename PrecisionTypes<P>::Allowed;
+    std::vector<Allowed> in(static_cast<std::size_t>(spec.inputStride())), result(static_cast<std::size_t>(spec.resultWidth));
+    for (std::size_t k = 0; k < in.size(); ++k) in[k] = Allowed::ofFormatValue(input[k]);
+    PrecisionTypes<P>::evaluate(spec, in.data(), result.data());
+    for (std::size_t j = 0; j < result.size(); ++j) out[j] = AllowedRange::of(result[j]);
+}
 
 
 float roundToFormat(float value, Precision precision)
@@ -251,6 +255,15 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
 }
 
 } // namespace
+
+void evaluateAllowed(const FunctionSpec& spec, Precision precision, const float* input, AllowedRange* out)
+{
+    switch (precision) {
+    case Precision::Fp32: evaluateAllowedAs<Precision::Fp32>(spec, input, out); break;
+    case Precision::Fp16: evaluateAllowedAs<Precision::Fp16>(spec, input, out); break;
+    case Precision::Relaxed: evaluateAllowedAs<Precision::Relaxed>(spec, input, out); break;
+    }
+}
 
 bool ConformReport::passed() const
 {

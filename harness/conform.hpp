@@ -130,6 +130,10 @@ struct OutputCheck {
     bool denormalInput = false; // some argument is denormal in the format: left out of the error figures
 };
 
+// Every result the format of `precision` allows for one input (inputStride() values, already in
+// that format): the interval gate for a single evaluation.
+void evaluateAllowed(const FunctionSpec& spec, Precision precision, const float* input, AllowedRange* out);
+
 // Tallies one output against the gate; shared by the compute and fragment passes. Returns pass.
 bool recordOutput(CaseResult& result, const OutputCheck& check);
 

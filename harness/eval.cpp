@@ -124,19 +124,7 @@ int runEval(const EvalOptions& options, std::ostream& out)
         std::vector<double> ideal(width);
         std::vector<AllowedRange> allowed(width);
         spec->evaluateDouble(inDouble.data(), ideal.data());
-        if (options.precision == Precision::Relaxed) {
-            std::vector<IntervalRelaxed> inInterval(in, in + stride), outInterval(width);
-            spec->evaluateIntervalRelaxed(inInterval.data(), outInterval.data());
-            for (int j = 0; j < width; ++j) allowed[j] = AllowedRange::of(outInterval[j]);
-        } else if (half) {
-            std::vector<Interval16> inInterval(in, in + stride), outInterval(width);
-            spec->evaluateInterval16(inInterval.data(), outInterval.data());
-            for (int j = 0; j < width; ++j) allowed[j] = AllowedRange::of(outInterval[j]);
-        } else {
-            std::vector<Interval32> inInterval(in, in + stride), outInterval(width);
-            spec->evaluateInterval32(inInterval.data(), outInterval.data());
-            for (int j = 0; j < width; ++j) allowed[j] = AllowedRange::of(outInterval[j]);
-        }
+        evaluateAllowed(*spec, options.precision, in, allowed.data());
         const bool gated = allFinite(in, stride);
         bool passed = true;
         std::vector<nlohmann::json> device, model, bounds;

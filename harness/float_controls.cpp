@@ -28,27 +28,35 @@ std::vector<std::uint32_t> literalString(const std::string& text)
     return words;
 }
 
+// Calls visit(at, opcode, wordCount) for every instruction after the header; refuses what is not a
+// well-formed module.
+template <class Visit> void forEachInstruction(const std::vector<std::uint32_t>& spirv, Visit visit)
+{
+    if (spirv.size() < kHeaderWords || spirv[0] != 0x07230203) throw Error("internal: not a SPIR-V module");
+    for (std::size_t at = kHeaderWords; at < spirv.size();) {
+        const std::uint32_t wordCount = spirv[at] >> 16;
+        if (wordCount == 0 || at + wordCount > spirv.size()) throw Error("internal: malformed SPIR-V module");
+        visit(at, spirv[at] & 0xffffU, wordCount);
+        at += wordCount;
+    }
+}
+
 } // namespace
 
 std::vector<std::uint32_t> withSignedZeroInfNanPreserve(const std::vector<std::uint32_t>& spirv, const std::vector<std::uint32_t>& widths)
 {
-    if (spirv.size() < kHeaderWords || spirv[0] != 0x07230203) throw Error("internal: not a SPIR-V module");
     std::size_t afterCapabilities = kHeaderWords; // capabilities come first, then extensions
     std::size_t afterExtensions = 0;
     std::size_t afterEntryPoints = 0;
     std::vector<std::uint32_t> entryPoints;
-    for (std::size_t at = kHeaderWords; at < spirv.size();) {
-        const std::uint32_t wordCount = spirv[at] >> 16;
-        const std::uint32_t opcode = spirv[at] & 0xffffU;
-        if (wordCount == 0 || at + wordCount > spirv.size()) throw Error("internal: malformed SPIR-V module");
+    forEachInstruction(spirv, [&](std::size_t at, std::uint32_t opcode, std::uint32_t wordCount) {
         if (opcode == kOpCapability) afterCapabilities = at + wordCount;
         if (opcode == kOpExtension) afterExtensions = at + wordCount;
         if (opcode == kOpEntryPoint) {
             entryPoints.push_back(spirv[at + 2]);
             afterEntryPoints = at + wordCount;
         }
-        at += wordCount;
-    }
+    });
     if (entryPoints.empty()) throw Error("internal: SPIR-V module without an entry point");
 
     std::vector<std::uint32_t> modes;
@@ -88,19 +96,16 @@ std::vector<std::uint32_t> withNoContraction(const std::vector<std::uint32_t>& s
         constexpr std::uint32_t kOpcodes[] = {127, 129, 131, 133, 136, 140, 141, 142, 143, 144, 145, 146, 148};
         return std::find(std::begin(kOpcodes), std::end(kOpcodes), opcode) != std::end(kOpcodes);
     };
-    if (spirv.size() < kHeaderWords || spirv[0] != 0x07230203) throw Error("internal: not a SPIR-V module");
     std::size_t afterAnnotations = 0;
     std::size_t firstType = 0;
     std::vector<std::uint32_t> decorations;
-    for (std::size_t at = kHeaderWords; at < spirv.size();) {
-        const std::uint32_t wordCount = spirv[at] >> 16;
-        const std::uint32_t opcode = spirv[at] & 0xffffU;
-        if (wordCount == 0 || at + wordCount > spirv.size()) throw Error("internal: malformed SPIR-V module");
+    forEachInstruction(spirv, [&](std::size_t at, std::uint32_t opcode, std::uint32_t wordCount) {
         if (opcode == kOpDecorate || opcode == kOpMemberDecorate) afterAnnotations = at + wordCount;
         if (firstType == 0 && opcode >= 19 && opcode <= 39) firstType = at; // OpTypeVoid .. OpTypeForwardPointer
-        if (isArithmetic(opcode) && wordCount >= 3) decorations.insert(decorations.end(), {instruction(3, kOpDecorate), spirv[at + 2], kDecorationNoContraction});
-        at += wordCount;
-    }
+        if (isArithmetic(opcode) && wordCount >= 3) {
+            decorations.insert(decorations.end(), {instruction(3, kOpDecorate), spirv[at + 2], kDecorationNoContraction});
+        }
+    });
     const std::size_t insertAt = afterAnnotations ? afterAnnotations : firstType;
     if (insertAt == 0) throw Error("internal: SPIR-V module without types");
     std::vector<std::uint32_t> result(spirv.begin(), spirv.begin() + static_cast<std::ptrdiff_t>(insertAt));

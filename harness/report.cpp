@@ -27,7 +27,12 @@ std::string hexFloat(double value)
 
 std::string formatInterval(const AllowedRange& interval)
 {
-    std::string text = "[" + hexFloat(interval.lo) + ", " + hexFloat(interval.hi) + "]";
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string here.
+    std::string text = "[";
+    text += hexFloat(interval.lo);
+    text += ", ";
+    text += hexFloat(interval.hi);
+    text += "]";
     if (interval.maybeNaN) text += " or NaN";
     return text;
 }
