@@ -8,6 +8,8 @@ add_library(specaa_harness STATIC
   fragment_check.cpp
   float_controls.cpp
   eval.cpp
+  eval_input.cpp
+  progress.cpp
   report.cpp
   study.cpp)
 target_include_directories(specaa_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

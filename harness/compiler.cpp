@@ -6,6 +6,7 @@
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
 
+#include <cstdint>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -37,18 +38,40 @@ EShLanguage toGlslang(Stage stage)
 }
 
 // Resolves #include "x" next to the including file first, then in the configured directories;
-// each result carries the resolved path so diagnostics name the real file.
+// each result carries the resolved path so diagnostics name the real file. Bounded: a header that
+// includes itself (or a cycle, or a file included over and over) stops at kMaxIncludeDepth nested or
+// kMaxIncludes in all, and no file over kMaxHeaderBytes is read, so every compile ends in bounded
+// time and memory.
 class DirectoryIncluder : public glslang::TShader::Includer {
 public:
+    static constexpr std::size_t kMaxIncludeDepth = 32;
+    static constexpr std::size_t kMaxIncludeLookups = 512; // glslang may look a name up twice (local, then system)
+    static constexpr std::uintmax_t kMaxHeaderBytes = std::uintmax_t{4} << 20;
+
     explicit DirectoryIncluder(std::vector<std::filesystem::path> dirs) : dirs_(std::move(dirs)) {}
 
-    IncludeResult* includeLocal(const char* headerName, const char* includerName, size_t) override
+    IncludeResult* includeLocal(const char* headerName, const char* includerName, size_t inclusionDepth) override
     {
+        const std::string includer = includerName ? includerName : "";
+        if (inclusionDepth > kMaxIncludeDepth) {
+            return failure("#include nested more than " + std::to_string(kMaxIncludeDepth) + " deep (an include cycle?) in " +
+                           quoteBounded(includer, 120));
+        }
+        if (++lookupCount_ > kMaxIncludeLookups) {
+            return failure("more than " + std::to_string(kMaxIncludeLookups / 2) + " #includes in one shader (a header included over and over?)");
+        }
         std::vector<std::filesystem::path> candidates;
-        std::filesystem::path includer(includerName ? includerName : "");
-        if (includer.has_parent_path()) candidates.push_back(includer.parent_path() / headerName);
+        const std::filesystem::path includerPath(includer);
+        if (includerPath.has_parent_path()) candidates.push_back(includerPath.parent_path() / headerName);
         for (const auto& dir : dirs_) candidates.push_back(dir / headerName);
         for (const auto& candidate : candidates) {
+            std::error_code error;
+            if (!std::filesystem::is_regular_file(candidate, error)) continue;
+            const std::uintmax_t size = std::filesystem::file_size(candidate, error);
+            if (error) continue;
+            if (size > kMaxHeaderBytes) {
+                return failure(quoteBounded(candidate.string(), 120) + " is larger than " + std::to_string(kMaxHeaderBytes >> 20) + " MiB");
+            }
             std::ifstream file(candidate, std::ios::binary);
             if (!file) continue;
             std::ostringstream text;
@@ -70,7 +93,15 @@ public:
     }
 
 private:
+    // A failed inclusion: an empty header name, the reason as the text (glslang's protocol).
+    static IncludeResult* failure(const std::string& reason)
+    {
+        auto* storage = new std::string(reason);
+        return new IncludeResult(std::string(), storage->data(), storage->size(), storage);
+    }
+
     std::vector<std::filesystem::path> dirs_;
+    std::size_t lookupCount_ = 0;
 };
 
 // glslang logs "ERROR: file:line: message"; keep the first error as the one-line summary.
@@ -96,7 +127,7 @@ std::string firstDiagnostic(const std::string& log, int& errorCount)
         }
         first = flat.empty() ? "unknown glslang error" : flat;
     }
-    return first;
+    return boundedLine(first);
 }
 
 } // namespace
@@ -141,7 +172,7 @@ std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
         if (c == '\n') c = ' ';
     }
     if (spirv.empty() || messagesText.find("error") != std::string::npos) {
-        throw Error("SPIR-V generation failed for " + source.name + ": " + messagesText);
+        throw Error("SPIR-V generation failed for " + source.name + ": " + boundedLine(messagesText));
     }
     return spirv;
 }

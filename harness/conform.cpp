@@ -5,6 +5,7 @@
 #include "fragment_check.hpp"
 #include "inputs.hpp"
 #include "parallel.hpp"
+#include "progress.hpp"
 #include "wrapper.hpp"
 
 #include <atomic>
@@ -117,9 +118,16 @@ struct RandomInputCache {
     }
 };
 
+// The preserve-mode and relaxed-precision runs take a sixteenth of the random inputs.
+std::uint64_t randomInputCount(const ConformOptions& options, Precision precision, bool preserve)
+{
+    const bool reduced = preserve || precision == Precision::Relaxed;
+    return reduced ? options.randomCount / 16 : options.randomCount;
+}
+
 template <Precision P>
 void runFunction(const VulkanContext& context, const CompiledFunction& function, const ConformOptions& options, bool preserve,
-                 RandomInputCache& cache, std::vector<CaseResult>& out)
+                 RandomInputCache& cache, Progress& progress, std::vector<CaseResult>& out)
 {
     using Types = PrecisionTypes<P>;
     const FunctionSpec& spec = *function.spec;
@@ -130,9 +138,7 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
     for (ExtremeCase& c : extremes) {
         for (float& v : c.values) v = roundToFormat(v, P);
     }
-    // The preserve-mode and relaxed-precision runs take a sixteenth of the random inputs.
-    const bool reduced = preserve || P == Precision::Relaxed;
-    const std::uint64_t total = extremes.size() + (reduced ? options.randomCount / 16 : options.randomCount);
+    const std::uint64_t total = extremes.size() + randomInputCount(options, P, preserve);
 
     std::map<Language, CaseResult> results;
     for (Language language : options.languages) {
@@ -250,8 +256,12 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
             });
             for (auto& [begin, part] : parts) mergeInto(results[language], part);
         }
+        progress.advance(chunkCount);
     }
-    for (Language language : options.languages) out.push_back(std::move(results[language]));
+    for (Language language : options.languages) {
+        out.push_back(std::move(results[language]));
+        progress.stepDone();
+    }
 }
 
 } // namespace
@@ -460,6 +470,16 @@ ConformReport runConform(const ConformOptions& options)
     for (const auto& [language, precision, preserve] : variants) {
         if (std::find(runs.begin(), runs.end(), std::pair{precision, preserve}) == runs.end()) runs.emplace_back(precision, preserve);
     }
+    // What the run will check, for the progress line and the estimate of a long run.
+    std::uint64_t plannedInputs = 0;
+    for (const CompiledFunction& function : compiled) {
+        const std::uint64_t extremes = extremeCases(*function.spec).size();
+        for (const auto& [precision, preserve] : runs) plannedInputs += extremes + randomInputCount(options, precision, preserve);
+    }
+    const bool fragmentPass = options.fragment && options.functions.empty();
+    const std::uint64_t plannedCases = compiled.size() * variants.size() + (fragmentPass ? options.languages.size() * fragmentCaseCount() : 0);
+    Progress progress("conform", "inputs", plannedInputs, "cases", plannedCases);
+
     std::vector<CaseResult> computeResults;
     RandomInputCache cache;
     for (const CompiledFunction& function : compiled) {
@@ -471,9 +491,9 @@ ConformReport runConform(const ConformOptions& options)
                 if (p == precision && q == preserve) runOptions.languages.push_back(language);
             }
             switch (precision) {
-            case Precision::Fp32: runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, computeResults); break;
-            case Precision::Fp16: runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, computeResults); break;
-            case Precision::Relaxed: runFunction<Precision::Relaxed>(context, function, runOptions, preserve, cache, computeResults); break;
+            case Precision::Fp32: runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, progress, computeResults); break;
+            case Precision::Fp16: runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, progress, computeResults); break;
+            case Precision::Relaxed: runFunction<Precision::Relaxed>(context, function, runOptions, preserve, cache, progress, computeResults); break;
             }
         }
     }
@@ -483,11 +503,15 @@ ConformReport runConform(const ConformOptions& options)
     });
     for (CaseResult& r : computeResults) report.results.push_back(std::move(r));
 
-    if (options.fragment && options.functions.empty()) {
+    if (fragmentPass) {
         for (Language language : options.languages) {
-            for (CaseResult& r : runFragmentCheck(context, options.run, language)) report.results.push_back(std::move(r));
+            for (CaseResult& r : runFragmentCheck(context, options.run, language)) {
+                report.results.push_back(std::move(r));
+                progress.stepDone();
+            }
         }
     }
+    progress.finish();
     context.device().waitIdle();
     report.validationMessages = context.validationMessages();
     report.totalSeconds = secondsSince(start);

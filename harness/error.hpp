@@ -1,8 +1,10 @@
 // One error type for everything a user can get wrong: a one-line message, a non-zero exit.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace specaa {
 
@@ -10,5 +12,30 @@ class Error : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
+
+// A user-supplied value as an error message may quote it: on one line and at most `limit`
+// characters (longer text is cut and marked), so that no input can make an error unbounded.
+[[nodiscard]] inline std::string quoteBounded(std::string_view text, std::size_t limit = 40)
+{
+    std::string quoted = "'";
+    for (std::size_t i = 0; i < text.size() && i < limit; ++i) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        quoted += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
+    }
+    quoted += text.size() > limit ? "'... (" + std::to_string(text.size()) + " characters)" : "'";
+    return quoted;
+}
+
+// A message from a tool (a compiler's diagnostic, a library's exception) cut to one bounded line.
+[[nodiscard]] inline std::string boundedLine(std::string_view text, std::size_t limit = 300)
+{
+    std::string line;
+    for (std::size_t i = 0; i < text.size() && line.size() < limit; ++i) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        line += (c == '\n' || c == '\r' || c == '\t') ? ' ' : (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
+    }
+    if (text.size() > limit) line += "...";
+    return line;
+}
 
 } // namespace specaa

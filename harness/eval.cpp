@@ -1,6 +1,8 @@
 #include "eval.hpp"
 
 #include "error.hpp"
+#include "eval_input.hpp"
+#include "parallel.hpp"
 #include "inputs.hpp"
 #include "wrapper.hpp"
 
@@ -14,19 +16,6 @@
 namespace specaa {
 
 namespace {
-
-// Numbers, or the strings "NaN", "Inf", "-Inf" (JSON has no literal for them).
-float parseNumber(const nlohmann::json& value, const std::string& where)
-{
-    if (value.is_number()) return value.get<float>();
-    if (value.is_string()) {
-        const std::string text = value.get<std::string>();
-        if (text == "NaN" || text == "nan") return std::numeric_limits<float>::quiet_NaN();
-        if (text == "Inf" || text == "inf" || text == "+Inf") return std::numeric_limits<float>::infinity();
-        if (text == "-Inf" || text == "-inf") return -std::numeric_limits<float>::infinity();
-    }
-    throw Error(where + ": expected a number (or \"NaN\", \"Inf\", \"-Inf\"), got " + value.dump());
-}
 
 nlohmann::json jsonNumber(double value)
 {
@@ -42,15 +31,32 @@ nlohmann::json shaped(const FunctionSpec& spec, const std::vector<nlohmann::json
     return nlohmann::json(values);
 }
 
+// The arguments of one input in the file's shape: scalars and arrays.
+nlohmann::json argumentsJson(const FunctionSpec& spec, const float* values)
+{
+    nlohmann::json arguments = nlohmann::json::array();
+    for (const ArgSpec& arg : spec.args) {
+        if (arg.width == 1) {
+            arguments.push_back(jsonNumber(*values++));
+            continue;
+        }
+        nlohmann::json vector = nlohmann::json::array();
+        for (int i = 0; i < arg.width; ++i) vector.push_back(jsonNumber(*values++));
+        arguments.push_back(std::move(vector));
+    }
+    return arguments;
+}
+
 } // namespace
+
+static_assert(kMaxEvalInputs == std::size_t{65535} * kWorkgroupSize);
 
 std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language, Precision precision,
                                     const RunOptions& options, const std::vector<float>& inputs)
 {
     const auto stride = static_cast<std::size_t>(spec.inputStride());
     const std::size_t count = inputs.size() / stride;
-    constexpr std::size_t kMaxInputs = std::size_t{65535} * kWorkgroupSize; // one dispatch, the guaranteed group count
-    if (count > kMaxInputs) throw Error("at most " + std::to_string(kMaxInputs) + " inputs per evaluation (use specaa conform for more)");
+    if (count > kMaxEvalInputs) throw Error("at most " + std::to_string(kMaxEvalInputs) + " inputs per evaluation (use specaa conform for more)");
     ComputePipeline pipeline = context.createComputePipeline(compileComputeWrapper(spec, language, precision, options), 2);
     const std::size_t padded = std::max<std::size_t>(1, (count + kWorkgroupSize - 1) / kWorkgroupSize) * kWorkgroupSize;
     HostBuffer inputBuffer = context.createHostBuffer(padded * stride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
@@ -71,85 +77,64 @@ std::vector<float> evaluateOnDevice(const VulkanContext& context, const Function
 int runEval(const EvalOptions& options, std::ostream& out)
 {
     const FunctionSpec* spec = findFunction(options.function);
-    if (!spec) throw Error("unknown function '" + options.function + "' (specaa list shows them)");
-    std::ifstream file(options.inputPath);
-    if (!file) throw Error("--input: cannot open " + options.inputPath.string());
-    nlohmann::json document;
-    try {
-        document = nlohmann::json::parse(file);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw Error("--input " + options.inputPath.string() + ": invalid JSON: " + e.what());
-    }
-    if (!document.is_array()) throw Error("--input: expected an array of inputs, each an array of " + std::to_string(spec->args.size()) + " arguments");
+    if (!spec) throw Error("unknown function " + quoteBounded(options.function) + " (specaa list shows them)");
+    const EvalInputs inputs =
+        readEvalInputs(options.inputPath, *spec, formatOf(options.precision), precisionName(options.precision), kMaxEvalInputs);
 
-    const int stride = spec->inputStride();
-    const std::size_t count = document.size();
-    std::vector<float> inputs;
-    for (std::size_t i = 0; i < count; ++i) {
-        const nlohmann::json& input = document[i];
-        const std::string where = "input " + std::to_string(i);
-        if (!input.is_array() || input.size() != spec->args.size()) {
-            throw Error(where + ": expected " + std::to_string(spec->args.size()) + " arguments for " + spec->name);
-        }
-        for (std::size_t a = 0; a < spec->args.size(); ++a) {
-            const ArgSpec& arg = spec->args[a];
-            const std::string argWhere = where + ", argument " + arg.name;
-            if (arg.width == 1) {
-                inputs.push_back(parseNumber(input[a], argWhere));
-                continue;
-            }
-            if (!input[a].is_array() || input[a].size() != static_cast<std::size_t>(arg.width)) {
-                throw Error(argWhere + ": expected an array of " + std::to_string(arg.width) + " numbers");
-            }
-            for (const auto& component : input[a]) inputs.push_back(parseNumber(component, argWhere));
-        }
-    }
-
-    const bool half = options.precision != Precision::Fp32; // gated against binary16
-    if (half) {
-        for (float& value : inputs) value = Half::round(value); // the target format first, as conform does
-    }
     VulkanContext context({options.run.device, options.run.validation});
     if (options.precision == Precision::Fp16 && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
-    const std::vector<float> deviceOutputs = evaluateOnDevice(context, *spec, options.language, options.precision, options.run, inputs);
+    const std::vector<float> deviceOutputs = evaluateOnDevice(context, *spec, options.language, options.precision, options.run, inputs.values);
     context.device().waitIdle();
-
-    const float* outputs = deviceOutputs.data();
-    nlohmann::json result = nlohmann::json::array();
-    bool allPassed = true;
-    const int width = spec->resultWidth;
-    for (std::size_t i = 0; i < count; ++i) {
-        const float* in = inputs.data() + i * stride;
-        std::vector<double> inDouble(in, in + stride);
-        std::vector<double> ideal(width);
-        std::vector<AllowedRange> allowed(width);
-        spec->evaluateDouble(inDouble.data(), ideal.data());
-        evaluateAllowed(*spec, options.precision, in, allowed.data());
-        const bool gated = allFinite(in, stride);
-        bool passed = true;
-        std::vector<nlohmann::json> device, model, bounds;
-        for (int j = 0; j < width; ++j) {
-            const float value = outputs[i * width + j];
-            device.push_back(jsonNumber(value));
-            model.push_back(jsonNumber(ideal[j]));
-            bounds.push_back({jsonNumber(allowed[j].lo), jsonNumber(allowed[j].hi)});
-            passed = passed && (!gated || allowed[j].contains(value));
-        }
-        allPassed = allPassed && passed;
-        result.push_back({{"output", shaped(*spec, device)},
-                          {"model", shaped(*spec, model)},
-                          {"allowed", shaped(*spec, bounds)},
-                          {"gated", gated},
-                          {"pass", passed}});
-    }
     const auto messages = context.validationMessages();
-    nlohmann::json report = {{"function", spec->name},
-                             {"language", languageName(options.language)},
-                             {"precision", precisionName(options.precision)},
-                             {"device", context.info().name},
-                             {"results", result},
-                             {"validationMessages", messages}};
-    out << report.dump(2) << "\n";
+
+    // Streamed: the results are written in chunks as they are judged, never held as one document.
+    out << "{\n  \"function\": " << nlohmann::json(spec->name) << ",\n  \"language\": \"" << languageName(options.language)
+        << "\",\n  \"precision\": \"" << precisionName(options.precision) << "\",\n  \"device\": " << nlohmann::json(context.info().name)
+        << ",\n  \"results\": [";
+    const std::size_t stride = static_cast<std::size_t>(spec->inputStride());
+    const int width = spec->resultWidth;
+    constexpr std::size_t kChunk = 4096;
+    std::vector<std::string> lines(kChunk);
+    std::vector<char> passes(kChunk);
+    bool allPassed = true;
+    for (std::size_t chunkStart = 0; chunkStart < inputs.count; chunkStart += kChunk) {
+        const std::size_t chunkCount = std::min(kChunk, inputs.count - chunkStart);
+        parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) {
+                const std::size_t i = chunkStart + k;
+                const float* in = inputs.values.data() + i * stride;
+                std::vector<double> inDouble(in, in + stride);
+                std::vector<double> ideal(static_cast<std::size_t>(width));
+                std::vector<AllowedRange> allowed(static_cast<std::size_t>(width));
+                spec->evaluateDouble(inDouble.data(), ideal.data());
+                evaluateAllowed(*spec, options.precision, in, allowed.data());
+                const bool gated = allFinite(in, static_cast<int>(stride));
+                bool passed = true;
+                std::vector<nlohmann::json> device, model, bounds;
+                for (int j = 0; j < width; ++j) {
+                    const float value = deviceOutputs[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(j)];
+                    device.push_back(jsonNumber(value));
+                    model.push_back(jsonNumber(ideal[j]));
+                    bounds.push_back({jsonNumber(allowed[j].lo), jsonNumber(allowed[j].hi)});
+                    passed = passed && (!gated || allowed[j].contains(value));
+                }
+                nlohmann::json result = {{"output", shaped(*spec, device)},
+                                         {"model", shaped(*spec, model)},
+                                         {"allowed", shaped(*spec, bounds)},
+                                         {"gated", gated},
+                                         {"pass", passed}};
+                // What ran, where the file's numbers had to be rounded to the format.
+                if (inputs.changed[i]) result["inputUsed"] = argumentsJson(*spec, in);
+                lines[k] = result.dump();
+                passes[k] = passed;
+            }
+        });
+        for (std::size_t k = 0; k < chunkCount; ++k) {
+            out << (chunkStart + k ? ",\n    " : "\n    ") << lines[k];
+            allPassed = allPassed && passes[k];
+        }
+    }
+    out << "\n  ],\n  \"validationMessages\": " << nlohmann::json(messages).dump() << "\n}\n";
     return (allPassed && messages.empty()) ? 0 : 1;
 }
 

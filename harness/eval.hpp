@@ -8,6 +8,9 @@
 
 namespace specaa {
 
+// One dispatch of at most the guaranteed group count (65535) of 64-invocation workgroups.
+inline constexpr std::size_t kMaxEvalInputs = std::size_t{65535} * 64;
+
 struct EvalOptions {
     RunOptions run;
     std::string function;

@@ -171,6 +171,8 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
 
 } // namespace
 
+std::size_t fragmentCaseCount() { return kForms.size(); }
+
 std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const RunOptions& options, Language language)
 {
     if (!context.info().fragmentStoresAndAtomics) {

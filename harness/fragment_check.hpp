@@ -6,6 +6,9 @@
 
 namespace specaa {
 
+// The number of cases runFragmentCheck returns for one language (one per fragment form).
+[[nodiscard]] std::size_t fragmentCaseCount();
+
 [[nodiscard]] std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const RunOptions& options, Language language);
 
 } // namespace specaa

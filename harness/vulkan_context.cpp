@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstring>
 #include <iostream>
 
@@ -88,9 +89,11 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     if (options.device.empty()) {
         chosen = 0;
     } else if (std::all_of(options.device.begin(), options.device.end(), [](unsigned char c) { return std::isdigit(c); })) {
-        std::size_t index = std::stoul(options.device);
-        if (index >= devices.size()) {
-            throw Error("--device " + options.device + ": only " + std::to_string(devices.size()) + " Vulkan device(s) present");
+        std::size_t index = 0;
+        const char* end = options.device.data() + options.device.size();
+        if (std::from_chars(options.device.data(), end, index).ec != std::errc{} || index >= devices.size()) {
+            throw Error("--device " + quoteBounded(options.device) + ": no such device index; " + std::to_string(devices.size()) +
+                        " Vulkan device(s) present (0 to " + std::to_string(devices.size() - 1) + ")");
         }
         chosen = index;
     } else {
@@ -101,7 +104,7 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
                 break;
             }
         }
-        if (!chosen) throw Error("--device " + options.device + ": no Vulkan device has that in its name");
+        if (!chosen) throw Error("--device " + quoteBounded(options.device) + ": no Vulkan device has that in its name");
     }
     physicalDevice_ = std::move(devices[*chosen]);
 

@@ -2,6 +2,7 @@
 #include "process.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 
@@ -92,7 +93,7 @@ TEST(Cli, NoVulkanDevice)
 
 TEST(Cli, DeviceIndexOutOfRange)
 {
-    expectOneLineError(runSpecaa("conform --device 99 --function specaaFilterIsotropic"), "--device 99");
+    expectOneLineError(runSpecaa("conform --device 99 --function specaaFilterIsotropic"), "--device '99'");
 }
 
 TEST(Cli, EvalPrintsDeviceOutputsAsJson)
@@ -101,9 +102,10 @@ TEST(Cli, EvalPrintsDeviceOutputsAsJson)
     std::ofstream(dir / "in.json") << R"([[0.25, [0.1, 0.2, 0.3], [0.05, -0.02, 0.01], 0.25, 0.18], [0.5, [0, 0, 0], [0, 0, 0], 0.25, 0.18]])";
     const auto result = runSpecaa("eval --validation --function specaaFilterIsotropic --lang hlsl --input " + (dir / "in.json").string());
     ASSERT_EQ(result.exitCode, 0) << result.err;
-    EXPECT_NE(result.out.find("\"output\": 0.5,"), std::string::npos) << result.out; // zero derivatives: alpha2 back exactly
-    EXPECT_NE(result.out.find("\"pass\": true"), std::string::npos);
-    EXPECT_EQ(result.out.find("\"pass\": false"), std::string::npos);
+    const auto report = nlohmann::json::parse(result.out);
+    ASSERT_EQ(report["results"].size(), 2U);
+    EXPECT_EQ(report["results"][1]["output"].get<double>(), 0.5); // zero derivatives: alpha2 back exactly
+    for (const auto& entry : report["results"]) EXPECT_TRUE(entry["pass"].get<bool>()) << entry;
 }
 
 } // namespace
