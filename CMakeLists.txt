@@ -9,6 +9,16 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(SPECAA_BUILD_TESTS "Build the GoogleTest suite" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer (float-cast-overflow included), every finding fatal.
+# vptr is off: Debian's glslang libraries are built without RTTI.
+option(SPECAA_SANITIZE "Build with ASan and UBSan" OFF)
+if(SPECAA_SANITIZE)
+  set(SPECAA_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow -fno-sanitize=vptr
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12 warns falsely (-Wmaybe-uninitialized) inside std::function once instrumented.
+  add_compile_options(${SPECAA_SANITIZER_FLAGS} -Wno-maybe-uninitialized)
+  add_link_options(${SPECAA_SANITIZER_FLAGS})
+endif()
 
 # glslang's static libraries need these found first (Debian 12 packaging).
 find_package(Threads REQUIRED)

@@ -1,19 +1,25 @@
 #!/usr/bin/env bash
 # specaa on a fresh Debian 12 machine, one command each:
 #   ./bootstrap.sh            install the Debian packages, build, run `specaa conform` on lavapipe
-#   ./bootstrap.sh test       install the Debian packages, build, run the test suite (ctest)
+#   ./bootstrap.sh test       everything CI runs (.ci/run calls exactly this): install, build, the test
+#                             suite (ctest), the test suite again under ASan + UBSan, and the
+#                             fresh-root check (the two commands above in a new Debian 12 root; root only)
+#   ./bootstrap.sh check      install, build, the test suite only (the quick loop while developing)
 #   ./bootstrap.sh deps       install the Debian packages only
 # Extra arguments after `conform` go to specaa conform (e.g. ./bootstrap.sh conform --count 4096).
 set -euo pipefail
 cd "$(dirname "$0")"
 
 packages=(
-  cmake ninja-build g++ pkg-config               # build
-  glslang-dev spirv-tools                        # run-time GLSL/HLSL -> SPIR-V (glslang's library)
+  cmake ninja-build g++ pkg-config               # build (g++ brings libasan and libubsan)
+  glslang-dev glslang-tools spirv-tools          # run-time GLSL/HLSL -> SPIR-V; glslang-dev's CMake package
+                                                 # names /usr/bin/glslangValidator, which glslang-tools ships
   libvulkan-dev mesa-vulkan-drivers              # Vulkan loader, vulkan.hpp, lavapipe
   vulkan-validationlayers                        # --validation, used by the tests
   libglm-dev libcli11-dev nlohmann-json3-dev     # model math, command line, reports
   libgtest-dev                                   # tests
+  bsdutils                                       # script(1): the progress-line test runs specaa on a terminal
+  debootstrap                                    # the fresh-root check of `./bootstrap.sh test`
 )
 
 install_packages() {
@@ -33,6 +39,26 @@ build() {
   cmake --build build
 }
 
+run_tests() {
+  ctest --test-dir build --output-on-failure -j"$(nproc)"
+}
+
+# The same suite under AddressSanitizer and UndefinedBehaviorSanitizer (-O1: the checks, not speed).
+run_sanitized_tests() {
+  cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DSPECAA_SANITIZE=ON
+  cmake --build build-sanitize
+  ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
+}
+
+# Inside the fresh-root check (tests/fresh_root_check.sh sets SPECAA_INSIDE_FRESH_ROOT), `test`
+# proves the packages: install, build, the suite. The sanitizer stage needs nothing beyond g++,
+# already proved, and a root within the root would prove nothing more; both run outside only.
+inside_fresh_root() { [ "${SPECAA_INSIDE_FRESH_ROOT:-0}" = 1 ]; }
+
+run_fresh_root_check() {
+  tests/fresh_root_check.sh
+}
+
 # Mesa and the validation layers cache under ~/.cache otherwise.
 export MESA_SHADER_CACHE_DIR="$PWD/build/cache/mesa" XDG_CACHE_HOME="$PWD/build/cache"
 mkdir -p "$MESA_SHADER_CACHE_DIR"
@@ -41,7 +67,14 @@ mode="${1:-conform}"
 [ $# -gt 0 ] && shift
 case "$mode" in
   deps) install_packages ;;
-  test) install_packages; build; ctest --test-dir build --output-on-failure ;;
+  check) install_packages; build; run_tests ;;
+  test)
+    install_packages; build; run_tests
+    if inside_fresh_root; then
+      echo "bootstrap: inside the fresh-root check: the sanitizer stage and the check itself run outside"
+    else
+      run_sanitized_tests; run_fresh_root_check
+    fi ;;
   conform) install_packages; build; exec ./build/specaa conform --device llvmpipe "$@" ;;
-  *) echo "usage: $0 [conform [specaa conform options] | test | deps]" >&2; exit 2 ;;
+  *) echo "usage: $0 [conform [specaa conform options] | test | check | deps]" >&2; exit 2 ;;
 esac

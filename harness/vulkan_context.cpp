@@ -8,9 +8,31 @@
 #include <cstring>
 #include <iostream>
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#include <link.h>
+#endif
+
 namespace specaa {
 
 namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+// Sanitizer builds only. The Vulkan loader unloads the driver and layers in vkDestroyInstance; the
+// memory their globals still point to (lavapipe's LLVM state after a graphics pipeline) then looks
+// leaked to LeakSanitizer, from a stack whose frames name no module, function or file, so no
+// suppression entry can match it. Pinning every library loaded so far keeps them mapped to exit:
+// their globals stay roots, the false report goes, and leak detection stays whole.
+void pinLoadedLibraries()
+{
+    dl_iterate_phdr(
+        [](dl_phdr_info* library, std::size_t, void*) {
+            if (library->dlpi_name && *library->dlpi_name) (void)dlopen(library->dlpi_name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+            return 0;
+        },
+        nullptr);
+}
+#endif
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
@@ -159,6 +181,9 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     deviceInfo.pNext = &enabled12;
     device_ = vk::raii::Device(physicalDevice_, deviceInfo);
     queue_ = device_.getQueue(queueFamily_, 0);
+#if defined(__SANITIZE_ADDRESS__)
+    pinLoadedLibraries();
+#endif
 }
 
 std::uint32_t VulkanContext::findMemoryType(std::uint32_t typeBits, vk::MemoryPropertyFlags flags) const

@@ -5,6 +5,13 @@ include(GoogleTest)
 set(SPECAA_TEST_ENVIRONMENT
   "MESA_SHADER_CACHE_DIR=${PROJECT_BINARY_DIR}/cache/mesa"
   "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/cache")
+if(SPECAA_SANITIZE)
+  # Leak detection stays on, with no suppressions: see pinLoadedLibraries in harness/vulkan_context.cpp
+  # for the one false report (an unloaded driver's globals) and how it is avoided.
+  list(APPEND SPECAA_TEST_ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1"
+    "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/cache/mesa) # Mesa prints a warning when it is missing
 
 add_executable(specaa_model_tests model_test.cpp interval_test.cpp)

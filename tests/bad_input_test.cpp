@@ -166,9 +166,12 @@ TEST(BadInput, EvalMemoryPerInputStaysWithinItsBudget)
     constexpr std::size_t kSmall = std::size_t{1} << 14, kLarge = std::size_t{1} << 19;
     const auto small = writeInputs("small.json", kSmall);
     const auto large = writeInputs("large.json", kLarge);
-    ASSERT_EQ(runSpecaa(evalCommand("specaaFilterIsotropic", small)).exitCode, 0);
+    // In the sanitizer build, AddressSanitizer's quarantine would hold every freed buffer; without it
+    // its cost is the 1/8 shadow of what the program touches. (Ignored by uninstrumented builds.)
+    const std::string noQuarantine = "ASAN_OPTIONS=quarantine_size_mb=0:detect_leaks=1:halt_on_error=1";
+    ASSERT_EQ(runSpecaa(evalCommand("specaaFilterIsotropic", small), noQuarantine).exitCode, 0);
     const long smallKiB = peakChildResidentKiB();
-    ASSERT_EQ(runSpecaa(evalCommand("specaaFilterIsotropic", large)).exitCode, 0);
+    ASSERT_EQ(runSpecaa(evalCommand("specaaFilterIsotropic", large), noQuarantine).exitCode, 0);
     const long largeKiB = peakChildResidentKiB();
     const double bytesPerInput = static_cast<double>(largeKiB - smallKiB) * 1024.0 / static_cast<double>(kLarge - kSmall);
     RecordProperty("bytesPerInput", std::to_string(bytesPerInput));
