@@ -273,17 +273,20 @@ TEST(BadInput, NothingCheckedIsNotASuccess)
 
 TEST(BadInput, LongRunShowsProgressOnATerminalAndAnEstimate)
 {
-    // script(1) gives the run a terminal; SIGINT after a few seconds ends it.
+    // script(1) gives the run a terminal; it is stopped once the estimate and a progress line are
+    // on screen (after at most 60 s, however loaded the machine: the estimate needs 1 s of work).
     const auto dir = scratchDirectory("progress");
     const std::string log = (dir / "terminal.log").string();
-    const std::string command = "timeout -s INT 4 script -qec '" + std::string(SPECAA_BINARY) +
-                                " conform --count 1e12 --language glsl --precision fp32 --no-preserve --function specaaFilterIsotropic' " + log +
-                                " >/dev/null 2>&1";
-    (void)std::system(command.c_str());
+    const std::string run = std::string(SPECAA_BINARY) +
+                            " conform --count 1e12 --language glsl --precision fp32 --no-preserve --function specaaFilterIsotropic";
+    const std::string command = "script -qfec '" + run + "' " + log + " >/dev/null 2>&1 & pid=$!; " +
+                                "for i in $(seq 600); do grep -q 'inputs to go at' " + log + " 2>/dev/null && grep -q ' left' " + log +
+                                " && break; sleep 0.1; done; kill $pid; wait $pid";
+    (void)std::system(command.c_str()); // std::system runs it with /bin/sh
     const std::string seen = readFile(log);
     EXPECT_NE(seen.find("conform: 0/1 cases"), std::string::npos) << seen.substr(0, 400);
     EXPECT_NE(seen.find("inputs to go at"), std::string::npos) << seen.substr(0, 400);
-    EXPECT_NE(seen.find(" left"), std::string::npos);
+    EXPECT_NE(seen.find(" left"), std::string::npos) << seen.substr(0, 400);
 }
 
 TEST(BadInput, ReportsAndPipesCarryNoProgress)
