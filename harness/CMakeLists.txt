@@ -19,8 +19,10 @@ target_link_libraries(specaa_harness PUBLIC
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
   Vulkan::Vulkan nlohmann_json::nlohmann_json Threads::Threads)
 
+add_subdirectory(trade)
+
 add_executable(specaa main.cpp)
 target_compile_options(specaa PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(specaa PRIVATE specaa_harness CLI11::CLI11)
+target_link_libraries(specaa PRIVATE specaa_harness specaa_trade CLI11::CLI11)
 # build/specaa, where the README says it is.
 set_target_properties(specaa PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

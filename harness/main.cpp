@@ -3,12 +3,14 @@
 //   specaa eval      one function on inputs from a JSON file, printed as JSON
 //   specaa study     the measured tables of docs/conformance.md
 //   specaa list      the functions under test
+//   specaa trade     speed against accuracy of every filter on analytic scenes (harness/trade/)
 // Exit status: 0 pass, 1 conformance failure or validation message, 2 usage or setup error.
 #include "conform.hpp"
 #include "error.hpp"
 #include "eval.hpp"
 #include "functions.hpp"
 #include "study.hpp"
+#include "trade/trade.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -78,6 +80,10 @@ int main(int argc, char** argv)
 
     CLI::App* listCommand = app.add_subcommand("list", "list the functions under test with their arguments");
 
+    specaa::trade::TradeOptions trade;
+    CLI::App* tradeCommand = app.add_subcommand("trade", "render analytic scenes with every filter against a supersampled reference; time each");
+    specaa::trade::addTradeOptions(*tradeCommand, trade);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -101,6 +107,7 @@ int main(int argc, char** argv)
             }
             return 0;
         }
+        if (*tradeCommand) return specaa::trade::runTrade(trade, std::cout) == 0 ? 0 : kExitFailed;
         if (*studyCommand) {
             specaa::runStudy(study, std::cout);
             return 0;

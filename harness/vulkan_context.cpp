@@ -140,6 +140,8 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     });
     if (family == families.end()) throw Error("device " + info_.name + " has no queue family with graphics and compute");
     queueFamily_ = static_cast<std::uint32_t>(family - families.begin());
+    info_.timestampValidBits = family->timestampValidBits;
+    info_.timestampPeriodNs = properties.limits.timestampPeriod;
 
     // Enable only what the wrappers use and the device has; a wrapper needing a missing feature is
     // refused before it runs (see the callers).
@@ -150,9 +152,26 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     vk::PhysicalDeviceVulkan12Features enabled12;
     enabled12.shaderFloat16 = info_.shaderFloat16;
     enabled12.pNext = &enabled11;
+    std::vector<const char*> deviceExtensions;
+    vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR enabledExecutable;
+    if (options.pipelineStatistics) {
+        auto available = physicalDevice_.enumerateDeviceExtensionProperties();
+        bool found = std::any_of(available.begin(), available.end(), [](const vk::ExtensionProperties& e) {
+            return std::strcmp(e.extensionName, VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME) == 0;
+        });
+        if (found) {
+            auto executable = physicalDevice_.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR>();
+            if (executable.get<vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR>().pipelineExecutableInfo) {
+                deviceExtensions.push_back(VK_KHR_PIPELINE_EXECUTABLE_PROPERTIES_EXTENSION_NAME);
+                enabledExecutable.pipelineExecutableInfo = VK_TRUE;
+                enabled11.pNext = &enabledExecutable;
+                info_.pipelineExecutableInfo = true;
+            }
+        }
+    }
     float priority = 1.0F;
     vk::DeviceQueueCreateInfo queueInfo({}, queueFamily_, 1, &priority);
-    vk::DeviceCreateInfo deviceInfo({}, queueInfo, {}, {}, &enabled);
+    vk::DeviceCreateInfo deviceInfo({}, queueInfo, {}, deviceExtensions, &enabled);
     deviceInfo.pNext = &enabled12;
     device_ = vk::raii::Device(physicalDevice_, deviceInfo);
     queue_ = device_.getQueue(queueFamily_, 0);

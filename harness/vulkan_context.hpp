@@ -29,6 +29,10 @@ struct DeviceInfo {
     bool shaderFloat16 = false;
     bool storageBuffer16BitAccess = false;
     bool fragmentStoresAndAtomics = false;
+    // Timing (specaa trade): timestamps on the chosen queue, and pipeline statistics when enabled.
+    std::uint32_t timestampValidBits = 0;
+    double timestampPeriodNs = 0;
+    bool pipelineExecutableInfo = false; // VK_KHR_pipeline_executable_properties enabled
 };
 
 [[nodiscard]] std::string formatApiVersion(std::uint32_t version);
@@ -53,6 +57,7 @@ public:
     struct Options {
         std::string device;      // empty: the first device; digits: an index; else part of its name
         bool validation = false; // VK_LAYER_KHRONOS_validation; every message is recorded
+        bool pipelineStatistics = false; // enable VK_KHR_pipeline_executable_properties where present
     };
 
     explicit VulkanContext(const Options& options);

@@ -1,0 +1,16 @@
+# specaa trade: the speed/accuracy study. Depends on the GPU-level code in specaa_harness, never
+# the other way round.
+find_package(PkgConfig REQUIRED)
+# OpenImageIO 2.4's CMake target lists /usr/include/opencv4, absent here: use pkg-config instead.
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+add_library(specaa_trade STATIC
+  scene.cpp
+  variants.cpp
+  renderer.cpp
+  metrics.cpp
+  spirv_count.cpp
+  trade.cpp)
+target_include_directories(specaa_trade PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_options(specaa_trade PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(specaa_trade PUBLIC specaa_harness PkgConfig::OpenImageIO SPIRV-Tools-opt CLI11::CLI11)

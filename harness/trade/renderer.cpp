@@ -1,0 +1,235 @@
+#include "trade/renderer.hpp"
+
+#include "compiler.hpp"
+#include "error.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace specaa::trade {
+
+namespace {
+
+constexpr std::uint32_t kMaxSize = 8192;
+
+const char* kVertexShader = R"(#version 450
+// A triangle covering the whole viewport.
+void main()
+{
+    vec2 corner = vec2(float((gl_VertexIndex << 1) & 2), float(gl_VertexIndex & 2));
+    gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+vk::Format formatOf(Renderer::Target target)
+{
+    return target == Renderer::Target::Readback ? vk::Format::eR32G32B32A32Sfloat : vk::Format::eR16G16B16A16Sfloat;
+}
+
+std::uint32_t deviceLocalType(const VulkanContext& context, std::uint32_t typeBits)
+{
+    auto memory = context.physicalDevice().getMemoryProperties();
+    for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
+        if ((typeBits & (1U << i)) && (memory.memoryTypes[i].propertyFlags & vk::MemoryPropertyFlagBits::eDeviceLocal)) return i;
+    }
+    for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
+        if (typeBits & (1U << i)) return i;
+    }
+    throw Error("device " + context.info().name + " has no memory type for a render target");
+}
+
+} // namespace
+
+struct Renderer::Pipeline {
+    vk::raii::ShaderModule module = nullptr;
+    vk::raii::Pipeline pipeline = nullptr;
+    Target target = Target::Readback;
+    std::vector<PipelineStatistic> statistics;
+};
+
+struct Renderer::Target2D {
+    Target kind = Target::Readback;
+    std::uint32_t width = 0, height = 0;
+    vk::raii::Image image = nullptr;
+    vk::raii::DeviceMemory memory = nullptr;
+    vk::raii::ImageView view = nullptr;
+    vk::raii::Framebuffer framebuffer = nullptr;
+};
+
+Renderer::Renderer(const VulkanContext& context) : context_(context)
+{
+    const vk::raii::Device& device = context_.device();
+    vertexModule_ = context_.createShaderModule(compileToSpirv({Language::Glsl, Stage::Vertex, kVertexShader, "trade-fullscreen.vert", {}, false}));
+    vk::PushConstantRange pushConstants(vk::ShaderStageFlagBits::eFragment, 0, sizeof(FrameConstants));
+    layout_ = vk::raii::PipelineLayout(device, vk::PipelineLayoutCreateInfo({}, {}, pushConstants));
+    for (Target target : {Target::Readback, Target::Timing}) {
+        // Contents are discarded on load (the triangle covers every pixel) and left ready for a copy.
+        vk::AttachmentDescription attachment({}, formatOf(target), vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eDontCare,
+                                             vk::AttachmentStoreOp::eStore, vk::AttachmentLoadOp::eDontCare,
+                                             vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
+                                             vk::ImageLayout::eTransferSrcOptimal);
+        vk::AttachmentReference colour(0, vk::ImageLayout::eColorAttachmentOptimal);
+        vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, colour);
+        // Orders consecutive passes on one target (write after write, and after the copy's read),
+        // and the copy after the pass.
+        std::array<vk::SubpassDependency, 2> dependencies{
+            vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0,
+                                  vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer,
+                                  vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                                  vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eColorAttachmentWrite),
+            vk::SubpassDependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                                  vk::PipelineStageFlagBits::eTransfer, vk::AccessFlagBits::eColorAttachmentWrite,
+                                  vk::AccessFlagBits::eTransferRead)};
+        renderPasses_.emplace(target, vk::raii::RenderPass(device, vk::RenderPassCreateInfo({}, attachment, subpass, dependencies)));
+    }
+}
+
+Renderer::~Renderer() = default;
+
+const Renderer::Pipeline& Renderer::createPipeline(const std::vector<std::uint32_t>& fragmentSpirv, Target target)
+{
+    auto result = std::make_unique<Pipeline>();
+    result->target = target;
+    result->module = context_.createShaderModule(fragmentSpirv);
+    std::array<vk::PipelineShaderStageCreateInfo, 2> stages{
+        vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vertexModule_, "main"),
+        vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *result->module, "main")};
+    vk::PipelineVertexInputStateCreateInfo vertexInput;
+    vk::PipelineInputAssemblyStateCreateInfo inputAssembly({}, vk::PrimitiveTopology::eTriangleList);
+    vk::PipelineViewportStateCreateInfo viewportState({}, 1, nullptr, 1, nullptr); // dynamic: one pipeline, any size
+    vk::PipelineRasterizationStateCreateInfo rasterization({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone,
+                                                           vk::FrontFace::eCounterClockwise, false, 0.0F, 0.0F, 0.0F, 1.0F);
+    vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
+    vk::PipelineColorBlendAttachmentState blend;
+    blend.colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB |
+                           vk::ColorComponentFlagBits::eA;
+    vk::PipelineColorBlendStateCreateInfo colorBlend({}, false, vk::LogicOp::eCopy, blend);
+    std::array<vk::DynamicState, 2> dynamicStates{vk::DynamicState::eViewport, vk::DynamicState::eScissor};
+    vk::PipelineDynamicStateCreateInfo dynamic({}, dynamicStates);
+    vk::PipelineCreateFlags flags;
+    if (context_.info().pipelineExecutableInfo) flags |= vk::PipelineCreateFlagBits::eCaptureStatisticsKHR;
+    vk::GraphicsPipelineCreateInfo info(flags, stages, &vertexInput, &inputAssembly, nullptr, &viewportState, &rasterization,
+                                        &multisample, nullptr, &colorBlend, &dynamic, *layout_, *renderPasses_.at(target), 0);
+    result->pipeline = vk::raii::Pipeline(context_.device(), nullptr, info);
+
+    if (context_.info().pipelineExecutableInfo) {
+        const vk::raii::Device& device = context_.device();
+        auto executables = device.getPipelineExecutablePropertiesKHR(vk::PipelineInfoKHR(*result->pipeline));
+        for (std::uint32_t i = 0; i < executables.size(); ++i) {
+            if (!(executables[i].stages & vk::ShaderStageFlagBits::eFragment)) continue;
+            for (const auto& statistic : device.getPipelineExecutableStatisticsKHR(vk::PipelineExecutableInfoKHR(*result->pipeline, i))) {
+                PipelineStatistic entry;
+                entry.name = statistic.name.data();
+                switch (statistic.format) {
+                case vk::PipelineExecutableStatisticFormatKHR::eBool32: entry.value = statistic.value.b32; break;
+                case vk::PipelineExecutableStatisticFormatKHR::eInt64: entry.value = static_cast<double>(statistic.value.i64); break;
+                case vk::PipelineExecutableStatisticFormatKHR::eUint64: entry.value = static_cast<double>(statistic.value.u64); break;
+                case vk::PipelineExecutableStatisticFormatKHR::eFloat64: entry.value = statistic.value.f64; break;
+                }
+                result->statistics.push_back(entry);
+            }
+        }
+    }
+    pipelines_.push_back(std::move(result));
+    return *pipelines_.back();
+}
+
+const std::vector<PipelineStatistic>& Renderer::fragmentStatistics(const Pipeline& pipeline) { return pipeline.statistics; }
+
+Renderer::Target2D& Renderer::targetFor(Target kind, std::uint32_t width, std::uint32_t height)
+{
+    if (width < 2 || height < 2 || width > kMaxSize || height > kMaxSize) throw Error("internal: render size out of range");
+    for (auto& target : targets_) {
+        if (target->kind == kind && target->width == width && target->height == height) return *target;
+    }
+    // One target per kind: a new size replaces the old one (8K RGBA32F would be 530 MB).
+    targets_.erase(std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return t->kind == kind; }), targets_.end());
+    const vk::raii::Device& device = context_.device();
+    auto target = std::make_unique<Target2D>();
+    target->kind = kind;
+    target->width = width;
+    target->height = height;
+    vk::ImageCreateInfo imageInfo({}, vk::ImageType::e2D, formatOf(kind), vk::Extent3D(width, height, 1), 1, 1,
+                                  vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
+                                  vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc);
+    target->image = vk::raii::Image(device, imageInfo);
+    auto requirements = target->image.getMemoryRequirements();
+    target->memory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(requirements.size, deviceLocalType(context_, requirements.memoryTypeBits)));
+    target->image.bindMemory(*target->memory, 0);
+    target->view = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *target->image, vk::ImageViewType::e2D, formatOf(kind), {},
+                                                                       vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1)));
+    vk::ImageView view = *target->view;
+    target->framebuffer = vk::raii::Framebuffer(device, vk::FramebufferCreateInfo({}, *renderPasses_.at(kind), view, width, height, 1));
+    targets_.push_back(std::move(target));
+    return *targets_.back();
+}
+
+void Renderer::recordDraw(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const
+{
+    frame.resolution[0] = static_cast<float>(target.width);
+    frame.resolution[1] = static_cast<float>(target.height);
+    vk::Rect2D area({0, 0}, {target.width, target.height});
+    commands.beginRenderPass(vk::RenderPassBeginInfo(*renderPasses_.at(target.kind), *target.framebuffer, area), vk::SubpassContents::eInline);
+    commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline.pipeline);
+    commands.setViewport(0, vk::Viewport(0.0F, 0.0F, static_cast<float>(target.width), static_cast<float>(target.height), 0.0F, 1.0F));
+    commands.setScissor(0, area);
+    commands.pushConstants<FrameConstants>(*layout_, vk::ShaderStageFlagBits::eFragment, 0, frame);
+    commands.draw(3, 1, 0, 0);
+    commands.endRenderPass();
+}
+
+std::vector<float> Renderer::render(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height, FrameConstants frame)
+{
+    if (pipeline.target != Target::Readback) throw Error("internal: render() needs a readback pipeline");
+    Target2D& target = targetFor(Target::Readback, width, height);
+    const std::size_t floats = std::size_t{width} * height * 4;
+    HostBuffer readback = context_.createHostBuffer(floats * sizeof(float), vk::BufferUsageFlagBits::eTransferDst);
+    VulkanContext::Submission submission(context_);
+    const vk::raii::CommandBuffer& commands = submission.commands();
+    recordDraw(commands, pipeline, target, frame);
+    vk::BufferImageCopy region(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0},
+                               vk::Extent3D(width, height, 1));
+    commands.copyImageToBuffer(*target.image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer, region);
+    vk::MemoryBarrier toHost(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
+    commands.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
+    submission.submit();
+    submission.wait();
+    std::vector<float> pixels(floats);
+    std::memcpy(pixels.data(), readback.mapped, floats * sizeof(float));
+    return pixels;
+}
+
+std::vector<std::vector<double>> Renderer::time(const std::vector<const Pipeline*>& pipelines, std::uint32_t width, std::uint32_t height,
+                                                std::uint32_t rounds)
+{
+    if (context_.info().timestampValidBits == 0) throw Error("device " + context_.info().name + " has no timestamps on its graphics queue");
+    Target2D& target = targetFor(Target::Timing, width, height);
+    const auto count = static_cast<std::uint32_t>(pipelines.size());
+    vk::raii::QueryPool queries(context_.device(), vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, 2 * count));
+    std::vector<std::vector<double>> nanoseconds(count);
+    const std::uint64_t mask = context_.info().timestampValidBits >= 64 ? ~0ULL : (1ULL << context_.info().timestampValidBits) - 1;
+    for (std::uint32_t round = 0; round <= rounds; ++round) { // round 0 warms up caches and clocks
+        VulkanContext::Submission submission(context_);
+        const vk::raii::CommandBuffer& commands = submission.commands();
+        commands.resetQueryPool(*queries, 0, 2 * count);
+        for (std::uint32_t i = 0; i < count; ++i) {
+            if (pipelines[i]->target != Target::Timing) throw Error("internal: time() needs timing pipelines");
+            commands.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 2 * i);
+            recordDraw(commands, *pipelines[i], target, FrameConstants{});
+            commands.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 2 * i + 1);
+        }
+        submission.submit();
+        submission.wait();
+        auto [result, ticks] = queries.getResults<std::uint64_t>(0, 2 * count, 2 * count * sizeof(std::uint64_t), sizeof(std::uint64_t),
+                                                                 vk::QueryResultFlagBits::e64 | vk::QueryResultFlagBits::eWait);
+        if (result != vk::Result::eSuccess) throw Error("device " + context_.info().name + " returned no timestamps");
+        if (round == 0) continue;
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const std::uint64_t elapsed = (ticks[2 * i + 1] - ticks[2 * i]) & mask;
+            nanoseconds[i].push_back(static_cast<double>(elapsed) * context_.info().timestampPeriodNs);
+        }
+    }
+    return nanoseconds;
+}
+
+} // namespace specaa::trade

@@ -1,0 +1,66 @@
+// specaa trade: draws one full-screen fragment pass offscreen, reads it back, and times passes
+// with timestamp queries. Knows nothing of scenes or variants: it takes compiled SPIR-V.
+#pragma once
+
+#include "vulkan_context.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace specaa::trade {
+
+// Push constants of harness/trade/shaders/trade.frag.
+struct FrameConstants {
+    float pixelOffset[2] = {0, 0}; // sub-pixel camera motion, pixels
+    float resolution[2] = {0, 0};  // filled in by the renderer
+    std::uint32_t halfIndex = 0;   // reference: which half of the strata
+};
+
+struct PipelineStatistic {
+    std::string name;
+    double value = 0;
+};
+
+class Renderer {
+public:
+    // Accuracy passes write RGBA32F (read back); timed passes write RGBA16F, what an engine's
+    // lighting target would be. Validation messages are the context's business.
+    explicit Renderer(const VulkanContext& context);
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+    ~Renderer();
+
+    struct Pipeline;
+    enum class Target { Readback, Timing };
+
+    // A graphics pipeline for fragment SPIR-V (entry main, push constants FrameConstants).
+    // With the device's VK_KHR_pipeline_executable_properties enabled, the fragment executable's
+    // statistics are captured into fragmentStatistics().
+    [[nodiscard]] const Pipeline& createPipeline(const std::vector<std::uint32_t>& fragmentSpirv, Target target);
+    [[nodiscard]] static const std::vector<PipelineStatistic>& fragmentStatistics(const Pipeline& pipeline);
+
+    // Renders width x height (each in [2, 8192]) and returns RGBA32F pixels, row 0 at the top.
+    [[nodiscard]] std::vector<float> render(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height, FrameConstants frame);
+
+    // Times `rounds` frames of each pipeline at width x height, interleaved round by round after one
+    // untimed warm-up round; returns nanoseconds per frame, [pipeline][round]. Throws when the
+    // queue has no timestamps.
+    [[nodiscard]] std::vector<std::vector<double>> time(const std::vector<const Pipeline*>& pipelines, std::uint32_t width,
+                                                        std::uint32_t height, std::uint32_t rounds);
+
+private:
+    struct Target2D;
+    Target2D& targetFor(Target target, std::uint32_t width, std::uint32_t height);
+    void recordDraw(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const;
+
+    const VulkanContext& context_;
+    vk::raii::ShaderModule vertexModule_ = nullptr;
+    vk::raii::PipelineLayout layout_ = nullptr;
+    std::map<Target, vk::raii::RenderPass> renderPasses_;
+    std::vector<std::unique_ptr<Pipeline>> pipelines_;
+    std::vector<std::unique_ptr<Target2D>> targets_;
+};
+
+} // namespace specaa::trade

@@ -1,0 +1,300 @@
+#include "trade/scene.hpp"
+
+#include "error.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace specaa::trade {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr std::uintmax_t kMaxSceneBytes = 64 * 1024; // a scene is a few hundred bytes
+constexpr double kMaxCoordinate = 1e6;
+
+// A path as it may appear in a message: at most 80 characters, the tail kept.
+std::string shown(const std::filesystem::path& path)
+{
+    std::string text = path.string();
+    if (text.size() > 80) text = "..." + text.substr(text.size() - 77);
+    for (char& c : text) {
+        if (static_cast<unsigned char>(c) < 0x20) c = '?';
+    }
+    return text;
+}
+
+// Reads the fields of one JSON object, each checked, and refuses fields it does not know.
+class Fields {
+public:
+    Fields(const json& object, std::string prefix, const std::string& file) : object_(object), prefix_(std::move(prefix)), file_(file)
+    {
+        if (!object_.is_object()) fail("", "must be an object");
+    }
+    ~Fields() noexcept(false)
+    {
+        if (std::uncaught_exceptions() > 0) return;
+        for (const auto& [key, value] : object_.items()) {
+            if (!seen_.count(key)) {
+                std::string name = key.size() > 40 ? key.substr(0, 40) + "..." : key;
+                for (char& c : name) {
+                    if (static_cast<unsigned char>(c) < 0x20) c = '?';
+                }
+                throw Error("scene " + file_ + ": unknown field " + prefix_ + name + " (see docs/trade.md for the schema)");
+            }
+        }
+    }
+    [[noreturn]] void fail(const std::string& key, const std::string& why) const
+    {
+        std::string field = prefix_ + key;
+        if (!field.empty() && field.back() == '.') field.pop_back();
+        throw Error("scene " + file_ + ": field " + (field.empty() ? "(top level)" : field) + ": " + why);
+    }
+    const json* find(const std::string& key)
+    {
+        seen_.insert(key);
+        auto it = object_.find(key);
+        return it == object_.end() ? nullptr : &*it;
+    }
+    double number(const std::string& key, double fallback, double lo, double hi, bool required = false)
+    {
+        const json* value = find(key);
+        if (!value) {
+            if (required) fail(key, "is required");
+            return fallback;
+        }
+        char range[96];
+        std::snprintf(range, sizeof range, "must be a number in [%g, %g]", lo, hi);
+        if (!value->is_number()) fail(key, range);
+        double x = value->get<double>();
+        if (!std::isfinite(x) || x < lo || x > hi) fail(key, range);
+        return x;
+    }
+    Vec3 vector(const std::string& key, Vec3 fallback, bool required = false)
+    {
+        const json* value = find(key);
+        if (!value) {
+            if (required) fail(key, "is required");
+            return fallback;
+        }
+        if (!value->is_array() || value->size() != 3) fail(key, "must be an array of 3 numbers");
+        Vec3 result{};
+        for (int i = 0; i < 3; ++i) {
+            if (!(*value)[i].is_number()) fail(key, "must be an array of 3 numbers");
+            result[i] = (*value)[i].get<double>();
+            if (!std::isfinite(result[i]) || std::abs(result[i]) > kMaxCoordinate) fail(key, "components must be within +-1e6");
+        }
+        return result;
+    }
+    std::string text(const std::string& key, const std::string& fallback, std::size_t maxLength, bool required = false)
+    {
+        const json* value = find(key);
+        if (!value) {
+            if (required) fail(key, "is required");
+            return fallback;
+        }
+        if (!value->is_string()) fail(key, "must be a string");
+        std::string s = value->get<std::string>();
+        if (s.size() > maxLength) fail(key, "must be at most " + std::to_string(maxLength) + " characters");
+        return s;
+    }
+    std::string choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& allowed)
+    {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        const json* value = find(key);
+        if (!value) return fallback;
+        if (!value->is_string()) fail(key, "must be one of " + list);
+        std::string s = value->get<std::string>();
+        for (const auto& a : allowed) {
+            if (s == a) return s;
+        }
+        fail(key, "must be one of " + list);
+    }
+    bool flag(const std::string& key, bool fallback)
+    {
+        const json* value = find(key);
+        if (!value) return fallback;
+        if (!value->is_boolean()) fail(key, "must be true or false");
+        return value->get<bool>();
+    }
+    Fields child(const std::string& key, bool required)
+    {
+        static const json kEmpty = json::object();
+        const json* value = find(key);
+        if (!value) {
+            if (required) fail(key, "is required");
+            value = &kEmpty;
+        }
+        if (!value->is_object()) fail(key, "must be an object");
+        return Fields(*value, prefix_ + key + ".", file_);
+    }
+
+private:
+    const json& object_;
+    std::string prefix_;
+    std::string file_;
+    std::set<std::string> seen_;
+};
+
+double length(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+Vec3 subtract(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 scaled(const Vec3& v, double s) { return {v[0] * s, v[1] * s, v[2] * s}; }
+Vec3 normalized(const Vec3& v) { return scaled(v, 1.0 / length(v)); }
+Vec3 cross(const Vec3& a, const Vec3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
+
+} // namespace
+
+const std::vector<std::string>& builtinSceneNames()
+{
+    static const std::vector<std::string> names{"sparkle", "horizon", "brushed", "distant-curvature", "broken-tangents"};
+    return names;
+}
+
+std::filesystem::path builtinScenePath(const std::string& name)
+{
+    return std::filesystem::path(SPECAA_SOURCE_DIR) / "harness" / "trade" / "scenes" / (name + ".json");
+}
+
+Scene loadScene(const std::filesystem::path& path)
+{
+    const std::string file = shown(path);
+    std::error_code error;
+    const std::uintmax_t size = std::filesystem::file_size(path, error);
+    if (error) throw Error("scene " + file + ": cannot read the file");
+    if (size > kMaxSceneBytes) throw Error("scene " + file + ": larger than 64 KiB, not a scene file");
+    std::ifstream stream(path, std::ios::binary);
+    std::ostringstream text;
+    text << stream.rdbuf();
+    json document;
+    try {
+        document = json::parse(text.str());
+    } catch (const json::parse_error& e) {
+        throw Error("scene " + file + ": not valid JSON (at byte " + std::to_string(e.byte) + ")");
+    }
+
+    Scene scene;
+    Fields top(document, "", file);
+    scene.name = top.text("name", path.stem().string().substr(0, 40), 40);
+    for (char c : scene.name) {
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) top.fail("name", "letters, digits, - and _ only");
+    }
+    if (scene.name.empty()) top.fail("name", "must not be empty");
+    scene.about = top.text("about", "", 400);
+    scene.exposure = top.number("exposure", 1, 1e-6, 1e6);
+    scene.sigma2 = top.number("pixelFilterSigma2", scene.sigma2, 1.0 / 256, 1);
+    scene.kappa = top.number("kappa", scene.kappa, 0, 1);
+    {
+        Fields camera = top.child("camera", true);
+        scene.cameraPosition = camera.vector("position", {}, true);
+        scene.cameraTarget = camera.vector("target", {}, true);
+        scene.cameraUp = camera.vector("up", scene.cameraUp);
+        scene.fovYDegrees = camera.number("fovYDegrees", scene.fovYDegrees, 1, 150);
+        Vec3 forward = subtract(scene.cameraTarget, scene.cameraPosition);
+        if (length(forward) < 1e-6) camera.fail("target", "must differ from camera.position");
+        if (length(scene.cameraUp) < 1e-6 || length(cross(normalized(forward), normalized(scene.cameraUp))) < 1e-3) {
+            camera.fail("up", "must be non-zero and not parallel to the view direction");
+        }
+    }
+    {
+        Fields light = top.child("light", true);
+        scene.lightDirection = light.vector("direction", {}, true);
+        if (length(scene.lightDirection) < 1e-6) light.fail("direction", "must be non-zero");
+        const json* irradiance = light.find("irradiance");
+        if (irradiance && irradiance->is_number()) {
+            double e = irradiance->get<double>();
+            if (!(e >= 0 && e <= 1e4)) light.fail("irradiance", "must be a number or 3 numbers in [0, 10000]");
+            scene.lightIrradiance = {e, e, e};
+        } else if (irradiance) {
+            if (!irradiance->is_array() || irradiance->size() != 3) light.fail("irradiance", "must be a number or 3 numbers in [0, 10000]");
+            for (int i = 0; i < 3; ++i) {
+                const json& c = (*irradiance)[i];
+                if (!c.is_number() || !(c.get<double>() >= 0 && c.get<double>() <= 1e4)) {
+                    light.fail("irradiance", "must be a number or 3 numbers in [0, 10000]");
+                }
+                scene.lightIrradiance[i] = c.get<double>();
+            }
+        }
+    }
+    {
+        Fields surface = top.child("surface", true);
+        std::string shape = surface.choice("shape", "", {"plane", "sphere"});
+        if (shape.empty()) surface.fail("shape", "is required (plane or sphere)");
+        scene.shape = shape == "plane" ? Shape::Plane : Shape::Sphere;
+        scene.planeHeight = surface.number("height", 0, -kMaxCoordinate, kMaxCoordinate);
+        scene.sphereCenter = surface.vector("center", scene.sphereCenter);
+        scene.sphereRadius = surface.number("radius", 1, 1e-3, 1e4);
+        {
+            Fields perturbation = surface.child("perturbation", false);
+            std::string kind = perturbation.choice("kind", "none", {"none", "bumps", "ridges"});
+            scene.perturbation = kind == "bumps" ? Perturbation::Bumps : kind == "ridges" ? Perturbation::Ridges : Perturbation::None;
+            scene.amplitude = perturbation.number("amplitude", 0, 0, 1e3);
+            scene.frequency = perturbation.number("frequency", 0, 0, 1e6);
+            if (scene.amplitude * scene.frequency > 100) perturbation.fail("amplitude", "amplitude x frequency (the largest slope) must be <= 100");
+        }
+        {
+            Fields tangent = surface.child("tangent", false);
+            scene.tangentAngleDegrees = tangent.number("angleDegrees", 0, -360, 360);
+            scene.tangentBroken = tangent.flag("broken", false);
+            scene.tangentCellsPerUnit = tangent.number("cellsPerUnit", 1, 1e-3, 1e4);
+        }
+    }
+    {
+        Fields material = top.child("material", true);
+        scene.alphaX = material.number("alphaX", 0, 1e-3, 1, true);
+        scene.alphaY = material.number("alphaY", scene.alphaX, 1e-3, 1);
+        scene.f0 = material.number("f0", scene.f0, 0, 1);
+        scene.diffuse = material.number("diffuse", 0, 0, 1);
+    }
+    return scene;
+}
+
+std::string sceneDefines(const Scene& scene)
+{
+    const Vec3 forward = normalized(subtract(scene.cameraTarget, scene.cameraPosition));
+    const Vec3 right = normalized(cross(forward, scene.cameraUp));
+    const Vec3 up = cross(right, forward);
+    std::string text;
+    char line[256];
+    auto scalar = [&](const char* name, double value) {
+        std::snprintf(line, sizeof line, "#define %s %.9g\n", name, value);
+        text += line;
+    };
+    auto vector = [&](const char* name, const Vec3& v) {
+        std::snprintf(line, sizeof line, "#define %s vec3(%.9g, %.9g, %.9g)\n", name, v[0], v[1], v[2]);
+        text += line;
+    };
+    constexpr double kDegrees = 3.14159265358979323846 / 180.0;
+    vector("CAMERA_POSITION", scene.cameraPosition);
+    vector("CAMERA_FORWARD", forward);
+    vector("CAMERA_RIGHT", right);
+    vector("CAMERA_UP", up);
+    scalar("CAMERA_TAN_HALF_FOV_Y", std::tan(0.5 * scene.fovYDegrees * kDegrees));
+    vector("LIGHT_DIRECTION", scene.lightDirection);
+    vector("LIGHT_IRRADIANCE", scene.lightIrradiance);
+    text += "#define SCENE_SHAPE " + std::to_string(scene.shape == Shape::Plane ? 0 : 1) + "\n";
+    scalar("SCENE_HEIGHT", scene.planeHeight);
+    vector("SCENE_CENTER", scene.sphereCenter);
+    scalar("SCENE_RADIUS", scene.sphereRadius);
+    text += "#define SCENE_PERTURBATION " + std::to_string(static_cast<int>(scene.perturbation)) + "\n";
+    scalar("SCENE_AMPLITUDE", scene.amplitude);
+    scalar("SCENE_FREQUENCY", scene.frequency);
+    scalar("SCENE_TANGENT_ANGLE", scene.tangentAngleDegrees * kDegrees);
+    text += std::string("#define SCENE_TANGENT_BROKEN ") + (scene.tangentBroken ? "1" : "0") + "\n";
+    scalar("SCENE_TANGENT_CELLS", scene.tangentCellsPerUnit);
+    scalar("MATERIAL_ALPHA_X", scene.alphaX);
+    scalar("MATERIAL_ALPHA_Y", scene.alphaY);
+    scalar("MATERIAL_F0", scene.f0);
+    scalar("MATERIAL_DIFFUSE", scene.diffuse);
+    scalar("SIGMA2", scene.sigma2);
+    scalar("KAPPA", scene.kappa);
+    return text;
+}
+
+} // namespace specaa::trade

@@ -1,0 +1,58 @@
+// specaa trade: a scene is a small JSON file (schema in docs/trade.md): one analytic surface, a
+// pinhole camera, one directional light and a GGX material. Nothing else is modelled.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace specaa::trade {
+
+using Vec3 = std::array<double, 3>;
+
+enum class Shape { Plane, Sphere };
+enum class Perturbation { None, Bumps, Ridges };
+
+struct Scene {
+    std::string name;
+    std::string about;                 // why the scene exists (which filter family is at stake)
+    Vec3 cameraPosition{0, -4, 3};
+    Vec3 cameraTarget{0, 0, 0};
+    Vec3 cameraUp{0, 0, 1};
+    double fovYDegrees = 40;
+    Vec3 lightDirection{0, 1, 1};      // towards the light (normalised by the shader)
+    Vec3 lightIrradiance{1, 1, 1};
+    Shape shape = Shape::Plane;
+    double planeHeight = 0;            // plane z = planeHeight, normal +z
+    Vec3 sphereCenter{0, 0, 0};
+    double sphereRadius = 1;
+    Perturbation perturbation = Perturbation::None;
+    double amplitude = 0;              // world units
+    double frequency = 0;              // radians per world unit
+    double tangentAngleDegrees = 0;    // turns the surface's tangent in its plane
+    bool tangentBroken = false;        // a random extra angle per cell
+    double tangentCellsPerUnit = 1;
+    double alphaX = 0.1, alphaY = 0.1; // GGX alpha (not perceptual, not squared) along t and b
+    double f0 = 0.04;
+    double diffuse = 0;                // Lambert albedo
+    double exposure = 1;               // the tone map is x e / (1 + x e) per channel
+    double sigma2 = 0.159154943091895336; // Gaussian pixel filter of the reference and the filters, px^2
+    double kappa = 0.18;
+
+    [[nodiscard]] bool anisotropic() const { return alphaX != alphaY; }
+};
+
+// Names of the built-in scenes (harness/trade/scenes/<name>.json), in report order.
+[[nodiscard]] const std::vector<std::string>& builtinSceneNames();
+[[nodiscard]] std::filesystem::path builtinScenePath(const std::string& name);
+
+// Reads and checks a scene file. Throws specaa::Error with one line naming the file and the field
+// ("scene F: field material.alphaX: must be a number in [0.001, 1]"); never echoes unbounded text.
+[[nodiscard]] Scene loadScene(const std::filesystem::path& path);
+
+// The scene as GLSL #defines for harness/trade/shaders (SCENE_*, CAMERA_*, LIGHT_*, MATERIAL_*,
+// SIGMA2, KAPPA).
+[[nodiscard]] std::string sceneDefines(const Scene& scene);
+
+} // namespace specaa::trade

@@ -1,0 +1,100 @@
+// specaa trade: the analytic scene (camera ray, surface, exact normal, tangent frame).
+// Study code, never part of glsl/ or hlsl/. Scene constants (SCENE_*, CAMERA_*, LIGHT_*, MATERIAL_*)
+// are #defined by the harness from the scene file (harness/trade/scene.cpp).
+#ifndef TRADE_SCENE_GLSL
+#define TRADE_SCENE_GLSL 1
+
+const float kTradePi = 3.14159265358979;
+
+// What shading needs at one sub-pixel position. Misses keep a valid frame (hit = 0) so that the
+// filters' derivatives run in uniform control flow on every pixel.
+struct SurfacePoint {
+    float hit;          // 1 where the ray meets the surface, 0 on the black background
+    vec3 positionWS;
+    vec3 normalWS;      // the exact analytic shading normal, perturbation included
+    vec3 tangentWS;     // tangent frame around normalWS (Gram-Schmidt of the surface's tangent)
+    vec3 bitangentWS;
+    vec3 viewWS;        // unit, towards the eye
+};
+
+// Integer hash (PCG-like) to [0, 1): per-cell tangent angles and the reference's jitter.
+uint tradeHash(uint x)
+{
+    x ^= x >> 16; x *= 0x7feb352dU; x ^= x >> 15; x *= 0x846ca68bU; x ^= x >> 16;
+    return x;
+}
+float tradeHash01(uvec3 key)
+{
+    return float(tradeHash(key.x ^ tradeHash(key.y ^ tradeHash(key.z))) >> 8) * (1.0 / 16777216.0);
+}
+
+// Gradient of the height perturbation h(u, v) over surface coordinates (world units).
+//   bumps:  two octaves of sin(f u) sin(f v) (isotropic, high frequency: sparkle)
+//   ridges: sin(f v) (one direction: grooves along u)
+vec2 tradeHeightGradient(vec2 uv)
+{
+#if SCENE_PERTURBATION == 1
+    const float f = SCENE_FREQUENCY, a = SCENE_AMPLITUDE;
+    vec2 p1 = f * uv, p2 = f * vec2(2.13, 1.87) * uv + vec2(1.1, 0.4);
+    vec2 g1 = a * f * vec2(cos(p1.x) * sin(p1.y), sin(p1.x) * cos(p1.y));
+    vec2 g2 = 0.5 * a * f * vec2(2.13 * cos(p2.x) * sin(p2.y), 1.87 * sin(p2.x) * cos(p2.y));
+    return g1 + g2;
+#elif SCENE_PERTURBATION == 2
+    return vec2(0.0, SCENE_AMPLITUDE * SCENE_FREQUENCY * cos(SCENE_FREQUENCY * uv.y));
+#else
+    return vec2(0.0);
+#endif
+}
+
+// The scene at pixel position pixelXY (pixels, origin top left, y down; centres at .5).
+SurfacePoint tradeSurfaceAt(vec2 pixelXY, vec2 resolution)
+{
+    vec2 ndc = 2.0 * pixelXY / resolution - 1.0;
+    float tanHalfFov = CAMERA_TAN_HALF_FOV_Y;
+    vec3 rayWS = normalize(CAMERA_FORWARD + (ndc.x * tanHalfFov * resolution.x / resolution.y) * CAMERA_RIGHT
+                           - (ndc.y * tanHalfFov) * CAMERA_UP);
+    SurfacePoint p;
+    p.viewWS = -rayWS;
+    vec3 geometricNormalWS, surfaceTangentWS, surfaceBitangentWS;
+    vec2 uv;
+#if SCENE_SHAPE == 0
+    // Plane z = SCENE_HEIGHT, normal +z, (u, v) = (x, y).
+    float distance = (SCENE_HEIGHT - CAMERA_POSITION.z) / rayWS.z;
+    p.hit = (rayWS.z < 0.0 && distance > 0.0) ? 1.0 : 0.0;
+    p.positionWS = CAMERA_POSITION + max(distance, 0.0) * rayWS;
+    geometricNormalWS = vec3(0.0, 0.0, 1.0);
+    surfaceTangentWS = vec3(1.0, 0.0, 0.0);
+    surfaceBitangentWS = vec3(0.0, 1.0, 0.0);
+    uv = p.positionWS.xy;
+#else
+    // Sphere around SCENE_CENTER; u along longitude (east), v along latitude (north), both in
+    // world units at the equator; the poles (|z| = 1) are out of contract.
+    vec3 offset = CAMERA_POSITION - SCENE_CENTER;
+    float b = dot(offset, rayWS);
+    float c = dot(offset, offset) - SCENE_RADIUS * SCENE_RADIUS;
+    float discriminant = b * b - c;
+    p.hit = (discriminant > 0.0 && -b - sqrt(max(discriminant, 0.0)) > 0.0) ? 1.0 : 0.0;
+    float distance = -b - sqrt(max(discriminant, 0.0));
+    p.positionWS = CAMERA_POSITION + max(distance, 0.0) * rayWS;
+    geometricNormalWS = p.hit > 0.0 ? normalize(p.positionWS - SCENE_CENTER) : vec3(0.0, -1.0, 0.0);
+    surfaceTangentWS = normalize(cross(vec3(0.0, 0.0, 1.0), geometricNormalWS) + vec3(1e-7, 0.0, 0.0));
+    surfaceBitangentWS = cross(geometricNormalWS, surfaceTangentWS);
+    uv = SCENE_RADIUS * vec2(atan(geometricNormalWS.y, geometricNormalWS.x), asin(clamp(geometricNormalWS.z, -1.0, 1.0)));
+#endif
+    vec2 gradient = tradeHeightGradient(uv);
+    p.normalWS = normalize(geometricNormalWS - gradient.x * surfaceTangentWS - gradient.y * surfaceBitangentWS);
+
+    // Tangent frame: the surface tangent turned by SCENE_TANGENT_ANGLE, and with a broken frame
+    // by a random angle per cell (a discontinuity that frame-based filters see and shading does not).
+    float angle = SCENE_TANGENT_ANGLE;
+#if SCENE_TANGENT_BROKEN
+    uvec2 cell = uvec2(ivec2(floor(uv * SCENE_TANGENT_CELLS)) + ivec2(1 << 20));
+    angle += 2.0 * kTradePi * tradeHash01(uvec3(cell, 7u));
+#endif
+    vec3 tangentGuessWS = cos(angle) * surfaceTangentWS + sin(angle) * surfaceBitangentWS;
+    p.tangentWS = normalize(tangentGuessWS - p.normalWS * dot(p.normalWS, tangentGuessWS));
+    p.bitangentWS = cross(p.normalWS, p.tangentWS);
+    return p;
+}
+
+#endif // TRADE_SCENE_GLSL

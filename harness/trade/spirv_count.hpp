@@ -1,0 +1,19 @@
+// specaa trade: static cost of a shader, counted in its SPIR-V after `spirv-opt -O`.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace specaa::trade {
+
+struct InstructionCounts {
+    int arithmetic = 0;  // float/int arithmetic, GLSL.std.450 calls, comparisons and selects, conversions
+    int derivatives = 0; // OpDPdx ... OpFwidthCoarse
+    int total = 0;       // every instruction of the optimised module
+};
+
+// Runs SPIRV-Tools' performance passes (what `spirv-opt -O` runs) on a module and counts its
+// instructions. Throws specaa::Error when the optimiser refuses the module.
+[[nodiscard]] InstructionCounts countOptimizedInstructions(const std::vector<std::uint32_t>& spirv);
+
+} // namespace specaa::trade

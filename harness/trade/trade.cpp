@@ -1,0 +1,540 @@
+#include "trade/trade.hpp"
+
+#include "compiler.hpp"
+#include "error.hpp"
+#include "trade/metrics.hpp"
+#include "trade/renderer.hpp"
+#include "trade/scene.hpp"
+#include "trade/spirv_count.hpp"
+#include "trade/variants.hpp"
+#include "vulkan_context.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+extern char** environ;
+
+namespace specaa::trade {
+
+namespace {
+
+using nlohmann::json;
+
+// Bounds on the work one run may ask for (checked before any GPU work).
+constexpr double kMaxReferenceShadings = 17179869184.0; // 2^34 reference samples over all frames of one scene
+
+std::filesystem::path shaderDirectory() { return std::filesystem::path(SPECAA_SOURCE_DIR) / "harness" / "trade" / "shaders"; }
+std::filesystem::path headerDirectory() { return std::filesystem::path(SPECAA_SOURCE_DIR) / "glsl"; }
+
+std::string readText(const std::filesystem::path& path)
+{
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw Error("cannot read " + path.string() + " (is the source tree next to the binary?)");
+    std::ostringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
+// trade.frag with the scene's and the mode's #defines after its #version line.
+std::vector<std::uint32_t> compileTradeShader(const std::string& shaderText, const Scene& scene, const std::string& modeDefines,
+                                              const std::string& name)
+{
+    std::string text = shaderText;
+    const std::size_t afterVersion = text.find('\n') + 1;
+    text.insert(afterVersion, sceneDefines(scene) + modeDefines);
+    ShaderSource source{Language::Glsl, Stage::Fragment, text, "trade:" + scene.name + ":" + name,
+                        {shaderDirectory(), headerDirectory()}, false};
+    return compileToSpirv(source);
+}
+
+std::pair<std::uint32_t, std::uint32_t> parseSize(const std::string& text)
+{
+    unsigned width = 0, height = 0;
+    char tail = 0;
+    if (text.size() > 11 || std::sscanf(text.c_str(), "%ux%u%c", &width, &height, &tail) != 2 || width < 16 || height < 16 ||
+        width > 8192 || height > 8192) {
+        throw Error("--timing-size: expected WIDTHxHEIGHT, each in [16, 8192], e.g. 3840x2160");
+    }
+    return {width, height};
+}
+
+double median(std::vector<double> values)
+{
+    if (values.empty()) return 0;
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Progress on a terminal only: one line rewritten in place, cleared at the end.
+class Progress {
+public:
+    explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+    void show(const std::string& text) const
+    {
+        if (enabled_) std::cerr << "\r\033[K" << text << std::flush;
+    }
+    ~Progress()
+    {
+        if (enabled_) std::cerr << "\r\033[K" << std::flush;
+    }
+
+private:
+    bool enabled_;
+};
+
+struct Timing {
+    std::uint32_t width = 0, height = 0;
+    double medianNs = 0;
+    double ratio = 0; // against "none" in the same run
+};
+
+struct VariantResult {
+    const Variant* variant = nullptr;
+    double rmseToneMapped = 0, rmseLinear = 0;
+    double flicker = 0;       // mean over pixels of the temporal standard deviation, tone-mapped
+    double bias = 0;          // mean(variant) / mean(reference), linear
+    int nonFinitePixels = 0;  // NaN or Inf pixels over all frames, set black before the metrics
+    InstructionCounts spirv;
+    std::vector<Timing> timings;
+    std::vector<PipelineStatistic> statistics;
+};
+
+struct SceneResult {
+    Scene scene;
+    double referenceNoiseToneMapped = 0, referenceNoiseLinear = 0, referenceFlicker = 0, referenceMean = 0;
+    std::vector<VariantResult> variants;
+    std::string advice, adviceReason;
+};
+
+const VariantResult& baseline(const SceneResult& result) { return result.variants.front(); }
+
+int filterArithmetic(const SceneResult& result, const VariantResult& v)
+{
+    return (v.spirv.arithmetic + v.spirv.derivatives) - (baseline(result).spirv.arithmetic + baseline(result).spirv.derivatives);
+}
+
+// Cost for the advice: the time ratio at the largest timed size; SPIR-V arithmetic when untimed.
+double costOf(const SceneResult& result, const VariantResult& v)
+{
+    if (!v.timings.empty()) return v.timings.back().ratio;
+    return 1.0 + filterArithmetic(result, v) / 1000.0;
+}
+
+// Names the cheapest variant within the margin of the best, and why. Within the margin means
+// RMSE <= (1 + margin) x the best RMSE, and flicker off the reference's by at most the best
+// variant's |excess flicker| + margin x the reference's flicker (flicker below the reference's is
+// over-blurring, not a virtue, so the distance to the reference is what counts).
+void advise(SceneResult& result, double margin)
+{
+    const auto& variants = result.variants;
+    const VariantResult* bestRmse = nullptr;
+    const VariantResult* bestFlicker = nullptr;
+    auto excess = [&](const VariantResult& v) { return std::abs(v.flicker - result.referenceFlicker); };
+    for (const auto& v : variants) {
+        if (!std::isfinite(v.rmseToneMapped) || !std::isfinite(v.flicker)) continue;
+        if (!bestRmse || v.rmseToneMapped < bestRmse->rmseToneMapped) bestRmse = &v;
+        if (!bestFlicker || excess(v) < excess(*bestFlicker)) bestFlicker = &v;
+    }
+    if (!bestRmse) {
+        result.advice = "none";
+        result.adviceReason = "no variant has finite RMSE and flicker";
+        return;
+    }
+    const VariantResult* chosen = nullptr;
+    for (const auto& v : variants) {
+        if (!std::isfinite(v.rmseToneMapped) || !std::isfinite(v.flicker)) continue;
+        if (v.rmseToneMapped > (1 + margin) * bestRmse->rmseToneMapped ||
+            excess(v) > excess(*bestFlicker) + margin * result.referenceFlicker) {
+            continue;
+        }
+        // Time ratios within 2% are a tie on a shared machine: then fewer SPIR-V instructions win.
+        if (!chosen) {
+            chosen = &v;
+            continue;
+        }
+        const double a = costOf(result, v), b = costOf(result, *chosen);
+        if (a < b - 0.02 || (std::abs(a - b) <= 0.02 && filterArithmetic(result, v) < filterArithmetic(result, *chosen))) chosen = &v;
+    }
+    std::string fallback;
+    if (!chosen) {
+        chosen = bestRmse;
+        fallback = "No variant is within both margins; the most accurate is named. ";
+    }
+    const Scene& scene = result.scene;
+    const Variant& c = *chosen->variant;
+    std::ostringstream why;
+    why << fallback << std::setprecision(3) << "RMSE " << chosen->rmseToneMapped << " (best " << bestRmse->rmseToneMapped << ", "
+        << bestRmse->variant->id << "), flicker " << chosen->flicker << " against the reference's " << result.referenceFlicker
+        << " (closest " << bestFlicker->flicker << ", " << bestFlicker->variant->id << "), cost " << costOf(result, *chosen) << "x";
+    why << (chosen->timings.empty() ? " (SPIR-V)" : " of the unfiltered pass") << ". ";
+    if (c.family == Family::None) {
+        why << "Unfiltered shading is already within the margin: the normal varies slowly over a pixel here.";
+    } else if (c.family == Family::Supersampling) {
+        why << "No filter reaches the margin; only shading more samples does.";
+    } else if (!scene.anisotropic() && !c.anisotropicCapable) {
+        why << "No anisotropic material, so a direction-independent kernel suffices.";
+    } else if (scene.anisotropic() && c.anisotropicCapable) {
+        why << "Anisotropic material: a kernel that widens each direction separately pays off.";
+    } else {
+        why << "An isotropic kernel is within the margin even though the material is anisotropic.";
+    }
+    if (scene.tangentBroken) {
+        why << (c.needsTangentFrame ? " It reads the broken tangent frame and still passes."
+                                    : " The tangent frame is broken, and this variant does not read it.");
+    }
+    result.advice = c.id;
+    result.adviceReason = why.str();
+}
+
+void printScene(const SceneResult& result, const TradeOptions& options, std::ostream& out)
+{
+    out << "\nscene " << result.scene.name << (result.scene.about.empty() ? "" : ": " + result.scene.about) << "\n";
+    out << std::setprecision(4);
+    out << "  reference " << options.referenceSamples << " spp, noise (RMSE of two half-sample estimates / sqrt 2): "
+        << result.referenceNoiseToneMapped << " tone-mapped, " << result.referenceNoiseLinear << " linear; flicker "
+        << result.referenceFlicker << "\n";
+    out << "  RMSE tm: tone-mapped x/(1+x); RMSE lin: linear radiance; flicker: mean temporal std (tone-mapped) over "
+        << options.frames << " frames; excess = variant - reference; bias: mean / reference mean (linear);\n"
+        << "  NaN px: NaN/Inf pixels over all frames, set black before the metrics\n";
+    const auto& timings = baseline(result).timings;
+    out << "  " << std::left << std::setw(32) << "variant" << std::right << std::setw(9) << "RMSE tm" << std::setw(11) << "RMSE lin"
+        << std::setw(9) << "flicker" << std::setw(9) << "excess" << std::setw(7) << "bias" << std::setw(8) << "SPIR-V"
+        << std::setw(7) << "NaN px";
+    for (const Timing& t : timings) out << std::setw(12) << ("t " + std::to_string(t.width) + "x" + std::to_string(t.height));
+    out << "\n";
+    for (const VariantResult& v : result.variants) {
+        char line[256];
+        std::snprintf(line, sizeof line, "  %-32s%9.4f%11.4g%9.4f%+9.4f%7.3f%+8d%7d", v.variant->label.c_str(), v.rmseToneMapped,
+                      v.rmseLinear, v.flicker, v.flicker - result.referenceFlicker, v.bias, filterArithmetic(result, v),
+                      v.nonFinitePixels);
+        out << line;
+        for (const Timing& t : v.timings) {
+            std::snprintf(line, sizeof line, "%11.3fx", t.ratio);
+            out << line;
+        }
+        out << "\n";
+    }
+    if (!timings.empty()) {
+        out << "  time: median of " << options.timingFrames << " frames, ratio to no filtering (" << std::setprecision(4);
+        for (const Timing& t : timings) out << t.width << "x" << t.height << ": " << t.medianNs / 1e6 << " ms ";
+        out << "unfiltered); SPIR-V: arithmetic instructions of the filter after spirv-opt -O (variant - unfiltered)\n";
+    }
+    out << "  choose: " << result.advice << " (margin " << options.margin * 100 << "%): " << result.adviceReason << "\n";
+}
+
+json toJson(const SceneResult& result)
+{
+    json scene = {{"name", result.scene.name},
+                  {"about", result.scene.about},
+                  {"anisotropicMaterial", result.scene.anisotropic()},
+                  {"tangentFrameBroken", result.scene.tangentBroken},
+                  {"reference",
+                   {{"noiseToneMapped", result.referenceNoiseToneMapped},
+                    {"noiseLinear", result.referenceNoiseLinear},
+                    {"flicker", result.referenceFlicker},
+                    {"meanLinear", result.referenceMean}}},
+                  {"advice", {{"variant", result.advice}, {"reason", result.adviceReason}}}};
+    json variants = json::array();
+    for (const VariantResult& v : result.variants) {
+        json timings = json::array();
+        for (const Timing& t : v.timings) {
+            timings.push_back({{"width", t.width}, {"height", t.height}, {"medianNs", t.medianNs}, {"ratio", t.ratio}});
+        }
+        json statistics = json::object();
+        for (const PipelineStatistic& s : v.statistics) statistics[s.name] = s.value;
+        variants.push_back({{"id", v.variant->id},
+                            {"label", v.variant->label},
+                            {"family", familyName(v.variant->family)},
+                            {"rmseToneMapped", v.rmseToneMapped},
+                            {"rmseLinear", v.rmseLinear},
+                            {"flicker", v.flicker},
+                            {"excessFlicker", v.flicker - result.referenceFlicker},
+                            {"bias", v.bias},
+                            {"nonFinitePixels", v.nonFinitePixels},
+                            {"spirv",
+                             {{"arithmetic", v.spirv.arithmetic},
+                              {"derivatives", v.spirv.derivatives},
+                              {"total", v.spirv.total},
+                              {"filterArithmetic", filterArithmetic(result, v)}}},
+                            {"timing", timings},
+                            {"pipelineStatistics", statistics}});
+    }
+    scene["variants"] = variants;
+    return scene;
+}
+
+std::vector<const Variant*> selectedVariants(const TradeOptions& options)
+{
+    std::vector<const Variant*> chosen;
+    for (const std::string& id : options.variants) {
+        const auto& table = variantTable();
+        if (std::none_of(table.begin(), table.end(), [&](const Variant& v) { return v.id == id; })) {
+            throw Error("--variant: unknown id" + (id.size() <= 40 ? " " + id : std::string()) + " (see specaa trade --list-variants)");
+        }
+    }
+    for (const Variant& v : variantTable()) {
+        if (v.family == Family::None || options.variants.empty() ||
+            std::find(options.variants.begin(), options.variants.end(), v.id) != options.variants.end()) {
+            chosen.push_back(&v);
+        }
+    }
+    return chosen;
+}
+
+std::vector<Scene> loadScenes(const TradeOptions& options)
+{
+    std::vector<std::string> requested = options.scenes;
+    if (requested.empty()) requested = builtinSceneNames();
+    std::vector<Scene> scenes;
+    for (const std::string& entry : requested) {
+        const auto& names = builtinSceneNames();
+        const bool builtin = std::find(names.begin(), names.end(), entry) != names.end();
+        const bool looksLikeFile = entry.find('/') != std::string::npos || entry.find('.') != std::string::npos;
+        if (!builtin && !looksLikeFile) {
+            std::string list;
+            for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+            throw Error("--scene: not a built-in scene (" + list + ") nor a file path with / or .json");
+        }
+        scenes.push_back(loadScene(builtin ? builtinScenePath(entry) : std::filesystem::path(entry)));
+    }
+    return scenes;
+}
+
+void runPlot(const std::filesystem::path& jsonPath, const std::filesystem::path& outputDirectory)
+{
+    const char* configured = std::getenv("SPECAA_PYTHON");
+    std::string python = configured ? configured : (std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+    std::string script = (std::filesystem::path(SPECAA_SOURCE_DIR) / "harness" / "trade" / "plot_trade.py").string();
+    std::string json = jsonPath.string(), out = outputDirectory.string();
+    std::vector<char*> argv{python.data(), script.data(), json.data(), out.data(), nullptr};
+    pid_t pid = 0;
+    if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) throw Error("--plot: cannot start " + python);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        throw Error("--plot: plot_trade.py failed (it needs matplotlib: apt-get install python3-matplotlib, or set SPECAA_PYTHON)");
+    }
+}
+
+} // namespace
+
+void addTradeOptions(CLI::App& command, TradeOptions& options)
+{
+    command.add_option("--device", options.device, "Vulkan device: index or part of its name (default: the first)");
+    command.add_flag("--validation", options.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
+    command.add_option("--scene", options.scenes,
+                       "a built-in scene (sparkle, horizon, brushed, distant-curvature, broken-tangents) or a scene file "
+                       "(docs/trade.md); repeatable; default: every built-in");
+    command.add_option("--variant", options.variants, "only these variant ids (repeatable; none always runs; default all)");
+    command.add_option("--size", options.size, "accuracy images are SIZE x SIZE pixels, even, [16, 1024] (default 128)")
+        ->check(CLI::Range(16U, 1024U));
+    command.add_option("--reference-samples", options.referenceSamples,
+                       "reference samples per pixel: K*K for an even K, [4, 65536] (default 1024)")
+        ->check(CLI::Range(4U, 65536U));
+    command.add_option("--frames", options.frames, "frames of sub-pixel camera motion for flicker, [2, 256] (default 16)")
+        ->check(CLI::Range(2U, 256U));
+    command.add_option("--timing-frames", options.timingFrames, "timed frames per variant and size, median, [1, 1000] (default 20)")
+        ->check(CLI::Range(1U, 1000U));
+    command.add_option("--timing-size", options.timingSizes,
+                       "time at WIDTHxHEIGHT (repeatable, e.g. 3840x2160 7680x4320); default: the accuracy size");
+    command.add_flag("!--no-timing", options.timing, "skip the timestamp measurements");
+    command.add_option("--margin", options.margin, "advice margin: within (1 + margin) of the best RMSE and flicker (default 0.1)")
+        ->check(CLI::Range(0.0, 10.0));
+    command.add_option("--output", options.outputDirectory, "folder for images and trade.json (default trade-out)");
+    command.add_flag("!--no-images", options.images, "write no EXR/PNG images");
+    command.add_option("--json", options.jsonPath, "also write the machine-readable report to this file");
+    command.add_flag("--plot", options.plot, "draw error against cost per scene (harness/trade/plot_trade.py, matplotlib)");
+    command.add_flag("!--no-progress", options.progress, "no progress line (it is shown only on a terminal anyway)");
+}
+
+int runTrade(const TradeOptions& options, std::ostream& out)
+{
+    const auto started = std::chrono::steady_clock::now();
+    // Everything a user can get wrong is checked before the device starts.
+    if (options.size % 2) throw Error("--size: must be even (whole 2x2 quads)");
+    const auto strata = static_cast<std::uint32_t>(std::lround(std::sqrt(double(options.referenceSamples))));
+    if (strata * strata != options.referenceSamples || strata % 2) {
+        throw Error("--reference-samples: must be K*K for an even K (e.g. 64, 256, 1024, 4096)");
+    }
+    if (double(options.size) * options.size * options.referenceSamples * options.frames > kMaxReferenceShadings) {
+        throw Error("--size, --reference-samples, --frames: the reference would shade more than 2^34 samples per scene");
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> timingSizes;
+    for (const std::string& text : options.timingSizes) timingSizes.push_back(parseSize(text));
+    if (timingSizes.empty()) timingSizes.emplace_back(options.size, options.size);
+    if (timingSizes.size() > 4) throw Error("--timing-size: at most 4 sizes");
+    const std::vector<const Variant*> variants = selectedVariants(options);
+    const std::vector<Scene> scenes = loadScenes(options);
+    const std::string shaderText = readText(shaderDirectory() / "trade.frag");
+
+    VulkanContext context({options.device, options.validation, true});
+    Renderer renderer(context);
+    Progress progress(options.progress);
+    const auto width = options.size, height = options.size;
+
+    out << "specaa trade on " << context.info().name << " (" << context.info().driverName << " " << context.info().driverInfo << ")\n";
+    out << "  " << options.size << "x" << options.size << " px, reference " << options.referenceSamples << " spp over the Gaussian pixel filter, "
+        << options.frames << " frames, pipeline statistics " << (context.info().pipelineExecutableInfo ? "captured" : "not available") << "\n";
+    if (context.info().deviceType == vk::to_string(vk::PhysicalDeviceType::eCpu)) {
+        out << "  a CPU device: read the times as ratios only\n";
+    }
+
+    std::vector<SceneResult> results;
+    for (std::size_t s = 0; s < scenes.size(); ++s) {
+        const Scene& scene = scenes[s];
+        const std::string where = "[" + std::to_string(s + 1) + "/" + std::to_string(scenes.size()) + "] " + scene.name;
+        progress.show(where + ": compiling");
+        SceneResult result;
+        result.scene = scene;
+        std::vector<const Renderer::Pipeline*> readback, timed;
+        for (const Variant* v : variants) {
+            std::string mode = v->family == Family::Supersampling
+                                   ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(v->supersample) + "\n"
+                                   : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + v->glslFunction + "\n";
+            std::vector<std::uint32_t> spirv = compileTradeShader(shaderText, scene, mode, v->id);
+            VariantResult vr;
+            vr.variant = v;
+            vr.spirv = countOptimizedInstructions(spirv);
+            readback.push_back(&renderer.createPipeline(spirv, Renderer::Target::Readback));
+            if (options.timing) {
+                timed.push_back(&renderer.createPipeline(spirv, Renderer::Target::Timing));
+                vr.statistics = Renderer::fragmentStatistics(*timed.back());
+            }
+            result.variants.push_back(vr);
+        }
+        const auto& referencePipeline = renderer.createPipeline(
+            compileTradeShader(shaderText, scene, "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n", "reference"),
+            Renderer::Target::Readback);
+
+        TemporalStatistics referenceTemporal;
+        std::vector<TemporalStatistics> variantTemporal(variants.size());
+        OIIO::ImageBuf referenceLinear, referenceToneMapped;
+        std::vector<OIIO::ImageBuf> stillLinear(variants.size()), stillToneMapped(variants.size());
+        for (std::uint32_t f = 0; f < options.frames; ++f) {
+            // The camera pans one pixel right and half a pixel down over the run, in equal steps.
+            FrameConstants frame;
+            frame.pixelOffset[0] = float(f) / float(options.frames);
+            frame.pixelOffset[1] = 0.5F * float(f) / float(options.frames);
+            progress.show(where + ": reference, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
+            std::vector<float> halves[2];
+            for (std::uint32_t h = 0; h < 2; ++h) {
+                frame.halfIndex = h;
+                halves[h] = renderer.render(referencePipeline, width, height, frame);
+            }
+            std::vector<float> full(halves[0].size());
+            for (std::size_t i = 0; i < full.size(); i += 4) {
+                const float wa = halves[0][i + 3], wb = halves[1][i + 3];
+                for (int c = 0; c < 3; ++c) full[i + c] = (halves[0][i + c] * wa + halves[1][i + c] * wb) / (wa + wb);
+                full[i + 3] = 1;
+            }
+            OIIO::ImageBuf linear = linearImage(full, int(width), int(height));
+            if (blackenNonFinite(linear) > 0) throw Error("scene " + scene.name + ": the reference has NaN or Inf pixels (a scene outside the model's contract)");
+            OIIO::ImageBuf mapped = toneMapped(linear, scene.exposure);
+            referenceTemporal.add(mapped);
+            if (f == 0) {
+                OIIO::ImageBuf a = linearImage(halves[0], int(width), int(height)), b = linearImage(halves[1], int(width), int(height));
+                result.referenceNoiseLinear = rmse(a, b) / std::sqrt(2.0);
+                result.referenceNoiseToneMapped = rmse(toneMapped(a, scene.exposure), toneMapped(b, scene.exposure)) / std::sqrt(2.0);
+                result.referenceMean = meanValue(linear);
+                referenceLinear = linear;
+                referenceToneMapped = mapped;
+            }
+            frame.halfIndex = 0;
+            progress.show(where + ": variants, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
+            for (std::size_t v = 0; v < variants.size(); ++v) {
+                OIIO::ImageBuf variantLinear = linearImage(renderer.render(*readback[v], width, height, frame), int(width), int(height));
+                result.variants[v].nonFinitePixels += blackenNonFinite(variantLinear);
+                OIIO::ImageBuf variantMapped = toneMapped(variantLinear, scene.exposure);
+                variantTemporal[v].add(variantMapped);
+                if (f == 0) {
+                    stillLinear[v] = variantLinear;
+                    stillToneMapped[v] = variantMapped;
+                }
+            }
+        }
+        result.referenceFlicker = referenceTemporal.meanStandardDeviation();
+        for (std::size_t v = 0; v < variants.size(); ++v) {
+            VariantResult& vr = result.variants[v];
+            vr.rmseToneMapped = rmse(stillToneMapped[v], referenceToneMapped);
+            vr.rmseLinear = rmse(stillLinear[v], referenceLinear);
+            vr.flicker = variantTemporal[v].meanStandardDeviation();
+            vr.bias = result.referenceMean > 0 ? meanValue(stillLinear[v]) / result.referenceMean : 0.0;
+        }
+
+        if (options.timing) {
+            for (const auto& [w, h] : timingSizes) {
+                progress.show(where + ": timing " + std::to_string(w) + "x" + std::to_string(h));
+                std::vector<std::vector<double>> ns = renderer.time(timed, w, h, options.timingFrames);
+                const double baseNs = median(ns[0]);
+                for (std::size_t v = 0; v < variants.size(); ++v) {
+                    const double m = median(ns[v]);
+                    result.variants[v].timings.push_back({w, h, m, baseNs > 0 ? m / baseNs : 0.0});
+                }
+            }
+        }
+
+        if (options.images) {
+            progress.show(where + ": writing images");
+            const std::filesystem::path dir = options.outputDirectory / scene.name;
+            std::filesystem::create_directories(dir);
+            writeImages(dir / "reference", referenceLinear, referenceToneMapped);
+            for (std::size_t v = 0; v < variants.size(); ++v) {
+                writeImages(dir / variants[v]->id, stillLinear[v], stillToneMapped[v]);
+                writeErrorMap(dir / (variants[v]->id + "-error.png"), stillToneMapped[v], referenceToneMapped, 0.25);
+            }
+        }
+        advise(result, options.margin);
+        printScene(result, options, out);
+        results.push_back(std::move(result));
+    }
+
+    json report = {{"device", context.info().name},
+                   {"driver", context.info().driverName + " " + context.info().driverInfo},
+                   {"deviceType", context.info().deviceType},
+                   {"pipelineStatistics", context.info().pipelineExecutableInfo},
+                   {"size", options.size},
+                   {"referenceSamples", options.referenceSamples},
+                   {"frames", options.frames},
+                   {"timingFrames", options.timingFrames},
+                   {"margin", options.margin},
+                   {"toneMap", "x e / (1 + x e) per channel, e = scene exposure"},
+                   {"scenes", json::array()}};
+    for (const SceneResult& r : results) report["scenes"].push_back(toJson(r));
+    std::vector<std::filesystem::path> jsonPaths;
+    if (options.images || options.plot) {
+        std::filesystem::create_directories(options.outputDirectory);
+        jsonPaths.push_back(options.outputDirectory / "trade.json");
+    }
+    if (!options.jsonPath.empty()) jsonPaths.push_back(options.jsonPath);
+    for (const auto& path : jsonPaths) {
+        std::ofstream file(path);
+        file << report.dump(2) << "\n";
+        if (!file) throw Error("cannot write " + path.string());
+    }
+    if (options.plot) runPlot(jsonPaths.front(), options.outputDirectory);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    out << "\n" << scenes.size() << " scene(s), " << variants.size() << " variants in " << std::setprecision(3) << seconds << " s\n";
+    if (!context.validationMessages().empty()) {
+        out << "validation: " << context.validationMessages().size() << " message(s): the run fails\n";
+        return 1;
+    }
+    return 0;
+}
+
+} // namespace specaa::trade

@@ -1,0 +1,45 @@
+// specaa trade: measures the trade a user makes between speed and accuracy. Renders each scene with
+// every variant (harness/trade/variants.cpp) as a fragment pass, against a supersampled reference;
+// reports RMSE, flicker and bias against that reference, and SPIR-V and timestamp cost.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace specaa::trade {
+
+struct TradeOptions {
+    std::string device;
+    bool validation = false;
+    std::vector<std::string> scenes;           // built-in names or scene files; empty: every built-in
+    std::vector<std::string> variants;         // ids to run (none is always run); empty: all
+    std::uint32_t size = 128;                  // accuracy images are size x size pixels
+    std::uint32_t referenceSamples = 1024;     // per pixel, a square of an even number of strata
+    std::uint32_t frames = 16;                 // sub-pixel camera steps for flicker
+    std::uint32_t timingFrames = 20;           // timed frames per variant and size (median)
+    std::vector<std::string> timingSizes;      // "WxH"; empty: the accuracy size
+    bool timing = true;
+    double margin = 0.10;                      // advice: within (1 + margin) of the best RMSE and flicker
+    std::filesystem::path outputDirectory = "trade-out";
+    bool images = true;
+    std::filesystem::path jsonPath;            // also written to outputDirectory/trade.json
+    bool plot = false;                         // run harness/trade/plot_trade.py on the JSON
+    bool progress = true;                      // on a terminal only
+};
+
+// Adds the trade command's options to `command` (used by main.cpp).
+void addTradeOptions(CLI::App& command, TradeOptions& options);
+
+// Runs the study; prints a table per scene to `out`. Returns 0, or 1 when a validation message was
+// recorded. Throws specaa::Error (one line) for bad options or scene files.
+[[nodiscard]] int runTrade(const TradeOptions& options, std::ostream& out);
+
+} // namespace specaa::trade

@@ -1,0 +1,43 @@
+#include "trade/variants.hpp"
+
+namespace specaa::trade {
+
+const char* familyName(Family family)
+{
+    switch (family) {
+    case Family::None: return "none";
+    case Family::Supersampling: return "supersampling";
+    case Family::Shipped: return "shipped";
+    case Family::Comparison: return "comparison";
+    case Family::Peer: return "peer";
+    }
+    return "?";
+}
+
+const std::vector<Variant>& variantTable()
+{
+    // id, label, family, GLSL function, supersample, needs tangent frame, anisotropic-capable
+    static const std::vector<Variant> table{
+        {"none", "no filtering", Family::None, "variantNone", 0, false, false},
+        {"ss2x2", "supersampling 2x2", Family::Supersampling, "", 2, false, true},
+        {"ss4x4", "supersampling 4x4", Family::Supersampling, "", 4, false, true},
+        {"isotropic-jcgt", "isotropic, sigma2 1/(2pi)", Family::Shipped, "variantIsotropicJcgt", 0, false, false},
+        {"isotropic-i3d", "isotropic, sigma2 0.25", Family::Shipped, "variantIsotropicI3d", 0, false, false},
+        {"max-eigenvalue", "max eigenvalue", Family::Shipped, "variantMaxEigenvalue", 0, false, false},
+        {"sum-eigenvalues", "sum of eigenvalues", Family::Shipped, "variantSumEigenvalues", 0, false, false},
+        {"kaplanyan2016-deferred", "Kaplanyan 2016 deferred", Family::Shipped, "variantKaplanyan2016Deferred", 0, true, false},
+        {"kaplanyan2016-forward", "Kaplanyan 2016 forward (slope)", Family::Shipped, "variantKaplanyan2016Forward", 0, true, true},
+        {"axis-aligned", "axis-aligned (projected)", Family::Shipped, "variantAxisAligned", 0, true, true},
+        {"anisotropic", "anisotropic practical", Family::Shipped, "variantAnisotropicPractical", 0, true, true},
+        // Issue 7 adds: {"anisotropic-stable", "anisotropic stable", Family::Shipped, "variantAnisotropicStable", 0, true, true},
+        {"anisotropic-slope", "anisotropic, slope-space input", Family::Comparison, "variantAnisotropicSlope", 0, true, true},
+        {"peer-unity-hdrp", "peer: Unity HDRP", Family::Peer, "variantPeerUnityHdrp", 0, false, false},
+        {"peer-filament", "peer: Filament", Family::Peer, "variantPeerFilament", 0, false, false},
+        {"peer-godot4", "peer: Godot 4", Family::Peer, "variantPeerGodot4", 0, false, false},
+        {"peer-o3de", "peer: O3DE", Family::Peer, "variantPeerO3de", 0, false, false},
+        {"peer-unreal", "peer: Unreal curvature", Family::Peer, "variantPeerUnreal", 0, false, false},
+    };
+    return table;
+}
+
+} // namespace specaa::trade
