@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -202,6 +203,20 @@ void advise(SceneResult& result, double margin)
     result.adviceReason = why.str();
 }
 
+// The fragment executable's register and instruction counts, where the driver names them so
+// (VK_KHR_pipeline_executable_properties names are the driver's own); -1 when absent.
+std::pair<double, double> registersAndInstructions(const VariantResult& v)
+{
+    double registers = -1, instructions = -1;
+    for (const PipelineStatistic& s : v.statistics) {
+        std::string name = s.name;
+        std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        if (registers < 0 && name.find("register") != std::string::npos) registers = s.value;
+        if (instructions < 0 && name.find("instruction") != std::string::npos) instructions = s.value;
+    }
+    return {registers, instructions};
+}
+
 void printScene(const SceneResult& result, const TradeOptions& options, std::ostream& out)
 {
     out << "\nscene " << result.scene.name << (result.scene.about.empty() ? "" : ": " + result.scene.about) << "\n";
@@ -217,6 +232,8 @@ void printScene(const SceneResult& result, const TradeOptions& options, std::ost
         << std::setw(9) << "flicker" << std::setw(9) << "excess" << std::setw(7) << "bias" << std::setw(8) << "SPIR-V"
         << std::setw(7) << "NaN px";
     for (const Timing& t : timings) out << std::setw(12) << ("t " + std::to_string(t.width) + "x" + std::to_string(t.height));
+    const bool statistics = !baseline(result).statistics.empty();
+    if (statistics) out << std::setw(7) << "regs" << std::setw(8) << "instr";
     out << "\n";
     for (const VariantResult& v : result.variants) {
         char line[256];
@@ -228,6 +245,11 @@ void printScene(const SceneResult& result, const TradeOptions& options, std::ost
             std::snprintf(line, sizeof line, "%11.3fx", t.ratio);
             out << line;
         }
+        if (statistics) {
+            const auto [registers, instructions] = registersAndInstructions(v);
+            std::snprintf(line, sizeof line, "%7.0f%8.0f", registers, instructions);
+            out << line;
+        }
         out << "\n";
     }
     if (!timings.empty()) {
@@ -235,6 +257,7 @@ void printScene(const SceneResult& result, const TradeOptions& options, std::ost
         for (const Timing& t : timings) out << t.width << "x" << t.height << ": " << t.medianNs / 1e6 << " ms ";
         out << "unfiltered); SPIR-V: arithmetic instructions of the filter after spirv-opt -O (variant - unfiltered)\n";
     }
+    if (statistics) out << "  regs, instr: the fragment executable's register and instruction counts (VK_KHR_pipeline_executable_properties; -1: not reported)\n";
     out << "  choose: " << result.advice << " (margin " << options.margin * 100 << "%): " << result.adviceReason << "\n";
 }
 
@@ -285,7 +308,9 @@ std::vector<const Variant*> selectedVariants(const TradeOptions& options)
     for (const std::string& id : options.variants) {
         const auto& table = variantTable();
         if (std::none_of(table.begin(), table.end(), [&](const Variant& v) { return v.id == id; })) {
-            throw Error("--variant: unknown id" + (id.size() <= 40 ? " " + id : std::string()) + " (see specaa trade --list-variants)");
+            std::string ids;
+            for (const Variant& v : table) ids += (ids.empty() ? "" : ", ") + v.id;
+            throw Error("--variant: unknown id" + (id.size() <= 40 ? " " + id : std::string()) + " (ids: " + ids + ")");
         }
     }
     for (const Variant& v : variantTable()) {
