@@ -14,6 +14,7 @@ packages=(
   vulkan-validationlayers                        # --validation, used by the tests
   libglm-dev libcli11-dev nlohmann-json3-dev     # model math, command line, reports
   libgtest-dev                                   # tests
+  libopenimageio-dev python3-matplotlib          # specaa trade: images and metrics; its error/cost plot
 )
 
 install_packages() {

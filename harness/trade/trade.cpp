@@ -370,7 +370,7 @@ void addTradeOptions(CLI::App& command, TradeOptions& options)
     command.add_option("--size", options.size, "accuracy images are SIZE x SIZE pixels, even, [16, 1024] (default 128)")
         ->check(CLI::Range(16U, 1024U));
     command.add_option("--reference-samples", options.referenceSamples,
-                       "reference samples per pixel: K*K for an even K, [4, 65536] (default 1024)")
+                       "reference samples per pixel: K*K for an even K, [4, 65536] (default 4096)")
         ->check(CLI::Range(4U, 65536U));
     command.add_option("--frames", options.frames, "frames of sub-pixel camera motion for flicker, [2, 256] (default 16)")
         ->check(CLI::Range(2U, 256U));

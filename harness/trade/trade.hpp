@@ -22,7 +22,7 @@ struct TradeOptions {
     std::vector<std::string> scenes;           // built-in names or scene files; empty: every built-in
     std::vector<std::string> variants;         // ids to run (none is always run); empty: all
     std::uint32_t size = 128;                  // accuracy images are size x size pixels
-    std::uint32_t referenceSamples = 1024;     // per pixel, a square of an even number of strata
+    std::uint32_t referenceSamples = 4096;     // per pixel, a square of an even number of strata
     std::uint32_t frames = 16;                 // sub-pixel camera steps for flicker
     std::uint32_t timingFrames = 20;           // timed frames per variant and size (median)
     std::vector<std::string> timingSizes;      // "WxH"; empty: the accuracy size
