@@ -23,6 +23,7 @@ add_dependencies(specaa_harness_tests specaa)
 gtest_discover_tests(specaa_harness_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
 
 # specaa trade, small (tests/trade_test.cpp): runs the binary and reads its images back.
+if(SPECAA_TRADE_OPENIMAGEIO)
 add_executable(specaa_trade_tests trade_test.cpp)
 target_link_libraries(specaa_trade_tests PRIVATE specaa_trade GTest::gtest_main)
 target_compile_options(specaa_trade_tests PRIVATE -Wall -Wextra -Wpedantic)
@@ -31,3 +32,4 @@ target_compile_definitions(specaa_trade_tests PRIVATE
   SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 add_dependencies(specaa_trade_tests specaa)
 gtest_discover_tests(specaa_trade_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,8 +1,6 @@
 # specaa trade: the speed/accuracy study. Depends on the GPU-level code in specaa_harness, never
 # the other way round.
-find_package(PkgConfig REQUIRED)
-# OpenImageIO 2.4's CMake target lists /usr/include/opencv4, absent here: use pkg-config instead.
-pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+option(SPECAA_TRADE_OPENIMAGEIO "specaa trade: metrics and images through OpenImageIO (OFF: own loops, no images; for a machine without OpenImageIO's shared libraries)" ON)
 
 add_library(specaa_trade STATIC
   scene.cpp
@@ -13,4 +11,13 @@ add_library(specaa_trade STATIC
   trade.cpp)
 target_include_directories(specaa_trade PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_options(specaa_trade PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(specaa_trade PUBLIC specaa_harness PkgConfig::OpenImageIO SPIRV-Tools-opt CLI11::CLI11)
+target_link_libraries(specaa_trade PUBLIC specaa_harness SPIRV-Tools-opt CLI11::CLI11)
+if(SPECAA_TRADE_OPENIMAGEIO)
+  find_package(PkgConfig REQUIRED)
+  # OpenImageIO 2.4's CMake target lists /usr/include/opencv4, absent here: use pkg-config instead.
+  pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+  target_link_libraries(specaa_trade PUBLIC PkgConfig::OpenImageIO)
+  target_compile_definitions(specaa_trade PRIVATE SPECAA_TRADE_OPENIMAGEIO=1)
+else()
+  target_compile_definitions(specaa_trade PRIVATE SPECAA_TRADE_OPENIMAGEIO=0)
+endif()

@@ -2,80 +2,167 @@
 
 #include "error.hpp"
 
-#include <OpenImageIO/imagebufalgo.h>
-
+#include <algorithm>
 #include <cmath>
+#include <string>
+
+#if SPECAA_TRADE_OPENIMAGEIO
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#endif
 
 namespace specaa::trade {
 
 namespace {
 
+void requireSameSize(const Image& a, const Image& b)
+{
+    if (a.width != b.width || a.height != b.height || a.rgb.size() != b.rgb.size()) throw Error("internal: images of different sizes");
+}
+
+#if SPECAA_TRADE_OPENIMAGEIO
+// A read-only view of an Image as an ImageBuf (no copy).
+OIIO::ImageBuf view(const Image& image)
+{
+    OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::FLOAT);
+    return OIIO::ImageBuf(spec, const_cast<float*>(image.rgb.data()));
+}
+
 void check(bool ok, const OIIO::ImageBuf& image, const char* what)
 {
     if (!ok || image.has_error()) throw Error(std::string("OpenImageIO: ") + what + ": " + image.geterror());
 }
+#endif
 
 } // namespace
 
-OIIO::ImageBuf linearImage(const std::vector<float>& rgba, int width, int height)
+Image linearImage(const std::vector<float>& rgba, int width, int height)
 {
-    OIIO::ImageBuf image(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
-    std::vector<float> rgb(std::size_t(width) * height * 3);
+    Image image{width, height, std::vector<float>(std::size_t(width) * height * 3)};
     for (std::size_t i = 0; i < std::size_t(width) * height; ++i) {
-        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = rgba[4 * i + c];
+        for (int c = 0; c < 3; ++c) image.rgb[3 * i + c] = rgba[4 * i + c];
     }
-    check(image.set_pixels(image.roi(), OIIO::TypeDesc::FLOAT, rgb.data()), image, "set_pixels");
     return image;
 }
 
-int blackenNonFinite(OIIO::ImageBuf& image)
+Image toneMapped(const Image& linear, double exposure)
 {
-    int fixed = 0;
-    check(OIIO::ImageBufAlgo::fixNonFinite(image, image, OIIO::ImageBufAlgo::NONFINITE_BLACK, &fixed), image, "fixNonFinite");
-    return fixed;
-}
-
-OIIO::ImageBuf toneMapped(const OIIO::ImageBuf& linear, double exposure)
-{
-    OIIO::ImageBuf exposed = OIIO::ImageBufAlgo::mul(linear, static_cast<float>(exposure));
-    OIIO::ImageBuf denominator = OIIO::ImageBufAlgo::add(exposed, 1.0F);
-    OIIO::ImageBuf result = OIIO::ImageBufAlgo::div(exposed, denominator);
-    check(true, result, "tone map");
+    Image result = linear;
+    const auto e = static_cast<float>(exposure);
+    for (float& value : result.rgb) value = value * e / (1.0F + value * e);
     return result;
 }
 
-double rmse(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b)
+#if SPECAA_TRADE_OPENIMAGEIO
+
+bool imagesSupported() { return true; }
+const char* metricsBackend() { return "OpenImageIO " OIIO_VERSION_STRING " (ImageBufAlgo::compare)"; }
+
+int blackenNonFinite(Image& image)
 {
+    OIIO::ImageBuf buf = view(image);
+    int fixed = 0;
+    check(OIIO::ImageBufAlgo::fixNonFinite(buf, buf, OIIO::ImageBufAlgo::NONFINITE_BLACK, &fixed), buf, "fixNonFinite");
+    return fixed; // in place: buf wraps image.rgb
+}
+
+double rmse(const Image& a, const Image& b)
+{
+    requireSameSize(a, b);
     // Thresholds only count warnings and failures, which are not used here.
     constexpr float kNoThreshold = 1e30F;
-    OIIO::ImageBufAlgo::CompareResults result = OIIO::ImageBufAlgo::compare(a, b, kNoThreshold, kNoThreshold);
+    OIIO::ImageBufAlgo::CompareResults result = OIIO::ImageBufAlgo::compare(view(a), view(b), kNoThreshold, kNoThreshold);
     if (result.error) throw Error("OpenImageIO: compare failed: " + OIIO::geterror());
     return result.rms_error;
 }
 
-double meanValue(const OIIO::ImageBuf& image)
+double meanValue(const Image& image)
 {
-    OIIO::ImageBufAlgo::PixelStats stats = OIIO::ImageBufAlgo::computePixelStats(image);
+    OIIO::ImageBufAlgo::PixelStats stats = OIIO::ImageBufAlgo::computePixelStats(view(image));
     double sum = 0;
     for (float average : stats.avg) sum += average;
     return stats.avg.empty() ? 0.0 : sum / static_cast<double>(stats.avg.size());
 }
 
-void TemporalStatistics::add(const OIIO::ImageBuf& frame)
+void writeImages(const std::filesystem::path& stem, const Image& linear, const Image& toneMappedImage)
 {
-    const OIIO::ImageSpec& spec = frame.spec();
-    const std::size_t pixels = std::size_t(spec.width) * spec.height;
-    std::vector<float> rgb(pixels * spec.nchannels);
-    frame.get_pixels(frame.roi(), OIIO::TypeDesc::FLOAT, rgb.data());
+    const std::string exr = stem.string() + ".exr", png = stem.string() + ".png";
+    OIIO::ImageBuf linearBuf = view(linear);
+    if (!linearBuf.write(exr, OIIO::TypeDesc::FLOAT)) throw Error("cannot write " + exr + ": " + linearBuf.geterror());
+    OIIO::ImageBuf display = OIIO::ImageBufAlgo::pow(view(toneMappedImage), 1.0F / 2.2F);
+    if (!display.write(png, OIIO::TypeDesc::UINT8)) throw Error("cannot write " + png + ": " + display.geterror());
+}
+
+void writeErrorMap(const std::filesystem::path& path, const Image& a, const Image& b, double fullScale)
+{
+    requireSameSize(a, b);
+    OIIO::ImageBuf difference = OIIO::ImageBufAlgo::absdiff(view(a), view(b));
+    const int channels = difference.nchannels();
+    std::vector<float> weights(channels, static_cast<float>(1.0 / (channels * fullScale)));
+    OIIO::ImageBuf scaled = OIIO::ImageBufAlgo::channel_sum(difference, weights);
+    OIIO::ImageBuf clamped = OIIO::ImageBufAlgo::clamp(scaled, 0.0F, 1.0F);
+    OIIO::ImageBuf heat = OIIO::ImageBufAlgo::color_map(clamped, 0, "inferno");
+    check(true, heat, "color_map");
+    if (!heat.write(path.string(), OIIO::TypeDesc::UINT8)) throw Error("cannot write " + path.string() + ": " + heat.geterror());
+}
+
+#else // own loops, the same definitions
+
+bool imagesSupported() { return false; }
+const char* metricsBackend() { return "own loops (built without OpenImageIO)"; }
+
+int blackenNonFinite(Image& image)
+{
+    int fixed = 0;
+    for (std::size_t i = 0; i < image.rgb.size(); i += 3) {
+        if (!std::isfinite(image.rgb[i]) || !std::isfinite(image.rgb[i + 1]) || !std::isfinite(image.rgb[i + 2])) {
+            image.rgb[i] = image.rgb[i + 1] = image.rgb[i + 2] = 0.0F;
+            ++fixed;
+        }
+    }
+    return fixed;
+}
+
+double rmse(const Image& a, const Image& b)
+{
+    requireSameSize(a, b);
+    double sum = 0;
+    for (std::size_t i = 0; i < a.rgb.size(); ++i) {
+        const double d = double(a.rgb[i]) - double(b.rgb[i]);
+        sum += d * d;
+    }
+    return a.rgb.empty() ? 0.0 : std::sqrt(sum / double(a.rgb.size()));
+}
+
+double meanValue(const Image& image)
+{
+    double sum = 0;
+    for (float value : image.rgb) sum += value;
+    return image.rgb.empty() ? 0.0 : sum / double(image.rgb.size());
+}
+
+void writeImages(const std::filesystem::path&, const Image&, const Image&)
+{
+    throw Error("this specaa was built without OpenImageIO (SPECAA_TRADE_OPENIMAGEIO=OFF): pass --no-images");
+}
+
+void writeErrorMap(const std::filesystem::path&, const Image&, const Image&, double)
+{
+    throw Error("this specaa was built without OpenImageIO (SPECAA_TRADE_OPENIMAGEIO=OFF): pass --no-images");
+}
+
+#endif
+
+void TemporalStatistics::add(const Image& frame)
+{
+    const std::size_t pixels = std::size_t(frame.width) * frame.height;
     if (sum_.empty()) {
         sum_.assign(pixels, 0.0);
         sumOfSquares_.assign(pixels, 0.0);
     }
     if (sum_.size() != pixels) throw Error("internal: frames of different sizes");
     for (std::size_t i = 0; i < pixels; ++i) {
-        double value = 0;
-        for (int c = 0; c < spec.nchannels; ++c) value += rgb[i * spec.nchannels + c];
-        value /= spec.nchannels;
+        const double value = (double(frame.rgb[3 * i]) + frame.rgb[3 * i + 1] + frame.rgb[3 * i + 2]) / 3.0;
         sum_[i] += value;
         sumOfSquares_[i] += value * value;
     }
@@ -92,26 +179,6 @@ double TemporalStatistics::meanStandardDeviation() const
         total += std::sqrt(variance);
     }
     return total / static_cast<double>(sum_.size());
-}
-
-void writeImages(const std::filesystem::path& stem, const OIIO::ImageBuf& linear, const OIIO::ImageBuf& toneMappedImage)
-{
-    const std::string exr = stem.string() + ".exr", png = stem.string() + ".png";
-    if (!linear.write(exr, OIIO::TypeDesc::FLOAT)) throw Error("cannot write " + exr + ": " + linear.geterror());
-    OIIO::ImageBuf display = OIIO::ImageBufAlgo::pow(toneMappedImage, 1.0F / 2.2F);
-    if (!display.write(png, OIIO::TypeDesc::UINT8)) throw Error("cannot write " + png + ": " + display.geterror());
-}
-
-void writeErrorMap(const std::filesystem::path& path, const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, double fullScale)
-{
-    OIIO::ImageBuf difference = OIIO::ImageBufAlgo::absdiff(a, b);
-    const int channels = difference.nchannels();
-    std::vector<float> weights(channels, static_cast<float>(1.0 / (channels * fullScale)));
-    OIIO::ImageBuf scaled = OIIO::ImageBufAlgo::channel_sum(difference, weights);
-    OIIO::ImageBuf clamped = OIIO::ImageBufAlgo::clamp(scaled, 0.0F, 1.0F);
-    OIIO::ImageBuf heat = OIIO::ImageBufAlgo::color_map(clamped, 0, "inferno");
-    check(true, heat, "color_map");
-    if (!heat.write(path.string(), OIIO::TypeDesc::UINT8)) throw Error("cannot write " + path.string() + ": " + heat.geterror());
 }
 
 } // namespace specaa::trade

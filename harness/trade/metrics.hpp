@@ -1,33 +1,46 @@
-// specaa trade: image metrics and image files, through OpenImageIO.
+// specaa trade: image metrics and image files. With OpenImageIO (the default build) the metrics
+// go through ImageBufAlgo (compare, computePixelStats, fixNonFinite) and images are written as
+// EXR and PNG; a build with -DSPECAA_TRADE_OPENIMAGEIO=OFF (for a machine without OpenImageIO's
+// ~260 shared libraries, e.g. a GPU box the binary is carried to) computes the same sums itself
+// and writes no images.
 #pragma once
-
-#include <OpenImageIO/imagebuf.h>
 
 #include <filesystem>
 #include <vector>
 
 namespace specaa::trade {
 
-// RGB float image from the renderer's RGBA32F pixels (alpha dropped).
-[[nodiscard]] OIIO::ImageBuf linearImage(const std::vector<float>& rgba, int width, int height);
+// RGB float image, row 0 at the top.
+struct Image {
+    int width = 0, height = 0;
+    std::vector<float> rgb;
+};
 
-// Sets NaN and Inf pixels black (ImageBufAlgo::fixNonFinite) and returns how many there were.
-int blackenNonFinite(OIIO::ImageBuf& image);
+// Whether this build can write images (it has OpenImageIO).
+[[nodiscard]] bool imagesSupported();
+// "OpenImageIO x.y" or "own loops (built without OpenImageIO)", for reports.
+[[nodiscard]] const char* metricsBackend();
+
+// RGB image from the renderer's RGBA32F pixels (alpha dropped).
+[[nodiscard]] Image linearImage(const std::vector<float>& rgba, int width, int height);
+
+// Sets NaN and Inf pixels black and returns how many pixels had one.
+int blackenNonFinite(Image& image);
 
 // The fixed tone map of every tone-mapped figure: y = x e / (1 + x e) per channel (Reinhard),
 // in [0, 1) for x >= 0; e is the scene's exposure.
-[[nodiscard]] OIIO::ImageBuf toneMapped(const OIIO::ImageBuf& linear, double exposure);
+[[nodiscard]] Image toneMapped(const Image& linear, double exposure);
 
-// RMSE over all pixels and channels (OpenImageIO's ImageBufAlgo::compare).
-[[nodiscard]] double rmse(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b);
+// RMSE over all pixels and channels (ImageBufAlgo::compare); images of one size.
+[[nodiscard]] double rmse(const Image& a, const Image& b);
 
 // Mean over pixels and channels (ImageBufAlgo::computePixelStats).
-[[nodiscard]] double meanValue(const OIIO::ImageBuf& image);
+[[nodiscard]] double meanValue(const Image& image);
 
 // Per-pixel temporal statistics of tone-mapped frames (channel mean), for flicker.
 class TemporalStatistics {
 public:
-    void add(const OIIO::ImageBuf& toneMappedFrame);
+    void add(const Image& toneMappedFrame);
     // Mean over pixels of the per-pixel temporal standard deviation; 0 before two frames.
     [[nodiscard]] double meanStandardDeviation() const;
 
@@ -37,12 +50,11 @@ private:
 };
 
 // Writes stem.exr (linear, float) and stem.png (tone-mapped, gamma 2.2, 8 bit). Throws
-// specaa::Error naming the file on failure.
-void writeImages(const std::filesystem::path& stem, const OIIO::ImageBuf& linear, const OIIO::ImageBuf& toneMapped);
+// specaa::Error naming the file on failure, or when imagesSupported() is false.
+void writeImages(const std::filesystem::path& stem, const Image& linear, const Image& toneMapped);
 
 // Writes a PNG heat map of |a - b| (tone-mapped, channel mean), `fullScale` mapped to the top of
 // the "inferno" colour map.
-void writeErrorMap(const std::filesystem::path& path, const OIIO::ImageBuf& toneMappedA, const OIIO::ImageBuf& toneMappedB,
-                   double fullScale);
+void writeErrorMap(const std::filesystem::path& path, const Image& toneMappedA, const Image& toneMappedB, double fullScale);
 
 } // namespace specaa::trade

@@ -404,6 +404,9 @@ int runTrade(const TradeOptions& options, std::ostream& out)
     for (const std::string& text : options.timingSizes) timingSizes.push_back(parseSize(text));
     if (timingSizes.empty()) timingSizes.emplace_back(options.size, options.size);
     if (timingSizes.size() > 4) throw Error("--timing-size: at most 4 sizes");
+    if ((options.images || options.plot) && !imagesSupported()) {
+        throw Error("this specaa was built without OpenImageIO (SPECAA_TRADE_OPENIMAGEIO=OFF): pass --no-images (and no --plot)");
+    }
     const std::vector<const Variant*> variants = selectedVariants(options);
     const std::vector<Scene> scenes = loadScenes(options);
     const std::string shaderText = readText(shaderDirectory() / "trade.frag");
@@ -415,7 +418,8 @@ int runTrade(const TradeOptions& options, std::ostream& out)
 
     out << "specaa trade on " << context.info().name << " (" << context.info().driverName << " " << context.info().driverInfo << ")\n";
     out << "  " << options.size << "x" << options.size << " px, reference " << options.referenceSamples << " spp over the Gaussian pixel filter, "
-        << options.frames << " frames, pipeline statistics " << (context.info().pipelineExecutableInfo ? "captured" : "not available") << "\n";
+        << options.frames << " frames, pipeline statistics " << (context.info().pipelineExecutableInfo ? "captured" : "not available")
+        << ", metrics by " << metricsBackend() << "\n";
     if (context.info().deviceType == vk::to_string(vk::PhysicalDeviceType::eCpu)) {
         out << "  a CPU device: read the times as ratios only\n";
     }
@@ -449,8 +453,8 @@ int runTrade(const TradeOptions& options, std::ostream& out)
 
         TemporalStatistics referenceTemporal;
         std::vector<TemporalStatistics> variantTemporal(variants.size());
-        OIIO::ImageBuf referenceLinear, referenceToneMapped;
-        std::vector<OIIO::ImageBuf> stillLinear(variants.size()), stillToneMapped(variants.size());
+        Image referenceLinear, referenceToneMapped;
+        std::vector<Image> stillLinear(variants.size()), stillToneMapped(variants.size());
         for (std::uint32_t f = 0; f < options.frames; ++f) {
             // The camera pans one pixel right and half a pixel down over the run, in equal steps.
             FrameConstants frame;
@@ -468,12 +472,12 @@ int runTrade(const TradeOptions& options, std::ostream& out)
                 for (int c = 0; c < 3; ++c) full[i + c] = (halves[0][i + c] * wa + halves[1][i + c] * wb) / (wa + wb);
                 full[i + 3] = 1;
             }
-            OIIO::ImageBuf linear = linearImage(full, int(width), int(height));
+            Image linear = linearImage(full, int(width), int(height));
             if (blackenNonFinite(linear) > 0) throw Error("scene " + scene.name + ": the reference has NaN or Inf pixels (a scene outside the model's contract)");
-            OIIO::ImageBuf mapped = toneMapped(linear, scene.exposure);
+            Image mapped = toneMapped(linear, scene.exposure);
             referenceTemporal.add(mapped);
             if (f == 0) {
-                OIIO::ImageBuf a = linearImage(halves[0], int(width), int(height)), b = linearImage(halves[1], int(width), int(height));
+                Image a = linearImage(halves[0], int(width), int(height)), b = linearImage(halves[1], int(width), int(height));
                 result.referenceNoiseLinear = rmse(a, b) / std::sqrt(2.0);
                 result.referenceNoiseToneMapped = rmse(toneMapped(a, scene.exposure), toneMapped(b, scene.exposure)) / std::sqrt(2.0);
                 result.referenceMean = meanValue(linear);
@@ -483,9 +487,9 @@ int runTrade(const TradeOptions& options, std::ostream& out)
             frame.halfIndex = 0;
             progress.show(where + ": variants, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
             for (std::size_t v = 0; v < variants.size(); ++v) {
-                OIIO::ImageBuf variantLinear = linearImage(renderer.render(*readback[v], width, height, frame), int(width), int(height));
+                Image variantLinear = linearImage(renderer.render(*readback[v], width, height, frame), int(width), int(height));
                 result.variants[v].nonFinitePixels += blackenNonFinite(variantLinear);
-                OIIO::ImageBuf variantMapped = toneMapped(variantLinear, scene.exposure);
+                Image variantMapped = toneMapped(variantLinear, scene.exposure);
                 variantTemporal[v].add(variantMapped);
                 if (f == 0) {
                     stillLinear[v] = variantLinear;
@@ -539,6 +543,7 @@ int runTrade(const TradeOptions& options, std::ostream& out)
                    {"timingFrames", options.timingFrames},
                    {"margin", options.margin},
                    {"toneMap", "x e / (1 + x e) per channel, e = scene exposure"},
+                   {"metrics", metricsBackend()},
                    {"scenes", json::array()}};
     for (const SceneResult& r : results) report["scenes"].push_back(toJson(r));
     std::vector<std::filesystem::path> jsonPaths;

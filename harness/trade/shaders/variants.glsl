@@ -1,7 +1,9 @@
 // specaa trade: one function per variant, each returning the slope-space roughness matrix A that
 // the pixel is shaded with. Selected by the harness's variant table (harness/trade/variants.cpp),
 // which names the function; adding a variant is one row there and one function here.
-// SIGMA2 and KAPPA are the scene's pixel filter (the reference's) and the clamp.
+// SIGMA2 and KAPPA are the scene's pixel filter (the reference's) and the clamp. The seed's four
+// isotropic kernels (average, max and sum of eigenvalues, Kaplanyan 2016 deferred) are compared
+// at the seed's sigma2 = 0.25, as the seed compared them; the average one also at 1/(2 pi).
 #ifndef TRADE_VARIANTS_GLSL
 #define TRADE_VARIANTS_GLSL 1
 
@@ -30,21 +32,21 @@ mat2 variantIsotropicI3d(SurfacePoint p, vec2 fragCoord)
 mat2 variantMaxEigenvalue(SurfacePoint p, vec2 fragCoord)
 {
     vec2 a2 = tradeMaterialAlpha2XY();
-    return tradeDiagonal(vec2(specaaFilterIsotropicMaxEigenvalueFragment(a2.x, p.normalWS, SIGMA2, KAPPA),
-                              specaaFilterIsotropicMaxEigenvalueFragment(a2.y, p.normalWS, SIGMA2, KAPPA)));
+    return tradeDiagonal(vec2(specaaFilterIsotropicMaxEigenvalueFragment(a2.x, p.normalWS, SPECAA_SIGMA2_I3D2019, KAPPA),
+                              specaaFilterIsotropicMaxEigenvalueFragment(a2.y, p.normalWS, SPECAA_SIGMA2_I3D2019, KAPPA)));
 }
 mat2 variantSumEigenvalues(SurfacePoint p, vec2 fragCoord)
 {
     vec2 a2 = tradeMaterialAlpha2XY();
-    return tradeDiagonal(vec2(specaaFilterIsotropicSumEigenvaluesFragment(a2.x, p.normalWS, SIGMA2, KAPPA),
-                              specaaFilterIsotropicSumEigenvaluesFragment(a2.y, p.normalWS, SIGMA2, KAPPA)));
+    return tradeDiagonal(vec2(specaaFilterIsotropicSumEigenvaluesFragment(a2.x, p.normalWS, SPECAA_SIGMA2_I3D2019, KAPPA),
+                              specaaFilterIsotropicSumEigenvaluesFragment(a2.y, p.normalWS, SPECAA_SIGMA2_I3D2019, KAPPA)));
 }
 mat2 variantKaplanyan2016Deferred(SurfacePoint p, vec2 fragCoord)
 {
     vec2 a2 = tradeMaterialAlpha2XY();
     return tradeDiagonal(vec2(
-        specaaFilterKaplanyan2016DeferredFragment(a2.x, p.normalWS, p.tangentWS, p.bitangentWS, p.normalWS, fragCoord, SIGMA2, KAPPA),
-        specaaFilterKaplanyan2016DeferredFragment(a2.y, p.normalWS, p.tangentWS, p.bitangentWS, p.normalWS, fragCoord, SIGMA2, KAPPA)));
+        specaaFilterKaplanyan2016DeferredFragment(a2.x, p.normalWS, p.tangentWS, p.bitangentWS, p.normalWS, fragCoord, SPECAA_SIGMA2_I3D2019, KAPPA),
+        specaaFilterKaplanyan2016DeferredFragment(a2.y, p.normalWS, p.tangentWS, p.bitangentWS, p.normalWS, fragCoord, SPECAA_SIGMA2_I3D2019, KAPPA)));
 }
 
 // Shipped forward (half-vector) filters: they need the tangent frame.
