@@ -158,9 +158,9 @@ const std::vector<std::string>& builtinSceneNames()
     return names;
 }
 
-std::filesystem::path builtinScenePath(const std::string& name)
+std::filesystem::path builtinScenePath(const std::filesystem::path& sourceRoot, const std::string& name)
 {
-    return std::filesystem::path(SPECAA_SOURCE_DIR) / "harness" / "trade" / "scenes" / (name + ".json");
+    return sourceRoot / "harness" / "trade" / "scenes" / (name + ".json");
 }
 
 Scene loadScene(const std::filesystem::path& path)

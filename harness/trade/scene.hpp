@@ -43,9 +43,10 @@ struct Scene {
     [[nodiscard]] bool anisotropic() const { return alphaX != alphaY; }
 };
 
-// Names of the built-in scenes (harness/trade/scenes/<name>.json), in report order.
+// Names of the built-in scenes (harness/trade/scenes/<name>.json under the source root), in
+// report order.
 [[nodiscard]] const std::vector<std::string>& builtinSceneNames();
-[[nodiscard]] std::filesystem::path builtinScenePath(const std::string& name);
+[[nodiscard]] std::filesystem::path builtinScenePath(const std::filesystem::path& sourceRoot, const std::string& name);
 
 // Reads and checks a scene file. Throws specaa::Error with one line naming the file and the field
 // ("scene F: field material.alphaX: must be a number in [0.001, 1]"); never echoes unbounded text.

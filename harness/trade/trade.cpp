@@ -39,27 +39,33 @@ using nlohmann::json;
 // Bounds on the work one run may ask for (checked before any GPU work).
 constexpr double kMaxReferenceShadings = 17179869184.0; // 2^34 reference samples over all frames of one scene
 
-std::filesystem::path shaderDirectory() { return std::filesystem::path(SPECAA_SOURCE_DIR) / "harness" / "trade" / "shaders"; }
-std::filesystem::path headerDirectory() { return std::filesystem::path(SPECAA_SOURCE_DIR) / "glsl"; }
+// The source tree the study reads at run time (its shaders, the shipped headers, the built-in
+// scenes, the plot script): --source-root, or the tree this binary was built from.
+std::filesystem::path sourceRoot(const TradeOptions& options)
+{
+    return options.sourceRoot.empty() ? std::filesystem::path(SPECAA_SOURCE_DIR) : options.sourceRoot;
+}
+std::filesystem::path shaderDirectory(const std::filesystem::path& root) { return root / "harness" / "trade" / "shaders"; }
+std::filesystem::path headerDirectory(const std::filesystem::path& root) { return root / "glsl"; }
 
 std::string readText(const std::filesystem::path& path)
 {
     std::ifstream file(path, std::ios::binary);
-    if (!file) throw Error("cannot read " + path.string() + " (is the source tree next to the binary?)");
+    if (!file) throw Error("cannot read " + path.string() + " (point --source-root at the specaa source tree)");
     std::ostringstream text;
     text << file.rdbuf();
     return text.str();
 }
 
 // trade.frag with the scene's and the mode's #defines after its #version line.
-std::vector<std::uint32_t> compileTradeShader(const std::string& shaderText, const Scene& scene, const std::string& modeDefines,
-                                              const std::string& name)
+std::vector<std::uint32_t> compileTradeShader(const std::filesystem::path& root, const std::string& shaderText, const Scene& scene,
+                                              const std::string& modeDefines, const std::string& name)
 {
     std::string text = shaderText;
     const std::size_t afterVersion = text.find('\n') + 1;
     text.insert(afterVersion, sceneDefines(scene) + modeDefines);
     ShaderSource source{Language::Glsl, Stage::Fragment, text, "trade:" + scene.name + ":" + name,
-                        {shaderDirectory(), headerDirectory()}, false};
+                        {shaderDirectory(root), headerDirectory(root)}, false};
     return compileToSpirv(source);
 }
 
@@ -336,16 +342,16 @@ std::vector<Scene> loadScenes(const TradeOptions& options)
             for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
             throw Error("--scene: not a built-in scene (" + list + ") nor a file path with / or .json");
         }
-        scenes.push_back(loadScene(builtin ? builtinScenePath(entry) : std::filesystem::path(entry)));
+        scenes.push_back(loadScene(builtin ? builtinScenePath(sourceRoot(options), entry) : std::filesystem::path(entry)));
     }
     return scenes;
 }
 
-void runPlot(const std::filesystem::path& jsonPath, const std::filesystem::path& outputDirectory)
+void runPlot(const std::filesystem::path& root, const std::filesystem::path& jsonPath, const std::filesystem::path& outputDirectory)
 {
     const char* configured = std::getenv("SPECAA_PYTHON");
     std::string python = configured ? configured : (std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
-    std::string script = (std::filesystem::path(SPECAA_SOURCE_DIR) / "harness" / "trade" / "plot_trade.py").string();
+    std::string script = (root / "harness" / "trade" / "plot_trade.py").string();
     std::string json = jsonPath.string(), out = outputDirectory.string();
     std::vector<char*> argv{python.data(), script.data(), json.data(), out.data(), nullptr};
     pid_t pid = 0;
@@ -385,6 +391,8 @@ void addTradeOptions(CLI::App& command, TradeOptions& options)
     command.add_flag("!--no-images", options.images, "write no EXR/PNG images");
     command.add_option("--json", options.jsonPath, "also write the machine-readable report to this file");
     command.add_flag("--plot", options.plot, "draw error against cost per scene (harness/trade/plot_trade.py, matplotlib)");
+    command.add_option("--source-root", options.sourceRoot,
+                       "the specaa source tree (glsl/, harness/trade/), read at run time (default: the tree this binary was built from)");
     command.add_flag("!--no-progress", options.progress, "no progress line (it is shown only on a terminal anyway)");
 }
 
@@ -409,7 +417,8 @@ int runTrade(const TradeOptions& options, std::ostream& out)
     }
     const std::vector<const Variant*> variants = selectedVariants(options);
     const std::vector<Scene> scenes = loadScenes(options);
-    const std::string shaderText = readText(shaderDirectory() / "trade.frag");
+    const std::filesystem::path root = sourceRoot(options);
+    const std::string shaderText = readText(shaderDirectory(root) / "trade.frag");
 
     VulkanContext context({options.device, options.validation, true});
     Renderer renderer(context);
@@ -436,7 +445,7 @@ int runTrade(const TradeOptions& options, std::ostream& out)
             std::string mode = v->family == Family::Supersampling
                                    ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(v->supersample) + "\n"
                                    : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + v->glslFunction + "\n";
-            std::vector<std::uint32_t> spirv = compileTradeShader(shaderText, scene, mode, v->id);
+            std::vector<std::uint32_t> spirv = compileTradeShader(root, shaderText, scene, mode, v->id);
             VariantResult vr;
             vr.variant = v;
             vr.spirv = countOptimizedInstructions(spirv);
@@ -448,7 +457,7 @@ int runTrade(const TradeOptions& options, std::ostream& out)
             result.variants.push_back(vr);
         }
         const auto& referencePipeline = renderer.createPipeline(
-            compileTradeShader(shaderText, scene, "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n", "reference"),
+            compileTradeShader(root, shaderText, scene, "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n", "reference"),
             Renderer::Target::Readback);
 
         TemporalStatistics referenceTemporal;
@@ -557,7 +566,7 @@ int runTrade(const TradeOptions& options, std::ostream& out)
         file << report.dump(2) << "\n";
         if (!file) throw Error("cannot write " + path.string());
     }
-    if (options.plot) runPlot(jsonPaths.front(), options.outputDirectory);
+    if (options.plot) runPlot(sourceRoot(options), jsonPaths.front(), options.outputDirectory);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     out << "\n" << scenes.size() << " scene(s), " << variants.size() << " variants in " << std::setprecision(3) << seconds << " s\n";
     if (!context.validationMessages().empty()) {

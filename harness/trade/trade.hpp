@@ -33,6 +33,7 @@ struct TradeOptions {
     std::filesystem::path jsonPath;            // also written to outputDirectory/trade.json
     bool plot = false;                         // run harness/trade/plot_trade.py on the JSON
     bool progress = true;                      // on a terminal only
+    std::filesystem::path sourceRoot;          // holds glsl/ and harness/trade/; empty: this source tree
 };
 
 // Adds the trade command's options to `command` (used by main.cpp).
