@@ -38,6 +38,7 @@ using nlohmann::json;
 
 // Bounds on the work one run may ask for (checked before any GPU work).
 constexpr double kMaxReferenceShadings = 17179869184.0; // 2^34 reference samples over all frames of one scene
+constexpr double kCostTie = 0.05;                       // advice: time ratios this close are a tie
 
 // The source tree the study reads at run time (its shaders, the shipped headers, the built-in
 // scenes, the plot script): --source-root, or the tree this binary was built from.
@@ -170,13 +171,15 @@ void advise(SceneResult& result, double margin)
             excess(v) > excess(*bestFlicker) + margin * result.referenceFlicker) {
             continue;
         }
-        // Time ratios within 2% are a tie on a shared machine: then fewer SPIR-V instructions win.
+        // Time ratios within 5% are a tie (a filter is a few per cent of a frame, and timings on a
+        // shared machine wander that much): then fewer SPIR-V instructions win, then the earlier
+        // row of the table (shipped filters before peers).
         if (!chosen) {
             chosen = &v;
             continue;
         }
         const double a = costOf(result, v), b = costOf(result, *chosen);
-        if (a < b - 0.02 || (std::abs(a - b) <= 0.02 && filterArithmetic(result, v) < filterArithmetic(result, *chosen))) chosen = &v;
+        if (a < b - kCostTie || (std::abs(a - b) <= kCostTie && filterArithmetic(result, v) < filterArithmetic(result, *chosen))) chosen = &v;
     }
     std::string fallback;
     if (!chosen) {
