@@ -33,11 +33,15 @@ const json& variantOf(const json& scene, const std::string& id)
     return kNone;
 }
 
-// One small run shared by the tests below (each run costs seconds on lavapipe).
+// Where smallRun() writes: one folder per process, since ctest runs each test in its own process
+// and in parallel.
+std::filesystem::path smallRunDirectory() { return std::filesystem::path(SPECAA_TEST_TMP) / ("trade-small-" + std::to_string(getpid())); }
+
+// One small run shared by the tests of this process (each run costs seconds on lavapipe).
 const json& smallRun()
 {
     static json report = [] {
-        const auto dir = scratchDirectory("trade-small");
+        const auto dir = scratchDirectory(smallRunDirectory().filename().string());
         auto result = runSpecaa(kSmall + " --output " + (dir / "out").string() + " --json " + (dir / "a.json").string());
         EXPECT_EQ(result.exitCode, 0) << result.err << result.out;
         return json::parse(readFile(dir / "a.json"), nullptr, false);
@@ -64,7 +68,7 @@ TEST(Trade, FilteringReducesFlickerInSparkle)
 TEST(Trade, TwoRunsGiveIdenticalNumbers)
 {
     const json& first = smallRun();
-    const auto dir = scratchDirectory("trade-repeat");
+    const auto dir = scratchDirectory("trade-repeat-" + std::to_string(getpid()));
     auto result = runSpecaa(kSmall + " --no-images --json " + (dir / "b.json").string());
     ASSERT_EQ(result.exitCode, 0) << result.err;
     const json second = json::parse(readFile(dir / "b.json"), nullptr, false);
@@ -76,7 +80,7 @@ TEST(Trade, WrittenImagesReadBack)
 {
     const json& report = smallRun();
     ASSERT_TRUE(report.is_object());
-    const auto dir = std::filesystem::path(SPECAA_TEST_TMP) / "trade-small" / "out" / "sparkle";
+    const auto dir = smallRunDirectory() / "out" / "sparkle";
     OIIO::ImageBuf reference((dir / "reference.exr").string());
     ASSERT_TRUE(reference.read()) << reference.geterror();
     EXPECT_EQ(reference.spec().width, kSize);
@@ -95,9 +99,34 @@ TEST(Trade, WrittenImagesReadBack)
     }
 }
 
+TEST(Trade, TimingPathRunsUnderValidation)
+{
+    // Timestamps, the RGBA16F timing target and a non-square size, under the validation layers.
+    const auto dir = scratchDirectory("trade-timing");
+    auto result = runSpecaa("trade --validation --no-progress --no-images --scene brushed --size 16 --reference-samples 4 --frames 2"
+                            " --timing-frames 3 --timing-size 64x32 --timing-size 32x48 --json " +
+                            (dir / "t.json").string());
+    ASSERT_EQ(result.exitCode, 0) << result.err << result.out;
+    const json report = json::parse(readFile(dir / "t.json"), nullptr, false);
+    ASSERT_TRUE(report.is_object());
+    for (const json& v : report["scenes"][0]["variants"]) {
+        ASSERT_EQ(v["timing"].size(), 2U) << v["id"];
+        EXPECT_EQ(v["timing"][0]["width"], 64);
+        EXPECT_EQ(v["timing"][1]["height"], 48);
+        for (const json& t : v["timing"]) {
+            const double ns = t["medianNs"], ratio = t["ratio"];
+            EXPECT_GT(ns, 0.0) << v["id"]; // a pass that shades pixels takes time
+            EXPECT_TRUE(std::isfinite(ratio) && ratio > 0.0) << v["id"];
+            if (v["id"] == "none") {
+                EXPECT_EQ(ratio, 1.0); // the baseline is its own unit
+            }
+        }
+    }
+}
+
 void expectSceneError(const std::string& text, const std::string& expected)
 {
-    const auto dir = scratchDirectory("trade-bad-scene");
+    const auto dir = scratchDirectory("trade-bad-scene-" + std::to_string(getpid()));
     std::ofstream(dir / "scene.json") << text;
     const auto result = runSpecaa("trade --no-progress --scene " + (dir / "scene.json").string());
     EXPECT_EQ(result.exitCode, kUsageOrSetupError) << result.err;
