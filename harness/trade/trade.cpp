@@ -366,6 +366,163 @@ void runPlot(const std::filesystem::path& root, const std::filesystem::path& jso
     }
 }
 
+// What every scene of one run shares.
+struct Study {
+    const TradeOptions& options;
+    Renderer& renderer;
+    const Progress& progress;
+    std::filesystem::path root;
+    std::string shaderText; // trade.frag
+    std::vector<const Variant*> variants;
+    std::uint32_t strata;   // the reference's K (K x K samples per pixel)
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> timingSizes;
+};
+
+// The frame-0 images the metrics and the files need.
+struct Stills {
+    Image referenceLinear, referenceToneMapped;
+    std::vector<Image> linear, toneMapped; // per variant
+};
+
+// Compiles every variant and the reference for one scene; counts SPIR-V and captures statistics.
+struct ScenePipelines {
+    std::vector<const Renderer::Pipeline*> readback, timed; // per variant
+    const Renderer::Pipeline* reference = nullptr;
+};
+ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResult& result)
+{
+    ScenePipelines pipelines;
+    for (const Variant* v : study.variants) {
+        const std::string mode = v->family == Family::Supersampling
+                                     ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(v->supersample) + "\n"
+                                     : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + v->glslFunction + "\n";
+        const std::vector<std::uint32_t> spirv = compileTradeShader(study.root, study.shaderText, scene, mode, v->id);
+        VariantResult vr;
+        vr.variant = v;
+        vr.spirv = countOptimizedInstructions(spirv);
+        pipelines.readback.push_back(&study.renderer.createPipeline(spirv, Renderer::Target::Readback));
+        if (study.options.timing) {
+            pipelines.timed.push_back(&study.renderer.createPipeline(spirv, Renderer::Target::Timing));
+            vr.statistics = Renderer::fragmentStatistics(*pipelines.timed.back());
+        }
+        result.variants.push_back(vr);
+    }
+    const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(study.strata) + "\n";
+    pipelines.reference = &study.renderer.createPipeline(compileTradeShader(study.root, study.shaderText, scene, mode, "reference"),
+                                                        Renderer::Target::Readback);
+    return pipelines;
+}
+
+// Renders --frames frames of the reference and every variant while the camera moves, and fills in
+// RMSE, flicker, bias and the reference's noise; returns frame 0's images.
+Stills measureAccuracy(const Study& study, const Scene& scene, const ScenePipelines& pipelines, SceneResult& result, const std::string& where)
+{
+    const TradeOptions& options = study.options;
+    const auto width = options.size, height = options.size;
+    const std::size_t count = study.variants.size();
+    TemporalStatistics referenceTemporal;
+    std::vector<TemporalStatistics> variantTemporal(count);
+    Stills stills;
+    stills.linear.resize(count);
+    stills.toneMapped.resize(count);
+    for (std::uint32_t f = 0; f < options.frames; ++f) {
+        // The camera pans one pixel right and half a pixel down over the run, in equal steps.
+        FrameConstants frame;
+        frame.pixelOffset[0] = float(f) / float(options.frames);
+        frame.pixelOffset[1] = 0.5F * float(f) / float(options.frames);
+        study.progress.show(where + ": reference, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
+        std::vector<float> halves[2];
+        for (std::uint32_t h = 0; h < 2; ++h) {
+            frame.halfIndex = h;
+            halves[h] = study.renderer.render(*pipelines.reference, width, height, frame);
+        }
+        // The reference is the weighted union of the two halves (alpha holds each half's weight sum).
+        std::vector<float> full(halves[0].size());
+        for (std::size_t i = 0; i < full.size(); i += 4) {
+            const float wa = halves[0][i + 3], wb = halves[1][i + 3];
+            for (int c = 0; c < 3; ++c) full[i + c] = (halves[0][i + c] * wa + halves[1][i + c] * wb) / (wa + wb);
+            full[i + 3] = 1;
+        }
+        Image linear = linearImage(full, int(width), int(height));
+        if (blackenNonFinite(linear) > 0) {
+            throw Error("scene " + scene.name + ": the reference has NaN or Inf pixels (a scene outside the model's contract)");
+        }
+        Image mapped = toneMapped(linear, scene.exposure);
+        referenceTemporal.add(mapped);
+        if (f == 0) {
+            const Image a = linearImage(halves[0], int(width), int(height)), b = linearImage(halves[1], int(width), int(height));
+            result.referenceNoiseLinear = rmse(a, b) / std::sqrt(2.0);
+            result.referenceNoiseToneMapped = rmse(toneMapped(a, scene.exposure), toneMapped(b, scene.exposure)) / std::sqrt(2.0);
+            result.referenceMean = meanValue(linear);
+            stills.referenceLinear = linear;
+            stills.referenceToneMapped = mapped;
+        }
+        frame.halfIndex = 0;
+        study.progress.show(where + ": variants, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
+        for (std::size_t v = 0; v < count; ++v) {
+            Image variantLinear = linearImage(study.renderer.render(*pipelines.readback[v], width, height, frame), int(width), int(height));
+            result.variants[v].nonFinitePixels += blackenNonFinite(variantLinear);
+            Image variantMapped = toneMapped(variantLinear, scene.exposure);
+            variantTemporal[v].add(variantMapped);
+            if (f == 0) {
+                stills.linear[v] = std::move(variantLinear);
+                stills.toneMapped[v] = std::move(variantMapped);
+            }
+        }
+    }
+    result.referenceFlicker = referenceTemporal.meanStandardDeviation();
+    for (std::size_t v = 0; v < count; ++v) {
+        VariantResult& vr = result.variants[v];
+        vr.rmseToneMapped = rmse(stills.toneMapped[v], stills.referenceToneMapped);
+        vr.rmseLinear = rmse(stills.linear[v], stills.referenceLinear);
+        vr.flicker = variantTemporal[v].meanStandardDeviation();
+        vr.bias = result.referenceMean > 0 ? meanValue(stills.linear[v]) / result.referenceMean : 0.0;
+    }
+    return stills;
+}
+
+// Times every variant at each --timing-size against the unfiltered pass (variant 0).
+void measureTime(const Study& study, const ScenePipelines& pipelines, SceneResult& result, const std::string& where)
+{
+    for (const auto& [w, h] : study.timingSizes) {
+        study.progress.show(where + ": timing " + std::to_string(w) + "x" + std::to_string(h));
+        const std::vector<std::vector<double>> ns = study.renderer.time(pipelines.timed, w, h, study.options.timingFrames);
+        const double baseNs = median(ns[0]);
+        for (std::size_t v = 0; v < ns.size(); ++v) {
+            const double m = median(ns[v]);
+            result.variants[v].timings.push_back({w, h, m, baseNs > 0 ? m / baseNs : 0.0});
+        }
+    }
+}
+
+void writeSceneImages(const Study& study, const Scene& scene, const Stills& stills)
+{
+    const std::filesystem::path dir = study.options.outputDirectory / scene.name;
+    std::filesystem::create_directories(dir);
+    writeImages(dir / "reference", stills.referenceLinear, stills.referenceToneMapped);
+    for (std::size_t v = 0; v < study.variants.size(); ++v) {
+        const std::string& id = study.variants[v]->id;
+        writeImages(dir / id, stills.linear[v], stills.toneMapped[v]);
+        writeErrorMap(dir / (id + "-error.png"), stills.toneMapped[v], stills.referenceToneMapped, 0.25);
+    }
+}
+
+SceneResult measureScene(const Study& study, const Scene& scene, const std::string& where)
+{
+    SceneResult result;
+    result.scene = scene;
+    study.progress.show(where + ": compiling");
+    const ScenePipelines pipelines = buildPipelines(study, scene, result);
+    const Stills stills = measureAccuracy(study, scene, pipelines, result, where);
+    if (study.options.timing) measureTime(study, pipelines, result, where);
+    if (study.options.images) {
+        study.progress.show(where + ": writing images");
+        writeSceneImages(study, scene, stills);
+    }
+    advise(result, study.options.margin);
+    return result;
+}
+
 } // namespace
 
 void addTradeOptions(CLI::App& command, TradeOptions& options)
@@ -426,7 +583,6 @@ int runTrade(const TradeOptions& options, std::ostream& out)
     VulkanContext context({options.device, options.validation, true});
     Renderer renderer(context);
     Progress progress(options.progress);
-    const auto width = options.size, height = options.size;
 
     out << "specaa trade on " << context.info().name << " (" << context.info().driverName << " " << context.info().driverInfo << ")\n";
     out << "  " << options.size << "x" << options.size << " px, reference " << options.referenceSamples << " spp over the Gaussian pixel filter, "
@@ -436,113 +592,12 @@ int runTrade(const TradeOptions& options, std::ostream& out)
         out << "  a CPU device: read the times as ratios only\n";
     }
 
+    const Study study{options, renderer, progress, root, shaderText, variants, strata, timingSizes};
     std::vector<SceneResult> results;
     for (std::size_t s = 0; s < scenes.size(); ++s) {
-        const Scene& scene = scenes[s];
-        const std::string where = "[" + std::to_string(s + 1) + "/" + std::to_string(scenes.size()) + "] " + scene.name;
-        progress.show(where + ": compiling");
-        SceneResult result;
-        result.scene = scene;
-        std::vector<const Renderer::Pipeline*> readback, timed;
-        for (const Variant* v : variants) {
-            std::string mode = v->family == Family::Supersampling
-                                   ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(v->supersample) + "\n"
-                                   : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + v->glslFunction + "\n";
-            std::vector<std::uint32_t> spirv = compileTradeShader(root, shaderText, scene, mode, v->id);
-            VariantResult vr;
-            vr.variant = v;
-            vr.spirv = countOptimizedInstructions(spirv);
-            readback.push_back(&renderer.createPipeline(spirv, Renderer::Target::Readback));
-            if (options.timing) {
-                timed.push_back(&renderer.createPipeline(spirv, Renderer::Target::Timing));
-                vr.statistics = Renderer::fragmentStatistics(*timed.back());
-            }
-            result.variants.push_back(vr);
-        }
-        const auto& referencePipeline = renderer.createPipeline(
-            compileTradeShader(root, shaderText, scene, "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n", "reference"),
-            Renderer::Target::Readback);
-
-        TemporalStatistics referenceTemporal;
-        std::vector<TemporalStatistics> variantTemporal(variants.size());
-        Image referenceLinear, referenceToneMapped;
-        std::vector<Image> stillLinear(variants.size()), stillToneMapped(variants.size());
-        for (std::uint32_t f = 0; f < options.frames; ++f) {
-            // The camera pans one pixel right and half a pixel down over the run, in equal steps.
-            FrameConstants frame;
-            frame.pixelOffset[0] = float(f) / float(options.frames);
-            frame.pixelOffset[1] = 0.5F * float(f) / float(options.frames);
-            progress.show(where + ": reference, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
-            std::vector<float> halves[2];
-            for (std::uint32_t h = 0; h < 2; ++h) {
-                frame.halfIndex = h;
-                halves[h] = renderer.render(referencePipeline, width, height, frame);
-            }
-            std::vector<float> full(halves[0].size());
-            for (std::size_t i = 0; i < full.size(); i += 4) {
-                const float wa = halves[0][i + 3], wb = halves[1][i + 3];
-                for (int c = 0; c < 3; ++c) full[i + c] = (halves[0][i + c] * wa + halves[1][i + c] * wb) / (wa + wb);
-                full[i + 3] = 1;
-            }
-            Image linear = linearImage(full, int(width), int(height));
-            if (blackenNonFinite(linear) > 0) throw Error("scene " + scene.name + ": the reference has NaN or Inf pixels (a scene outside the model's contract)");
-            Image mapped = toneMapped(linear, scene.exposure);
-            referenceTemporal.add(mapped);
-            if (f == 0) {
-                Image a = linearImage(halves[0], int(width), int(height)), b = linearImage(halves[1], int(width), int(height));
-                result.referenceNoiseLinear = rmse(a, b) / std::sqrt(2.0);
-                result.referenceNoiseToneMapped = rmse(toneMapped(a, scene.exposure), toneMapped(b, scene.exposure)) / std::sqrt(2.0);
-                result.referenceMean = meanValue(linear);
-                referenceLinear = linear;
-                referenceToneMapped = mapped;
-            }
-            frame.halfIndex = 0;
-            progress.show(where + ": variants, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
-            for (std::size_t v = 0; v < variants.size(); ++v) {
-                Image variantLinear = linearImage(renderer.render(*readback[v], width, height, frame), int(width), int(height));
-                result.variants[v].nonFinitePixels += blackenNonFinite(variantLinear);
-                Image variantMapped = toneMapped(variantLinear, scene.exposure);
-                variantTemporal[v].add(variantMapped);
-                if (f == 0) {
-                    stillLinear[v] = variantLinear;
-                    stillToneMapped[v] = variantMapped;
-                }
-            }
-        }
-        result.referenceFlicker = referenceTemporal.meanStandardDeviation();
-        for (std::size_t v = 0; v < variants.size(); ++v) {
-            VariantResult& vr = result.variants[v];
-            vr.rmseToneMapped = rmse(stillToneMapped[v], referenceToneMapped);
-            vr.rmseLinear = rmse(stillLinear[v], referenceLinear);
-            vr.flicker = variantTemporal[v].meanStandardDeviation();
-            vr.bias = result.referenceMean > 0 ? meanValue(stillLinear[v]) / result.referenceMean : 0.0;
-        }
-
-        if (options.timing) {
-            for (const auto& [w, h] : timingSizes) {
-                progress.show(where + ": timing " + std::to_string(w) + "x" + std::to_string(h));
-                std::vector<std::vector<double>> ns = renderer.time(timed, w, h, options.timingFrames);
-                const double baseNs = median(ns[0]);
-                for (std::size_t v = 0; v < variants.size(); ++v) {
-                    const double m = median(ns[v]);
-                    result.variants[v].timings.push_back({w, h, m, baseNs > 0 ? m / baseNs : 0.0});
-                }
-            }
-        }
-
-        if (options.images) {
-            progress.show(where + ": writing images");
-            const std::filesystem::path dir = options.outputDirectory / scene.name;
-            std::filesystem::create_directories(dir);
-            writeImages(dir / "reference", referenceLinear, referenceToneMapped);
-            for (std::size_t v = 0; v < variants.size(); ++v) {
-                writeImages(dir / variants[v]->id, stillLinear[v], stillToneMapped[v]);
-                writeErrorMap(dir / (variants[v]->id + "-error.png"), stillToneMapped[v], referenceToneMapped, 0.25);
-            }
-        }
-        advise(result, options.margin);
-        printScene(result, options, out);
-        results.push_back(std::move(result));
+        const std::string where = "[" + std::to_string(s + 1) + "/" + std::to_string(scenes.size()) + "] " + scenes[s].name;
+        results.push_back(measureScene(study, scenes[s], where));
+        printScene(results.back(), options, out);
     }
 
     json report = {{"device", context.info().name},
