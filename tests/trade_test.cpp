@@ -99,6 +99,32 @@ TEST(Trade, WrittenImagesReadBack)
     }
 }
 
+TEST(Trade, ReferenceAgreesWhereNothingAliases)
+{
+    // A flat rough plane: the normal is constant, so every normal-based kernel returns alpha2
+    // unchanged (zero derivatives give the input back exactly) and must render the unfiltered
+    // image bit for bit; and the shading is smooth at the pixel scale, so the Gaussian-filtered
+    // reference differs from point sampling only by the blur of a slowly varying image: far below
+    // the tone-mapped 0.01 that separates the variants in the built-in scenes.
+    const auto dir = scratchDirectory("trade-flat-" + std::to_string(getpid()));
+    std::ofstream(dir / "flat.json") << R"({"name": "flat", "camera": {"position": [0, -1, 4], "target": [0, 0, 0]},
+        "light": {"direction": [0, 0.3, 1]}, "surface": {"shape": "plane"}, "material": {"alphaX": 0.5, "diffuse": 0.2}})";
+    auto result = runSpecaa("trade --validation --no-progress --no-images --no-timing --size 32 --reference-samples 64 --frames 2"
+                            " --scene " + (dir / "flat.json").string() + " --json " + (dir / "f.json").string());
+    ASSERT_EQ(result.exitCode, 0) << result.err << result.out;
+    const json report = json::parse(readFile(dir / "f.json"), nullptr, false);
+    ASSERT_TRUE(report.is_object());
+    const json& scene = report["scenes"][0];
+    const json& unfiltered = variantOf(scene, "none");
+    EXPECT_LT(double(unfiltered["rmseToneMapped"]), 1e-3);
+    EXPECT_NEAR(double(unfiltered["bias"]), 1.0, 1e-3);
+    for (const char* id : {"isotropic-jcgt", "isotropic-i3d", "max-eigenvalue", "sum-eigenvalues", "peer-unity-hdrp", "peer-filament",
+                           "peer-o3de"}) {
+        EXPECT_EQ(variantOf(scene, id)["rmseToneMapped"], unfiltered["rmseToneMapped"]) << id;
+        EXPECT_EQ(variantOf(scene, id)["rmseLinear"], unfiltered["rmseLinear"]) << id;
+    }
+}
+
 TEST(Trade, TimingPathRunsUnderValidation)
 {
     // Timestamps, the RGBA16F timing target and a non-square size, under the validation layers.

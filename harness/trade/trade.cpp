@@ -145,9 +145,10 @@ double costOf(const SceneResult& result, const VariantResult& v)
 }
 
 // Names the cheapest variant within the margin of the best, and why. Within the margin means
-// RMSE <= (1 + margin) x the best RMSE, and flicker off the reference's by at most the best
-// variant's |excess flicker| + margin x the reference's flicker (flicker below the reference's is
-// over-blurring, not a virtue, so the distance to the reference is what counts).
+// RMSE <= (1 + margin) x the best RMSE + the reference's noise (closer than that cannot be told
+// apart), and flicker off the reference's by at most the best variant's |excess flicker| +
+// margin x the reference's flicker (flicker below the reference's is over-blurring, not a
+// virtue, so the distance to the reference is what counts).
 void advise(SceneResult& result, double margin)
 {
     const auto& variants = result.variants;
@@ -167,7 +168,7 @@ void advise(SceneResult& result, double margin)
     const VariantResult* chosen = nullptr;
     for (const auto& v : variants) {
         if (!std::isfinite(v.rmseToneMapped) || !std::isfinite(v.flicker)) continue;
-        if (v.rmseToneMapped > (1 + margin) * bestRmse->rmseToneMapped ||
+        if (v.rmseToneMapped > (1 + margin) * bestRmse->rmseToneMapped + result.referenceNoiseToneMapped ||
             excess(v) > excess(*bestFlicker) + margin * result.referenceFlicker) {
             continue;
         }
@@ -199,7 +200,9 @@ void advise(SceneResult& result, double margin)
         why << "No filter reaches the margin; only shading more samples does.";
     } else if (!scene.anisotropic() && !c.anisotropicCapable) {
         why << "No anisotropic material, so a direction-independent kernel suffices.";
-    } else if (scene.anisotropic() && c.anisotropicCapable) {
+    } else if (!scene.anisotropic()) {
+        why << "No anisotropic material, yet a direction-dependent (half-vector) filter is the cheapest within the margin.";
+    } else if (c.anisotropicCapable) {
         why << "Anisotropic material: a kernel that widens each direction separately pays off.";
     } else {
         why << "An isotropic kernel is within the margin even though the material is anisotropic.";
