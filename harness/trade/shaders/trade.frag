@@ -20,7 +20,7 @@ layout(push_constant) uniform Frame {
 
 layout(location = 0) out vec4 outColor;
 
-// Samples are spread over [-3 sigma, 3 sigma]^2 pixels (the Gaussian beyond it weighs < 1.2%).
+// Samples are spread over [-3 sigma, 3 sigma]^2 pixels (the Gaussian beyond that square weighs 0.5%).
 float tradeWindowRadius() { return 3.0 * sqrt(SIGMA2); }
 float tradePixelFilter(vec2 offset) { return exp(-dot(offset, offset) / (2.0 * SIGMA2)); }
 
