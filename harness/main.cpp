@@ -3,12 +3,14 @@
 //   specaa eval      one function on inputs from a JSON file, printed as JSON
 //   specaa study     the measured tables of docs/conformance.md
 //   specaa list      the functions under test
+//   specaa trade     speed against accuracy of every filter on analytic scenes (harness/trade/)
 // Exit status: 0 pass, 1 conformance failure or validation message, 2 usage or setup error.
 #include "conform.hpp"
 #include "error.hpp"
 #include "eval.hpp"
 #include "functions.hpp"
 #include "study.hpp"
+#include "trade/trade.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -151,13 +153,17 @@ int main(int argc, char** argv)
 
     CLI::App* listCommand = app.add_subcommand("list", "list the functions under test with their arguments");
 
+    specaa::trade::TradeOptions trade;
+    CLI::App* tradeCommand = app.add_subcommand("trade", "render analytic scenes with every filter against a supersampled reference; time each");
+    specaa::trade::addTradeOptions(*tradeCommand, trade);
+
     // CLI11 answers an unknown command with "A subcommand is required"; say what was wrong.
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
         const auto commands = app.get_subcommands([](CLI::App*) { return true; });
         if (std::none_of(commands.begin(), commands.end(), [&](CLI::App* c) { return c->get_name() == command; })) {
             std::cerr << "specaa: error: unknown command " << specaa::quoteBounded(command)
-                      << " (commands: conform, eval, study, list; see specaa --help)\n";
+                      << " (commands: conform, eval, study, trade, list; see specaa --help)\n";
             return kExitError;
         }
     }
@@ -185,6 +191,7 @@ int main(int argc, char** argv)
             }
             return 0;
         }
+        if (*tradeCommand) return specaa::trade::runTrade(trade, std::cout) == 0 ? 0 : kExitFailed;
         if (*studyCommand) {
             specaa::runStudy(study, std::cout);
             return 0;

@@ -1,0 +1,60 @@
+// specaa trade: image metrics and image files. With OpenImageIO (the default build) the metrics
+// go through ImageBufAlgo (compare, computePixelStats, fixNonFinite) and images are written as
+// EXR and PNG; a build with -DSPECAA_TRADE_OPENIMAGEIO=OFF (for a machine without OpenImageIO's
+// ~260 shared libraries, e.g. a GPU box the binary is carried to) computes the same sums itself
+// and writes no images.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+namespace specaa::trade {
+
+// RGB float image, row 0 at the top.
+struct Image {
+    int width = 0, height = 0;
+    std::vector<float> rgb;
+};
+
+// Whether this build can write images (it has OpenImageIO).
+[[nodiscard]] bool imagesSupported();
+// "OpenImageIO x.y" or "own loops (built without OpenImageIO)", for reports.
+[[nodiscard]] const char* metricsBackend();
+
+// RGB image from the renderer's RGBA32F pixels (alpha dropped).
+[[nodiscard]] Image linearImage(const std::vector<float>& rgba, int width, int height);
+
+// Sets NaN and Inf pixels black and returns how many pixels had one.
+int blackenNonFinite(Image& image);
+
+// The fixed tone map of every tone-mapped figure: y = x e / (1 + x e) per channel (Reinhard),
+// in [0, 1) for x >= 0; e is the scene's exposure.
+[[nodiscard]] Image toneMapped(const Image& linear, double exposure);
+
+// RMSE over all pixels and channels (ImageBufAlgo::compare); images of one size.
+[[nodiscard]] double rmse(const Image& a, const Image& b);
+
+// Mean over pixels and channels (ImageBufAlgo::computePixelStats).
+[[nodiscard]] double meanValue(const Image& image);
+
+// Per-pixel temporal statistics of tone-mapped frames (channel mean), for flicker.
+class TemporalStatistics {
+public:
+    void add(const Image& toneMappedFrame);
+    // Mean over pixels of the per-pixel temporal standard deviation; 0 before two frames.
+    [[nodiscard]] double meanStandardDeviation() const;
+
+private:
+    std::vector<double> sum_, sumOfSquares_;
+    int frames_ = 0;
+};
+
+// Writes stem.exr (linear, float) and stem.png (tone-mapped, gamma 2.2, 8 bit). Throws
+// specaa::Error naming the file on failure, or when imagesSupported() is false.
+void writeImages(const std::filesystem::path& stem, const Image& linear, const Image& toneMapped);
+
+// Writes a PNG heat map of |a - b| (tone-mapped, channel mean), `fullScale` mapped to the top of
+// the "inferno" colour map.
+void writeErrorMap(const std::filesystem::path& path, const Image& toneMappedA, const Image& toneMappedB, double fullScale);
+
+} // namespace specaa::trade

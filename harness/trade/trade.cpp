@@ -1,0 +1,640 @@
+#include "trade/trade.hpp"
+
+#include "compiler.hpp"
+#include "error.hpp"
+#include "trade/metrics.hpp"
+#include "trade/renderer.hpp"
+#include "trade/scene.hpp"
+#include "trade/spirv_count.hpp"
+#include "trade/variants.hpp"
+#include "vulkan_context.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+extern char** environ;
+
+namespace specaa::trade {
+
+namespace {
+
+using nlohmann::json;
+
+// Bounds on the work one run may ask for (checked before any GPU work).
+constexpr double kMaxReferenceShadings = 17179869184.0; // 2^34 reference samples over all frames of one scene
+constexpr double kCostTie = 0.05;                       // advice: time ratios this close are a tie
+
+// The source tree the study reads at run time (its shaders, the shipped headers, the built-in
+// scenes, the plot script): --source-root, or the tree this binary was built from.
+std::filesystem::path sourceRoot(const TradeOptions& options)
+{
+    return options.sourceRoot.empty() ? std::filesystem::path(SPECAA_SOURCE_DIR) : options.sourceRoot;
+}
+std::filesystem::path shaderDirectory(const std::filesystem::path& root) { return root / "harness" / "trade" / "shaders"; }
+std::filesystem::path headerDirectory(const std::filesystem::path& root) { return root / "glsl"; }
+
+std::string readText(const std::filesystem::path& path)
+{
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw Error("cannot read " + path.string() + " (point --source-root at the specaa source tree)");
+    std::ostringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
+// trade.frag with the scene's and the mode's #defines after its #version line.
+std::vector<std::uint32_t> compileTradeShader(const std::filesystem::path& root, const std::string& shaderText, const Scene& scene,
+                                              const std::string& modeDefines, const std::string& name)
+{
+    std::string text = shaderText;
+    const std::size_t afterVersion = text.find('\n') + 1;
+    text.insert(afterVersion, sceneDefines(scene) + modeDefines);
+    ShaderSource source{Language::Glsl, Stage::Fragment, text, "trade:" + scene.name + ":" + name,
+                        {shaderDirectory(root), headerDirectory(root)}, false};
+    return compileToSpirv(source);
+}
+
+std::pair<std::uint32_t, std::uint32_t> parseSize(const std::string& text)
+{
+    unsigned width = 0, height = 0;
+    char tail = 0;
+    if (text.size() > 11 || std::sscanf(text.c_str(), "%ux%u%c", &width, &height, &tail) != 2 || width < 16 || height < 16 ||
+        width > 8192 || height > 8192) {
+        throw Error("--timing-size: expected WIDTHxHEIGHT, each in [16, 8192], e.g. 3840x2160");
+    }
+    return {width, height};
+}
+
+double median(std::vector<double> values)
+{
+    if (values.empty()) return 0;
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Progress on a terminal only: one line rewritten in place, cleared at the end.
+class Progress {
+public:
+    explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+    void show(const std::string& text) const
+    {
+        if (enabled_) std::cerr << "\r\033[K" << text << std::flush;
+    }
+    ~Progress()
+    {
+        if (enabled_) std::cerr << "\r\033[K" << std::flush;
+    }
+
+private:
+    bool enabled_;
+};
+
+struct Timing {
+    std::uint32_t width = 0, height = 0;
+    double medianNs = 0;
+    double ratio = 0; // against "none" in the same run
+};
+
+struct VariantResult {
+    const Variant* variant = nullptr;
+    double rmseToneMapped = 0, rmseLinear = 0;
+    double flicker = 0;       // mean over pixels of the temporal standard deviation, tone-mapped
+    double bias = 0;          // mean(variant) / mean(reference), linear
+    int nonFinitePixels = 0;  // NaN or Inf pixels over all frames, set black before the metrics
+    InstructionCounts spirv;
+    std::vector<Timing> timings;
+    std::vector<PipelineStatistic> statistics;
+};
+
+struct SceneResult {
+    Scene scene;
+    double referenceNoiseToneMapped = 0, referenceNoiseLinear = 0, referenceFlicker = 0, referenceMean = 0;
+    std::vector<VariantResult> variants;
+    std::string advice, adviceReason;
+};
+
+const VariantResult& baseline(const SceneResult& result) { return result.variants.front(); }
+
+int filterArithmetic(const SceneResult& result, const VariantResult& v)
+{
+    return (v.spirv.arithmetic + v.spirv.derivatives) - (baseline(result).spirv.arithmetic + baseline(result).spirv.derivatives);
+}
+
+// Cost for the advice: the time ratio at the largest timed size; SPIR-V arithmetic when untimed.
+double costOf(const SceneResult& result, const VariantResult& v)
+{
+    if (!v.timings.empty()) return v.timings.back().ratio;
+    return 1.0 + filterArithmetic(result, v) / 1000.0;
+}
+
+// Names the cheapest variant within the margin of the best, and why. Within the margin means
+// RMSE <= (1 + margin) x the best RMSE + the reference's noise (closer than that cannot be told
+// apart), and flicker off the reference's by at most the best variant's |excess flicker| +
+// margin x the reference's flicker (flicker below the reference's is over-blurring, not a
+// virtue, so the distance to the reference is what counts).
+void advise(SceneResult& result, double margin)
+{
+    const auto& variants = result.variants;
+    const VariantResult* bestRmse = nullptr;
+    const VariantResult* bestFlicker = nullptr;
+    auto excess = [&](const VariantResult& v) { return std::abs(v.flicker - result.referenceFlicker); };
+    for (const auto& v : variants) {
+        if (!std::isfinite(v.rmseToneMapped) || !std::isfinite(v.flicker)) continue;
+        if (!bestRmse || v.rmseToneMapped < bestRmse->rmseToneMapped) bestRmse = &v;
+        if (!bestFlicker || excess(v) < excess(*bestFlicker)) bestFlicker = &v;
+    }
+    if (!bestRmse) {
+        result.advice = "none";
+        result.adviceReason = "no variant has finite RMSE and flicker";
+        return;
+    }
+    const VariantResult* chosen = nullptr;
+    for (const auto& v : variants) {
+        if (!std::isfinite(v.rmseToneMapped) || !std::isfinite(v.flicker)) continue;
+        if (v.rmseToneMapped > (1 + margin) * bestRmse->rmseToneMapped + result.referenceNoiseToneMapped ||
+            excess(v) > excess(*bestFlicker) + margin * result.referenceFlicker) {
+            continue;
+        }
+        // Time ratios within 5% are a tie (a filter is a few per cent of a frame, and timings on a
+        // shared machine wander that much): then fewer SPIR-V instructions win, then the earlier
+        // row of the table (shipped filters before peers).
+        if (!chosen) {
+            chosen = &v;
+            continue;
+        }
+        const double a = costOf(result, v), b = costOf(result, *chosen);
+        if (a < b - kCostTie || (std::abs(a - b) <= kCostTie && filterArithmetic(result, v) < filterArithmetic(result, *chosen))) chosen = &v;
+    }
+    std::string fallback;
+    if (!chosen) {
+        chosen = bestRmse;
+        fallback = "No variant is within both margins; the most accurate is named. ";
+    }
+    const Scene& scene = result.scene;
+    const Variant& c = *chosen->variant;
+    std::ostringstream why;
+    why << fallback << std::setprecision(3) << "RMSE " << chosen->rmseToneMapped << " (best " << bestRmse->rmseToneMapped << ", "
+        << bestRmse->variant->id << "), flicker " << chosen->flicker << " against the reference's " << result.referenceFlicker
+        << " (closest " << bestFlicker->flicker << ", " << bestFlicker->variant->id << "), cost " << costOf(result, *chosen) << "x";
+    why << (chosen->timings.empty() ? " (SPIR-V)" : " of the unfiltered pass") << ". ";
+    if (c.family == Family::None) {
+        why << "Unfiltered shading is already within the margin: the normal varies slowly over a pixel here.";
+    } else if (c.family == Family::Supersampling) {
+        why << "No filter reaches the margin; only shading more samples does.";
+    } else if (!scene.anisotropic() && !c.anisotropicCapable) {
+        why << "No anisotropic material, so a direction-independent kernel suffices.";
+    } else if (!scene.anisotropic()) {
+        why << "No anisotropic material, yet a direction-dependent (half-vector) filter is the cheapest within the margin.";
+    } else if (c.anisotropicCapable) {
+        why << "Anisotropic material: a kernel that widens each direction separately pays off.";
+    } else {
+        why << "An isotropic kernel is within the margin even though the material is anisotropic.";
+    }
+    if (scene.tangentBroken) {
+        why << (c.needsTangentFrame ? " It reads the broken tangent frame and still passes."
+                                    : " The tangent frame is broken, and this variant does not read it.");
+    }
+    result.advice = c.id;
+    result.adviceReason = why.str();
+}
+
+// The fragment executable's register and instruction counts, where the driver names them so
+// (VK_KHR_pipeline_executable_properties names are the driver's own); -1 when absent.
+std::pair<double, double> registersAndInstructions(const VariantResult& v)
+{
+    double registers = -1, instructions = -1;
+    for (const PipelineStatistic& s : v.statistics) {
+        std::string name = s.name;
+        std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        if (registers < 0 && name.find("register") != std::string::npos) registers = s.value;
+        if (instructions < 0 && name.find("instruction") != std::string::npos) instructions = s.value;
+    }
+    return {registers, instructions};
+}
+
+void printScene(const SceneResult& result, const TradeOptions& options, std::ostream& out)
+{
+    out << "\nscene " << result.scene.name << (result.scene.about.empty() ? "" : ": " + result.scene.about) << "\n";
+    out << std::setprecision(4);
+    out << "  reference " << options.referenceSamples << " spp, noise (RMSE of two half-sample estimates / sqrt 2): "
+        << result.referenceNoiseToneMapped << " tone-mapped, " << result.referenceNoiseLinear << " linear; flicker "
+        << result.referenceFlicker << "\n";
+    out << "  RMSE tm: tone-mapped x/(1+x); RMSE lin: linear radiance; flicker: mean temporal std (tone-mapped) over "
+        << options.frames << " frames; excess = variant - reference; bias: mean / reference mean (linear);\n"
+        << "  NaN px: NaN/Inf pixels over all frames, set black before the metrics\n";
+    const auto& timings = baseline(result).timings;
+    out << "  " << std::left << std::setw(32) << "variant" << std::right << std::setw(9) << "RMSE tm" << std::setw(11) << "RMSE lin"
+        << std::setw(9) << "flicker" << std::setw(9) << "excess" << std::setw(7) << "bias" << std::setw(8) << "SPIR-V"
+        << std::setw(7) << "NaN px";
+    for (const Timing& t : timings) out << std::setw(12) << ("t " + std::to_string(t.width) + "x" + std::to_string(t.height));
+    const bool statistics = !baseline(result).statistics.empty();
+    if (statistics) out << std::setw(7) << "regs" << std::setw(8) << "instr";
+    out << "\n";
+    for (const VariantResult& v : result.variants) {
+        char line[256];
+        std::snprintf(line, sizeof line, "  %-32s%9.4f%11.4g%9.4f%+9.4f%7.3f%+8d%7d", v.variant->label.c_str(), v.rmseToneMapped,
+                      v.rmseLinear, v.flicker, v.flicker - result.referenceFlicker, v.bias, filterArithmetic(result, v),
+                      v.nonFinitePixels);
+        out << line;
+        for (const Timing& t : v.timings) {
+            std::snprintf(line, sizeof line, "%11.3fx", t.ratio);
+            out << line;
+        }
+        if (statistics) {
+            const auto [registers, instructions] = registersAndInstructions(v);
+            std::snprintf(line, sizeof line, "%7.0f%8.0f", registers, instructions);
+            out << line;
+        }
+        out << "\n";
+    }
+    if (!timings.empty()) {
+        out << "  time: median of " << options.timingFrames << " frames, ratio to no filtering (" << std::setprecision(4);
+        for (const Timing& t : timings) out << t.width << "x" << t.height << ": " << t.medianNs / 1e6 << " ms ";
+        out << "unfiltered); SPIR-V: arithmetic instructions of the filter after spirv-opt -O (variant - unfiltered)\n";
+    }
+    if (statistics) out << "  regs, instr: the fragment executable's register and instruction counts (VK_KHR_pipeline_executable_properties; -1: not reported)\n";
+    out << "  choose: " << result.advice << " (margin " << options.margin * 100 << "%): " << result.adviceReason << "\n";
+}
+
+json toJson(const SceneResult& result)
+{
+    json scene = {{"name", result.scene.name},
+                  {"about", result.scene.about},
+                  {"anisotropicMaterial", result.scene.anisotropic()},
+                  {"tangentFrameBroken", result.scene.tangentBroken},
+                  {"reference",
+                   {{"noiseToneMapped", result.referenceNoiseToneMapped},
+                    {"noiseLinear", result.referenceNoiseLinear},
+                    {"flicker", result.referenceFlicker},
+                    {"meanLinear", result.referenceMean}}},
+                  {"advice", {{"variant", result.advice}, {"reason", result.adviceReason}}}};
+    json variants = json::array();
+    for (const VariantResult& v : result.variants) {
+        json timings = json::array();
+        for (const Timing& t : v.timings) {
+            timings.push_back({{"width", t.width}, {"height", t.height}, {"medianNs", t.medianNs}, {"ratio", t.ratio}});
+        }
+        json statistics = json::object();
+        for (const PipelineStatistic& s : v.statistics) statistics[s.name] = s.value;
+        variants.push_back({{"id", v.variant->id},
+                            {"label", v.variant->label},
+                            {"family", familyName(v.variant->family)},
+                            {"rmseToneMapped", v.rmseToneMapped},
+                            {"rmseLinear", v.rmseLinear},
+                            {"flicker", v.flicker},
+                            {"excessFlicker", v.flicker - result.referenceFlicker},
+                            {"bias", v.bias},
+                            {"nonFinitePixels", v.nonFinitePixels},
+                            {"spirv",
+                             {{"arithmetic", v.spirv.arithmetic},
+                              {"derivatives", v.spirv.derivatives},
+                              {"total", v.spirv.total},
+                              {"filterArithmetic", filterArithmetic(result, v)}}},
+                            {"timing", timings},
+                            {"pipelineStatistics", statistics}});
+    }
+    scene["variants"] = variants;
+    return scene;
+}
+
+std::vector<const Variant*> selectedVariants(const TradeOptions& options)
+{
+    std::vector<const Variant*> chosen;
+    for (const std::string& id : options.variants) {
+        const auto& table = variantTable();
+        if (std::none_of(table.begin(), table.end(), [&](const Variant& v) { return v.id == id; })) {
+            std::string ids;
+            for (const Variant& v : table) ids += (ids.empty() ? "" : ", ") + v.id;
+            throw Error("--variant: unknown id" + (id.size() <= 40 ? " " + id : std::string()) + " (ids: " + ids + ")");
+        }
+    }
+    for (const Variant& v : variantTable()) {
+        if (v.family == Family::None || options.variants.empty() ||
+            std::find(options.variants.begin(), options.variants.end(), v.id) != options.variants.end()) {
+            chosen.push_back(&v);
+        }
+    }
+    return chosen;
+}
+
+std::vector<Scene> loadScenes(const TradeOptions& options)
+{
+    std::vector<std::string> requested = options.scenes;
+    if (requested.empty()) requested = builtinSceneNames();
+    std::vector<Scene> scenes;
+    for (const std::string& entry : requested) {
+        const auto& names = builtinSceneNames();
+        const bool builtin = std::find(names.begin(), names.end(), entry) != names.end();
+        const bool looksLikeFile = entry.find('/') != std::string::npos || entry.find('.') != std::string::npos;
+        if (!builtin && !looksLikeFile) {
+            std::string list;
+            for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+            throw Error("--scene: not a built-in scene (" + list + ") nor a file path with / or .json");
+        }
+        scenes.push_back(loadScene(builtin ? builtinScenePath(sourceRoot(options), entry) : std::filesystem::path(entry)));
+    }
+    return scenes;
+}
+
+void runPlot(const std::filesystem::path& root, const std::filesystem::path& jsonPath, const std::filesystem::path& outputDirectory)
+{
+    const char* configured = std::getenv("SPECAA_PYTHON");
+    std::string python = configured ? configured : (std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+    std::string script = (root / "harness" / "trade" / "plot_trade.py").string();
+    std::string json = jsonPath.string(), out = outputDirectory.string();
+    std::vector<char*> argv{python.data(), script.data(), json.data(), out.data(), nullptr};
+    pid_t pid = 0;
+    if (posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) throw Error("--plot: cannot start " + python);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        throw Error("--plot: plot_trade.py failed (it needs matplotlib: apt-get install python3-matplotlib, or set SPECAA_PYTHON)");
+    }
+}
+
+// What every scene of one run shares.
+struct Study {
+    const TradeOptions& options;
+    Renderer& renderer;
+    const Progress& progress;
+    std::filesystem::path root;
+    std::string shaderText; // trade.frag
+    std::vector<const Variant*> variants;
+    std::uint32_t strata;   // the reference's K (K x K samples per pixel)
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> timingSizes;
+};
+
+// The frame-0 images the metrics and the files need.
+struct Stills {
+    Image referenceLinear, referenceToneMapped;
+    std::vector<Image> linear, toneMapped; // per variant
+};
+
+// Compiles every variant and the reference for one scene; counts SPIR-V and captures statistics.
+struct ScenePipelines {
+    std::vector<const Renderer::Pipeline*> readback, timed; // per variant
+    const Renderer::Pipeline* reference = nullptr;
+};
+ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResult& result)
+{
+    ScenePipelines pipelines;
+    for (const Variant* v : study.variants) {
+        const std::string mode = v->family == Family::Supersampling
+                                     ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(v->supersample) + "\n"
+                                     : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + v->glslFunction + "\n";
+        const std::vector<std::uint32_t> spirv = compileTradeShader(study.root, study.shaderText, scene, mode, v->id);
+        VariantResult vr;
+        vr.variant = v;
+        vr.spirv = countOptimizedInstructions(spirv);
+        pipelines.readback.push_back(&study.renderer.createPipeline(spirv, Renderer::Target::Readback));
+        if (study.options.timing) {
+            pipelines.timed.push_back(&study.renderer.createPipeline(spirv, Renderer::Target::Timing));
+            vr.statistics = Renderer::fragmentStatistics(*pipelines.timed.back());
+        }
+        result.variants.push_back(vr);
+    }
+    const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(study.strata) + "\n";
+    pipelines.reference = &study.renderer.createPipeline(compileTradeShader(study.root, study.shaderText, scene, mode, "reference"),
+                                                        Renderer::Target::Readback);
+    return pipelines;
+}
+
+// Renders --frames frames of the reference and every variant while the camera moves, and fills in
+// RMSE, flicker, bias and the reference's noise; returns frame 0's images.
+Stills measureAccuracy(const Study& study, const Scene& scene, const ScenePipelines& pipelines, SceneResult& result, const std::string& where)
+{
+    const TradeOptions& options = study.options;
+    const auto width = options.size, height = options.size;
+    const std::size_t count = study.variants.size();
+    TemporalStatistics referenceTemporal;
+    std::vector<TemporalStatistics> variantTemporal(count);
+    Stills stills;
+    stills.linear.resize(count);
+    stills.toneMapped.resize(count);
+    for (std::uint32_t f = 0; f < options.frames; ++f) {
+        // The camera pans one pixel right and half a pixel down over the run, in equal steps.
+        FrameConstants frame;
+        frame.pixelOffset[0] = float(f) / float(options.frames);
+        frame.pixelOffset[1] = 0.5F * float(f) / float(options.frames);
+        study.progress.show(where + ": reference, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
+        std::vector<float> halves[2];
+        for (std::uint32_t h = 0; h < 2; ++h) {
+            frame.halfIndex = h;
+            halves[h] = study.renderer.render(*pipelines.reference, width, height, frame);
+        }
+        // The reference is the weighted union of the two halves (alpha holds each half's weight sum).
+        std::vector<float> full(halves[0].size());
+        for (std::size_t i = 0; i < full.size(); i += 4) {
+            const float wa = halves[0][i + 3], wb = halves[1][i + 3];
+            for (int c = 0; c < 3; ++c) full[i + c] = (halves[0][i + c] * wa + halves[1][i + c] * wb) / (wa + wb);
+            full[i + 3] = 1;
+        }
+        Image linear = linearImage(full, int(width), int(height));
+        if (blackenNonFinite(linear) > 0) {
+            throw Error("scene " + scene.name + ": the reference has NaN or Inf pixels (a scene outside the model's contract)");
+        }
+        Image mapped = toneMapped(linear, scene.exposure);
+        referenceTemporal.add(mapped);
+        if (f == 0) {
+            const Image a = linearImage(halves[0], int(width), int(height)), b = linearImage(halves[1], int(width), int(height));
+            result.referenceNoiseLinear = rmse(a, b) / std::sqrt(2.0);
+            result.referenceNoiseToneMapped = rmse(toneMapped(a, scene.exposure), toneMapped(b, scene.exposure)) / std::sqrt(2.0);
+            result.referenceMean = meanValue(linear);
+            stills.referenceLinear = linear;
+            stills.referenceToneMapped = mapped;
+        }
+        frame.halfIndex = 0;
+        study.progress.show(where + ": variants, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
+        for (std::size_t v = 0; v < count; ++v) {
+            Image variantLinear = linearImage(study.renderer.render(*pipelines.readback[v], width, height, frame), int(width), int(height));
+            result.variants[v].nonFinitePixels += blackenNonFinite(variantLinear);
+            Image variantMapped = toneMapped(variantLinear, scene.exposure);
+            variantTemporal[v].add(variantMapped);
+            if (f == 0) {
+                stills.linear[v] = std::move(variantLinear);
+                stills.toneMapped[v] = std::move(variantMapped);
+            }
+        }
+    }
+    result.referenceFlicker = referenceTemporal.meanStandardDeviation();
+    for (std::size_t v = 0; v < count; ++v) {
+        VariantResult& vr = result.variants[v];
+        vr.rmseToneMapped = rmse(stills.toneMapped[v], stills.referenceToneMapped);
+        vr.rmseLinear = rmse(stills.linear[v], stills.referenceLinear);
+        vr.flicker = variantTemporal[v].meanStandardDeviation();
+        vr.bias = result.referenceMean > 0 ? meanValue(stills.linear[v]) / result.referenceMean : 0.0;
+    }
+    return stills;
+}
+
+// Times every variant at each --timing-size against the unfiltered pass (variant 0).
+void measureTime(const Study& study, const ScenePipelines& pipelines, SceneResult& result, const std::string& where)
+{
+    for (const auto& [w, h] : study.timingSizes) {
+        study.progress.show(where + ": timing " + std::to_string(w) + "x" + std::to_string(h));
+        const std::vector<std::vector<double>> ns = study.renderer.time(pipelines.timed, w, h, study.options.timingFrames);
+        const double baseNs = median(ns[0]);
+        for (std::size_t v = 0; v < ns.size(); ++v) {
+            const double m = median(ns[v]);
+            result.variants[v].timings.push_back({w, h, m, baseNs > 0 ? m / baseNs : 0.0});
+        }
+    }
+}
+
+void writeSceneImages(const Study& study, const Scene& scene, const Stills& stills)
+{
+    const std::filesystem::path dir = study.options.outputDirectory / scene.name;
+    std::filesystem::create_directories(dir);
+    writeImages(dir / "reference", stills.referenceLinear, stills.referenceToneMapped);
+    for (std::size_t v = 0; v < study.variants.size(); ++v) {
+        const std::string& id = study.variants[v]->id;
+        writeImages(dir / id, stills.linear[v], stills.toneMapped[v]);
+        writeErrorMap(dir / (id + "-error.png"), stills.toneMapped[v], stills.referenceToneMapped, 0.25);
+    }
+}
+
+SceneResult measureScene(const Study& study, const Scene& scene, const std::string& where)
+{
+    SceneResult result;
+    result.scene = scene;
+    study.progress.show(where + ": compiling");
+    const ScenePipelines pipelines = buildPipelines(study, scene, result);
+    const Stills stills = measureAccuracy(study, scene, pipelines, result, where);
+    if (study.options.timing) measureTime(study, pipelines, result, where);
+    if (study.options.images) {
+        study.progress.show(where + ": writing images");
+        writeSceneImages(study, scene, stills);
+    }
+    advise(result, study.options.margin);
+    return result;
+}
+
+} // namespace
+
+void addTradeOptions(CLI::App& command, TradeOptions& options)
+{
+    command.add_option("--device", options.device, "Vulkan device: index or part of its name (default: the first)");
+    command.add_flag("--validation", options.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
+    command.add_option("--scene", options.scenes,
+                       "a built-in scene (sparkle, horizon, brushed, distant-curvature, broken-tangents) or a scene file "
+                       "(docs/trade.md); repeatable; default: every built-in");
+    command.add_option("--variant", options.variants, "only these variant ids (repeatable; none always runs; default all)");
+    command.add_option("--size", options.size, "accuracy images are SIZE x SIZE pixels, even, [16, 1024] (default 128)")
+        ->check(CLI::Range(16U, 1024U));
+    command.add_option("--reference-samples", options.referenceSamples,
+                       "reference samples per pixel: K*K for an even K, [4, 65536] (default 4096)")
+        ->check(CLI::Range(4U, 65536U));
+    command.add_option("--frames", options.frames, "frames of sub-pixel camera motion for flicker, [2, 256] (default 16)")
+        ->check(CLI::Range(2U, 256U));
+    command.add_option("--timing-frames", options.timingFrames, "timed frames per variant and size, median, [1, 1000] (default 20)")
+        ->check(CLI::Range(1U, 1000U));
+    command.add_option("--timing-size", options.timingSizes,
+                       "time at WIDTHxHEIGHT (repeatable, e.g. 3840x2160 7680x4320); default: the accuracy size");
+    command.add_flag("!--no-timing", options.timing, "skip the timestamp measurements");
+    command.add_option("--margin", options.margin, "advice margin: within (1 + margin) of the best RMSE and flicker (default 0.1)")
+        ->check(CLI::Range(0.0, 10.0));
+    command.add_option("--output", options.outputDirectory, "folder for images and trade.json (default trade-out)");
+    command.add_flag("!--no-images", options.images, "write no EXR/PNG images");
+    command.add_option("--json", options.jsonPath, "also write the machine-readable report to this file");
+    command.add_flag("--plot", options.plot, "draw error against cost per scene (harness/trade/plot_trade.py, matplotlib)");
+    command.add_option("--source-root", options.sourceRoot,
+                       "the specaa source tree (glsl/, harness/trade/), read at run time (default: the tree this binary was built from)");
+    command.add_flag("!--no-progress", options.progress, "no progress line (it is shown only on a terminal anyway)");
+}
+
+int runTrade(const TradeOptions& options, std::ostream& out)
+{
+    const auto started = std::chrono::steady_clock::now();
+    // Everything a user can get wrong is checked before the device starts.
+    if (options.size % 2) throw Error("--size: must be even (whole 2x2 quads)");
+    const auto strata = static_cast<std::uint32_t>(std::lround(std::sqrt(double(options.referenceSamples))));
+    if (strata * strata != options.referenceSamples || strata % 2) {
+        throw Error("--reference-samples: must be K*K for an even K (e.g. 64, 256, 1024, 4096)");
+    }
+    if (double(options.size) * options.size * options.referenceSamples * options.frames > kMaxReferenceShadings) {
+        throw Error("--size, --reference-samples, --frames: the reference would shade more than 2^34 samples per scene");
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> timingSizes;
+    for (const std::string& text : options.timingSizes) timingSizes.push_back(parseSize(text));
+    if (timingSizes.empty()) timingSizes.emplace_back(options.size, options.size);
+    if (timingSizes.size() > 4) throw Error("--timing-size: at most 4 sizes");
+    if ((options.images || options.plot) && !imagesSupported()) {
+        throw Error("this specaa was built without OpenImageIO (SPECAA_TRADE_OPENIMAGEIO=OFF): pass --no-images (and no --plot)");
+    }
+    const std::vector<const Variant*> variants = selectedVariants(options);
+    const std::vector<Scene> scenes = loadScenes(options);
+    const std::filesystem::path root = sourceRoot(options);
+    const std::string shaderText = readText(shaderDirectory(root) / "trade.frag");
+
+    VulkanContext context({options.device, options.validation, true});
+    Renderer renderer(context);
+    Progress progress(options.progress);
+
+    out << "specaa trade on " << context.info().name << " (" << context.info().driverName << " " << context.info().driverInfo << ")\n";
+    out << "  " << options.size << "x" << options.size << " px, reference " << options.referenceSamples << " spp over the Gaussian pixel filter, "
+        << options.frames << " frames, pipeline statistics " << (context.info().pipelineExecutableInfo ? "captured" : "not available")
+        << ", metrics by " << metricsBackend() << "\n";
+    if (context.info().deviceType == vk::to_string(vk::PhysicalDeviceType::eCpu)) {
+        out << "  a CPU device: read the times as ratios only\n";
+    }
+
+    const Study study{options, renderer, progress, root, shaderText, variants, strata, timingSizes};
+    std::vector<SceneResult> results;
+    for (std::size_t s = 0; s < scenes.size(); ++s) {
+        const std::string where = "[" + std::to_string(s + 1) + "/" + std::to_string(scenes.size()) + "] " + scenes[s].name;
+        results.push_back(measureScene(study, scenes[s], where));
+        printScene(results.back(), options, out);
+    }
+
+    json report = {{"device", context.info().name},
+                   {"driver", context.info().driverName + " " + context.info().driverInfo},
+                   {"deviceType", context.info().deviceType},
+                   {"pipelineStatistics", context.info().pipelineExecutableInfo},
+                   {"size", options.size},
+                   {"referenceSamples", options.referenceSamples},
+                   {"frames", options.frames},
+                   {"timingFrames", options.timingFrames},
+                   {"margin", options.margin},
+                   {"toneMap", "x e / (1 + x e) per channel, e = scene exposure"},
+                   {"metrics", metricsBackend()},
+                   {"scenes", json::array()}};
+    for (const SceneResult& r : results) report["scenes"].push_back(toJson(r));
+    std::vector<std::filesystem::path> jsonPaths;
+    if (options.images || options.plot) {
+        std::filesystem::create_directories(options.outputDirectory);
+        jsonPaths.push_back(options.outputDirectory / "trade.json");
+    }
+    if (!options.jsonPath.empty()) jsonPaths.push_back(options.jsonPath);
+    for (const auto& path : jsonPaths) {
+        std::ofstream file(path);
+        file << report.dump(2) << "\n";
+        if (!file) throw Error("cannot write " + path.string());
+    }
+    if (options.plot) runPlot(sourceRoot(options), jsonPaths.front(), options.outputDirectory);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    out << "\n" << scenes.size() << " scene(s), " << variants.size() << " variants in " << std::setprecision(3) << seconds << " s\n";
+    if (!context.validationMessages().empty()) {
+        out << "validation: " << context.validationMessages().size() << " message(s): the run fails\n";
+        return 1;
+    }
+    return 0;
+}
+
+} // namespace specaa::trade
