@@ -53,6 +53,12 @@
 #define SPECAA_SIGMA2_JCGT2021 0.159154943091895336 // 1/(2 pi): unit peak, like a 1-pixel box (JCGT 2021)
 // Clamp on the kernel's contribution to alpha^2 (I3D 2019 and JCGT 2021).
 #define SPECAA_KAPPA_DEFAULT 0.18
+// 1/pi, for the GGX normal distribution.
+#define SPECAA_INV_PI 0.318309886183790672
+// 2^-14, the smallest normal binary16 value: the guard against 0/0 in the eigen split and G2. One
+// constant that is a normal number in every precision here (an fp32-sized guard would flush to 0
+// where relaxed precision runs in fp16).
+#define SPECAA_TINY 6.103515625e-05
 
 #ifndef SPECAA_DEFAULT_SIGMA2
 #define SPECAA_DEFAULT_SIGMA2 SPECAA_SIGMA2_JCGT2021
@@ -65,22 +71,26 @@
 #define SPECAA_T float
 #define SPECAA_T2 vec2
 #define SPECAA_T3 vec3
+#define SPECAA_T4 vec4
 #define SPECAA_T2X2 mat2
 #include "specaa_body.glsl"
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
+#undef SPECAA_T4
 #undef SPECAA_T2X2
 
 #ifdef SPECAA_ENABLE_FLOAT16
 #define SPECAA_T float16_t
 #define SPECAA_T2 f16vec2
 #define SPECAA_T3 f16vec3
+#define SPECAA_T4 f16vec4
 #define SPECAA_T2X2 f16mat2
 #include "specaa_body.glsl"
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
+#undef SPECAA_T4
 #undef SPECAA_T2X2
 #endif
 

@@ -10,9 +10,14 @@ namespace specaa {
 
 namespace {
 
+// Template code for an Alpha2Matrix argument: 3 floats (xx, xy, yy) become a symmetric Mat2.
+constexpr int kSymmetricMatrix = -3;
+constexpr int storedWidth(int width) { return width == kSymmetricMatrix ? 3 : width; }
+
 template <class T, int Width> auto loadArgument(const T* values)
 {
-    if constexpr (Width == 1) return values[0];
+    if constexpr (Width == kSymmetricMatrix) return model::Mat2<T>(model::Vec2<T>(values[0], values[1]), model::Vec2<T>(values[1], values[2]));
+    else if constexpr (Width == 1) return values[0];
     else if constexpr (Width == 2) return model::Vec2<T>(values[0], values[1]);
     else return model::Vec3<T>(values[0], values[1], values[2]);
 }
@@ -28,6 +33,13 @@ template <class T> void storeResult(const model::Vec3<T>& value, T* out)
     out[0] = value.x;
     out[1] = value.y;
     out[2] = value.z;
+}
+template <class T> void storeResult(const model::Vec4<T>& value, T* out)
+{
+    out[0] = value.x;
+    out[1] = value.y;
+    out[2] = value.z;
+    out[3] = value.w;
 }
 // Row-major entries (GLM indexes [column][row]); the wrappers write the same order.
 template <class T> void storeResult(const model::Mat2<T>& value, T* out)
@@ -52,7 +64,7 @@ template <class Model, int... Widths> struct Adapter {
             int offset = 0;
             for (std::size_t i = 0; i < widths.size(); ++i) {
                 result[i] = offset;
-                offset += widths[i];
+                offset += storedWidth(widths[i]);
             }
             return result;
         }();
@@ -91,6 +103,11 @@ std::vector<FunctionSpec> buildRegistry()
     const ArgSpec deltaV{"deltaV", 2, D::Derivative};
     const ArgSpec dndx{"dndx", 3, D::Derivative};
     const ArgSpec dndy{"dndy", 3, D::Derivative};
+    const ArgSpec alpha2Matrix{"alpha2Matrix", 3, D::Alpha2Matrix};
+    const ArgSpec viewTS{"viewTS", 3, D::UnitVector};
+    const ArgSpec lightTS{"lightTS", 3, D::UnitVector};
+    const ArgSpec directionTS{"directionTS", 3, D::UnitVector};
+    constexpr int M = kSymmetricMatrix;
     std::vector<FunctionSpec> r;
     r.push_back(makeFunction<1>("specaaAlphaFromPerceptualRoughness", SPECAA_MODEL(alphaFromPerceptualRoughness),
                                 {{"perceptualRoughness", 1, D::UnitInterval}}, 1));
@@ -132,6 +149,25 @@ std::vector<FunctionSpec> buildRegistry()
                                             {alpha2, dndx, dndy, sigma2, kappa}, 1));
     r.push_back(makeFunction<1, 2, 2, 1, 1>("specaaFilterKaplanyan2016Deferred", SPECAA_MODEL(filterKaplanyan2016Deferred),
                                             {alpha2, deltaU, deltaV, sigma2, kappa}, 1));
+    r.push_back(makeFunction<2, 2, 2, 1>("specaaFilterAnisotropicStable", SPECAA_MODEL(filterAnisotropicStable),
+                                         {alpha2XY, deltaU, deltaV, sigma2}, 4, true));
+    r.back().quarticDerivatives = true;
+    r.push_back(makeFunction<2, 2, 2, 1, 1>("specaaFilterAxisAlignedStable", SPECAA_MODEL(filterAxisAlignedStable),
+                                            {alpha2XY, deltaU, deltaV, sigma2, kappa}, 2));
+    r.push_back(makeFunction<M, 3>("specaaGgxMatrixD", SPECAA_MODEL(ggxMatrixD), {alpha2Matrix, {"microNormalTS", 3, D::UnitVector}}, 1));
+    r.push_back(makeFunction<M, 3>("specaaGgxMatrixLambda", SPECAA_MODEL(ggxMatrixLambda), {alpha2Matrix, directionTS}, 1));
+    r.back().needsAboveHorizon = true;
+    r.push_back(makeFunction<M, 3>("specaaGgxMatrixG1", SPECAA_MODEL(ggxMatrixG1), {alpha2Matrix, directionTS}, 1));
+    r.push_back(makeFunction<M, 3, 3>("specaaGgxMatrixG2", SPECAA_MODEL(ggxMatrixG2), {alpha2Matrix, viewTS, lightTS}, 1));
+    r.push_back(makeFunction<M, 3, 3>("specaaGgxMatrixSpecular", SPECAA_MODEL(ggxMatrixSpecular), {alpha2Matrix, viewTS, lightTS}, 1));
+    r.back().needsAboveHorizon = true;
+    r.back().needsHalfvector = true;
+    r.push_back(makeFunction<M>("specaaEigenSplitAlpha2", SPECAA_MODEL(eigenSplitAlpha2), {alpha2Matrix}, 4));
+    r.back().anyFiniteMatrix = true;
+    r.push_back(makeFunction<3, 3, 2>("specaaRotatedTangent", SPECAA_MODEL(rotatedTangent),
+                                      {{"tangentWS", 3, D::FrameAxis}, {"bitangentWS", 3, D::FrameAxis}, {"cosSin", 2, D::CosSin}}, 3));
+    r.push_back(makeFunction<3, 3, 2>("specaaRotatedBitangent", SPECAA_MODEL(rotatedBitangent),
+                                      {{"tangentWS", 3, D::FrameAxis}, {"bitangentWS", 3, D::FrameAxis}, {"cosSin", 2, D::CosSin}}, 3));
     return r;
 }
 
@@ -156,10 +192,29 @@ const FloatFormat& formatOf(Precision precision)
     return kFloat32;
 }
 
+namespace {
+bool isFloat32(const FloatFormat& format) { return format.mantissaBits == kFloat32.mantissaBits; }
+} // namespace
+
+double alpha2MatrixMinEigenvalue(const FloatFormat& format)
+{
+    // fp32: the interval of m^T adj(A) m / det A must stay far from -m.z^2 (its width is about
+    // 2^-22 / lambdaMin); fp16: det A must stay a normal number.
+    return isFloat32(format) ? 0x1p-16 : 0x1p-6;
+}
+
+double aboveHorizonLimit(const FloatFormat& format)
+{
+    // Lambda <= 1 / (4 z^2) and the specular term <= D / (4 z sqrt(lambdaMin)) stay finite.
+    return isFloat32(format) ? 0x1p-60 : 0x1p-6;
+}
+
+double quarticDerivativeLimit(const FloatFormat& format) { return std::sqrt(std::sqrt(format.maxFinite() / 64.0)); }
+
 bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat& format)
 {
     // Squared derivatives, summed and scaled by 2 sigma2 <= 2, stay finite below sqrt(max) / 4.
-    const double derivativeLimit = std::sqrt(format.maxFinite()) / 4.0;
+    const double derivativeLimit = spec.quarticDerivatives ? quarticDerivativeLimit(format) : std::sqrt(format.maxFinite()) / 4.0;
     const float* view = nullptr;
     const float* light = nullptr;
     for (const ArgSpec& arg : spec.args) {
@@ -185,6 +240,7 @@ bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat&
             const double length = std::sqrt(double(v[0]) * v[0] + double(v[1]) * v[1] + double(v[2]) * v[2]);
             if (std::fabs(length - 1.0) > 1e-2) return false; // "unit": what a normalize in fp16 gives
             if (spec.needsNonzeroZ && std::fabs(v[2]) < format.minNormal()) return false;
+            if (spec.needsAboveHorizon && arg.domain == Domain::UnitVector && v[2] < aboveHorizonLimit(format)) return false;
             if (arg.domain == Domain::Direction) (view ? light : view) = v;
             break;
         }
@@ -195,6 +251,25 @@ bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat&
             break;
         case Domain::Kappa:
             if (v[0] < 0.0F || v[0] > 1.0F) return false;
+            break;
+        case Domain::Alpha2Matrix: {
+            if (spec.anyFiniteMatrix) {
+                // Denormal entries are out: a device may flush them, and then the ratio of the
+                // anisotropy to the trace is anything in [0, 1].
+                for (int i = 0; i < 3; ++i) {
+                    if (std::fabs(v[i]) > format.maxFinite() / 4.0 || format.isDenormal(v[i])) return false;
+                }
+                break;
+            }
+            // Eigenvalues of [[xx, xy], [xy, yy]], in double (exact enough for a contract check).
+            const double halfTrace = 0.5 * (double(v[0]) + v[2]);
+            const double halfDifference = 0.5 * (double(v[0]) - v[2]);
+            const double radius = std::hypot(halfDifference, double(v[1]));
+            if (halfTrace - radius < alpha2MatrixMinEigenvalue(format) || halfTrace + radius > 1.0) return false;
+            break;
+        }
+        case Domain::CosSin:
+            if (std::fabs(double(v[0]) * v[0] + double(v[1]) * v[1] - 1.0) > 1e-2) return false;
             break;
         }
     }

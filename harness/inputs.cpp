@@ -76,7 +76,7 @@ struct VectorValue {
 std::vector<VectorValue> vectorExtremes()
 {
     std::vector<VectorValue> result;
-    const float grazing[] = {1.0F, 1e-2F, 1e-4F, 1e-8F, kSmallestNormal, kDenormal, 0.0F, -0.0F, -0.5F};
+    const float grazing[] = {1.0F, 1e-2F, 1e-4F, 1e-8F, kSmallestNormal, kDenormal, 0.0F, -0.0F, -1e-8F, -0.5F};
     for (float z : grazing) {
         float xy = std::sqrt(std::max(0.0F, 1.0F - z * z));
         char note[64];
@@ -89,6 +89,52 @@ std::vector<VectorValue> vectorExtremes()
     result.push_back({0.0F, 0.0F, -1.0F, "z=-1"});
     result.push_back({kNaN, 0.0F, 1.0F, "NaN"});
     return result;
+}
+
+// A symmetric 2x2 alpha2 matrix with eigenvalues lambda1 along (cos theta, sin theta) and lambda2
+// across it, as (xx, xy, yy).
+VectorValue rotatedMatrix(double lambda1, double lambda2, double theta, std::string note)
+{
+    const double c = std::cos(theta), s = std::sin(theta);
+    return {static_cast<float>(c * c * lambda1 + s * s * lambda2), static_cast<float>(c * s * (lambda1 - lambda2)),
+            static_cast<float>(s * s * lambda1 + c * c * lambda2), std::move(note)};
+}
+
+// Alpha2Matrix extremes (xx, xy, yy): isotropic and diagonal, the contract's edges, strong
+// anisotropy at an angle, nearly isotropic, singular, out of contract, NaN and Inf.
+std::vector<VectorValue> matrixExtremes()
+{
+    constexpr double kDegrees30 = std::numbers::pi / 6.0;
+    return {{0.25F, 0.0F, 0.25F, "isotropic 0.25"},
+            {1e-4F, 0.0F, 1e-4F, "isotropic 1e-4"},
+            {1.0F, 0.0F, 1.0F, "alpha2=1 (identity)"},
+            {1e-4F, 0.0F, 1.0F, "diagonal (1e-4, 1)"},
+            {1.0F, 0.0F, 1e-4F, "diagonal (1, 1e-4)"},
+            rotatedMatrix(1e-4, 1.0, kDegrees30, "eigenvalue ratio 1e4 at 30 degrees"),
+            rotatedMatrix(0.04, 0.25, -kDegrees30, "(0.04, 0.25) at -30 degrees"),
+            {0x1p-16F, 0.0F, 0x1p-16F, "fp32 contract minimum 2^-16"},
+            {0x1p-6F, 0.0F, 0x1p-6F, "fp16 contract minimum 2^-6"},
+            {0.5F, 0x1p-30F, 0.5F + 0x1p-23F, "nearly isotropic"},
+            {0.5F, 1e-30F, 0.5F, "isotropic with a tiny off-diagonal"},
+            rotatedMatrix(0.5, 1e-7, std::numbers::pi / 4.0, "det->0 (near rank one)"),
+            {0.25F, 0.25F, 0.25F, "det=0 (rank one)"},
+            {0.0F, 0.0F, 0.0F, "alpha2=0 (delta)"},
+            {kDenormal, 0.0F, kDenormal, "denormal"},
+            {1e-30F, 0.0F, 1e-30F, "tiny entries"},
+            {1e30F, 0.0F, 1e30F, "huge entries"},
+            {1e30F, 5e29F, 2e30F, "huge rotated"},
+            {0.1F, 0.5F, 0.1F, "indefinite"},
+            {-0.25F, 0.0F, 0.25F, "negative diagonal"},
+            {1.5F, 0.0F, 1.5F, "eigenvalues above 1"},
+            {kNaN, 0.0F, 0.25F, "NaN"},
+            {0.25F, kInf, 0.25F, "Inf"}};
+}
+
+// Rotation (cos, sin) extremes: the quarter turns, an unnormalised zero and NaN.
+std::vector<VectorValue> cosSinExtremes()
+{
+    return {{1.0F, 0.0F, 0.0F, "theta=0"},        {0.0F, 1.0F, 0.0F, "theta=90"},   {-1.0F, 0.0F, 0.0F, "theta=180"},
+            {0.70710678F, -0.70710678F, 0.0F, "theta=-45"}, {0.0F, 0.0F, 0.0F, "zero"}, {kNaN, 0.0F, 0.0F, "NaN"}};
 }
 
 // Nominal in-contract values: the background against which one argument at a time goes extreme.
@@ -119,6 +165,30 @@ void nominal(const ArgSpec& arg, int argIndex, float* out)
     }
     case Domain::Sigma2: out[0] = static_cast<float>(model::kSigma2JCGT2021); break;
     case Domain::Kappa: out[0] = 0.18F; break;
+    case Domain::Alpha2Matrix: {
+        const VectorValue m = rotatedMatrix(0.04, 0.25, std::numbers::pi / 6.0, "");
+        out[0] = m.x;
+        out[1] = m.y;
+        out[2] = m.z;
+        break;
+    }
+    case Domain::CosSin:
+        out[0] = 0.8F;
+        out[1] = 0.6F;
+        break;
+    }
+}
+
+// The extremes of a vector-like argument (three floats or two), or an empty list for scalars.
+std::vector<VectorValue> vectorLikeExtremes(Domain domain)
+{
+    switch (domain) {
+    case Domain::UnitVector:
+    case Domain::Direction:
+    case Domain::FrameAxis: return vectorExtremes();
+    case Domain::Alpha2Matrix: return matrixExtremes();
+    case Domain::CosSin: return cosSinExtremes();
+    default: return {};
     }
 }
 
@@ -203,6 +273,29 @@ void randomArgument(const ArgSpec& arg, Rng& rng, float* out)
         break;
     }
     case Domain::Kappa: out[0] = (rng() % 2 == 0) ? 0.18F : unit(rng); break;
+    case Domain::Alpha2Matrix: {
+        // Eigenvalues log-uniform: three in four within fp16's contract [2^-6, 1], the rest down
+        // to 2^-17 (just past fp32's 2^-16); one in eight exactly diagonal, one in sixteen
+        // isotropic; otherwise at any angle.
+        const bool narrow = rng() % 4 != 0;
+        const double lowest = narrow ? -6.0 : -17.0;
+        auto eigenvalue = [&] { return std::exp2(lowest * static_cast<double>(unit(rng))); };
+        const double lambda1 = eigenvalue();
+        const auto shape = rng() % 16;
+        const double lambda2 = shape == 0 ? lambda1 : eigenvalue();
+        const double theta = (shape == 1 || shape == 2) ? 0.0 : std::numbers::pi * static_cast<double>(unit(rng));
+        const VectorValue m = rotatedMatrix(lambda1, lambda2, theta, "");
+        out[0] = m.x;
+        out[1] = m.y;
+        out[2] = m.z;
+        break;
+    }
+    case Domain::CosSin: {
+        const double theta = 2.0 * std::numbers::pi * static_cast<double>(unit(rng));
+        out[0] = static_cast<float>(std::cos(theta));
+        out[1] = static_cast<float>(std::sin(theta));
+        break;
+    }
     }
 }
 
@@ -213,12 +306,10 @@ void applyRandomSpecial(const FunctionSpec& spec, Rng& rng, float* input)
     const ArgSpec& arg = spec.args[argIndex];
     int offset = 0;
     for (std::size_t i = 0; i < argIndex; ++i) offset += spec.args[i].width;
-    if (arg.domain == Domain::UnitVector || arg.domain == Domain::Direction || arg.domain == Domain::FrameAxis) {
-        auto vectors = vectorExtremes();
+    if (auto vectors = vectorLikeExtremes(arg.domain); !vectors.empty()) {
         const VectorValue& v = vectors[rng() % vectors.size()];
-        input[offset] = v.x;
-        input[offset + 1] = v.y;
-        input[offset + 2] = v.z;
+        const float components[3] = {v.x, v.y, v.z};
+        for (int i = 0; i < arg.width; ++i) input[offset + i] = components[i];
         return;
     }
     auto values = scalarExtremes(arg.domain);
@@ -242,12 +333,11 @@ std::vector<ExtremeCase> extremeCases(const FunctionSpec& spec)
     cases.push_back({"nominal", base});
     for (std::size_t a = 0; a < spec.args.size(); ++a) {
         const ArgSpec& arg = spec.args[a];
-        if (arg.domain == Domain::UnitVector || arg.domain == Domain::Direction || arg.domain == Domain::FrameAxis) {
-            for (const VectorValue& v : vectorExtremes()) {
+        if (auto vectors = vectorLikeExtremes(arg.domain); !vectors.empty()) {
+            for (const VectorValue& v : vectors) {
                 ExtremeCase c{arg.name + " " + v.note, base};
-                c.values[offsets[a]] = v.x;
-                c.values[offsets[a] + 1] = v.y;
-                c.values[offsets[a] + 2] = v.z;
+                const float components[3] = {v.x, v.y, v.z};
+                for (int i = 0; i < arg.width; ++i) c.values[offsets[a] + i] = components[i];
                 cases.push_back(std::move(c));
             }
             continue;

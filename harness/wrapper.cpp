@@ -1,6 +1,7 @@
 #include "wrapper.hpp"
 
 #include <sstream>
+#include <vector>
 
 namespace specaa {
 
@@ -56,12 +57,19 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
     call << spec.name << "(";
     for (std::size_t i = 0; i < spec.args.size(); ++i) {
         const ArgSpec& arg = spec.args[i];
-        const std::string type = shaderTypeName(language, precision, arg.width);
+        const bool matrix = arg.domain == Domain::Alpha2Matrix;
+        const std::string type = shaderTypeName(language, precision, arg.width, matrix);
         s << "    " << type << " " << arg.name << " = " << type << "(";
-        // The host rounds fp16 inputs to binary16 first, so these conversions are exact.
-        for (int c = 0; c < arg.width; ++c) {
-            s << (c ? ", " : "") << (half ? scalar : "") << (half ? "(" : "") << "specaaInputs[inputBase + " << offset + c << "u]"
-              << (half ? ")" : "");
+        // The host rounds fp16 inputs to binary16 first, so these conversions are exact. A matrix
+        // comes as (xx, xy, yy) and is built symmetric, so its layout is the same in both languages.
+        const std::vector<int> components = matrix ? std::vector<int>{0, 1, 1, 2} : [&] {
+            std::vector<int> all;
+            for (int c = 0; c < arg.width; ++c) all.push_back(c);
+            return all;
+        }();
+        for (std::size_t c = 0; c < components.size(); ++c) {
+            s << (c ? ", " : "") << (half ? scalar : "") << (half ? "(" : "") << "specaaInputs[inputBase + " << offset + components[c]
+              << "u]" << (half ? ")" : "");
         }
         s << ");\n";
         offset += arg.width;
@@ -80,7 +88,7 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
     } else if (spec.resultWidth == 1) {
         s << "    specaaOutputs[outputBase] = float(result);\n";
     } else {
-        const char* components = "xyz";
+        const char* components = "xyzw";
         for (int i = 0; i < spec.resultWidth; ++i) {
             s << "    specaaOutputs[outputBase + " << i << "u] = float(result." << components[i] << ");\n";
         }

@@ -241,3 +241,245 @@ SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SP
 {
     return specaaFilterKaplanyan2016Deferred(alpha2, deltaU, deltaV, SPECAA_T(SPECAA_DEFAULT_SIGMA2), SPECAA_T(SPECAA_DEFAULT_KAPPA));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Stable forward filters (JCGT 2021): the kernel is added in projected space, where roughness is
+// p = alpha2 / (1 - alpha2) per axis, and the sum is mapped back with alpha2' = p' / (1 + p').
+// The round trip keeps alpha2' below 1 without a saturate, and alpha2 = 1 (p = Inf) stays exactly 1
+// along its axis: every formula below is multiplied through by (1 - alpha2), so nothing divides by
+// it. Compared with the practical filters (a plain sum, then saturate) the results agree to
+// first order for small kernels and small alpha2 (|difference| <= k (2 alpha2 + k)), and differ
+// where the practical sum would exceed 1 or rough inputs would saturate: prefer these for rough
+// materials and large footprints, the practical ones where every instruction counts.
+// ---------------------------------------------------------------------------------------------
+
+// Stable non-axis-aligned filter: P = diag(alpha2 / (1 - alpha2)) + K with
+// K = 2 sigma2 (dU dU^T + dV dV^T), and A' = P (I + P)^-1 = I - (I + P)^-1.
+// In:  alpha2XY in [0, 1]^2; deltaU, deltaV ddx/ddy of specaaProjectedHalfvector(hTS), finite with
+//      |d| <= (largest finite / 64)^(1/4) (1.5e9 in fp32, 5.6 in fp16, 4 relaxed: the determinant of
+//      K is quartic in them); sigma2 in [1/256, 1].
+// Out: the symmetric slope-space roughness matrix A' (A'[0][1] == A'[1][0] exactly), positive
+//      definite with eigenvalues p_i / (1 + p_i) in [alpha2 min, 1]: below 1 unless an alpha2 is 1,
+//      which gives exactly 1 on that axis and 0 off the diagonal. Zero derivatives return
+//      diag(alpha2XY). Monotone: a larger footprint never gives a smaller A'.
+//      alpha2 outside [0, 1] is outside the contract (the denominator may reach 0).
+SPECAA_T2X2 specaaFilterAnisotropicStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2)
+{
+    SPECAA_T twoSigma2 = SPECAA_T(2.0) * sigma2;
+    SPECAA_T kernelXX = twoSigma2 * (deltaU.x * deltaU.x + deltaV.x * deltaV.x);
+    SPECAA_T kernelXY = twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y);
+    SPECAA_T kernelYY = twoSigma2 * (deltaU.y * deltaU.y + deltaV.y * deltaV.y);
+    // det K = (2 sigma2)^2 (dU.x dV.y - dU.y dV.x)^2 (Cauchy-Binet): a square, so never negative,
+    // where kernelXX * kernelYY - kernelXY^2 would cancel.
+    SPECAA_T kernelCross = twoSigma2 * (deltaU.x * deltaV.y - deltaU.y * deltaV.x);
+    SPECAA_T kernelDeterminant = kernelCross * kernelCross;
+    // With e = 1 - alpha2 per axis, P (I + P)^-1 = [[Pxx + det P, Pxy], [Pxy, Pyy + det P]] / (1 + tr P + det P),
+    // times ex ey above and below: every term is a product of non-negative factors, and the
+    // denominator is at least 1.
+    SPECAA_T oneMinusAlpha2X = SPECAA_T(1.0) - alpha2XY.x;
+    SPECAA_T oneMinusAlpha2Y = SPECAA_T(1.0) - alpha2XY.y;
+    SPECAA_T kernelXXScaled = kernelXX * oneMinusAlpha2X;
+    SPECAA_T kernelYYScaled = kernelYY * oneMinusAlpha2Y;
+    SPECAA_T oneMinusAlpha2Product = oneMinusAlpha2X * oneMinusAlpha2Y;
+    SPECAA_T denominator = ((SPECAA_T(1.0) + kernelXXScaled) + kernelYYScaled) + kernelDeterminant * oneMinusAlpha2Product;
+    SPECAA_T numeratorXX = alpha2XY.x * (SPECAA_T(1.0) + kernelYYScaled) + oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y);
+    SPECAA_T numeratorYY = alpha2XY.y * (SPECAA_T(1.0) + kernelXXScaled) + oneMinusAlpha2Y * (kernelYY + kernelDeterminant * oneMinusAlpha2X);
+    SPECAA_T numeratorXY = kernelXY * oneMinusAlpha2Product;
+    SPECAA_T alpha2XYOff = numeratorXY / denominator;
+    return SPECAA_T2X2(numeratorXX / denominator, alpha2XYOff, alpha2XYOff, numeratorYY / denominator);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2.
+SPECAA_T2X2 specaaFilterAnisotropicStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV)
+{
+    return specaaFilterAnisotropicStable(alpha2XY, deltaU, deltaV, SPECAA_T(SPECAA_DEFAULT_SIGMA2));
+}
+
+// Stable axis-aligned filter: the bounding-rectangle kernel k = min(2 sigma2 r^2, kappa) of
+// specaaFilterAxisAligned, added in projected space per axis: p' = alpha2 / (1 - alpha2) + k,
+// alpha2' = p' / (1 + p') = (alpha2 + k (1 - alpha2)) / (1 + k (1 - alpha2)).
+// kappa clamps the kernel where it is added (projected space), not the result: alpha2' still
+// tends to 1, never past it, and a rough input never comes out smoother (Unity's variant clamps
+// p' instead, which caps alpha2' at 0.5). The contribution to alpha2 is k (1 - alpha2)^2 /
+// (1 + k (1 - alpha2)) <= k, so kappa bounds it as in the practical filter.
+// In:  as specaaFilterAxisAligned (an overflowing r^2 saturates to kappa).
+// Out: (alphaX'^2, alphaY'^2) in [alpha2XY, 1]^2; 1 exactly where alpha2 is 1; alpha2XY exactly
+//      for zero derivatives or kappa = 0.
+SPECAA_T2 specaaFilterAxisAlignedStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
+{
+    SPECAA_T2 boundingRectangle = SPECAA_T2(abs(deltaU)) + SPECAA_T2(abs(deltaV));
+    SPECAA_T2 kernelProjected = SPECAA_T2(min((SPECAA_T(2.0) * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa)));
+    SPECAA_T2 kernelScaled = kernelProjected * (SPECAA_T2(1.0, 1.0) - alpha2XY);
+    return (alpha2XY + kernelScaled) / (SPECAA_T2(1.0, 1.0) + kernelScaled);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
+SPECAA_T2 specaaFilterAxisAlignedStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV)
+{
+    return specaaFilterAxisAlignedStable(alpha2XY, deltaU, deltaV, SPECAA_T(SPECAA_DEFAULT_SIGMA2), SPECAA_T(SPECAA_DEFAULT_KAPPA));
+}
+
+// ---------------------------------------------------------------------------------------------
+// GGX with a 2x2 roughness matrix (Heitz 2014's anisotropic GGX with a general slope covariance).
+// alpha2Matrix: the symmetric positive definite slope-space roughness matrix A that the
+// anisotropic filters return; diag(alphaX^2, alphaY^2) is ordinary anisotropic GGX along the
+// tangent frame, alpha2 * I isotropic GGX. Only [0][0], [0][1] and [1][1] are read, so the
+// matrix means the same in GLSL (column-major) and HLSL (row-major).
+// Vectors are tangent space (specaaHalfvectorTS's frame), unit length (within 1%), z along the
+// normal.
+// CONTRACT (checked by specaa conform): the eigenvalues of alpha2Matrix lie in [2^-16, 1] in fp32
+// and [2^-6, 1] in fp16 and relaxed precision (alpha >= 0.0039 and 0.125: the determinant and the
+// lobe must stay normal numbers; the practical filters can exceed 1, the stable ones cannot).
+// As alpha2 -> 0 D becomes a delta at the normal: a singular matrix (det A = 0, e.g. alpha2 = 0)
+// is outside the contract, where D returns 0 away from the normal and Inf or NaN at it, and the
+// masking terms tend to a smooth surface's (G1 = 1 above the horizon).
+// ---------------------------------------------------------------------------------------------
+
+// w.xy^T A w.xy: the squared roughness along w's projection onto the tangent plane, scaled by
+// |w.xy|^2 (for A = alpha2 I it is alpha2 (1 - w.z^2)). Shared by the masking functions.
+SPECAA_T specaaAlpha2QuadraticForm(SPECAA_T2X2 alpha2Matrix, SPECAA_T2 directionXY)
+{
+    return (alpha2Matrix[0][0] * (directionXY.x * directionXY.x) + alpha2Matrix[1][1] * (directionXY.y * directionXY.y)) +
+           SPECAA_T(2.0) * (alpha2Matrix[0][1] * (directionXY.x * directionXY.y));
+}
+
+// Normal distribution D(m) = chi+(m.z) / (pi sqrt(det A) (m.xy^T A^-1 m.xy + m.z^2)^2), normalised:
+// the integral of D(m) m.z over the hemisphere is 1. A^-1 = adj(A) / det(A).
+// In:  alpha2Matrix as in the contract above; microNormalTS a unit micro-normal (half vector).
+// Out: D >= 0 in 1/sr, at most 1 / (pi sqrt(det A)) (at the normal); 0 for m.z < 0 (-0 and 0
+//      count as on the horizon, where D is small but not 0).
+SPECAA_T specaaGgxMatrixD(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 microNormalTS)
+{
+    SPECAA_T determinant = alpha2Matrix[0][0] * alpha2Matrix[1][1] - alpha2Matrix[0][1] * alpha2Matrix[0][1];
+    SPECAA_T2 m = microNormalTS.xy;
+    // m.xy^T adj(A) m.xy with adj(A) = [[A11, -A01], [-A01, A00]].
+    SPECAA_T adjugateForm = (alpha2Matrix[1][1] * (m.x * m.x) + alpha2Matrix[0][0] * (m.y * m.y)) -
+                            SPECAA_T(2.0) * (alpha2Matrix[0][1] * (m.x * m.y));
+    SPECAA_T lobe = SPECAA_T(1.0) / (microNormalTS.z * microNormalTS.z + adjugateForm * (SPECAA_T(1.0) / determinant));
+    SPECAA_T distribution = (SPECAA_T(rsqrt(determinant)) * lobe) * (lobe * SPECAA_T(SPECAA_INV_PI));
+    return microNormalTS.z >= SPECAA_T(0.0) ? distribution : SPECAA_T(0.0);
+}
+
+// Smith Lambda(w) = (sqrt(1 + w.xy^T A w.xy / w.z^2) - 1) / 2, evaluated as
+// s / (2 w.z (w.z + sqrt(w.z^2 + s))) with s = w.xy^T A w.xy (no cancellation for smooth A).
+// In:  alpha2Matrix as in the contract; directionTS a unit direction above the horizon with
+//      w.z >= 2^-60 (fp32) or 2^-6 (fp16, relaxed), so that Lambda <= 1 / (4 w.z^2) stays finite.
+// Out: Lambda >= 0; 0 for w along the normal. At and below the horizon (w.z <= 0) Lambda is +Inf
+//      (NaN for w = (0, 0, -1)), the limit from above: use G1/G2 there, which return 0.
+SPECAA_T specaaGgxMatrixLambda(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
+{
+    SPECAA_T projectedAlpha2 = specaaAlpha2QuadraticForm(alpha2Matrix, directionTS.xy);
+    SPECAA_T cosine = SPECAA_T(max(directionTS.z, SPECAA_T(0.0)));
+    SPECAA_T root = SPECAA_T(sqrt(directionTS.z * directionTS.z + projectedAlpha2));
+    return projectedAlpha2 / ((SPECAA_T(2.0) * cosine) * (cosine + root));
+}
+
+// Smith masking G1(w) = 1 / (1 + Lambda(w)) = 2 w.z / (w.z + sqrt(w.z^2 + w.xy^T A w.xy)).
+// In:  alpha2Matrix as in the contract; directionTS any unit direction.
+// Out: G1 in [0, 1]; 1 along the normal, 0 on and below the horizon (chi+), with no division
+//      by w.z (sqrt(w.z^2 + s) >= sqrt(alpha2 min) for a unit w).
+SPECAA_T specaaGgxMatrixG1(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
+{
+    SPECAA_T projectedAlpha2 = specaaAlpha2QuadraticForm(alpha2Matrix, directionTS.xy);
+    SPECAA_T cosine = SPECAA_T(max(directionTS.z, SPECAA_T(0.0)));
+    return (SPECAA_T(2.0) * cosine) / (cosine + SPECAA_T(sqrt(directionTS.z * directionTS.z + projectedAlpha2)));
+}
+
+// Height-correlated masking-shadowing G2(v, l) = 1 / (1 + Lambda(v) + Lambda(l)), evaluated as
+// 2 g h / (g + h) with g = v.z / sqrt(v.z^2 + s_v) and h likewise for l (each in [0, 1]).
+// In:  alpha2Matrix as in the contract; viewTS, lightTS any unit directions.
+// Out: G2 in [0, min(G1(v), G1(l))]; 0 when either direction is on or below the horizon. The sum
+//      g + h is floored at 2^-14, which keeps 0 / 0 out in every precision: below it (both
+//      directions within about 2^-14 of the horizon) the result 2 g h / 2^-14 is continuous with
+//      the exact value and below it, and both are under 2^-13.
+SPECAA_T specaaGgxMatrixG2(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 viewTS, SPECAA_T3 lightTS)
+{
+    SPECAA_T viewCosine = SPECAA_T(max(viewTS.z, SPECAA_T(0.0)));
+    SPECAA_T lightCosine = SPECAA_T(max(lightTS.z, SPECAA_T(0.0)));
+    SPECAA_T viewRatio = viewCosine / SPECAA_T(sqrt(viewTS.z * viewTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, viewTS.xy)));
+    SPECAA_T lightRatio = lightCosine / SPECAA_T(sqrt(lightTS.z * lightTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, lightTS.xy)));
+    return (SPECAA_T(2.0) * (viewRatio * lightRatio)) / SPECAA_T(max(viewRatio + lightRatio, SPECAA_T(SPECAA_TINY)));
+}
+
+// Specular microfacet term D(h) G2(v, l) / (4 |n.v| |n.l|) with h = normalize(v + l), written as
+// D(h) / (2 (l.z sqrt(v.z^2 + s_v) + v.z sqrt(l.z^2 + s_l))) so that v.z l.z cancels. Multiply by
+// Fresnel, n.l and the light's radiance.
+// In:  alpha2Matrix as in the contract; viewTS, lightTS unit directions, both with z >= 2^-60
+//      (fp32) or 2^-6 (fp16, relaxed), and |viewTS + lightTS| >= 1/16.
+// Out: the BRDF value in 1/sr, >= 0; 0 when either direction is on or below the horizon.
+SPECAA_T specaaGgxMatrixSpecular(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 viewTS, SPECAA_T3 lightTS)
+{
+    SPECAA_T distribution = specaaGgxMatrixD(alpha2Matrix, SPECAA_T3(normalize(viewTS + lightTS)));
+    SPECAA_T viewCosine = SPECAA_T(max(viewTS.z, SPECAA_T(0.0)));
+    SPECAA_T lightCosine = SPECAA_T(max(lightTS.z, SPECAA_T(0.0)));
+    SPECAA_T viewRoot = SPECAA_T(sqrt(viewTS.z * viewTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, viewTS.xy)));
+    SPECAA_T lightRoot = SPECAA_T(sqrt(lightTS.z * lightTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, lightTS.xy)));
+    SPECAA_T specular = distribution / (SPECAA_T(2.0) * (lightCosine * viewRoot + viewCosine * lightRoot));
+    return SPECAA_T(min(viewTS.z, lightTS.z)) <= SPECAA_T(0.0) ? SPECAA_T(0.0) : specular;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Eigen split, for engines whose GGX is axis-aligned only: A = R diag(alpha2X', alpha2Y') R^T with
+// R the rotation by theta. Shade with alpha2X', alpha2Y' in the frame turned by theta
+// (specaaRotatedTangent / specaaRotatedBitangent) and the result equals the matrix GGX.
+// ---------------------------------------------------------------------------------------------
+
+// In:  alpha2Matrix symmetric, positive semidefinite for a meaningful split; contract: entries 0
+//      or normal numbers of at most largest finite / 4 in magnitude (denormal entries may be
+//      flushed). Any finite entries give finite results; an indefinite matrix gives Rayleigh
+//      quotients clamped at 0.
+// Out: (alpha2X', alpha2Y', cos theta, sin theta): the eigenvalues (>= 0) along the rotated
+//      tangent (cos, sin) and bitangent (-sin, cos). theta is the smaller turn, |theta| <= pi/4,
+//      so a diagonal matrix keeps its frame (cos 1, sin 0) and the eigenvalues come in the frame's
+//      order, not sorted. Equal eigenvalues give cos 1, sin 0. The eigenvalues are Rayleigh
+//      quotients along the returned axes, so they always lie between A's eigenvalues. When the
+//      anisotropy (|a - d|, 2|b|) is below 2^-14 of max(|a| + |d|, 2^-14) the angle is not resolved and
+//      A is reproduced to 2^-14 of that scale; above, to rounding.
+SPECAA_T4 specaaEigenSplitAlpha2(SPECAA_T2X2 alpha2Matrix)
+{
+    SPECAA_T a = alpha2Matrix[0][0];
+    SPECAA_T b = alpha2Matrix[0][1];
+    SPECAA_T d = alpha2Matrix[1][1];
+    // tan(2 theta) = 2b / (a - d). Both scaled into [-1, 1] by |a| + |d| (the trace, for a
+    // positive semidefinite A), so that the guard below is relative; no 1 / scale, which would
+    // overflow relaxed precision's range for a tiny matrix.
+    SPECAA_T scale = SPECAA_T(max(SPECAA_T(max(SPECAA_T(abs(a)) + SPECAA_T(abs(d)), SPECAA_T(abs(b + b)))), SPECAA_T(SPECAA_TINY)));
+    SPECAA_T difference = (a - d) / scale;
+    SPECAA_T offDiagonal = (b + b) / scale;
+    // tan(theta) = sign(a - d) 2b / (|a - d| + hypot(a - d, 2b)), through the ratio of the smaller
+    // to the larger of |a - d| and |2b|: no squares of entries (no overflow), no cancellation, and
+    // a ratio in [0, 1] even for an isotropic matrix (0 / guard). The min with 1 changes no
+    // value; it tells the interval model what the division cannot know.
+    SPECAA_T differenceSize = SPECAA_T(abs(difference));
+    SPECAA_T offDiagonalSize = SPECAA_T(abs(offDiagonal));
+    SPECAA_T ratio = SPECAA_T(min(SPECAA_T(min(differenceSize, offDiagonalSize)) / SPECAA_T(max(SPECAA_T(max(differenceSize, offDiagonalSize)), SPECAA_T(SPECAA_TINY))), SPECAA_T(1.0)));
+    SPECAA_T root = SPECAA_T(sqrt(SPECAA_T(1.0) + ratio * ratio));
+    // Both sides are computed and one is selected (no branch on data).
+    SPECAA_T tanWhenDifferenceLarger = ratio / (SPECAA_T(1.0) + root);
+    SPECAA_T tanWhenOffDiagonalLarger = SPECAA_T(1.0) / (ratio + root);
+    SPECAA_T tanSize = differenceSize >= offDiagonalSize ? tanWhenDifferenceLarger : tanWhenOffDiagonalLarger;
+    SPECAA_T tanNegative = -tanSize;
+    SPECAA_T tanTheta = difference * offDiagonal >= SPECAA_T(0.0) ? tanSize : tanNegative;
+    SPECAA_T cosTheta = SPECAA_T(rsqrt(SPECAA_T(1.0) + tanTheta * tanTheta));
+    SPECAA_T sinTheta = tanTheta * cosTheta;
+    SPECAA_T crossTerm = SPECAA_T(2.0) * (b * (cosTheta * sinTheta));
+    SPECAA_T alpha2X = (a * (cosTheta * cosTheta) + d * (sinTheta * sinTheta)) + crossTerm;
+    SPECAA_T alpha2Y = (a * (sinTheta * sinTheta) + d * (cosTheta * cosTheta)) - crossTerm;
+    return SPECAA_T4(SPECAA_T(max(alpha2X, SPECAA_T(0.0))), SPECAA_T(max(alpha2Y, SPECAA_T(0.0))), cosTheta, sinTheta);
+}
+
+// The tangent turned by theta within the tangent plane: cos t + sin b.
+// In:  tangentWS, bitangentWS the frame's tangent and bitangent (any space, any lengths);
+//      cosSin = specaaEigenSplitAlpha2(A).zw (unit).
+// Out: the tangent along which alpha2X' applies; unit if the inputs are orthonormal.
+SPECAA_T3 specaaRotatedTangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_T2 cosSin)
+{
+    return cosSin.x * tangentWS + cosSin.y * bitangentWS;
+}
+
+// The bitangent turned by theta: cos b - sin t, along which alpha2Y' applies. In, Out: as
+// specaaRotatedTangent; the handedness of (t, b, n) is kept.
+SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_T2 cosSin)
+{
+    return cosSin.x * bitangentWS - cosSin.y * tangentWS;
+}

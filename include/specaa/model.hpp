@@ -15,6 +15,7 @@
 #include <glm/mat2x2.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <cmath>
 #include <concepts>
@@ -24,6 +25,7 @@ namespace specaa::model {
 
 template <class T> using Vec2 = glm::vec<2, T, glm::defaultp>;
 template <class T> using Vec3 = glm::vec<3, T, glm::defaultp>;
+template <class T> using Vec4 = glm::vec<4, T, glm::defaultp>;
 template <class T> using Mat2 = glm::mat<2, 2, T, glm::defaultp>;
 
 // Presets, as the shader headers define them (the shader rounds them to its float format).
@@ -32,6 +34,8 @@ inline constexpr double kSigma2JCGT2021 = 0.5 * std::numbers::inv_pi;
 inline constexpr double kKappaDefault = 0.18;
 inline constexpr double kDefaultSigma2 = kSigma2JCGT2021;
 inline constexpr double kDefaultKappa = kKappaDefault;
+inline constexpr double kInvPi = std::numbers::inv_pi; // SPECAA_INV_PI
+inline constexpr double kTiny = 0x1p-14;                 // SPECAA_TINY, the smallest normal binary16 value
 
 // ---- scalar primitives for built-in floating-point types (GLSL/HLSL semantics) -------------------
 template <std::floating_point T> T sqrt(T x) { return std::sqrt(x); }
@@ -154,6 +158,131 @@ template <class T> T filterKaplanyan2016Deferred(T alpha2, Vec2<T> deltaU, Vec2<
     T maxWidth = max(boundingRectangle.x, boundingRectangle.y);
     T variance = sigma2 * square(maxWidth);
     return addClampedKernel(alpha2, T(2) * variance, kappa);
+}
+
+// ---- stable forward filters (JCGT 2021: projected-space round trip) ------------------------------
+template <class T> Mat2<T> filterAnisotropicStable(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, T sigma2)
+{
+    T twoSigma2 = T(2) * sigma2;
+    T kernelXX = twoSigma2 * (square(deltaU.x) + square(deltaV.x));
+    T kernelXY = twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y);
+    T kernelYY = twoSigma2 * (square(deltaU.y) + square(deltaV.y));
+    T kernelCross = twoSigma2 * (deltaU.x * deltaV.y - deltaU.y * deltaV.x);
+    T kernelDeterminant = square(kernelCross);
+    T oneMinusAlpha2X = T(1) - alpha2XY.x;
+    T oneMinusAlpha2Y = T(1) - alpha2XY.y;
+    T kernelXXScaled = kernelXX * oneMinusAlpha2X;
+    T kernelYYScaled = kernelYY * oneMinusAlpha2Y;
+    T oneMinusAlpha2Product = oneMinusAlpha2X * oneMinusAlpha2Y;
+    T denominator = ((T(1) + kernelXXScaled) + kernelYYScaled) + kernelDeterminant * oneMinusAlpha2Product;
+    T numeratorXX = alpha2XY.x * (T(1) + kernelYYScaled) + oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y);
+    T numeratorYY = alpha2XY.y * (T(1) + kernelXXScaled) + oneMinusAlpha2Y * (kernelYY + kernelDeterminant * oneMinusAlpha2X);
+    T numeratorXY = kernelXY * oneMinusAlpha2Product;
+    T alpha2XYOff = numeratorXY / denominator;
+    return Mat2<T>(Vec2<T>(numeratorXX / denominator, alpha2XYOff), Vec2<T>(alpha2XYOff, numeratorYY / denominator));
+}
+
+template <class T> Vec2<T> filterAxisAlignedStable(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, T sigma2, T kappa)
+{
+    Vec2<T> boundingRectangle = abs(deltaU) + abs(deltaV);
+    T twoSigma2 = T(2) * sigma2;
+    Vec2<T> kernelProjected = min(Vec2<T>(twoSigma2 * square(boundingRectangle.x), twoSigma2 * square(boundingRectangle.y)),
+                                  Vec2<T>(kappa, kappa));
+    Vec2<T> kernelScaled(kernelProjected.x * (T(1) - alpha2XY.x), kernelProjected.y * (T(1) - alpha2XY.y));
+    return {(alpha2XY.x + kernelScaled.x) / (T(1) + kernelScaled.x), (alpha2XY.y + kernelScaled.y) / (T(1) + kernelScaled.y)};
+}
+
+// ---- GGX with a 2x2 roughness matrix -------------------------------------------------------------
+// The shaders read [0][0], [0][1] and [1][1] only; GLM's [column][row] reads the same entries of a
+// symmetric matrix.
+template <class T> T alpha2QuadraticForm(Mat2<T> alpha2Matrix, Vec2<T> directionXY)
+{
+    return (alpha2Matrix[0][0] * square(directionXY.x) + alpha2Matrix[1][1] * square(directionXY.y)) +
+           T(2) * (alpha2Matrix[0][1] * (directionXY.x * directionXY.y));
+}
+
+template <class T> T ggxMatrixD(Mat2<T> alpha2Matrix, Vec3<T> microNormalTS)
+{
+    T determinant = alpha2Matrix[0][0] * alpha2Matrix[1][1] - square(alpha2Matrix[0][1]);
+    T adjugateForm = (alpha2Matrix[1][1] * square(microNormalTS.x) + alpha2Matrix[0][0] * square(microNormalTS.y)) -
+                     T(2) * (alpha2Matrix[0][1] * (microNormalTS.x * microNormalTS.y));
+    T lobe = T(1) / (square(microNormalTS.z) + adjugateForm * (T(1) / determinant));
+    T distribution = (inverseSqrt(determinant) * lobe) * (lobe * T(kInvPi));
+    return selectIfGreaterEqual(microNormalTS.z, T(0), distribution, T(0));
+}
+
+template <class T> T ggxMatrixLambda(Mat2<T> alpha2Matrix, Vec3<T> directionTS)
+{
+    T projectedAlpha2 = alpha2QuadraticForm(alpha2Matrix, Vec2<T>(directionTS.x, directionTS.y));
+    T cosine = max(directionTS.z, T(0));
+    T root = sqrt(square(directionTS.z) + projectedAlpha2);
+    return projectedAlpha2 / ((T(2) * cosine) * (cosine + root));
+}
+
+template <class T> T ggxMatrixG1(Mat2<T> alpha2Matrix, Vec3<T> directionTS)
+{
+    T projectedAlpha2 = alpha2QuadraticForm(alpha2Matrix, Vec2<T>(directionTS.x, directionTS.y));
+    T cosine = max(directionTS.z, T(0));
+    return (T(2) * cosine) / (cosine + sqrt(square(directionTS.z) + projectedAlpha2));
+}
+
+template <class T> T ggxMatrixG2(Mat2<T> alpha2Matrix, Vec3<T> viewTS, Vec3<T> lightTS)
+{
+    T viewCosine = max(viewTS.z, T(0));
+    T lightCosine = max(lightTS.z, T(0));
+    T viewRatio = viewCosine / sqrt(square(viewTS.z) + alpha2QuadraticForm(alpha2Matrix, Vec2<T>(viewTS.x, viewTS.y)));
+    T lightRatio = lightCosine / sqrt(square(lightTS.z) + alpha2QuadraticForm(alpha2Matrix, Vec2<T>(lightTS.x, lightTS.y)));
+    return (T(2) * (viewRatio * lightRatio)) / max(viewRatio + lightRatio, T(kTiny));
+}
+
+template <class T> T ggxMatrixSpecular(Mat2<T> alpha2Matrix, Vec3<T> viewTS, Vec3<T> lightTS)
+{
+    T distribution = ggxMatrixD(alpha2Matrix, normalize(viewTS + lightTS));
+    T viewCosine = max(viewTS.z, T(0));
+    T lightCosine = max(lightTS.z, T(0));
+    T viewRoot = sqrt(square(viewTS.z) + alpha2QuadraticForm(alpha2Matrix, Vec2<T>(viewTS.x, viewTS.y)));
+    T lightRoot = sqrt(square(lightTS.z) + alpha2QuadraticForm(alpha2Matrix, Vec2<T>(lightTS.x, lightTS.y)));
+    T specular = distribution / (T(2) * (lightCosine * viewRoot + viewCosine * lightRoot));
+    // min(v.z, l.z) <= 0 ? 0 : specular
+    return selectIfGreaterEqual(T(0), min(viewTS.z, lightTS.z), T(0), specular);
+}
+
+// ---- eigen split ------------------------------------------------------------------------------
+template <class T> Vec4<T> eigenSplitAlpha2(Mat2<T> alpha2Matrix)
+{
+    T a = alpha2Matrix[0][0];
+    T b = alpha2Matrix[0][1];
+    T d = alpha2Matrix[1][1];
+    T scale = max(max(abs(a) + abs(d), abs(b + b)), T(kTiny));
+    T difference = (a - d) / scale;
+    T offDiagonal = (b + b) / scale;
+    T differenceSize = abs(difference);
+    T offDiagonalSize = abs(offDiagonal);
+    T ratio = min(min(differenceSize, offDiagonalSize) / max(max(differenceSize, offDiagonalSize), T(kTiny)), T(1));
+    T root = sqrt(T(1) + square(ratio));
+    T tanWhenDifferenceLarger = ratio / (T(1) + root);
+    T tanWhenOffDiagonalLarger = T(1) / (ratio + root);
+    T tanSize = selectIfGreaterEqual(differenceSize, offDiagonalSize, tanWhenDifferenceLarger, tanWhenOffDiagonalLarger);
+    T tanNegative = -tanSize;
+    T tanTheta = selectIfGreaterEqual(difference * offDiagonal, T(0), tanSize, tanNegative);
+    T cosTheta = inverseSqrt(T(1) + square(tanTheta));
+    T sinTheta = tanTheta * cosTheta;
+    T crossTerm = T(2) * (b * (cosTheta * sinTheta));
+    T alpha2X = (a * square(cosTheta) + d * square(sinTheta)) + crossTerm;
+    T alpha2Y = (a * square(sinTheta) + d * square(cosTheta)) - crossTerm;
+    return Vec4<T>(max(alpha2X, T(0)), max(alpha2Y, T(0)), cosTheta, sinTheta);
+}
+
+template <class T> Vec3<T> rotatedTangent(Vec3<T> tangentWS, Vec3<T> bitangentWS, Vec2<T> cosSin)
+{
+    return {cosSin.x * tangentWS.x + cosSin.y * bitangentWS.x, cosSin.x * tangentWS.y + cosSin.y * bitangentWS.y,
+            cosSin.x * tangentWS.z + cosSin.y * bitangentWS.z};
+}
+
+template <class T> Vec3<T> rotatedBitangent(Vec3<T> tangentWS, Vec3<T> bitangentWS, Vec2<T> cosSin)
+{
+    return {cosSin.x * bitangentWS.x - cosSin.y * tangentWS.x, cosSin.x * bitangentWS.y - cosSin.y * tangentWS.y,
+            cosSin.x * bitangentWS.z - cosSin.y * tangentWS.z};
 }
 
 } // namespace specaa::model
