@@ -117,6 +117,16 @@ struct RandomInputCache {
     }
 };
 
+} // namespace
+
+std::uint64_t randomInputsOf(std::uint64_t randomCount, Precision precision, bool preserve)
+{
+    if (preserve || precision == Precision::Relaxed) return randomCount / 16;
+    return precision == Precision::Fp16 ? randomCount / 4 : randomCount;
+}
+
+namespace {
+
 template <Precision P>
 void runFunction(const VulkanContext& context, const CompiledFunction& function, const ConformOptions& options, bool preserve,
                  RandomInputCache& cache, std::vector<CaseResult>& out)
@@ -130,9 +140,10 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
     for (ExtremeCase& c : extremes) {
         for (float& v : c.values) v = roundToFormat(v, P);
     }
-    // The preserve-mode and relaxed-precision runs take a sixteenth of the random inputs.
-    const bool reduced = preserve || P == Precision::Relaxed;
-    const std::uint64_t total = extremes.size() + (reduced ? options.randomCount / 16 : options.randomCount);
+    // The preserve-mode and relaxed-precision runs take a sixteenth of the random inputs, the fp16
+    // run a quarter (the start of the same stream, rounded to binary16): what keeps the default
+    // run of every function in its time budget on two cores, where the CPU model dominates.
+    const std::uint64_t total = extremes.size() + randomInputsOf(options.randomCount, P, preserve);
 
     std::map<Language, CaseResult> results;
     for (Language language : options.languages) {

@@ -24,7 +24,7 @@ struct RunOptions {
 
 struct ConformOptions {
     RunOptions run;
-    std::uint64_t randomCount = 1ULL << 20; // random inputs per function, on top of the extreme cases
+    std::uint64_t randomCount = 1ULL << 20; // random inputs per function in fp32, on top of the extreme cases (see randomInputsOf)
     std::uint64_t seed = 1;
     std::vector<std::string> functions;      // empty: all
     std::vector<Language> languages{Language::Glsl, Language::Hlsl};
@@ -34,6 +34,10 @@ struct ConformOptions {
     bool preserveNanInf = true;
     bool fragment = true;                    // also run the fragment-form pass
 };
+
+// Random inputs one run takes: randomCount in fp32, a quarter in fp16, a sixteenth in relaxed
+// precision and with SignedZeroInfNanPreserve (each the start of the function's one stream).
+[[nodiscard]] std::uint64_t randomInputsOf(std::uint64_t randomCount, Precision precision, bool preserve);
 
 // What the format allows for one output: [lo, hi], and NaN when maybeNaN.
 struct AllowedRange {

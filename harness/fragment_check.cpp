@@ -16,12 +16,15 @@ constexpr std::uint32_t kImageSize = 64; // even, so every 2x2 quad is whole
 // Per pixel the shader writes its inputs, then each fragment form's result.
 constexpr int kNormal = 0, kTangent = 3, kBitangent = 6, kHalfvector = 9, kFragCoord = 12;
 constexpr int kResults = 14;
+constexpr int kModelValues = 18; // the forms' result floats, in kForms order
 struct FragmentForm {
     const char* name;
     int width;
 };
-constexpr std::array<FragmentForm, 7> kForms{{{"specaaFilterAnisotropicFragment", 4},
+constexpr std::array<FragmentForm, 9> kForms{{{"specaaFilterAnisotropicFragment", 4},
                                               {"specaaFilterAxisAlignedFragment", 2},
+                                              {"specaaFilterAnisotropicStableFragment", 4},
+                                              {"specaaFilterAxisAlignedStableFragment", 2},
                                               {"specaaFilterKaplanyan2016Fragment", 2},
                                               {"specaaFilterIsotropicFragment", 1},
                                               {"specaaFilterIsotropicMaxEigenvalueFragment", 1},
@@ -62,6 +65,8 @@ void main()
     vec3 halfvectorTS = specaaHalfvectorTS(tangentWS, bitangentWS, normalWS, vec3(0.0, 0.0, 1.0), normalize(vec3(0.3, 0.2, 1.0)));
     mat2 anisotropic = specaaFilterAnisotropicFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
     vec2 axisAligned = specaaFilterAxisAlignedFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2, KAPPA);
+    mat2 anisotropicStable = specaaFilterAnisotropicStableFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
+    vec2 axisAlignedStable = specaaFilterAxisAlignedStableFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS);
     vec2 kaplanyan = specaaFilterKaplanyan2016Fragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS);
     float isotropic = specaaFilterIsotropicFragment(ALPHA2, normalWS);
     float maxEigenvalue = specaaFilterIsotropicMaxEigenvalueFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
@@ -70,6 +75,8 @@ void main()
     float values[STRIDE] = float[STRIDE](normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
         bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, fragCoord.x, fragCoord.y,
         anisotropic[0][0], anisotropic[1][0], anisotropic[0][1], anisotropic[1][1], axisAligned.x, axisAligned.y,
+        anisotropicStable[0][0], anisotropicStable[1][0], anisotropicStable[0][1], anisotropicStable[1][1],
+        axisAlignedStable.x, axisAlignedStable.y,
         kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred);
     uint base = (uint(fragCoord.y) * SIZE + uint(fragCoord.x)) * uint(STRIDE);
     for (int i = 0; i < STRIDE; ++i) specaaPixels[base + uint(i)] = values[i];
@@ -91,6 +98,8 @@ void main(float4 position : SV_Position)
     float3 halfvectorTS = specaaHalfvectorTS(tangentWS, bitangentWS, normalWS, float3(0.0, 0.0, 1.0), normalize(float3(0.3, 0.2, 1.0)));
     float2x2 anisotropic = specaaFilterAnisotropicFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
     float2 axisAligned = specaaFilterAxisAlignedFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2, KAPPA);
+    float2x2 anisotropicStable = specaaFilterAnisotropicStableFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
+    float2 axisAlignedStable = specaaFilterAxisAlignedStableFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS);
     float2 kaplanyan = specaaFilterKaplanyan2016Fragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS);
     float isotropic = specaaFilterIsotropicFragment(ALPHA2, normalWS);
     float maxEigenvalue = specaaFilterIsotropicMaxEigenvalueFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
@@ -99,6 +108,8 @@ void main(float4 position : SV_Position)
     float values[STRIDE] = {normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
         bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, fragCoord.x, fragCoord.y,
         anisotropic[0][0], anisotropic[0][1], anisotropic[1][0], anisotropic[1][1], axisAligned.x, axisAligned.y,
+        anisotropicStable[0][0], anisotropicStable[0][1], anisotropicStable[1][0], anisotropicStable[1][1],
+        axisAlignedStable.x, axisAlignedStable.y,
         kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred};
     uint base = (uint(fragCoord.y) * SIZE + uint(fragCoord.x)) * uint(STRIDE);
     for (int i = 0; i < STRIDE; ++i) specaaPixels[base + uint(i)] = values[i];
@@ -112,7 +123,7 @@ std::string withConstants(const char* text)
                   "#define ALPHA2 %.9g\n#define ALPHA2X %.9g\n#define ALPHA2Y %.9g\n#define SIGMA2 %.9g\n#define KAPPA %.9g\n"
                   "#define SIZE %uu\n#define STRIDE %d\n",
                   static_cast<double>(kAlpha2), static_cast<double>(kAlpha2X), static_cast<double>(kAlpha2Y),
-                  static_cast<double>(kSigma2), static_cast<double>(kKappa), kImageSize, kResults + 12);
+                  static_cast<double>(kSigma2), static_cast<double>(kKappa), kImageSize, kResults + kModelValues);
     std::string source(text);
     // After #version (GLSL requires it first); HLSL has none.
     std::size_t insertAt = source.rfind("#version", 0) == 0 ? source.find('\n') + 1 : 0;
@@ -126,7 +137,7 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     using model::Quad;
     using model::Vec2;
     using model::Vec3;
-    const std::uint32_t stride = kResults + 12;
+    const std::uint32_t stride = kResults + kModelValues;
     auto load3 = [&](int offset) {
         Quad<Vec3<T>> quad;
         for (int i = 0; i < 4; ++i) {
@@ -152,13 +163,21 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     const T defaultSigma2 = T(model::kDefaultSigma2), defaultKappa = T(model::kDefaultKappa);
     model::Mat2<T> anisotropic = model::filterAnisotropicFragment(alpha2XY, halfvector, pixel, sigma2);
     Vec2<T> axisAligned = model::filterAxisAlignedFragment(alpha2XY, halfvector, pixel, sigma2, kappa);
+    model::Mat2<T> anisotropicStable = model::filterAnisotropicStableFragment(alpha2XY, halfvector, pixel, sigma2);
+    Vec2<T> axisAlignedStable = model::filterAxisAlignedStableFragment(alpha2XY, halfvector, pixel, defaultSigma2, defaultKappa);
     Vec2<T> kaplanyan = model::filterKaplanyan2016Fragment(alpha2XY, halfvector, pixel, defaultSigma2, defaultKappa);
-    T values[12] = {anisotropic[0][0],
+    T values[kModelValues] = {anisotropic[0][0],
                     anisotropic[1][0],
                     anisotropic[0][1],
                     anisotropic[1][1],
                     axisAligned.x,
                     axisAligned.y,
+                    anisotropicStable[0][0],
+                    anisotropicStable[1][0],
+                    anisotropicStable[0][1],
+                    anisotropicStable[1][1],
+                    axisAlignedStable.x,
+                    axisAlignedStable.y,
                     kaplanyan.x,
                     kaplanyan.y,
                     model::filterIsotropicFragment(alpha2, normal, pixel, defaultSigma2, defaultKappa),
@@ -166,7 +185,7 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
                     model::filterIsotropicSumEigenvaluesFragment(alpha2, normal, pixel, sigma2, kappa),
                     model::filterKaplanyan2016DeferredFragment(alpha2, normal, tangent, bitangent, normal, fragCoord, pixel, sigma2,
                                                                kappa)};
-    for (int i = 0; i < 12; ++i) out[i] = values[i];
+    for (int i = 0; i < kModelValues; ++i) out[i] = values[i];
 }
 
 } // namespace
@@ -177,7 +196,7 @@ std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const Run
         throw Error("device " + context.info().name + " lacks fragmentStoresAndAtomics, needed by the fragment-form pass");
     }
     const vk::raii::Device& device = context.device();
-    const std::uint32_t stride = kResults + 12;
+    const std::uint32_t stride = kResults + kModelValues;
 
     ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert", {}, false};
     ShaderSource fragment{language, Stage::Fragment,
@@ -245,15 +264,15 @@ std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const Run
     const auto* data = static_cast<const float*>(pixels.mapped);
     for (std::uint32_t y = 0; y < kImageSize; ++y) {
         for (std::uint32_t x = 0; x < kImageSize; ++x) {
-            double ideal[12];
-            float cpuFloat[12];
-            double cpu[12];
-            Interval32 intervals[12];
-            AllowedRange allowed[12];
+            double ideal[kModelValues];
+            float cpuFloat[kModelValues];
+            double cpu[kModelValues];
+            Interval32 intervals[kModelValues];
+            AllowedRange allowed[kModelValues];
             evaluateModel<double>(data, x, y, ideal);
             evaluateModel<float>(data, x, y, cpuFloat);
             evaluateModel<Interval32>(data, x, y, intervals);
-            for (int i = 0; i < 12; ++i) {
+            for (int i = 0; i < kModelValues; ++i) {
                 cpu[i] = cpuFloat[i];
                 allowed[i] = AllowedRange::of(intervals[i]);
             }

@@ -45,7 +45,7 @@ int main(int argc, char** argv)
     std::string conformLanguage = "both";
     CLI::App* conformCommand = app.add_subcommand("conform", "check every header function on a Vulkan device against the model");
     addRunOptions(*conformCommand, conform.run);
-    conformCommand->add_option("--count", conform.randomCount, "random inputs per function and language (default 2^20)")
+    conformCommand->add_option("--count", conform.randomCount, "random inputs per function and language in fp32 (default 2^20; fp16 takes a quarter, relaxed and preserve runs a sixteenth)")
         ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 40));
     conformCommand->add_option("--seed", conform.seed, "seed of the random inputs (default 1)");
     conformCommand->add_option("--json", conformJson, "write the machine-readable report to this file");

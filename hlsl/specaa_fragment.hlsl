@@ -49,6 +49,32 @@ float2 specaaFilterAxisAlignedFragment(float2 alpha2XY, float3 halfvectorTS)
     return specaaFilterAxisAlignedFragment(alpha2XY, halfvectorTS, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
 
+// specaaFilterAnisotropicStable with projected-space derivatives of halfvectorTS (unit, per pixel).
+float2x2 specaaFilterAnisotropicStableFragment(float2 alpha2XY, float3 halfvectorTS, float sigma2)
+{
+    float2 halfvector2D = specaaProjectedHalfvector(halfvectorTS);
+    return specaaFilterAnisotropicStable(alpha2XY, SPECAA_DDX(halfvector2D), SPECAA_DDY(halfvector2D), sigma2);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2.
+float2x2 specaaFilterAnisotropicStableFragment(float2 alpha2XY, float3 halfvectorTS)
+{
+    return specaaFilterAnisotropicStableFragment(alpha2XY, halfvectorTS, float(SPECAA_DEFAULT_SIGMA2));
+}
+
+// specaaFilterAxisAlignedStable with projected-space derivatives of halfvectorTS (unit, per pixel).
+float2 specaaFilterAxisAlignedStableFragment(float2 alpha2XY, float3 halfvectorTS, float sigma2, float kappa)
+{
+    float2 halfvector2D = specaaProjectedHalfvector(halfvectorTS);
+    return specaaFilterAxisAlignedStable(alpha2XY, SPECAA_DDX(halfvector2D), SPECAA_DDY(halfvector2D), sigma2, kappa);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
+float2 specaaFilterAxisAlignedStableFragment(float2 alpha2XY, float3 halfvectorTS)
+{
+    return specaaFilterAxisAlignedStableFragment(alpha2XY, halfvectorTS, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
+}
+
 // specaaFilterKaplanyan2016 with slope-space derivatives of halfvectorTS (unit, z != 0).
 float2 specaaFilterKaplanyan2016Fragment(float2 alpha2XY, float3 halfvectorTS, float sigma2, float kappa)
 {

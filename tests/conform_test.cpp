@@ -50,10 +50,10 @@ TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
         }
         EXPECT_FALSE(c["unsupported"].get<bool>()) << "lavapipe supports SignedZeroInfNanPreserve";
         const bool preserve = c["signedZeroInfNanPreserve"].get<bool>();
-        // 2^20 random inputs plus the extreme cases per function, language and precision; the
-        // SignedZeroInfNanPreserve and relaxed-precision runs take the extremes plus 2^20 / 16.
+        // 2^20 random inputs plus the extreme cases per function and language in fp32, 2^20 / 4
+        // in fp16; the SignedZeroInfNanPreserve and relaxed-precision runs take 2^20 / 16.
         const bool reduced = preserve || c["precision"] == "relaxed";
-        const std::uint64_t random = reduced ? (1ULL << 16) : (1ULL << 20);
+        const std::uint64_t random = reduced ? (1ULL << 16) : (c["precision"] == "fp16" ? (1ULL << 18) : (1ULL << 20));
         EXPECT_EQ(c["inputs"].get<std::uint64_t>(), random + c["extremeInputs"].get<std::uint64_t>());
         EXPECT_GT(c["extremeInputs"].get<int>(), 10);
         EXPECT_EQ(c["extremeCases"].size(), c["extremeInputs"].get<std::size_t>());
@@ -68,7 +68,7 @@ TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
     ASSERT_EQ(casesPerVariant.size(), 12U); // 2 languages x 3 precisions x with and without preserve
     for (const auto& [variant, count] : casesPerVariant) EXPECT_EQ(count, casesPerVariant.begin()->second) << variant;
     EXPECT_GE(casesPerVariant.begin()->second, 18);
-    EXPECT_EQ(fragment, 14);
+    EXPECT_EQ(fragment, 18);
 }
 
 TEST(Conform, WritesJunitWithOneTestcasePerCase)

@@ -44,17 +44,19 @@ struct FloatFormat {
     [[nodiscard]] constexpr double maxFinite() const { return (2.0 - powerOfTwo(-mantissaBits)) * powerOfTwo(maxExponent); }
     // Spacing of format values at |x| (the ULP of x), denormal range included; ulp(0) is the
     // smallest denormal. Read off the exponent bits of x.
-    [[nodiscard]] double ulp(double x) const
+    [[nodiscard]] double ulp(double x) const { return powerOfTwo(ulpExponent(x)); }
+    // log2 of ulp(x).
+    [[nodiscard]] int ulpExponent(double x) const
     {
         const auto bits = std::bit_cast<std::uint64_t>(x);
         const int exponent = static_cast<int>((bits >> 52) & 0x7ffU) - 1023; // |x| in [2^exponent, 2^(exponent+1))
-        return powerOfTwo(std::max(exponent, minExponent) - mantissaBits);
+        return std::max(exponent, minExponent) - mantissaBits;
     }
     // Largest format value <= x (residualSign < 0 means the exact value is slightly below x).
     [[nodiscard]] double roundDown(double x, int residualSign = 0) const
     {
-        if (std::isnan(x) || std::isinf(x)) return x;
         if (mantissaBits == 23 && minExponent == -126 && maxExponent == 127) {
+            if (std::isnan(x) || std::isinf(x)) return x;
             // binary32 fast path: the host's float conversion rounds to nearest (denormals kept).
             auto down = static_cast<float>(x);
             if (static_cast<double>(down) > x || (static_cast<double>(down) == x && residualSign < 0)) {
@@ -62,16 +64,33 @@ struct FloatFormat {
             }
             return down;
         }
-        const double spacing = ulp(x);
-        // x / spacing < 2^(mantissaBits + 2) in magnitude: an integer conversion floors it exactly
-        // (spacing is a power of two, so the scaling is exact too).
-        const double scaled = x / spacing;
-        auto whole = static_cast<double>(static_cast<std::int64_t>(scaled));
-        if (whole > scaled) whole -= 1.0;
-        double down = whole * spacing;
-        if (down == x && residualSign < 0) down = x - ulp(std::nextafter(x, -kInfinity));
+        return roundDownBits(x, residualSign);
+    }
+    // Any format, by clearing the double's low mantissa bits (no division, no library call).
+    [[nodiscard]] double roundDownBits(double x, int residualSign) const
+    {
+        if (!(std::fabs(x) < std::numeric_limits<double>::infinity())) return x; // NaN, +-Inf
+        const double magnitude = std::fabs(x);
+        double truncated; // |x| rounded toward zero to the format's precision
+        if (magnitude >= minNormal()) {
+            const auto bits = std::bit_cast<std::uint64_t>(magnitude);
+            truncated = std::bit_cast<double>(bits & ~((std::uint64_t{1} << (52 - mantissaBits)) - 1));
+        } else {
+            // Denormal range: a multiple of the smallest denormal; the scalings are exact.
+            const int exponent = minExponent - mantissaBits;
+            truncated = static_cast<double>(static_cast<std::int64_t>(magnitude * powerOfTwo(-exponent))) * powerOfTwo(exponent);
+        }
+        double down = 0.0;
+        if (!std::signbit(x)) {
+            down = truncated;
+            if (down == x && residualSign < 0) down = x - ulp(nextDown(x));
+        } else if (truncated == magnitude) {
+            down = residualSign < 0 ? x - ulp(x) : x;
+        } else {
+            down = -(truncated + ulp(truncated)); // the next format value beyond |x|
+        }
         if (down > maxFinite()) return maxFinite();
-        if (down < -maxFinite()) return -kInfinity;
+        if (down < -maxFinite()) return -std::numeric_limits<double>::infinity();
         return down;
     }
     // Smallest format value >= x.
@@ -80,12 +99,26 @@ struct FloatFormat {
     // value by half a spacing or more, +-Inf.
     [[nodiscard]] double roundNearest(double x) const
     {
-        if (std::isnan(x) || std::isinf(x)) return x;
-        const double spacing = ulp(x);
-        const double nearest = std::nearbyint(x / spacing) * spacing;
-        if (std::fabs(nearest) > maxFinite()) return std::copysign(kInfinity, x);
+        if (!(std::fabs(x) < std::numeric_limits<double>::infinity())) return x;
+        const int exponent = ulpExponent(x);
+        // |x| / spacing < 2^(mantissaBits + 2): adding and subtracting 1.5 * 2^52 rounds it to an
+        // integer, ties to even, in the default rounding mode; the scalings are exact.
+        const double scaled = x * powerOfTwo(-exponent);
+        constexpr double kMagic = 0x1.8p52;
+        const double rounded = scaled >= 0.0 ? (scaled + kMagic) - kMagic : (scaled - kMagic) + kMagic;
+        const double nearest = rounded * powerOfTwo(exponent);
+        if (std::fabs(nearest) > maxFinite()) return std::copysign(std::numeric_limits<double>::infinity(), x);
         return nearest;
     }
+    // The neighbouring doubles of a finite value (nextafter without the library call).
+    static double nextUp(double x)
+    {
+        if (x == 0.0) return std::numeric_limits<double>::denorm_min();
+        auto bits = std::bit_cast<std::uint64_t>(x);
+        bits = x > 0.0 ? bits + 1 : bits - 1;
+        return std::bit_cast<double>(bits);
+    }
+    static double nextDown(double x) { return -nextUp(-x); }
     // The next float below a finite or +Inf value (nextafterf without the library call).
     static float previousFloat(float value)
     {
@@ -327,8 +360,8 @@ private:
         for (double x : {a.lo, a.hi}) {
             for (double y : {b.lo, b.hi}) {
                 const double quotient = x / y; // finite y here; x may be infinite
-                smallest = std::min(smallest, std::isinf(quotient) ? quotient : std::nextafter(quotient, -kInfinity));
-                largest = std::max(largest, std::isinf(quotient) ? quotient : std::nextafter(quotient, kInfinity));
+                smallest = std::min(smallest, std::isinf(quotient) ? quotient : FloatFormat::nextDown(quotient));
+                largest = std::max(largest, std::isinf(quotient) ? quotient : FloatFormat::nextUp(quotient));
             }
         }
         auto [low, high] = ulpSlack(smallest, largest, 2.5);
@@ -351,9 +384,9 @@ private:
             if (std::isinf(from)) return from;
             double result = from - k * Format.ulp(from);
             if (from > 0.0) {
-                int exponent = 0;
-                std::frexp(from, &exponent);
-                const double power = std::ldexp(1.0, exponent); // the smallest power of two above `from`
+                // The smallest power of two above `from` (a normal double: format values are).
+                const int exponent = static_cast<int>((std::bit_cast<std::uint64_t>(from) >> 52) & 0x7ffU) - 1023 + 1;
+                const double power = powerOfTwo(exponent);
                 if (power <= to) result = std::min(result, power - k * Format.ulp(power));
             }
             return result; // for v <= 0, v - k ulp(v) grows with v
@@ -364,6 +397,9 @@ private:
     static double roundedProduct(double x, double y, bool upper)
     {
         const double product = x * y;
+        // Endpoints are format values: with at most 26 significant bits each, their product is exact
+        // in double (and cannot leave its range), so there is no residual to find.
+        if constexpr (Format.mantissaBits <= 25) return upper ? Format.roundUp(product) : Format.roundDown(product);
         const int residual = std::isinf(product) ? 0 : sign(std::fma(x, y, -product));
         return upper ? Format.roundUp(product, residual) : Format.roundDown(product, residual);
     }

@@ -43,6 +43,20 @@ Vec2<T> filterAxisAlignedFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvec
 }
 
 template <class T>
+Mat2<T> filterAnisotropicStableFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2)
+{
+    auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
+    return filterAnisotropicStable(alpha2XY, ddxFine(halfvector2D, pixel), ddyFine(halfvector2D, pixel), sigma2);
+}
+
+template <class T>
+Vec2<T> filterAxisAlignedStableFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2, T kappa)
+{
+    auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
+    return filterAxisAlignedStable(alpha2XY, ddxFine(halfvector2D, pixel), ddyFine(halfvector2D, pixel), sigma2, kappa);
+}
+
+template <class T>
 Vec2<T> filterKaplanyan2016Fragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2, T kappa)
 {
     auto halfvectorSlope = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return slopeHalfvector(h); });
