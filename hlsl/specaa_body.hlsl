@@ -259,9 +259,10 @@ SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SP
 //      |d| <= (largest finite / 64)^(1/4) (1.5e9 in fp32, 5.6 in fp16, 4 relaxed: the determinant of
 //      K is quartic in them); sigma2 in [1/256, 1].
 // Out: the symmetric slope-space roughness matrix A' (A'[0][1] == A'[1][0] exactly), positive
-//      definite with eigenvalues p_i / (1 + p_i) in [alpha2 min, 1]: below 1 unless an alpha2 is 1,
-//      which gives exactly 1 on that axis and 0 off the diagonal. Zero derivatives return
-//      diag(alpha2XY). Monotone: a larger footprint never gives a smaller A'.
+//      semidefinite with eigenvalues p_i / (1 + p_i) in [min alpha2, 1]: below 1 unless an alpha2
+//      is 1, which gives exactly 1 on that axis and 0 off the diagonal; the diagonal entries never
+//      exceed 1, rounding included. Zero derivatives return diag(alpha2XY). Monotone: a larger
+//      footprint never gives a smaller A'.
 //      alpha2 outside [0, 1] is outside the contract (the denominator may reach 0).
 SPECAA_T2X2 specaaFilterAnisotropicStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2)
 {
@@ -274,19 +275,20 @@ SPECAA_T2X2 specaaFilterAnisotropicStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, 
     SPECAA_T kernelCross = twoSigma2 * (deltaU.x * deltaV.y - deltaU.y * deltaV.x);
     SPECAA_T kernelDeterminant = kernelCross * kernelCross;
     // With e = 1 - alpha2 per axis, P (I + P)^-1 = [[Pxx + det P, Pxy], [Pxy, Pyy + det P]] / (1 + tr P + det P),
-    // times ex ey above and below: every term is a product of non-negative factors, and the
-    // denominator is at least 1.
+    // times ex ey above and below: every term is a product of non-negative factors. The
+    // denominator, 1 + kxx ex + kyy ey + det K ex ey, is written as numeratorXX + ex (1 + kyy ey)
+    // (and likewise for yy), so it is never below the numerator: the diagonal never exceeds 1,
+    // even rounded, and is exactly 1 where e = 0.
     SPECAA_T oneMinusAlpha2X = SPECAA_T(1.0) - alpha2XY.x;
     SPECAA_T oneMinusAlpha2Y = SPECAA_T(1.0) - alpha2XY.y;
-    SPECAA_T kernelXXScaled = kernelXX * oneMinusAlpha2X;
-    SPECAA_T kernelYYScaled = kernelYY * oneMinusAlpha2Y;
-    SPECAA_T oneMinusAlpha2Product = oneMinusAlpha2X * oneMinusAlpha2Y;
-    SPECAA_T denominator = ((SPECAA_T(1.0) + kernelXXScaled) + kernelYYScaled) + kernelDeterminant * oneMinusAlpha2Product;
-    SPECAA_T numeratorXX = alpha2XY.x * (SPECAA_T(1.0) + kernelYYScaled) + oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y);
-    SPECAA_T numeratorYY = alpha2XY.y * (SPECAA_T(1.0) + kernelXXScaled) + oneMinusAlpha2Y * (kernelYY + kernelDeterminant * oneMinusAlpha2X);
-    SPECAA_T numeratorXY = kernelXY * oneMinusAlpha2Product;
-    SPECAA_T alpha2XYOff = numeratorXY / denominator;
-    return SPECAA_T2X2(numeratorXX / denominator, alpha2XYOff, alpha2XYOff, numeratorYY / denominator);
+    SPECAA_T onePlusKernelXXScaled = SPECAA_T(1.0) + kernelXX * oneMinusAlpha2X;
+    SPECAA_T onePlusKernelYYScaled = SPECAA_T(1.0) + kernelYY * oneMinusAlpha2Y;
+    SPECAA_T numeratorXX = alpha2XY.x * onePlusKernelYYScaled + oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y);
+    SPECAA_T numeratorYY = alpha2XY.y * onePlusKernelXXScaled + oneMinusAlpha2Y * (kernelYY + kernelDeterminant * oneMinusAlpha2X);
+    SPECAA_T denominatorXX = numeratorXX + oneMinusAlpha2X * onePlusKernelYYScaled;
+    SPECAA_T denominatorYY = numeratorYY + oneMinusAlpha2Y * onePlusKernelXXScaled;
+    SPECAA_T alpha2XYOff = (kernelXY * (oneMinusAlpha2X * oneMinusAlpha2Y)) / denominatorXX;
+    return SPECAA_T2X2(numeratorXX / denominatorXX, alpha2XYOff, alpha2XYOff, numeratorYY / denominatorYY);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2.

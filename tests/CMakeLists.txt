@@ -7,7 +7,7 @@ set(SPECAA_TEST_ENVIRONMENT
   "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/cache")
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/cache/mesa) # Mesa prints a warning when it is missing
 
-add_executable(specaa_model_tests model_test.cpp interval_test.cpp)
+add_executable(specaa_model_tests model_test.cpp interval_test.cpp ggx_matrix_test.cpp)
 target_link_libraries(specaa_model_tests PRIVATE specaa_model GTest::gtest_main)
 target_compile_options(specaa_model_tests PRIVATE -Wall -Wextra -Wpedantic)
 gtest_discover_tests(specaa_model_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")

@@ -171,15 +171,14 @@ template <class T> Mat2<T> filterAnisotropicStable(Vec2<T> alpha2XY, Vec2<T> del
     T kernelDeterminant = square(kernelCross);
     T oneMinusAlpha2X = T(1) - alpha2XY.x;
     T oneMinusAlpha2Y = T(1) - alpha2XY.y;
-    T kernelXXScaled = kernelXX * oneMinusAlpha2X;
-    T kernelYYScaled = kernelYY * oneMinusAlpha2Y;
-    T oneMinusAlpha2Product = oneMinusAlpha2X * oneMinusAlpha2Y;
-    T denominator = ((T(1) + kernelXXScaled) + kernelYYScaled) + kernelDeterminant * oneMinusAlpha2Product;
-    T numeratorXX = alpha2XY.x * (T(1) + kernelYYScaled) + oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y);
-    T numeratorYY = alpha2XY.y * (T(1) + kernelXXScaled) + oneMinusAlpha2Y * (kernelYY + kernelDeterminant * oneMinusAlpha2X);
-    T numeratorXY = kernelXY * oneMinusAlpha2Product;
-    T alpha2XYOff = numeratorXY / denominator;
-    return Mat2<T>(Vec2<T>(numeratorXX / denominator, alpha2XYOff), Vec2<T>(alpha2XYOff, numeratorYY / denominator));
+    T onePlusKernelXXScaled = T(1) + kernelXX * oneMinusAlpha2X;
+    T onePlusKernelYYScaled = T(1) + kernelYY * oneMinusAlpha2Y;
+    T numeratorXX = alpha2XY.x * onePlusKernelYYScaled + oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y);
+    T numeratorYY = alpha2XY.y * onePlusKernelXXScaled + oneMinusAlpha2Y * (kernelYY + kernelDeterminant * oneMinusAlpha2X);
+    T denominatorXX = numeratorXX + oneMinusAlpha2X * onePlusKernelYYScaled;
+    T denominatorYY = numeratorYY + oneMinusAlpha2Y * onePlusKernelXXScaled;
+    T alpha2XYOff = (kernelXY * (oneMinusAlpha2X * oneMinusAlpha2Y)) / denominatorXX;
+    return Mat2<T>(Vec2<T>(numeratorXX / denominatorXX, alpha2XYOff), Vec2<T>(alpha2XYOff, numeratorYY / denominatorYY));
 }
 
 template <class T> Vec2<T> filterAxisAlignedStable(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, T sigma2, T kappa)
