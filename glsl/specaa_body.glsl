@@ -196,7 +196,10 @@ SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPE
     SPECAA_T lambdaMax = SPECAA_T(0.5) * trace + sqrt(halfDifference * halfDifference + gramXY * gramXY);
     // lambdaMax >= trace / 2, so once sigma2 * trace reaches kappa the kernel is clamped anyway; the
     // select also keeps Inf - Inf (huge finite derivatives) from becoming NaN.
-    SPECAA_T kernelAlpha2 = (sigma2 * trace >= kappa) ? kappa : (SPECAA_T(2.0) * sigma2) * lambdaMax;
+    // Both sides are computed first: with a compound operand glslang branches instead of selecting
+    // (seen for GLSL mediump).
+    SPECAA_T kernelFromLambdaMax = (SPECAA_T(2.0) * sigma2) * lambdaMax;
+    SPECAA_T kernelAlpha2 = (sigma2 * trace >= kappa) ? kappa : kernelFromLambdaMax;
     return specaaAddClampedKernel(alpha2, kernelAlpha2, kappa);
 }
 

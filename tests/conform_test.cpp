@@ -67,7 +67,7 @@ TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
     EXPECT_TRUE(sawOverflowCase);
     ASSERT_EQ(casesPerVariant.size(), 12U); // 2 languages x 3 precisions x with and without preserve
     for (const auto& [variant, count] : casesPerVariant) EXPECT_EQ(count, casesPerVariant.begin()->second) << variant;
-    EXPECT_GE(casesPerVariant.begin()->second, 18);
+    EXPECT_GE(casesPerVariant.begin()->second, 28);
     EXPECT_EQ(fragment, 18);
 }
 
@@ -105,6 +105,42 @@ TEST(Conform, CatchesAFactorTwoInTheIsotropicKernel)
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterIsotropic --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
     EXPECT_NE(result.out.find("FAIL specaaFilterIsotropic hlsl fp32"), std::string::npos) << result.out;
+}
+
+TEST(Conform, CatchesAnUnnormalisedMatrixGgx)
+{
+    // D without its 1 / sqrt(det A): the shape is right, the integral is not (an NDF found
+    // "normalised" by eye in the wild).
+    const auto root = copyOfHeaders("mutant-ggx-normalisation");
+    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "(inversesqrt(determinant) * lobe)", "lobe"));
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaGgxMatrixD --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaGgxMatrixD glsl fp32"), std::string::npos) << result.out;
+    EXPECT_EQ(result.out.find("FAIL specaaGgxMatrixD hlsl"), std::string::npos) << result.out;
+}
+
+TEST(Conform, CatchesAnEigenSplitThatTurnsTheWrongWay)
+{
+    // The rotation's sign flipped: the eigenvalues land on the wrong axes for any rotated matrix,
+    // which a diagonal-only test would never see.
+    const auto root = copyOfHeaders("mutant-eigen-sign");
+    ASSERT_TRUE(replaceInFile(root / "hlsl" / "specaa_body.hlsl", "difference * offDiagonal >= SPECAA_T(0.0) ? tanSize : tanNegative",
+                              "difference * offDiagonal >= SPECAA_T(0.0) ? tanNegative : tanSize"));
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaEigenSplitAlpha2 --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaEigenSplitAlpha2 hlsl fp32"), std::string::npos) << result.out;
+    EXPECT_EQ(result.out.find("FAIL specaaEigenSplitAlpha2 glsl"), std::string::npos) << result.out;
+}
+
+TEST(Conform, CatchesAStableFilterThatDropsTheKernelDeterminant)
+{
+    // det P expanded without det K: right for parallel derivatives (rank-one K), wrong otherwise.
+    const auto root = copyOfHeaders("mutant-stable-determinant");
+    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y)",
+                              "oneMinusAlpha2X * kernelXX"));
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterAnisotropicStable --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropicStable glsl fp32"), std::string::npos) << result.out;
 }
 
 TEST(Conform, CatchesAWrongDerivativeInAFragmentForm)

@@ -121,6 +121,16 @@ TEST(GgxMatrix, DistributionIsNormalisedForRandomMatrices)
         const double area = integrateOverLobe(lobe, 48, 16, [&](const V3& m) { return ggxMatrixD(lobe.matrix, m) * m.z; });
         EXPECT_NEAR(area, 1.0, 1e-9) << "lambda " << lobe.lambda1 << ", " << lobe.lambda2 << ", theta " << lobe.theta;
     }
+    // The check can fail: D without its 1 / sqrt(det A) integrates to sqrt(det A), and D with A in
+    // place of A^-1 (the transposed-inverse slip) to something else again.
+    const RandomMatrix lobe{0.01, 0.3, 0.7, rotatedMatrix(0.01, 0.3, 0.7)};
+    const double sqrtDeterminant = std::sqrt(0.01 * 0.3);
+    const double missingNormalisation =
+        integrateOverLobe(lobe, 48, 16, [&](const V3& m) { return ggxMatrixD(lobe.matrix, m) * sqrtDeterminant * m.z; });
+    EXPECT_NEAR(missingNormalisation, sqrtDeterminant, 1e-9);
+    const M2 inverse = glm::inverse(lobe.matrix);
+    const double swapped = integrateOverLobe(lobe, 48, 16, [&](const V3& m) { return ggxMatrixD(inverse, m) * m.z / (0.01 * 0.3); });
+    EXPECT_GT(std::fabs(swapped - 1.0), 0.1);
 }
 
 TEST(GgxMatrix, DistributionIsNormalisedInPlainSphericalCoordinates)
@@ -154,16 +164,25 @@ TEST(GgxMatrix, WeakWhiteFurnaceHolds)
     // (pi/2 / 256)^2 = 4e-5 of the kink's share of the integral, measured below 1e-6 here; allowed
     // 2e-5 of w.z. Directions from 0 to 80 degrees off the normal, lobes as above.
     std::mt19937_64 rng(11);
+    int wrongChecked = 0;
     for (int trial = 0; trial < 24; ++trial) {
         const RandomMatrix lobe = randomMatrix(rng);
         const V3 w = randomDirectionAbove(rng, std::cos(80.0 * kPi / 180.0));
         const double visible = integrateOverLobe(lobe, 256, 256, [&](const V3& m) { return std::max(0.0, dot(w, m)) * ggxMatrixD(lobe.matrix, m); });
         EXPECT_NEAR(ggxMatrixG1(lobe.matrix, w) * visible, w.z, 2e-5 * w.z) << "lambda " << lobe.lambda1 << ", " << lobe.lambda2;
+        // The check can fail: masking from the transposed-inverse matrix breaks it wherever the
+        // lobe is anisotropic across w's azimuth (here by more than 2e-5 for these lobes).
+        if (std::fabs(std::log10(lobe.lambda1 / lobe.lambda2)) > 1.0 && w.z < 0.5) {
+            const M2 wrong = glm::inverse(lobe.matrix) * (lobe.lambda1 * lobe.lambda2);
+            EXPECT_GT(std::fabs(ggxMatrixG1(wrong, w) * visible - w.z), 2e-5 * w.z);
+            ++wrongChecked;
+        }
         // Lambda, G1 and G2 agree: G1 = 1 / (1 + Lambda), G2(w, w) = 1 / (1 + 2 Lambda).
         const double lambda = ggxMatrixLambda(lobe.matrix, w);
         EXPECT_NEAR(ggxMatrixG1(lobe.matrix, w), 1.0 / (1.0 + lambda), 1e-14);
         EXPECT_NEAR(ggxMatrixG2(lobe.matrix, w, w), 1.0 / (1.0 + 2.0 * lambda), 1e-14);
     }
+    EXPECT_GE(wrongChecked, 3);
 }
 
 // Rotating about the normal by phi: A -> R A R^T and every vector v -> R v leave every term alone.

@@ -159,8 +159,52 @@ TEST(Headers, EveryCoreFunctionIsInTheConformanceRegistry)
     for (const std::string& name : publicFunctions(Language::Glsl)) {
         if (name.find("Fragment") != std::string::npos) continue; // the fragment pass covers these
         if (name == "specaaAddClampedKernel") continue;           // shared tail, covered through every isotropic filter
+        if (name == "specaaAlpha2QuadraticForm") continue;        // shared by Lambda, G1, G2 and the specular term, covered there
         EXPECT_TRUE(registered.count(name)) << name << " is public but not checked by specaa conform";
     }
+}
+
+TEST(Headers, NoFunctionBranchesOnData)
+{
+    // Every registered function, in both languages and every precision: selects (OpSelect) only,
+    // never a conditional branch (OpBranchConditional, opcode 250) or a switch (251), so that no
+    // input can diverge a wave or hang a shader.
+    specaa::RunOptions options;
+    int wrappers = 0;
+    for (const specaa::FunctionSpec& spec : specaa::functionRegistry()) {
+        for (Language language : {Language::Glsl, Language::Hlsl}) {
+            for (specaa::Precision precision : {specaa::Precision::Fp32, specaa::Precision::Fp16, specaa::Precision::Relaxed}) {
+                const auto spirv = specaa::compileComputeWrapper(spec, language, precision, options, false);
+                int branches = 0;
+                for (std::size_t at = 5; at < spirv.size(); at += spirv[at] >> 16) {
+                    const std::uint32_t opcode = spirv[at] & 0xffffU;
+                    if (opcode == 250 || opcode == 251) ++branches;
+                }
+                EXPECT_EQ(branches, 0) << spec.name << " " << specaa::languageName(language) << " " << specaa::precisionName(precision);
+                ++wrappers;
+            }
+        }
+    }
+    EXPECT_GE(wrappers, 28 * 6);
+}
+
+TEST(Headers, DocumentationSnippetsCompile)
+{
+    // Every code block of docs/filters.md marked "<!-- snippet: LANGUAGE fragment -->" is a whole
+    // fragment shader: it compiles against the shipped headers, so the docs cannot rot.
+    std::ifstream file(kRoot / "docs" / "filters.md");
+    std::stringstream text;
+    text << file.rdbuf();
+    const std::string markdown = text.str();
+    const std::regex snippet(R"(<!-- snippet: (glsl|hlsl) fragment -->\s*```(glsl|hlsl)\n([\s\S]*?)```)");
+    int compiled = 0;
+    for (auto it = std::sregex_iterator(markdown.begin(), markdown.end(), snippet); it != std::sregex_iterator(); ++it) {
+        const Language language = (*it)[1] == "glsl" ? Language::Glsl : Language::Hlsl;
+        EXPECT_EQ((*it)[1], (*it)[2]);
+        EXPECT_FALSE(compile(language, Stage::Fragment, (*it)[3]).empty()) << (*it)[3];
+        ++compiled;
+    }
+    EXPECT_EQ(compiled, 4); // the matrix GGX and the eigen split, in GLSL and HLSL
 }
 
 } // namespace
