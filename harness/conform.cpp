@@ -117,6 +117,16 @@ struct RandomInputCache {
     }
 };
 
+// The model's verdicts on the first inputs of a run (extremes, then the start of the random
+// stream), kept for the SignedZeroInfNanPreserve run of the same precision, whose inputs are a
+// prefix of them: only the gating differs, so the model need not run twice.
+struct ModelCache {
+    std::uint64_t count = 0;
+    std::vector<double> ideal, cpu;
+    std::vector<AllowedRange> allowed;
+    std::vector<char> finiteThroughout, contract, denormal;
+};
+
 } // namespace
 
 std::uint64_t randomInputsOf(std::uint64_t randomCount, Precision precision, bool preserve)
@@ -129,7 +139,7 @@ namespace {
 
 template <Precision P>
 void runFunction(const VulkanContext& context, const CompiledFunction& function, const ConformOptions& options, bool preserve,
-                 RandomInputCache& cache, std::vector<CaseResult>& out)
+                 RandomInputCache& cache, ModelCache& modelCache, std::vector<CaseResult>& out)
 {
     using Types = PrecisionTypes<P>;
     const FunctionSpec& spec = *function.spec;
@@ -166,7 +176,7 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
     std::vector<double> ideal(chunkCapacity * width);
     std::vector<double> cpu(chunkCapacity * width);
     std::vector<AllowedRange> allowed(chunkCapacity * width);
-    std::vector<char> gated(chunkCapacity), contract(chunkCapacity), denormal(chunkCapacity);
+    std::vector<char> gated(chunkCapacity), contract(chunkCapacity), denormal(chunkCapacity), finite(chunkCapacity);
 
     for (std::uint64_t chunkStart = 0; chunkStart < total; chunkStart += chunkCapacity) {
         const std::uint64_t chunkCount = std::min(chunkCapacity, total - chunkStart);
@@ -193,8 +203,19 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
         }
         submission.submit();
 
-        // The model, while the device runs: ideal, CPU format evaluation and interval.
-        parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
+        // The model, while the device runs: ideal, CPU format evaluation and interval (or the
+        // verdicts of the run without SignedZeroInfNanPreserve on the same inputs).
+        const bool fromCache = preserve && chunkStart == 0 && chunkCount <= modelCache.count;
+        if (fromCache) {
+            std::copy_n(modelCache.ideal.begin(), chunkCount * width, ideal.begin());
+            std::copy_n(modelCache.cpu.begin(), chunkCount * width, cpu.begin());
+            std::copy_n(modelCache.allowed.begin(), chunkCount * width, allowed.begin());
+            std::copy_n(modelCache.finiteThroughout.begin(), chunkCount, finite.begin());
+            std::copy_n(modelCache.contract.begin(), chunkCount, contract.begin());
+            std::copy_n(modelCache.denormal.begin(), chunkCount, denormal.begin());
+            std::fill_n(gated.begin(), chunkCount, char{1});
+        }
+        if (!fromCache) parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
             std::vector<double> inDouble(stride);
             std::vector<typename Types::Cpu> inCpu(stride), outCpu(width);
             std::vector<typename Types::Allowed> inAllowed(stride), outAllowed(width);
@@ -220,6 +241,7 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
                     const AllowedRange& range = allowed[i * width + j];
                     finiteThroughout = finiteThroughout && !range.maybeNaN && !range.reachedInfinity;
                 }
+                finite[i] = finiteThroughout;
                 gated[i] = preserve || finiteThroughout;
                 contract[i] = inContract(spec, in, format);
                 bool anyDenormal = false;
@@ -227,6 +249,15 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
                 denormal[i] = anyDenormal;
             }
         });
+        if (!preserve && chunkStart == 0) {
+            modelCache.count = chunkCount;
+            modelCache.ideal.assign(ideal.begin(), ideal.begin() + static_cast<std::ptrdiff_t>(chunkCount * width));
+            modelCache.cpu.assign(cpu.begin(), cpu.begin() + static_cast<std::ptrdiff_t>(chunkCount * width));
+            modelCache.allowed.assign(allowed.begin(), allowed.begin() + static_cast<std::ptrdiff_t>(chunkCount * width));
+            modelCache.finiteThroughout.assign(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(chunkCount));
+            modelCache.contract.assign(contract.begin(), contract.begin() + static_cast<std::ptrdiff_t>(chunkCount));
+            modelCache.denormal.assign(denormal.begin(), denormal.begin() + static_cast<std::ptrdiff_t>(chunkCount));
+        }
         submission.wait();
 
         for (Language language : options.languages) {
@@ -475,16 +506,18 @@ ConformReport runConform(const ConformOptions& options)
     RandomInputCache cache;
     for (const CompiledFunction& function : compiled) {
         cache.prepare(*function.spec, options.seed, options.randomCount);
+        ModelCache modelCache; // filled by a precision's run without preserve, read by the next with it
         for (const auto& [precision, preserve] : runs) {
+            if (!preserve) modelCache.count = 0;
             ConformOptions runOptions = options;
             runOptions.languages.clear();
             for (const auto& [language, p, q] : variants) {
                 if (p == precision && q == preserve) runOptions.languages.push_back(language);
             }
             switch (precision) {
-            case Precision::Fp32: runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, computeResults); break;
-            case Precision::Fp16: runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, computeResults); break;
-            case Precision::Relaxed: runFunction<Precision::Relaxed>(context, function, runOptions, preserve, cache, computeResults); break;
+            case Precision::Fp32: runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, modelCache, computeResults); break;
+            case Precision::Fp16: runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, modelCache, computeResults); break;
+            case Precision::Relaxed: runFunction<Precision::Relaxed>(context, function, runOptions, preserve, cache, modelCache, computeResults); break;
             }
         }
     }

@@ -30,6 +30,12 @@ namespace specaa {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+#if defined(__GNUC__) || defined(__clang__)
+#define SPECAA_INTERVAL_INLINE [[gnu::always_inline]] inline
+#else
+#define SPECAA_INTERVAL_INLINE inline
+#endif
+
 // A binary floating-point format with `mantissaBits` stored fraction bits and smallest normal
 // exponent `minExponent` (IEEE 754 binary32 and binary16).
 // 2^exponent for exponents of normal doubles, exactly and at compile time.
@@ -53,7 +59,8 @@ struct FloatFormat {
         return std::max(exponent, minExponent) - mantissaBits;
     }
     // Largest format value <= x (residualSign < 0 means the exact value is slightly below x).
-    [[nodiscard]] double roundDown(double x, int residualSign = 0) const
+    // Inlined: it is most of the interval model's time.
+    [[nodiscard]] SPECAA_INTERVAL_INLINE double roundDown(double x, int residualSign = 0) const
     {
         if (mantissaBits == 23 && minExponent == -126 && maxExponent == 127) {
             if (std::isnan(x) || std::isinf(x)) return x;
@@ -94,7 +101,7 @@ struct FloatFormat {
         return down;
     }
     // Smallest format value >= x.
-    [[nodiscard]] double roundUp(double x, int residualSign = 0) const { return -roundDown(-x, -residualSign); }
+    [[nodiscard]] SPECAA_INTERVAL_INLINE double roundUp(double x, int residualSign = 0) const { return -roundDown(-x, -residualSign); }
     // The format value nearest to x, ties to even (IEEE round to nearest); beyond the largest finite
     // value by half a spacing or more, +-Inf.
     [[nodiscard]] double roundNearest(double x) const
