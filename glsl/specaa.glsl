@@ -39,8 +39,9 @@
 // CONTRACT LIMITS AND NaN/Inf (checked by specaa conform for every conforming implementation)
 //   Inside each function's contract (roughness in [0, 1], derivatives finite with
 //   |d| <= sqrt(largest finite) / 4 = 4.6e18 in fp32 and 64 in fp16, sigma2 in [1/256, 1], kappa in
-//   [0, 1], unit vectors within 1% of length 1) no intermediate can overflow, and the results are
-//   finite. Outside it: with the SignedZeroInfNanPreserve execution mode results follow IEEE rules as
+//   [0, 1], unit vectors within 1% of length 1; for the matrix GGX, alpha2 matrices with eigenvalues
+//   in [2^-16, 1] in fp32 and [2^-6, 1] in fp16 / relaxed, as each function states) no intermediate
+//   can overflow, and the results are finite. Outside it: with the SignedZeroInfNanPreserve execution mode results follow IEEE rules as
 //   each contract says (min/max/clamp may return either operand for NaN); without it a NaN or Inf
 //   operand, or an overflowing intermediate, gives an undefined value. Nothing here loops or
 //   branches on data, so no input can hang a shader.
