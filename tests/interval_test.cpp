@@ -136,6 +136,63 @@ TEST(Interval, Binary16RoundingAgreesWithTheCompilersFloat16)
         ASSERT_LE(down, x);
         ASSERT_GE(up, x);
         ASSERT_TRUE(reference == down || reference == up) << x;
+        // Neighbours: equal when x is a binary16 value, else one spacing apart (the spacing at the
+        // smaller magnitude of the two).
+        if (std::fabs(x) < 65504.0) {
+            ASSERT_TRUE(down == up ? down == x : up - down == specaa::kFloat16.ulp(std::min(std::fabs(down), std::fabs(up)))) << x;
+            // A residual below an exact value steps to the next value down.
+            const double below = specaa::kFloat16.roundDown(reference, -1);
+            ASSERT_LT(below, reference) << x;
+            ASSERT_EQ(specaa::kFloat16.roundUp(below), below) << x;
+        }
+    }
+}
+
+// The new functions' float evaluation lies inside their interval, and so does the double one: the
+// model's interval covers the executions it claims to (matrix GGX, eigen split, stable filters).
+TEST(Interval, FloatEvaluationsOfTheMatrixGgxAndStableFiltersLieInside)
+{
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const auto i32 = [](float v) { return Interval32::ofFormatValue(v); };
+    for (int trial = 0; trial < 20000; ++trial) {
+        const double lambda1 = std::exp2(-16.0 * unit(rng)), lambda2 = std::exp2(-16.0 * unit(rng)), theta = 3.14159 * unit(rng);
+        const double c = std::cos(theta), s = std::sin(theta);
+        const float xx = static_cast<float>(c * c * lambda1 + s * s * lambda2), yy = static_cast<float>(s * s * lambda1 + c * c * lambda2),
+                    xy = static_cast<float>(c * s * (lambda1 - lambda2));
+        const Mat2<float> a(Vec2<float>(xx, xy), Vec2<float>(xy, yy));
+        const Mat2<double> aDouble(Vec2<double>(xx, xy), Vec2<double>(xy, yy));
+        const Mat2<Interval32> aInterval(Vec2<Interval32>(i32(xx), i32(xy)), Vec2<Interval32>(i32(xy), i32(yy)));
+        auto direction = [&] {
+            const double z = 0.01 + 0.99 * unit(rng), phi = 6.28318 * unit(rng), r = std::sqrt(1.0 - z * z);
+            return Vec3<float>(static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)), static_cast<float>(z));
+        };
+        const Vec3<float> v = direction(), l = direction();
+        const auto asInterval = [&](const Vec3<float>& w) { return Vec3<Interval32>(i32(w.x), i32(w.y), i32(w.z)); };
+        const auto asDouble = [](const Vec3<float>& w) { return Vec3<double>(w.x, w.y, w.z); };
+        auto check = [&](const Interval32& allowed, float cpu, double ideal) {
+            ASSERT_TRUE(allowed.contains(cpu)) << trial;
+            ASSERT_TRUE(allowed.contains(ideal)) << trial;
+            ASSERT_FALSE(allowed.maybeNaN) << trial;
+        };
+        check(ggxMatrixD(aInterval, asInterval(v)), ggxMatrixD(a, v), ggxMatrixD(aDouble, asDouble(v)));
+        check(ggxMatrixG1(aInterval, asInterval(v)), ggxMatrixG1(a, v), ggxMatrixG1(aDouble, asDouble(v)));
+        check(ggxMatrixG2(aInterval, asInterval(v), asInterval(l)), ggxMatrixG2(a, v, l), ggxMatrixG2(aDouble, asDouble(v), asDouble(l)));
+        check(ggxMatrixSpecular(aInterval, asInterval(v), asInterval(l)), ggxMatrixSpecular(a, v, l),
+              ggxMatrixSpecular(aDouble, asDouble(v), asDouble(l)));
+        const Vec4<Interval32> split = eigenSplitAlpha2(aInterval);
+        const Vec4<float> splitFloat = eigenSplitAlpha2(a);
+        const Vec4<double> splitDouble = eigenSplitAlpha2(aDouble);
+        for (int k = 0; k < 4; ++k) check(split[k], splitFloat[k], splitDouble[k]);
+        const Vec2<float> alpha2(static_cast<float>(unit(rng)), static_cast<float>(unit(rng)));
+        const Vec2<float> du(v.x, l.y), dv(l.x, v.y);
+        const Mat2<Interval32> stable = filterAnisotropicStable(Vec2<Interval32>(i32(alpha2.x), i32(alpha2.y)), Vec2<Interval32>(i32(du.x), i32(du.y)),
+                                                                Vec2<Interval32>(i32(dv.x), i32(dv.y)), Interval32(0.25));
+        const Mat2<float> stableFloat = filterAnisotropicStable(alpha2, du, dv, 0.25F);
+        const Mat2<double> stableDouble = filterAnisotropicStable(Vec2<double>(alpha2), Vec2<double>(du), Vec2<double>(dv), 0.25);
+        for (int col = 0; col < 2; ++col) {
+            for (int row = 0; row < 2; ++row) check(stable[col][row], stableFloat[col][row], stableDouble[col][row]);
+        }
     }
 }
 
