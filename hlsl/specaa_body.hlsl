@@ -337,7 +337,9 @@ SPECAA_T2 specaaFilterAxisAlignedStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SP
 // lobe must stay normal numbers; the practical filters can exceed 1, the stable ones cannot).
 // As alpha2 -> 0 D becomes a delta at the normal: a singular matrix (det A = 0, e.g. alpha2 = 0)
 // is outside the contract, where D returns 0 away from the normal and Inf or NaN at it, and the
-// masking terms tend to a smooth surface's (G1 = 1 above the horizon).
+// masking terms tend to a smooth surface's (G1 = 1 above the horizon). With
+// SignedZeroInfNanPreserve a NaN argument gives NaN, or 0 where the horizon select discards it
+// (a NaN z compares false), or the other operand of a max.
 // ---------------------------------------------------------------------------------------------
 
 // w.xy^T A w.xy: the squared roughness along w's projection onto the tangent plane, scaled by
