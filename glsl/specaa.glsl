@@ -39,8 +39,9 @@
 // CONTRACT LIMITS AND NaN/Inf (checked by specaa conform for every conforming implementation)
 //   Inside each function's contract (roughness in [0, 1], derivatives finite with
 //   |d| <= sqrt(largest finite) / 4 = 4.6e18 in fp32 and 64 in fp16, sigma2 in [1/256, 1], kappa in
-//   [0, 1], unit vectors within 1% of length 1) no intermediate can overflow, and the results are
-//   finite. Outside it: with the SignedZeroInfNanPreserve execution mode results follow IEEE rules as
+//   [0, 1], unit vectors within 1% of length 1; for the matrix GGX, alpha2 matrices with eigenvalues
+//   in [2^-16, 1] in fp32 and [2^-6, 1] in fp16 / relaxed, as each function states) no intermediate
+//   can overflow, and the results are finite. Outside it: with the SignedZeroInfNanPreserve execution mode results follow IEEE rules as
 //   each contract says (min/max/clamp may return either operand for NaN); without it a NaN or Inf
 //   operand, or an overflowing intermediate, gives an undefined value. Nothing here loops or
 //   branches on data, so no input can hang a shader.
@@ -53,6 +54,12 @@
 #define SPECAA_SIGMA2_JCGT2021 0.159154943091895336 // 1/(2 pi): unit peak, like a 1-pixel box (JCGT 2021)
 // Clamp on the kernel's contribution to alpha^2 (I3D 2019 and JCGT 2021).
 #define SPECAA_KAPPA_DEFAULT 0.18
+// 1/pi, for the GGX normal distribution.
+#define SPECAA_INV_PI 0.318309886183790672
+// 2^-14, the smallest normal binary16 value: the guard against 0/0 in the eigen split and G2. One
+// constant that is a normal number in every precision here (an fp32-sized guard would flush to 0
+// where relaxed precision runs in fp16).
+#define SPECAA_TINY 6.103515625e-05
 
 #ifndef SPECAA_DEFAULT_SIGMA2
 #define SPECAA_DEFAULT_SIGMA2 SPECAA_SIGMA2_JCGT2021
@@ -65,22 +72,26 @@
 #define SPECAA_T float
 #define SPECAA_T2 vec2
 #define SPECAA_T3 vec3
+#define SPECAA_T4 vec4
 #define SPECAA_T2X2 mat2
 #include "specaa_body.glsl"
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
+#undef SPECAA_T4
 #undef SPECAA_T2X2
 
 #ifdef SPECAA_ENABLE_FLOAT16
 #define SPECAA_T float16_t
 #define SPECAA_T2 f16vec2
 #define SPECAA_T3 f16vec3
+#define SPECAA_T4 f16vec4
 #define SPECAA_T2X2 f16mat2
 #include "specaa_body.glsl"
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
+#undef SPECAA_T4
 #undef SPECAA_T2X2
 #endif
 

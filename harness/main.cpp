@@ -120,7 +120,7 @@ int main(int argc, char** argv)
     CLI::App* conformCommand = app.add_subcommand("conform", "check every header function on a Vulkan device against the model");
     addRunOptions(*conformCommand, conform.run);
     std::string conformCount, conformSeed;
-    conformCommand->add_option("--count", conformCount, "random inputs per function and language, 0 to 2^40 (default 2^20; 1e6 is fine)");
+    conformCommand->add_option("--count", conformCount, "random inputs per function and language in fp32, 0 to 2^40 (default 2^20; 1e6 is fine; fp16 takes a quarter, relaxed and preserve runs a sixteenth)");
     conformCommand->add_option("--seed", conformSeed, "seed of the random inputs, 0 to 2^64 - 1 (default 1)");
     conformCommand->add_option("--json", conformJson, "write the machine-readable report to this file")->check(kNonEmpty);
     conformCommand->add_option("--function", conform.functions, "only these functions (repeatable; default all)");
