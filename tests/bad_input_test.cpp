@@ -12,25 +12,14 @@
 namespace {
 
 using specaa::test::copyOfHeaders;
+using specaa::test::expectOneLineError;
 using specaa::test::lineCount;
 using specaa::test::readFile;
 using specaa::test::runSpecaa;
 using specaa::test::scratchDirectory;
 
 constexpr int kConformanceFailure = 1;
-constexpr int kUsageOrSetupError = 2;
-// The longest error line any input may produce: messages quote at most a few dozen characters of
-// a user's value and cut tool diagnostics at 500.
-constexpr std::size_t kMaxErrorLineBytes = 700;
 
-void expectOneLineError(const specaa::test::ProcessResult& result, const std::string& expected)
-{
-    EXPECT_EQ(result.exitCode, kUsageOrSetupError) << result.err;
-    EXPECT_EQ(lineCount(result.err), 1) << result.err;
-    EXPECT_LE(result.err.size(), kMaxErrorLineBytes) << result.err.substr(0, 200);
-    EXPECT_NE(result.err.find("specaa: error: "), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find(expected), std::string::npos) << result.err;
-}
 
 std::string evalCommand(const std::string& function, const std::filesystem::path& input, const std::string& extra = "")
 {

@@ -11,17 +11,10 @@ namespace {
 using specaa::test::lineCount;
 using specaa::test::runSpecaa;
 using specaa::test::copyOfHeaders;
+using specaa::test::expectOneLineError;
 using specaa::test::scratchDirectory;
 
-constexpr int kUsageOrSetupError = 2;
 
-void expectOneLineError(const specaa::test::ProcessResult& result, const std::string& expected)
-{
-    EXPECT_EQ(result.exitCode, kUsageOrSetupError) << result.err;
-    EXPECT_EQ(lineCount(result.err), 1) << result.err;
-    EXPECT_NE(result.err.find("specaa: error: "), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find(expected), std::string::npos) << result.err;
-}
 
 TEST(Cli, UnknownOption)
 {

@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -68,6 +70,21 @@ inline int lineCount(const std::string& text)
     int lines = 0;
     for (char c : text) lines += c == '\n';
     return lines;
+}
+
+inline constexpr int kUsageOrSetupError = 2;
+// The longest error line any input may produce: messages quote at most a few dozen characters of
+// a user's value and cut tool diagnostics at 500 (harness/error.hpp).
+inline constexpr std::size_t kMaxErrorLineBytes = 700;
+
+// Bad input's contract: exit 2 and one bounded line on stderr that says `expected`.
+inline void expectOneLineError(const ProcessResult& result, const std::string& expected)
+{
+    EXPECT_EQ(result.exitCode, kUsageOrSetupError) << result.err;
+    EXPECT_EQ(lineCount(result.err), 1) << result.err;
+    EXPECT_LE(result.err.size(), kMaxErrorLineBytes) << result.err.substr(0, 200);
+    EXPECT_NE(result.err.find("specaa: error: "), std::string::npos) << result.err;
+    EXPECT_NE(result.err.find(expected), std::string::npos) << result.err;
 }
 
 } // namespace specaa::test
