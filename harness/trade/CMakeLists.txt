@@ -8,6 +8,7 @@ add_library(specaa_trade STATIC
   renderer.cpp
   metrics.cpp
   spirv_count.cpp
+  passes.cpp
   trade.cpp)
 target_include_directories(specaa_trade PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_options(specaa_trade PRIVATE -Wall -Wextra -Wpedantic)

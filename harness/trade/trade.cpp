@@ -3,6 +3,7 @@
 #include "compiler.hpp"
 #include "error.hpp"
 #include "trade/metrics.hpp"
+#include "trade/passes.hpp"
 #include "trade/renderer.hpp"
 #include "trade/scene.hpp"
 #include "trade/spirv_count.hpp"
@@ -44,30 +45,7 @@ constexpr double kCostTie = 0.05;                       // advice: time ratios t
 // scenes, the plot script): --source-root, or the tree this binary was built from.
 std::filesystem::path sourceRoot(const TradeOptions& options)
 {
-    return options.sourceRoot.empty() ? std::filesystem::path(SPECAA_SOURCE_DIR) : options.sourceRoot;
-}
-std::filesystem::path shaderDirectory(const std::filesystem::path& root) { return root / "harness" / "trade" / "shaders"; }
-std::filesystem::path headerDirectory(const std::filesystem::path& root) { return root / "glsl"; }
-
-std::string readText(const std::filesystem::path& path)
-{
-    std::ifstream file(path, std::ios::binary);
-    if (!file) throw Error("cannot read " + path.string() + " (point --source-root at the specaa source tree)");
-    std::ostringstream text;
-    text << file.rdbuf();
-    return text.str();
-}
-
-// trade.frag with the scene's and the mode's #defines after its #version line.
-std::vector<std::uint32_t> compileTradeShader(const std::filesystem::path& root, const std::string& shaderText, const Scene& scene,
-                                              const std::string& modeDefines, const std::string& name)
-{
-    std::string text = shaderText;
-    const std::size_t afterVersion = text.find('\n') + 1;
-    text.insert(afterVersion, sceneDefines(scene) + modeDefines);
-    ShaderSource source{Language::Glsl, Stage::Fragment, text, "trade:" + scene.name + ":" + name,
-                        {shaderDirectory(root), headerDirectory(root)}, false};
-    return compileToSpirv(source);
+    return options.sourceRoot.empty() ? builtSourceRoot() : options.sourceRoot;
 }
 
 std::pair<std::uint32_t, std::uint32_t> parseSize(const std::string& text)
@@ -339,17 +317,7 @@ std::vector<Scene> loadScenes(const TradeOptions& options)
     std::vector<std::string> requested = options.scenes;
     if (requested.empty()) requested = builtinSceneNames();
     std::vector<Scene> scenes;
-    for (const std::string& entry : requested) {
-        const auto& names = builtinSceneNames();
-        const bool builtin = std::find(names.begin(), names.end(), entry) != names.end();
-        const bool looksLikeFile = entry.find('/') != std::string::npos || entry.find('.') != std::string::npos;
-        if (!builtin && !looksLikeFile) {
-            std::string list;
-            for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-            throw Error("--scene: not a built-in scene (" + list + ") nor a file path with / or .json");
-        }
-        scenes.push_back(loadScene(builtin ? builtinScenePath(sourceRoot(options), entry) : std::filesystem::path(entry)));
-    }
+    for (const std::string& entry : requested) scenes.push_back(loadSceneEntry(sourceRoot(options), entry));
     return scenes;
 }
 
@@ -396,10 +364,7 @@ ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResul
 {
     ScenePipelines pipelines;
     for (const Variant* v : study.variants) {
-        const std::string mode = v->family == Family::Supersampling
-                                     ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(v->supersample) + "\n"
-                                     : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + v->glslFunction + "\n";
-        const std::vector<std::uint32_t> spirv = compileTradeShader(study.root, study.shaderText, scene, mode, v->id);
+        const std::vector<std::uint32_t> spirv = compileVariantShader(study.root, study.shaderText, scene, *v);
         VariantResult vr;
         vr.variant = v;
         vr.spirv = countOptimizedInstructions(spirv);
@@ -410,8 +375,7 @@ ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResul
         }
         result.variants.push_back(vr);
     }
-    const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(study.strata) + "\n";
-    pipelines.reference = &study.renderer.createPipeline(compileTradeShader(study.root, study.shaderText, scene, mode, "reference"),
+    pipelines.reference = &study.renderer.createPipeline(compileReferenceShader(study.root, study.shaderText, scene, study.strata),
                                                         Renderer::Target::Readback);
     return pipelines;
 }
@@ -429,23 +393,11 @@ Stills measureAccuracy(const Study& study, const Scene& scene, const ScenePipeli
     stills.linear.resize(count);
     stills.toneMapped.resize(count);
     for (std::uint32_t f = 0; f < options.frames; ++f) {
-        // The camera pans one pixel right and half a pixel down over the run, in equal steps.
-        FrameConstants frame;
-        frame.pixelOffset[0] = float(f) / float(options.frames);
-        frame.pixelOffset[1] = 0.5F * float(f) / float(options.frames);
+        FrameConstants frame = cameraFrame(f, options.frames);
         study.progress.show(where + ": reference, frame " + std::to_string(f + 1) + "/" + std::to_string(options.frames));
-        std::vector<float> halves[2];
-        for (std::uint32_t h = 0; h < 2; ++h) {
-            frame.halfIndex = h;
-            halves[h] = study.renderer.render(*pipelines.reference, width, height, frame);
-        }
-        // The reference is the weighted union of the two halves (alpha holds each half's weight sum).
-        std::vector<float> full(halves[0].size());
-        for (std::size_t i = 0; i < full.size(); i += 4) {
-            const float wa = halves[0][i + 3], wb = halves[1][i + 3];
-            for (int c = 0; c < 3; ++c) full[i + c] = (halves[0][i + c] * wa + halves[1][i + c] * wb) / (wa + wb);
-            full[i + 3] = 1;
-        }
+        const ReferencePixels reference = renderReference(study.renderer, *pipelines.reference, width, height, frame);
+        const std::vector<float>* halves = reference.halves;
+        const std::vector<float>& full = reference.full;
         Image linear = linearImage(full, int(width), int(height));
         if (blackenNonFinite(linear) > 0) {
             throw Error("scene " + scene.name + ": the reference has NaN or Inf pixels (a scene outside the model's contract)");
@@ -581,7 +533,7 @@ int runTrade(const TradeOptions& options, std::ostream& out)
     const std::vector<const Variant*> variants = selectedVariants(options);
     const std::vector<Scene> scenes = loadScenes(options);
     const std::filesystem::path root = sourceRoot(options);
-    const std::string shaderText = readText(shaderDirectory(root) / "trade.frag");
+    const std::string shaderText = readTradeShader(root);
 
     VulkanContext context({options.device, options.validation, true});
     Renderer renderer(context);

@@ -16,7 +16,7 @@ const char* familyName(Family family)
 
 const std::vector<Variant>& variantTable()
 {
-    // id, label, family, GLSL function, supersample, needs tangent frame, anisotropic-capable
+    // id, label, family, GLSL function, supersample, needs tangent frame, anisotropic-capable[, shading]
     static const std::vector<Variant> table{
         {"none", "no filtering", Family::None, "variantNone", 0, false, false},
         {"ss2x2", "supersampling 2x2", Family::Supersampling, "", 2, false, true},
@@ -29,7 +29,10 @@ const std::vector<Variant>& variantTable()
         {"kaplanyan2016-forward", "Kaplanyan 2016 forward (slope)", Family::Shipped, "variantKaplanyan2016Forward", 0, true, true},
         {"axis-aligned", "axis-aligned (projected)", Family::Shipped, "variantAxisAligned", 0, true, true},
         {"anisotropic", "anisotropic practical", Family::Shipped, "variantAnisotropicPractical", 0, true, true},
-        // Issue 7 adds: {"anisotropic-stable", "anisotropic stable", Family::Shipped, "variantAnisotropicStable", 0, true, true},
+        {"anisotropic-stable", "anisotropic stable (JCGT 2021)", Family::Shipped, "variantAnisotropicStable", 0, true, true},
+        {"anisotropic-stable-split", "anisotropic stable, eigen split", Family::Shipped, "variantAnisotropicStable", 0, true, true,
+         "tradeShadeEigenSplit"},
+        {"axis-aligned-stable", "axis-aligned stable (JCGT 2021)", Family::Shipped, "variantAxisAlignedStable", 0, true, true},
         {"anisotropic-slope", "anisotropic, slope-space input", Family::Comparison, "variantAnisotropicSlope", 0, true, true},
         {"peer-unity-hdrp", "peer: Unity HDRP", Family::Peer, "variantPeerUnityHdrp", 0, false, false},
         {"peer-filament", "peer: Filament", Family::Peer, "variantPeerFilament", 0, false, false},

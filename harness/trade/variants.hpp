@@ -22,12 +22,12 @@ struct Variant {
     int supersample = 0;      // k for k x k supersampling (mode 1)
     bool needsTangentFrame = false; // uses the tangent frame (frame-based filters)
     bool anisotropicCapable = false; // can widen a footprint differently per direction
+    std::string glslShade = "tradeShade"; // shading.glsl function: the matrix GGX, or through the eigen split
 };
 
 [[nodiscard]] const char* familyName(Family family);
 
-// Every variant, in report order; "none" first. Variants waiting for issue 7 (stable projected-
-// space filter, header matrix GGX) are to be added here as rows once their header functions exist.
+// Every variant, in report order; "none" first.
 [[nodiscard]] const std::vector<Variant>& variantTable();
 
 } // namespace specaa::trade

@@ -1,7 +1,8 @@
 #version 450
 // specaa trade: one fragment shader for every variant, the supersampling baselines and the
 // reference, chosen by TRADE_MODE (the harness #defines it with the scene's constants):
-//   0  one shading per pixel with roughness TRADE_VARIANT(p, fragCoord) (hardware derivatives)
+//   0  one shading per pixel with roughness TRADE_VARIANT(p, fragCoord) (hardware derivatives),
+//      shaded by TRADE_SHADE (default tradeShade, the matrix GGX)
 //   1  TRADE_SUPERSAMPLE^2 unfiltered shadings on a grid, weighted by the Gaussian pixel filter
 //   2  the reference: TRADE_STRATA^2 / 2 jittered strata of the Gaussian window (half
 //      frame.halfIndex of a checkerboard), each shading the exact normal unfiltered
@@ -11,6 +12,10 @@
 #include "shading.glsl"
 #include "peers.glsl"
 #include "variants.glsl"
+
+#ifndef TRADE_SHADE
+#define TRADE_SHADE tradeShade
+#endif
 
 layout(push_constant) uniform Frame {
     vec2 pixelOffset; // sub-pixel camera motion, pixels
@@ -29,7 +34,7 @@ void main()
     vec2 pixelXY = gl_FragCoord.xy + frame.pixelOffset;
 #if TRADE_MODE == 0
     SurfacePoint p = tradeSurfaceAt(pixelXY, frame.resolution);
-    outColor = vec4(tradeShade(p, TRADE_VARIANT(p, gl_FragCoord.xy)), 1.0);
+    outColor = vec4(TRADE_SHADE(p, TRADE_VARIANT(p, gl_FragCoord.xy)), 1.0);
 #elif TRADE_MODE == 1
     vec3 sum = vec3(0.0);
     float weightSum = 0.0;

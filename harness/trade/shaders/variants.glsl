@@ -62,6 +62,15 @@ mat2 variantAnisotropicPractical(SurfacePoint p, vec2 fragCoord)
 {
     return specaaFilterAnisotropicFragment(tradeMaterialAlpha2XY(), tradeHalfvectorTS(p), SIGMA2);
 }
+// The stable (JCGT 2021) forms: the kernel added in projected space, A' = P (I + P)^-1.
+mat2 variantAnisotropicStable(SurfacePoint p, vec2 fragCoord)
+{
+    return specaaFilterAnisotropicStableFragment(tradeMaterialAlpha2XY(), tradeHalfvectorTS(p), SIGMA2);
+}
+mat2 variantAxisAlignedStable(SurfacePoint p, vec2 fragCoord)
+{
+    return tradeDiagonal(specaaFilterAxisAlignedStableFragment(tradeMaterialAlpha2XY(), tradeHalfvectorTS(p), SIGMA2, KAPPA));
+}
 // The seed's comparison: the non-axis-aligned filter fed slope-space instead of projected
 // derivatives (the shipped core function; only its input differs).
 mat2 variantAnisotropicSlope(SurfacePoint p, vec2 fragCoord)

@@ -1,0 +1,100 @@
+#include "trade/passes.hpp"
+
+#include "compiler.hpp"
+#include "error.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+namespace specaa::trade {
+
+namespace {
+
+std::filesystem::path shaderDirectory(const std::filesystem::path& root) { return root / "harness" / "trade" / "shaders"; }
+std::filesystem::path headerDirectory(const std::filesystem::path& root) { return root / "glsl"; }
+
+// trade.frag with the scene's and the mode's #defines after its #version line.
+std::vector<std::uint32_t> compileTradeShader(const std::filesystem::path& root, const std::string& shaderText, const Scene& scene,
+                                              const std::string& modeDefines, const std::string& name)
+{
+    std::string text = shaderText;
+    const std::size_t afterVersion = text.find('\n') + 1;
+    text.insert(afterVersion, sceneDefines(scene) + modeDefines);
+    ShaderSource source{Language::Glsl, Stage::Fragment, text, "trade:" + scene.name + ":" + name,
+                        {shaderDirectory(root), headerDirectory(root)}, false};
+    return compileToSpirv(source);
+}
+
+} // namespace
+
+std::filesystem::path builtSourceRoot() { return SPECAA_SOURCE_DIR; }
+
+std::string readTradeShader(const std::filesystem::path& sourceRoot)
+{
+    const std::filesystem::path path = shaderDirectory(sourceRoot) / "trade.frag";
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw Error("cannot read " + path.string() + " (point --source-root at the specaa source tree)");
+    std::ostringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
+Scene loadSceneEntry(const std::filesystem::path& sourceRoot, const std::string& entry)
+{
+    const auto& names = builtinSceneNames();
+    const bool builtin = std::find(names.begin(), names.end(), entry) != names.end();
+    const bool looksLikeFile = entry.find('/') != std::string::npos || entry.find('.') != std::string::npos;
+    if (!builtin && !looksLikeFile) {
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        throw Error("--scene: not a built-in scene (" + list + ") nor a file path with / or .json");
+    }
+    return loadScene(builtin ? builtinScenePath(sourceRoot, entry) : std::filesystem::path(entry));
+}
+
+std::vector<std::uint32_t> compileVariantShader(const std::filesystem::path& sourceRoot, const std::string& shaderText,
+                                                const Scene& scene, const Variant& variant)
+{
+    const std::string mode = variant.family == Family::Supersampling
+                                 ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(variant.supersample) + "\n"
+                                 : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + variant.glslFunction + "\n#define TRADE_SHADE " +
+                                       variant.glslShade + "\n";
+    return compileTradeShader(sourceRoot, shaderText, scene, mode, variant.id);
+}
+
+std::vector<std::uint32_t> compileReferenceShader(const std::filesystem::path& sourceRoot, const std::string& shaderText,
+                                                  const Scene& scene, std::uint32_t strata)
+{
+    const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n";
+    return compileTradeShader(sourceRoot, shaderText, scene, mode, "reference");
+}
+
+FrameConstants cameraFrame(std::uint32_t frame, std::uint32_t frames)
+{
+    FrameConstants constants;
+    constants.pixelOffset[0] = float(frame) / float(frames);
+    constants.pixelOffset[1] = 0.5F * float(frame) / float(frames);
+    return constants;
+}
+
+ReferencePixels renderReference(Renderer& renderer, const Renderer::Pipeline& reference, std::uint32_t width, std::uint32_t height,
+                                FrameConstants frame)
+{
+    ReferencePixels pixels;
+    for (std::uint32_t h = 0; h < 2; ++h) {
+        frame.halfIndex = h;
+        pixels.halves[h] = renderer.render(reference, width, height, frame);
+    }
+    // The reference is the weighted union of the two halves (alpha holds each half's weight sum).
+    const std::vector<float>(&halves)[2] = pixels.halves;
+    pixels.full.resize(halves[0].size());
+    for (std::size_t i = 0; i < pixels.full.size(); i += 4) {
+        const float wa = halves[0][i + 3], wb = halves[1][i + 3];
+        for (int c = 0; c < 3; ++c) pixels.full[i + c] = (halves[0][i + c] * wa + halves[1][i + c] * wb) / (wa + wb);
+        pixels.full[i + 3] = 1;
+    }
+    return pixels;
+}
+
+} // namespace specaa::trade
