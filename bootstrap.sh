@@ -21,6 +21,8 @@ packages=(
   libopenimageio-dev python3-matplotlib          # specaa trade: images and metrics; its error/cost plot
   bsdutils                                       # script(1): the progress-line test runs specaa on a terminal
   debootstrap                                    # the fresh-root check of `./bootstrap.sh test`
+  libglfw3-dev                                   # specaa view: window, keys, Vulkan surface
+  xvfb xdotool                                   # specaa view's tests: an X server they start, and key events sent to it
 )
 
 install_packages() {

@@ -4,6 +4,7 @@
 //   specaa study     the measured tables of docs/conformance.md
 //   specaa list      the functions under test
 //   specaa trade     speed against accuracy of every filter on analytic scenes (harness/trade/)
+//   specaa view      a live window over the trade scenes (harness/view/; builds with OpenImageIO)
 // Exit status: 0 pass, 1 conformance failure or validation message, 2 usage or setup error.
 #include "conform.hpp"
 #include "error.hpp"
@@ -11,6 +12,9 @@
 #include "functions.hpp"
 #include "study.hpp"
 #include "trade/trade.hpp"
+#if SPECAA_VIEW
+#include "view/view.hpp"
+#endif
 
 #include <CLI/CLI.hpp>
 
@@ -157,13 +161,19 @@ int main(int argc, char** argv)
     CLI::App* tradeCommand = app.add_subcommand("trade", "render analytic scenes with every filter against a supersampled reference; time each");
     specaa::trade::addTradeOptions(*tradeCommand, trade);
 
+#if SPECAA_VIEW
+    specaa::view::ViewOptions view;
+    CLI::App* viewCommand = app.add_subcommand("view", "a live window over the trade scenes: switch variants, see the reference and the error");
+    specaa::view::addViewOptions(*viewCommand, view);
+#endif
+
     // CLI11 answers an unknown command with "A subcommand is required"; say what was wrong.
     if (argc > 1 && argv[1][0] != '-') {
         const std::string command = argv[1];
         const auto commands = app.get_subcommands([](CLI::App*) { return true; });
         if (std::none_of(commands.begin(), commands.end(), [&](CLI::App* c) { return c->get_name() == command; })) {
             std::cerr << "specaa: error: unknown command " << specaa::quoteBounded(command)
-                      << " (commands: conform, eval, study, trade, list; see specaa --help)\n";
+                      << " (commands: conform, eval, study, trade, view, list; see specaa --help)\n";
             return kExitError;
         }
     }
@@ -191,6 +201,9 @@ int main(int argc, char** argv)
             }
             return 0;
         }
+#if SPECAA_VIEW
+        if (*viewCommand) return specaa::view::runView(view) == 0 ? 0 : kExitFailed;
+#endif
         if (*tradeCommand) return specaa::trade::runTrade(trade, std::cout) == 0 ? 0 : kExitFailed;
         if (*studyCommand) {
             specaa::runStudy(study, std::cout);

@@ -87,6 +87,16 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
         extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     }
 
+    if (!options.instanceExtensions.empty()) {
+        auto available = context_.enumerateInstanceExtensionProperties();
+        for (const std::string& name : options.instanceExtensions) {
+            if (std::none_of(available.begin(), available.end(), [&](const vk::ExtensionProperties& e) { return name == e.extensionName.data(); })) {
+                throw Error("no Vulkan surface support: the Vulkan instance lacks " + quoteBounded(name, 60));
+            }
+            extensions.push_back(name.c_str());
+        }
+    }
+
     vk::ApplicationInfo appInfo("specaa", 1, "specaa", 1, VK_API_VERSION_1_2);
     vk::InstanceCreateInfo instanceInfo({}, &appInfo, layers, extensions);
     vk::DebugUtilsMessengerCreateInfoEXT messengerInfo(
@@ -178,6 +188,14 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     enabled12.shaderFloat16 = info_.shaderFloat16;
     enabled12.pNext = &enabled11;
     std::vector<const char*> deviceExtensions;
+    if (options.swapchain) {
+        auto available = physicalDevice_.enumerateDeviceExtensionProperties();
+        if (std::none_of(available.begin(), available.end(),
+                         [](const vk::ExtensionProperties& e) { return std::strcmp(e.extensionName, VK_KHR_SWAPCHAIN_EXTENSION_NAME) == 0; })) {
+            throw Error("no Vulkan surface support: device " + info_.name + " lacks " VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+        }
+        deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    }
     vk::PhysicalDevicePipelineExecutablePropertiesFeaturesKHR enabledExecutable;
     if (options.pipelineStatistics) {
         auto available = physicalDevice_.enumerateDeviceExtensionProperties();

@@ -58,6 +58,10 @@ public:
         std::string device;      // empty: the first device; digits: an index; else part of its name
         bool validation = false; // VK_LAYER_KHRONOS_validation; every message is recorded
         bool pipelineStatistics = false; // enable VK_KHR_pipeline_executable_properties where present
+        // A window (specaa view): instance extensions for its surface (GLFW names them) and
+        // VK_KHR_swapchain; a device or instance without them is an error naming them.
+        std::vector<std::string> instanceExtensions;
+        bool swapchain = false;
     };
 
     explicit VulkanContext(const Options& options);
@@ -65,7 +69,10 @@ public:
     VulkanContext& operator=(const VulkanContext&) = delete;
 
     [[nodiscard]] const DeviceInfo& info() const { return info_; }
+    [[nodiscard]] const vk::raii::Instance& instance() const { return instance_; }
     [[nodiscard]] const vk::raii::Device& device() const { return device_; }
+    // The one graphics and compute queue (specaa view presents on it too).
+    [[nodiscard]] const vk::raii::Queue& queue() const { return queue_; }
     [[nodiscard]] const vk::raii::PhysicalDevice& physicalDevice() const { return physicalDevice_; }
     [[nodiscard]] std::uint32_t queueFamily() const { return queueFamily_; }
     [[nodiscard]] std::vector<std::string> validationMessages() const;

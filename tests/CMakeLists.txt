@@ -39,4 +39,15 @@ target_compile_definitions(specaa_trade_tests PRIVATE
   SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 add_dependencies(specaa_trade_tests specaa)
 gtest_discover_tests(specaa_trade_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
+
+# specaa view (tests/view_test.cpp): under an Xvfb the tests start themselves; Xvfb and xdotool
+# missing is a failure. Built where the viewer is (with OpenImageIO).
+add_executable(specaa_view_tests view_test.cpp)
+target_link_libraries(specaa_view_tests PRIVATE specaa_trade GTest::gtest_main)
+target_compile_options(specaa_view_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(specaa_view_tests PRIVATE
+  SPECAA_BINARY="$<TARGET_FILE:specaa>"
+  SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+add_dependencies(specaa_view_tests specaa)
+gtest_discover_tests(specaa_view_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60 TIMEOUT 120)
 endif()

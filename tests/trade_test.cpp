@@ -65,6 +65,23 @@ TEST(Trade, FilteringReducesFlickerInSparkle)
     }
 }
 
+TEST(Trade, EigenSplitShadesAsTheMatrixGgx)
+{
+    // anisotropic-stable-split shades the stable filter's matrix through specaaEigenSplitAlpha2 and
+    // the turned frame instead of the matrix GGX; by the split's contract (A reproduced to rounding)
+    // the images differ only by fp32 rounding, ~1e-6 relative per pixel, which moves a tone-mapped
+    // RMSE or flicker of ~0.04 by ~1e-7. 1e-4 is a tenth of the smallest gap that separates two
+    // filters' rows in the built-in tables, so a wrong angle or a swapped axis fails it.
+    const json& report = smallRun();
+    ASSERT_TRUE(report.is_object());
+    const json& sparkle = report["scenes"][0];
+    const json& matrix = variantOf(sparkle, "anisotropic-stable");
+    const json& split = variantOf(sparkle, "anisotropic-stable-split");
+    EXPECT_NEAR(double(split["rmseToneMapped"]), double(matrix["rmseToneMapped"]), 1e-4);
+    EXPECT_NEAR(double(split["flicker"]), double(matrix["flicker"]), 1e-4);
+    EXPECT_NEAR(double(split["bias"]), double(matrix["bias"]), 1e-4);
+}
+
 TEST(Trade, TwoRunsGiveIdenticalNumbers)
 {
     const json& first = smallRun();

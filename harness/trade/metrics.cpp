@@ -93,7 +93,23 @@ void writeImages(const std::filesystem::path& stem, const Image& linear, const I
     if (!display.write(png, OIIO::TypeDesc::UINT8)) throw Error("cannot write " + png + ": " + display.geterror());
 }
 
-void writeErrorMap(const std::filesystem::path& path, const Image& a, const Image& b, double fullScale)
+namespace {
+Image fromBuf(const OIIO::ImageBuf& buf, const char* what)
+{
+    check(!buf.has_error(), buf, what);
+    const OIIO::ImageSpec& spec = buf.spec();
+    Image image{spec.width, spec.height, std::vector<float>(std::size_t(spec.width) * spec.height * 3)};
+    check(buf.get_pixels(OIIO::ROI(0, spec.width, 0, spec.height, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT, image.rgb.data()), buf, what);
+    return image;
+}
+} // namespace
+
+Image displayEncoded(const Image& toneMappedImage)
+{
+    return fromBuf(OIIO::ImageBufAlgo::pow(view(toneMappedImage), 1.0F / 2.2F), "pow");
+}
+
+Image errorHeatMap(const Image& a, const Image& b, double fullScale)
 {
     requireSameSize(a, b);
     OIIO::ImageBuf difference = OIIO::ImageBufAlgo::absdiff(view(a), view(b));
@@ -101,9 +117,26 @@ void writeErrorMap(const std::filesystem::path& path, const Image& a, const Imag
     std::vector<float> weights(channels, static_cast<float>(1.0 / (channels * fullScale)));
     OIIO::ImageBuf scaled = OIIO::ImageBufAlgo::channel_sum(difference, weights);
     OIIO::ImageBuf clamped = OIIO::ImageBufAlgo::clamp(scaled, 0.0F, 1.0F);
-    OIIO::ImageBuf heat = OIIO::ImageBufAlgo::color_map(clamped, 0, "inferno");
-    check(true, heat, "color_map");
-    if (!heat.write(path.string(), OIIO::TypeDesc::UINT8)) throw Error("cannot write " + path.string() + ": " + heat.geterror());
+    return fromBuf(OIIO::ImageBufAlgo::color_map(clamped, 0, "inferno"), "color_map");
+}
+
+std::vector<unsigned char> displayBytes(const Image& display)
+{
+    std::vector<unsigned char> bytes(display.rgb.size());
+    OIIO::ImageBuf buf = view(display);
+    check(buf.get_pixels(OIIO::ROI(0, display.width, 0, display.height, 0, 1, 0, 3), OIIO::TypeDesc::UINT8, bytes.data()), buf, "get_pixels");
+    return bytes;
+}
+
+void writeDisplayImage(const std::filesystem::path& path, const Image& display)
+{
+    OIIO::ImageBuf buf = view(display);
+    if (!buf.write(path.string(), OIIO::TypeDesc::UINT8)) throw Error("cannot write " + path.string() + ": " + buf.geterror());
+}
+
+void writeErrorMap(const std::filesystem::path& path, const Image& a, const Image& b, double fullScale)
+{
+    writeDisplayImage(path, errorHeatMap(a, b, fullScale));
 }
 
 #else // own loops, the same definitions
@@ -150,6 +183,10 @@ void writeErrorMap(const std::filesystem::path&, const Image&, const Image&, dou
 {
     throw Error("this specaa was built without OpenImageIO (SPECAA_TRADE_OPENIMAGEIO=OFF): pass --no-images");
 }
+Image displayEncoded(const Image&) { throw Error("this specaa was built without OpenImageIO"); }
+Image errorHeatMap(const Image&, const Image&, double) { throw Error("this specaa was built without OpenImageIO"); }
+std::vector<unsigned char> displayBytes(const Image&) { throw Error("this specaa was built without OpenImageIO"); }
+void writeDisplayImage(const std::filesystem::path&, const Image&) { throw Error("this specaa was built without OpenImageIO"); }
 
 #endif
 

@@ -57,4 +57,14 @@ void writeImages(const std::filesystem::path& stem, const Image& linear, const I
 // the "inferno" colour map.
 void writeErrorMap(const std::filesystem::path& path, const Image& toneMappedA, const Image& toneMappedB, double fullScale);
 
+// Display images (specaa view), with OpenImageIO only; without it they throw specaa::Error.
+// The tone-mapped image encoded as the PNGs are (gamma 2.2), values in [0, 1].
+[[nodiscard]] Image displayEncoded(const Image& toneMapped);
+// The heat map of writeErrorMap as display values in [0, 1].
+[[nodiscard]] Image errorHeatMap(const Image& toneMappedA, const Image& toneMappedB, double fullScale);
+// RGB 8-bit bytes of a display image, rounded as an 8-bit file write rounds them.
+[[nodiscard]] std::vector<unsigned char> displayBytes(const Image& display);
+// Writes a display image as 8 bits per channel to any format OpenImageIO knows by the extension.
+void writeDisplayImage(const std::filesystem::path& path, const Image& display);
+
 } // namespace specaa::trade

@@ -1,0 +1,40 @@
+// specaa view: a live window over the trade scenes, shaders and variants (harness/trade/), drawn
+// by trade's renderer: one variant with the camera moving slowly, the reference beside it or the
+// difference as a heat map, keys to switch variant, scene and parameters.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace specaa::view {
+
+struct ViewOptions {
+    std::string device;
+    bool validation = false;
+    std::string scene = "sparkle";          // built-in name or scene file
+    std::string variant = "none";           // the variant shown first
+    std::string size = "640x360";           // the window's first size, WIDTHxHEIGHT
+    std::uint32_t referenceSamples = 64;    // per pixel, K*K for an even K
+    std::uint32_t frames = 0;               // render this many frames, then exit (0: until closed)
+    std::filesystem::path screenshot;       // written at exit: the last frame shown
+    bool paused = false;                    // start with the camera still
+    std::filesystem::path tradeJson;        // a `specaa trade --json` report: RMSE and cost per variant
+    std::filesystem::path sourceRoot;       // holds glsl/ and harness/trade/; empty: this source tree
+};
+
+// The key list, as printed by --help and the K key.
+[[nodiscard]] const char* keyList();
+
+void addViewOptions(CLI::App& command, ViewOptions& options);
+
+// Opens the window and runs until it is closed, Escape, Ctrl+C or --frames. Returns 0, or 1 when
+// a validation message was recorded. Throws specaa::Error (one line) for bad options, no window
+// system or no Vulkan surface support.
+[[nodiscard]] int runView(const ViewOptions& options);
+
+} // namespace specaa::view
