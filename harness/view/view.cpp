@@ -83,6 +83,7 @@ public:
           strata_(static_cast<std::uint32_t>(std::lround(std::sqrt(double(options.referenceSamples)))))
     {
         parameters_ = parametersOf(scenes_[sceneIndex_]);
+        display_ = options.show == "split" ? Display::Split : options.show == "heat" ? Display::Heat : Display::Variant;
         glfwSetWindowUserPointer(window_.handle(), this);
         glfwSetKeyCallback(window_.handle(), [](GLFWwindow* w, int key, int, int action, int mods) {
             if (action == GLFW_PRESS || action == GLFW_REPEAT) static_cast<Viewer*>(glfwGetWindowUserPointer(w))->onKey(key, mods);
@@ -313,6 +314,8 @@ void addViewOptions(CLI::App& command, ViewOptions& options)
         ->check(CLI::Range(4U, 4096U));
     command.add_option("--frames", options.frames, "render this many frames, then exit (default 0: until the window is closed)");
     command.add_option("--screenshot", options.screenshot, "at exit, write the last frame shown to this image file (PNG, EXR, ...: OpenImageIO)");
+    command.add_option("--show", options.show, "first view mode: variant (default), split (variant | reference) or heat (heat map)")
+        ->check(CLI::IsMember({"variant", "split", "heat"}));
     command.add_flag("--paused", options.paused, "start with the camera still (Space moves it)");
     command.add_option("--trade-json", options.tradeJson, "a specaa trade --json report: show its RMSE, flicker and cost per variant");
     command.add_option("--source-root", options.sourceRoot, "the specaa source tree (glsl/, harness/trade/) (default: the tree this binary was built from)");

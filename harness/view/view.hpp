@@ -22,6 +22,7 @@ struct ViewOptions {
     std::uint32_t referenceSamples = 64;    // per pixel, K*K for an even K
     std::uint32_t frames = 0;               // render this many frames, then exit (0: until closed)
     std::filesystem::path screenshot;       // written at exit: the last frame shown
+    std::string show = "variant";           // first view mode: variant, split or heat
     bool paused = false;                    // start with the camera still
     std::filesystem::path tradeJson;        // a `specaa trade --json` report: RMSE and cost per variant
     std::filesystem::path sourceRoot;       // holds glsl/ and harness/trade/; empty: this source tree
