@@ -60,7 +60,7 @@ public:
         bool pipelineStatistics = false; // enable VK_KHR_pipeline_executable_properties where present
         // A window (specaa view): instance extensions for its surface (GLFW names them) and
         // VK_KHR_swapchain; a device or instance without them is an error naming them.
-        std::vector<std::string> instanceExtensions;
+        std::vector<std::string> instanceExtensions{};
         bool swapchain = false;
     };
 

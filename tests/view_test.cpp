@@ -7,6 +7,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -207,9 +208,19 @@ TEST_F(ViewTest, ScreenshotMatchesTradeRender)
     renderWithTrade("isotropic-jcgt", 64);
     // --paused keeps the camera at frame 0, the frame trade writes; three frames exercise the loop.
     auto viewer = startViewer("--scene sparkle --variant isotropic-jcgt --size 64x64 --frames 3 --paused --screenshot " +
-                              (dir_ / "view.png").string());
+                              (dir_ / "view.png").string() + " --trade-json " + (dir_ / "trade" / "trade.json").string());
     ASSERT_TRUE(viewer->started());
     ASSERT_EQ(viewer->wait(kStartSeconds + kExitSeconds), 0) << readFile(dir_ / "view.err") << viewer->output();
+    // The state line (the window title's text) carries the report's RMSE of this scene and variant.
+    const auto report = nlohmann::json::parse(readFile(dir_ / "trade" / "trade.json"), nullptr, false);
+    ASSERT_TRUE(report.is_object());
+    double reported = -1;
+    for (const auto& v : report["scenes"][0]["variants"]) {
+        if (v["id"] == "isotropic-jcgt") reported = v["rmseToneMapped"];
+    }
+    char expected[64];
+    std::snprintf(expected, sizeof expected, "trade: RMSE %.4f", reported);
+    EXPECT_NE(viewer->output().find(expected), std::string::npos) << expected << " in " << viewer->output();
     const auto same = compareImages(dir_ / "view.png", dir_ / "trade" / "sparkle" / "isotropic-jcgt.png");
     EXPECT_LE(same.maxerror, kOneLevel);
     // Not an empty frame: unfiltered shading differs from the filtered one (RMSE 0.03 at 128 px).
@@ -227,6 +238,9 @@ TEST_F(ViewTest, KeySwitchesVariantAndChangesImage)
     // Right is the next variant in the table: none -> ss2x2. Escape only once its frame is shown.
     ASSERT_TRUE(xdotool("windowfocus --sync key Right")) << readFile(dir_ / "xdotool.log");
     ASSERT_TRUE(viewer->waitFor("showing sparkle | ss2x2 ", kStartSeconds)) << viewer->output();
+    // P prints the state again, without "showing".
+    ASSERT_TRUE(xdotool("windowfocus --sync key p")) << readFile(dir_ / "xdotool.log");
+    ASSERT_TRUE(viewer->waitFor("specaa view: sparkle | ss2x2 ", kStartSeconds)) << viewer->output();
     // xdotool's status is not asserted here: the window closes between the key's press and its
     // release, and xdotool reports the release's BadWindow. The viewer's exit status is the check.
     xdotool("windowfocus --sync key Escape");
@@ -237,12 +251,16 @@ TEST_F(ViewTest, KeySwitchesVariantAndChangesImage)
     expectNoValidationMessages(*viewer);
 }
 
-TEST_F(ViewTest, ResizeRecreatesTheSwapchain)
+TEST_F(ViewTest, ResizeAndZeroSizeRecreateTheSwapchain)
 {
     ASSERT_TRUE(onPath("xdotool")) << "xdotool is missing (Debian: apt-get install xdotool; bootstrap.sh installs it)";
     auto viewer = startViewer("--size 64x64 --screenshot " + (dir_ / "view.png").string());
     ASSERT_TRUE(viewer->started());
     ASSERT_TRUE(viewer->waitFor("64x64 px", kStartSeconds)) << viewer->output() << readFile(dir_ / "view.err");
+    // 1 x 1 is below the renderer's 2 x 2: the viewer takes the path of a minimised window (no
+    // frame until it grows back; a bare Xvfb has no window manager to minimise it for real).
+    ASSERT_TRUE(xdotool("windowsize --sync 1 1")) << readFile(dir_ / "xdotool.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     ASSERT_TRUE(xdotool("windowsize --sync 96 80")) << readFile(dir_ / "xdotool.log");
     ASSERT_TRUE(viewer->waitFor("96x80 px", kStartSeconds)) << viewer->output();
     kill(viewer->pid(), SIGINT); // Ctrl+C: a clean exit, status 0, screenshot written

@@ -42,6 +42,10 @@ constexpr double kParameterStep = 1.25;     // alpha and sigma2 keys multiply or
 constexpr double kKappaStep = 0.02;
 
 enum class Display { Variant, Split, Heat };
+const char* displayName(Display display)
+{
+    return display == Display::Variant ? "variant" : display == Display::Split ? "split: variant | reference" : "heat map";
+}
 
 // What the keys change; the scene's own values until a key moves them (scene.cpp's ranges).
 struct Parameters {
@@ -77,7 +81,8 @@ class Viewer {
 public:
     Viewer(const ViewOptions& options, Renderer& renderer, Window& window, std::vector<Scene> scenes, std::size_t sceneIndex,
            std::size_t variantIndex, nlohmann::json report)
-        : options_(options), renderer_(renderer), window_(window), root_(options.sourceRoot.empty() ? trade::builtSourceRoot() : options.sourceRoot),
+        : options_(options), renderer_(renderer), window_(window),
+          root_(options.sourceRoot.empty() ? trade::builtSourceRoot() : options.sourceRoot),
           shaderText_(trade::readTradeShader(root_)), scenes_(std::move(scenes)), report_(std::move(report)),
           sceneIndex_(sceneIndex), variantIndex_(variantIndex), paused_(options.paused),
           strata_(static_cast<std::uint32_t>(std::lround(std::sqrt(double(options.referenceSamples)))))
@@ -215,7 +220,7 @@ private:
         std::snprintf(text, sizeof text, "%s | %s (%s: %s) | alpha %.4g x %.4g, sigma2 %.4g, kappa %.3g | %s | %ux%u px, %s%s",
                       scenes_[sceneIndex_].name.c_str(), v.id.c_str(), trade::familyName(v.family), v.label.c_str(), parameters_.alphaX,
                       parameters_.alphaY, parameters_.sigma2, parameters_.kappa, measured().c_str(),
-                      lastExtent_.width, lastExtent_.height, display_ == Display::Variant ? "variant" : display_ == Display::Split ? "split: variant | reference" : "heat map",
+                      lastExtent_.width, lastExtent_.height, displayName(display_),
                       paused_ ? " | paused" : "");
         std::string line = text;
         if (liveRmse_ >= 0) {
@@ -305,12 +310,14 @@ const char* keyList()
 
 void addViewOptions(CLI::App& command, ViewOptions& options)
 {
-    command.add_option("--scene", options.scene, "a built-in scene (sparkle, horizon, brushed, distant-curvature, broken-tangents) or a scene file (default sparkle)");
+    command.add_option("--scene", options.scene,
+                       "a built-in scene (sparkle, horizon, brushed, distant-curvature, broken-tangents) or a scene file (default sparkle)");
     command.add_option("--variant", options.variant, "the variant shown first (ids as in specaa trade; default none)");
     command.add_option("--device", options.device, "Vulkan device: index or part of its name (default: the first)");
     command.add_flag("--validation", options.validation, "enable VK_LAYER_KHRONOS_validation; any message makes the exit status 1");
     command.add_option("--size", options.size, "the window's first size, WIDTHxHEIGHT, each in [16, 4096] (default 640x360)");
-    command.add_option("--reference-samples", options.referenceSamples, "samples per pixel of the shown reference: K*K for an even K, [4, 4096] (default 64)")
+    command.add_option("--reference-samples", options.referenceSamples,
+                       "samples per pixel of the shown reference: K*K for an even K, [4, 4096] (default 64)")
         ->check(CLI::Range(4U, 4096U));
     command.add_option("--frames", options.frames, "render this many frames, then exit (default 0: until the window is closed)");
     command.add_option("--screenshot", options.screenshot, "at exit, write the last frame shown to this image file (PNG, EXR, ...: OpenImageIO)");
@@ -318,7 +325,8 @@ void addViewOptions(CLI::App& command, ViewOptions& options)
         ->check(CLI::IsMember({"variant", "split", "heat"}));
     command.add_flag("--paused", options.paused, "start with the camera still (Space moves it)");
     command.add_option("--trade-json", options.tradeJson, "a specaa trade --json report: show its RMSE, flicker and cost per variant");
-    command.add_option("--source-root", options.sourceRoot, "the specaa source tree (glsl/, harness/trade/) (default: the tree this binary was built from)");
+    command.add_option("--source-root", options.sourceRoot,
+                       "the specaa source tree (glsl/, harness/trade/) (default: the tree this binary was built from)");
     command.footer(keyList());
 }
 
@@ -346,7 +354,9 @@ int runView(const ViewOptions& options)
     const std::size_t sceneIndex = std::size_t(named - scenes.begin());
     if (!options.screenshot.empty()) {
         const std::filesystem::path folder = options.screenshot.parent_path().empty() ? "." : options.screenshot.parent_path();
-        if (!std::filesystem::is_directory(folder)) throw Error("--screenshot " + quoteBounded(options.screenshot.string(), 120) + ": its folder does not exist");
+        if (!std::filesystem::is_directory(folder)) {
+            throw Error("--screenshot " + quoteBounded(options.screenshot.string(), 120) + ": its folder does not exist");
+        }
     }
     nlohmann::json report;
     if (!options.tradeJson.empty()) report = readTradeReport(options.tradeJson);
