@@ -155,12 +155,14 @@ protected:
         }
     }
 
-    std::unique_ptr<Child> startViewer(const std::string& arguments)
+    std::unique_ptr<Child> startViewer(const std::string& arguments, const std::vector<std::string>& environment = {})
     {
         std::vector<std::string> argv{SPECAA_BINARY, "view", "--validation"};
         std::istringstream words(arguments);
         for (std::string w; words >> w;) argv.push_back(w);
-        return std::make_unique<Child>(argv, std::vector<std::string>{"DISPLAY=" + display_}, (dir_ / "view.err").string());
+        std::vector<std::string> variables(environment);
+        variables.push_back("DISPLAY=" + display_);
+        return std::make_unique<Child>(argv, variables, (dir_ / "view.err").string());
     }
     // xdotool against the viewer's window (found by its title); true when it succeeded.
     bool xdotool(const std::string& arguments)
@@ -270,6 +272,18 @@ TEST_F(ViewTest, ResizeAndZeroSizeRecreateTheSwapchain)
     EXPECT_EQ(shot.spec().width, 96);
     EXPECT_EQ(shot.spec().height, 80);
     expectNoValidationMessages(*viewer);
+}
+
+TEST_F(ViewTest, NoVulkanSurfaceFailsWithOneLine)
+{
+    // A display but no Vulkan driver: the loader then offers no window-surface support (or no
+    // device); either way one line and exit 2, never a crash.
+    auto viewer = startViewer("--frames 1", {"VK_ICD_FILENAMES=/nonexistent/icd.json", "VK_DRIVER_FILES=/nonexistent/icd.json"});
+    ASSERT_TRUE(viewer->started());
+    EXPECT_EQ(viewer->wait(kExitSeconds), kUsageOrSetupError);
+    const std::string err = readFile(dir_ / "view.err");
+    EXPECT_EQ(lineCount(err), 1) << err;
+    EXPECT_EQ(err.rfind("specaa: error: no Vulkan", 0), 0U) << err;
 }
 
 TEST(View, NoDisplayFailsWithOneLine)
