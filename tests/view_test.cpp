@@ -253,6 +253,31 @@ TEST_F(ViewTest, KeySwitchesVariantAndChangesImage)
     expectNoValidationMessages(*viewer);
 }
 
+TEST_F(ViewTest, ParameterAndSceneKeysChangeWhatIsShown)
+{
+    ASSERT_TRUE(onPath("xdotool")) << "xdotool is missing (Debian: apt-get install xdotool; bootstrap.sh installs it)";
+    auto viewer = startViewer("--scene sparkle --size 64x64 --paused");
+    ASSERT_TRUE(viewer->started());
+    ASSERT_TRUE(viewer->waitFor("alpha 0.03 x 0.03, sigma2 0.1592, kappa 0.18", kStartSeconds)) << viewer->output();
+    // Each key's new value appears in the next "showing" line (sparkle: alpha 0.03, sigma2 1/(2 pi)).
+    const std::pair<const char*, const char*> steps[] = {
+        {"q", "alpha 0.0375 x 0.0375, sigma2 0.1592, kappa 0.18"}, // x 1.25
+        {"w", "alpha 0.0375 x 0.0375, sigma2 0.1989, kappa 0.18"}, // x 1.25
+        {"d", "alpha 0.0375 x 0.0375, sigma2 0.1989, kappa 0.16"}, // - 0.02
+        {"0", "alpha 0.03 x 0.03, sigma2 0.1592, kappa 0.18"},     // the scene's own
+        {"h", "heat map | paused | live RMSE"},
+        {"Tab", "showing horizon | none "},                         // the next built-in scene
+    };
+    for (const auto& [key, expected] : steps) {
+        const std::size_t from = viewer->output().size();
+        ASSERT_TRUE(xdotool(std::string("windowfocus --sync key ") + key)) << readFile(dir_ / "xdotool.log");
+        ASSERT_TRUE(viewer->waitFor(expected, kStartSeconds, from)) << key << ": " << viewer->output();
+    }
+    kill(viewer->pid(), SIGINT);
+    EXPECT_EQ(viewer->wait(kExitSeconds), 0) << readFile(dir_ / "view.err");
+    expectNoValidationMessages(*viewer);
+}
+
 TEST_F(ViewTest, ResizeAndZeroSizeRecreateTheSwapchain)
 {
     ASSERT_TRUE(onPath("xdotool")) << "xdotool is missing (Debian: apt-get install xdotool; bootstrap.sh installs it)";
