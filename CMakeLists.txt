@@ -8,7 +8,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(SPECAA_BUILD_TESTS "Build the GoogleTest suite" ON)
+# As a subproject (add_subdirectory, FetchContent) only the headers and the model are wanted: the
+# harness needs glslang and Vulkan, which a consumer may not have.
+option(SPECAA_BUILD_HARNESS "Build the specaa harness (needs glslang, Vulkan)" ${PROJECT_IS_TOP_LEVEL})
+option(SPECAA_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 # AddressSanitizer + UndefinedBehaviorSanitizer (float-cast-overflow included), every finding fatal.
 # vptr is off: Debian's glslang libraries are built without RTTI.
 option(SPECAA_SANITIZE "Build with ASan and UBSan" OFF)
@@ -20,23 +23,56 @@ if(SPECAA_SANITIZE)
   add_link_options(${SPECAA_SANITIZER_FLAGS})
 endif()
 
+find_package(glm CONFIG REQUIRED)
+include(GNUInstallDirs) # before the model's INSTALL_INTERFACE names CMAKE_INSTALL_INCLUDEDIR
+
+# The reference model: header-only, usable without the harness.
+add_library(specaa_model INTERFACE)
+add_library(specaa::model ALIAS specaa_model)
+target_include_directories(specaa_model INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(specaa_model INTERFACE glm::glm)
+set_target_properties(specaa_model PROPERTIES EXPORT_NAME model)
+# The shader headers' folders, for a consumer's shader build (the same names the installed
+# package sets); PARENT_SCOPE reaches an add_subdirectory / FetchContent caller.
+set(SPECAA_GLSL_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/glsl)
+set(SPECAA_HLSL_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/hlsl)
+if(NOT PROJECT_IS_TOP_LEVEL)
+  set(SPECAA_GLSL_INCLUDE_DIR ${SPECAA_GLSL_INCLUDE_DIR} PARENT_SCOPE)
+  set(SPECAA_HLSL_INCLUDE_DIR ${SPECAA_HLSL_INCLUDE_DIR} PARENT_SCOPE)
+endif()
+
+include(cmake/install.cmake)
+
+if(SPECAA_BUILD_HARNESS)
 # glslang's static libraries need these found first (Debian 12 packaging).
 find_package(Threads REQUIRED)
 find_package(SPIRV-Tools-opt REQUIRED)
 find_package(glslang CONFIG REQUIRED)
 find_package(Vulkan REQUIRED)
-find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
-
-# The reference model: header-only, usable without the harness.
-add_library(specaa_model INTERFACE)
-target_include_directories(specaa_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(specaa_model INTERFACE glm::glm)
-
 add_subdirectory(harness)
 
-if(SPECAA_BUILD_TESTS)
+# The single-file copies (single/ in the source tree, committed for users who paste): the build
+# writes them to build/single from the headers; a test requires the committed ones to be equal,
+# and `cmake --build build --target specaa_update_single_files` refreshes them.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(SPECAA_SINGLE_FILES)
+foreach(file glsl/specaa.glsl glsl/specaa_fragment.glsl hlsl/specaa.hlsl hlsl/specaa_fragment.hlsl)
+  list(APPEND SPECAA_SINGLE_FILES ${PROJECT_BINARY_DIR}/single/${file})
+endforeach()
+file(GLOB SPECAA_SHADER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/glsl/* ${PROJECT_SOURCE_DIR}/hlsl/*)
+add_custom_command(OUTPUT ${SPECAA_SINGLE_FILES}
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/single
+  DEPENDS ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${SPECAA_SHADER_HEADERS}
+  COMMENT "single-file copies of the shader headers")
+add_custom_target(specaa_single_files ALL DEPENDS ${SPECAA_SINGLE_FILES})
+add_custom_target(specaa_update_single_files
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/single)
+endif()
+
+if(SPECAA_BUILD_HARNESS AND SPECAA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -24,14 +24,16 @@
 //   #extension GL_GOOGLE_include_directive : require
 //   #include "specaa.glsl"            // core forms: explicit derivatives, any shader stage
 //   #include "specaa_fragment.glsl"   // fragment forms: derivatives through SPECAA_DDX / SPECAA_DDY
-// Or paste this file and specaa_body.glsl (which it includes) into the shader.
+// Or paste one self-contained file: single/glsl/specaa.glsl or single/glsl/specaa_fragment.glsl
+// (generated from these headers; docs/adoption.md).
 //
 // OPTIONS (#define before including)
 //   SPECAA_DEFAULT_SIGMA2   sigma^2 used by the short overloads (default SPECAA_SIGMA2_JCGT2021)
 //   SPECAA_DEFAULT_KAPPA    kappa used by the short overloads (default SPECAA_KAPPA_DEFAULT = 0.18)
 //   SPECAA_ENABLE_FLOAT16   also declare every function for float16_t / f16vec* / f16mat2, as
 //                           overloads of the same names (needs
-//                           GL_EXT_shader_explicit_arithmetic_types_float16 enabled by the shader)
+//                           GL_EXT_shader_explicit_arithmetic_types_float16, which this header
+//                           enables itself; a compiler without it stops with an #error)
 //   (relaxed precision)     `precision mediump float;` before the include makes every function
 //                           here relaxed (each operation may run in fp16 or fp32), as HLSL's
 //                           SPECAA_HLSL_MIN16FLOAT does.
@@ -82,6 +84,13 @@
 #undef SPECAA_T2X2
 
 #ifdef SPECAA_ENABLE_FLOAT16
+// float16_t is a type only once the extension is enabled; without it the body fails with a bare
+// "syntax error". Enable it here (glslang accepts #extension after declarations, desktop and ES),
+// and say what to do where the compiler lacks the extension altogether.
+#ifndef GL_EXT_shader_explicit_arithmetic_types_float16
+#error "specaa: SPECAA_ENABLE_FLOAT16 needs GL_EXT_shader_explicit_arithmetic_types_float16, which this compiler lacks: remove SPECAA_ENABLE_FLOAT16 and use the float forms (or precision mediump float)"
+#endif
+#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require
 #define SPECAA_T float16_t
 #define SPECAA_T2 f16vec2
 #define SPECAA_T3 f16vec3

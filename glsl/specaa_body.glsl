@@ -1,6 +1,9 @@
 // specaa function bodies, written over SPECAA_T / SPECAA_T2 / SPECAA_T3 / SPECAA_T2X2.
 // SPDX-License-Identifier: MIT
 // Do not include directly: specaa.glsl includes it once per precision (no include guard on purpose).
+#ifndef SPECAA_T
+#error "specaa: do not include specaa_body.glsl directly: include specaa.glsl (core forms) or specaa_fragment.glsl (fragment forms), which include it once per precision"
+#endif
 // Every function here has a twin of the same name and contract in hlsl/specaa_body.hlsl and an
 // op-for-op model in include/specaa/model.hpp; change all three together.
 

@@ -177,4 +177,25 @@ std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
     return spirv;
 }
 
+void checkGlslForOpenGl(const ShaderSource& source)
+{
+    if (source.language != Language::Glsl) throw Error("checkGlslForOpenGl: GLSL only (" + source.name + ")");
+    initializeGlslangOnce();
+    const EShLanguage stage = toGlslang(source.stage);
+    glslang::TShader shader(stage);
+    const char* text = source.text.c_str();
+    const char* name = source.name.c_str();
+    shader.setStringsWithLengthsAndNames(&text, nullptr, &name, 1);
+    // No client: plain OpenGL GLSL, so the #version line (ES or desktop) decides the rules.
+    shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientNone, 0);
+    shader.setEntryPoint("main");
+    DirectoryIncluder includer(source.includeDirs);
+    int errorCount = 0;
+    if (!shader.parse(GetDefaultResources(), 100, false, EShMsgDefault, includer)) {
+        std::string first = firstDiagnostic(shader.getInfoLog(), errorCount);
+        throw Error("shader compile error: " + first +
+                    (errorCount > 1 ? " (and " + std::to_string(errorCount - 1) + " more)" : ""));
+    }
+}
+
 } // namespace specaa

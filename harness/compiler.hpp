@@ -26,4 +26,9 @@ struct ShaderSource {
 // ("file:line: message") when compilation fails.
 [[nodiscard]] std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source);
 
+// GLSL only: parses and type-checks `source` as an OpenGL (or OpenGL ES / WebGL 2) driver would,
+// at the #version the text names, without generating SPIR-V; that is how GLSL ES 300 and desktop
+// GLSL 330/410, which have no SPIR-V target, are checked. Throws specaa::Error like compileToSpirv.
+void checkGlslForOpenGl(const ShaderSource& source);
+
 } // namespace specaa

@@ -23,7 +23,8 @@
 // INCLUDE (DXC, glslang -D, Slang; shader model 5.0 or later)
 //   #include "specaa.hlsl"            // core forms: explicit derivatives, any shader stage
 //   #include "specaa_fragment.hlsl"   // pixel-shader forms: derivatives through SPECAA_DDX / SPECAA_DDY
-// Or paste this file and specaa_body.hlsl (which it includes) into the shader.
+// Or paste one self-contained file: single/hlsl/specaa.hlsl or single/hlsl/specaa_fragment.hlsl
+// (generated from these headers; docs/adoption.md).
 //
 // OPTIONS (#define before including)
 //   SPECAA_DEFAULT_SIGMA2   sigma^2 used by the short overloads (default SPECAA_SIGMA2_JCGT2021)
@@ -94,6 +95,11 @@
 #undef SPECAA_T2X2
 
 #ifdef SPECAA_ENABLE_FLOAT16
+// Without real 16-bit types half is float and every half overload collides with its float twin
+// ("function already has a body"). No preprocessor symbol tells (glslang defines none), so this
+// pair collides first: the first error then names the cause and the fix.
+void SPECAA_ERROR_SPECAA_ENABLE_FLOAT16_needs_16bit_types_compile_with_enable_16bit_types_or_remove_SPECAA_ENABLE_FLOAT16(float value) {}
+void SPECAA_ERROR_SPECAA_ENABLE_FLOAT16_needs_16bit_types_compile_with_enable_16bit_types_or_remove_SPECAA_ENABLE_FLOAT16(half value) {}
 #define SPECAA_T half
 #define SPECAA_T2 half2
 #define SPECAA_T3 half3

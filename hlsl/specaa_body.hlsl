@@ -1,6 +1,9 @@
 // specaa function bodies, written over SPECAA_T / SPECAA_T2 / SPECAA_T3 / SPECAA_T2X2.
 // SPDX-License-Identifier: MIT
 // Do not include directly: specaa.hlsl includes it once per precision (no include guard on purpose).
+#ifndef SPECAA_T
+#error "specaa: do not include specaa_body.hlsl directly: include specaa.hlsl (core forms) or specaa_fragment.hlsl (fragment forms), which include it once per precision"
+#endif
 // Intrinsic results are cast back to SPECAA_T: glslang's HLSL front end returns float from
 // intrinsics on half, and cannot convert implicitly; for float (and for DXC) the casts are no-ops.
 // Every function here has a twin of the same name and contract in glsl/specaa_body.glsl and an

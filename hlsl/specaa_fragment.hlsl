@@ -1,12 +1,16 @@
 // specaa pixel-shader forms: the filters of specaa.hlsl fed by hardware screen-space derivatives.
 // SPDX-License-Identifier: MIT
 //
-// Pixel shaders only (or any stage with derivatives, e.g. SM 6.6 compute). Derivatives are taken
-// through two macros so that an engine can substitute its own (coarse derivatives, ray
-// differentials, dynamic-resolution scale):
-//   #define SPECAA_DDX(value) ddx_fine(value)   // default; shader model 5.0 or later
-//   #define SPECAA_DDY(value) ddy_fine(value)
-// Define both before including this file to override. Every function calls both macros in
+// Pixel shaders only (or any stage with derivatives, e.g. SM 6.6 compute). In a stage without
+// derivatives call the core forms of specaa.hlsl with your own differences (ray cones, ray
+// differentials); where the compiler names the stage (DXC's __SHADER_TARGET_STAGE) including
+// this file there stops with an #error saying so. Derivatives are taken through two macros so
+// that an engine can substitute its own (coarse derivatives, ray differentials,
+// dynamic-resolution scale). Defaults, the finest each target has:
+//   shader model 5.0 and later         ddx_fine / ddy_fine
+//   SPECAA_PLAIN_DERIVATIVES defined   ddx / ddy: for targets without fine derivatives (Slang or
+//   or a shader model below 5.0        SPIRV-Cross to Metal or GLSL ES)
+// Define both SPECAA_DDX and SPECAA_DDY before including this file to override. Every function calls both macros in
 // uniform control flow and must be called in uniform control flow (a derivative rule).
 // fp32 only: with SPECAA_ENABLE_FLOAT16 call the core forms with your own half derivatives.
 
@@ -18,9 +22,22 @@
 #if defined(SPECAA_DDX) != defined(SPECAA_DDY)
 #error "specaa: define both SPECAA_DDX and SPECAA_DDY, or neither"
 #endif
+// DXC names the stage; derivatives exist in pixel shaders, and from shader model 6.6 in compute,
+// mesh and amplification shaders (and libraries may hold any stage).
+#if defined(__SHADER_TARGET_STAGE) && defined(__SHADER_STAGE_PIXEL) && defined(__SHADER_STAGE_LIBRARY)
+#if __SHADER_TARGET_STAGE != __SHADER_STAGE_PIXEL && __SHADER_TARGET_STAGE != __SHADER_STAGE_LIBRARY && \
+    !(__SHADER_TARGET_MAJOR > 6 || (__SHADER_TARGET_MAJOR == 6 && __SHADER_TARGET_MINOR >= 6))
+#error "specaa: specaa_fragment.hlsl needs screen-space derivatives, which this stage lacks: include specaa.hlsl and call the core forms with explicit differences"
+#endif
+#endif
 #ifndef SPECAA_DDX
+#if defined(SPECAA_PLAIN_DERIVATIVES) || (defined(__SHADER_TARGET_MAJOR) && __SHADER_TARGET_MAJOR < 5)
+#define SPECAA_DDX(value) ddx(value)
+#define SPECAA_DDY(value) ddy(value)
+#else
 #define SPECAA_DDX(value) ddx_fine(value)
 #define SPECAA_DDY(value) ddy_fine(value)
+#endif
 #endif
 
 // specaaFilterAnisotropic with projected-space derivatives of halfvectorTS (unit, per pixel).

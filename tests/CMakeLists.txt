@@ -20,7 +20,7 @@ target_compile_options(specaa_model_tests PRIVATE -Wall -Wextra -Wpedantic)
 gtest_discover_tests(specaa_model_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # These need a Vulkan device (lavapipe in CI) and the validation layers; a missing one fails them.
-add_executable(specaa_harness_tests headers_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
+add_executable(specaa_harness_tests headers_test.cpp targets_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
 target_link_libraries(specaa_harness_tests PRIVATE specaa_harness GTest::gtest_main)
 target_compile_options(specaa_harness_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_harness_tests PRIVATE
@@ -40,3 +40,16 @@ target_compile_definitions(specaa_trade_tests PRIVATE
 add_dependencies(specaa_trade_tests specaa)
 gtest_discover_tests(specaa_trade_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
 endif()
+
+# The install tree, the CMake package (find_package, add_subdirectory, FetchContent) and the
+# pkg-config file, each used by a small consumer project (tests/consumer).
+add_test(NAME Install.ConsumerProjects
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_check.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/test-tmp/consumer)
+
+# The committed single-file copies are what the build produces from the headers, byte for byte,
+# and pass the conformance run (fewer random inputs than the default: the extreme cases, the
+# fragment pass and every language and precision are the same).
+add_test(NAME SingleFiles.MatchTheBuild COMMAND diff -r ${PROJECT_SOURCE_DIR}/single ${PROJECT_BINARY_DIR}/single)
+add_test(NAME SingleFiles.Conform
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --shader-root ${PROJECT_BINARY_DIR}/single)
+set_tests_properties(SingleFiles.Conform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
