@@ -21,6 +21,7 @@ packages=(
   libopenimageio-dev python3-matplotlib          # specaa trade: images and metrics; its error/cost plot
   bsdutils                                       # script(1): the progress-line test runs specaa on a terminal
   debootstrap                                    # the fresh-root check of `./bootstrap.sh test`
+  spirv-cross python3                            # tests: wrappers crossed to GLSL ES/MSL/HLSL; cmake/single_file.py
 )
 
 install_packages() {
