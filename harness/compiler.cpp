@@ -33,6 +33,7 @@ EShLanguage toGlslang(Stage stage)
     case Stage::Compute: return EShLangCompute;
     case Stage::Vertex: return EShLangVertex;
     case Stage::Fragment: return EShLangFragment;
+    case Stage::ClosestHit: return EShLangClosestHit;
     }
     return EShLangCompute;
 }
@@ -142,8 +143,10 @@ std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
     shader.setStringsWithLengthsAndNames(&text, nullptr, &name, 1);
     const bool hlsl = source.language == Language::Hlsl;
     shader.setEnvInput(hlsl ? glslang::EShSourceHlsl : glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
-    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_1);
-    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_3);
+    // Ray tracing stages need SPIR-V 1.4 (Vulkan 1.2); everything else stays at Vulkan 1.1.
+    const bool rayTracing = source.stage == Stage::ClosestHit;
+    shader.setEnvClient(glslang::EShClientVulkan, rayTracing ? glslang::EShTargetVulkan_1_2 : glslang::EShTargetVulkan_1_1);
+    shader.setEnvTarget(glslang::EShTargetSpv, rayTracing ? glslang::EShTargetSpv_1_4 : glslang::EShTargetSpv_1_3);
     shader.setEntryPoint("main");
     int messages = EShMsgSpvRules | EShMsgVulkanRules;
     if (hlsl) messages |= EShMsgReadHlsl | EShMsgHlslOffsets;

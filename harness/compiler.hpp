@@ -9,7 +9,7 @@
 namespace specaa {
 
 enum class Language { Glsl, Hlsl };
-enum class Stage { Compute, Vertex, Fragment };
+enum class Stage { Compute, Vertex, Fragment, ClosestHit }; // ClosestHit: GL_EXT_ray_tracing, Vulkan 1.2 / SPIR-V 1.4
 
 [[nodiscard]] const char* languageName(Language language);
 

@@ -215,6 +215,13 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
             std::copy_n(modelCache.contract.begin(), chunkCount, contract.begin());
             std::copy_n(modelCache.denormal.begin(), chunkCount, denormal.begin());
             std::fill_n(gated.begin(), chunkCount, char{1});
+            if constexpr (P == Precision::Relaxed) {
+                for (std::size_t i = 0; i < chunkCount; ++i) { // the relaxed-range exemption below
+                    bool leftTheRange = false;
+                    for (int j = 0; j < width; ++j) leftTheRange = leftTheRange || allowed[i * width + j].reachedInfinity;
+                    if (leftTheRange && allFinite(inputs.data() + i * stride, stride)) gated[i] = 0;
+                }
+            }
         }
         if (!fromCache) parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
             std::vector<double> inDouble(stride);
@@ -237,13 +244,20 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
                 // Without SignedZeroInfNanPreserve, NaN and Inf operands (inputs or intermediates) are
                 // undefined values: the gate applies only where none can occur. With it, they follow
                 // IEEE rules and everything is gated.
-                bool finiteThroughout = allFinite(in, stride);
+                // Relaxed precision promises only the range (-2^14, 2^14): an operation run in fp32
+                // may give a finite value where the relaxed model overflows, so finite inputs whose
+                // model leaves that range are not gated, even with SignedZeroInfNanPreserve.
+                const bool inputsFinite = allFinite(in, stride);
+                bool finiteThroughout = inputsFinite;
+                bool leftTheRange = false;
                 for (int j = 0; j < width; ++j) {
                     const AllowedRange& range = allowed[i * width + j];
                     finiteThroughout = finiteThroughout && !range.maybeNaN && !range.reachedInfinity;
+                    leftTheRange = leftTheRange || range.reachedInfinity;
                 }
                 finite[i] = finiteThroughout;
-                gated[i] = preserve || finiteThroughout;
+                const bool relaxedOverflow = P == Precision::Relaxed && inputsFinite && leftTheRange;
+                gated[i] = (preserve && !relaxedOverflow) || finiteThroughout;
                 contract[i] = inContract(spec, in, format);
                 bool anyDenormal = false;
                 for (int k = 0; k < stride; ++k) anyDenormal = anyDenormal || format.isDenormal(in[k]);

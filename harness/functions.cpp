@@ -168,6 +168,16 @@ std::vector<FunctionSpec> buildRegistry()
                                       {{"tangentWS", 3, D::FrameAxis}, {"bitangentWS", 3, D::FrameAxis}, {"cosSin", 2, D::CosSin}}, 3));
     r.push_back(makeFunction<3, 3, 2>("specaaRotatedBitangent", SPECAA_MODEL(rotatedBitangent),
                                       {{"tangentWS", 3, D::FrameAxis}, {"bitangentWS", 3, D::FrameAxis}, {"cosSin", 2, D::CosSin}}, 3));
+    const ArgSpec rayDirectionWS{"rayDirectionWS", 3, D::Direction};
+    const ArgSpec normalWS{"normalWS", 3, D::Direction};
+    r.push_back(makeFunction<3, 3, 3>("specaaRayDifferentialSurfaceDelta", SPECAA_MODEL(rayDifferentialSurfaceDelta),
+                                      {{"offsetWS", 3, D::Derivative}, rayDirectionWS, normalWS}, 3));
+    r.push_back(makeFunction<3, 3, 3, 1, 1>("specaaRayConeSurfaceDelta", SPECAA_MODEL(rayConeSurfaceDelta),
+                                            {{"axisWS", 3, D::Direction}, rayDirectionWS, normalWS,
+                                             {"spreadAngle", 1, D::UnitInterval}, {"hitDistance", 1, D::Derivative}},
+                                            3));
+    r.push_back(makeFunction<3, 3, 1>("specaaRayNormalDelta", SPECAA_MODEL(rayNormalDelta),
+                                      {{"positionDeltaWS", 3, D::Derivative}, normalWS, {"curvature", 1, D::Derivative}}, 3));
     return r;
 }
 

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 
 namespace {
@@ -271,6 +272,49 @@ TEST(ModelFragment, Kaplanyan2016QuadAverageUsesHorizontalAndVerticalNeighbours)
                                                                     QuadPixel{p & 1, p >> 1}, 0.25, 0.18);
         EXPECT_NEAR(filtered, 0.01, 1e-15);
     }
+}
+
+// ---- ray cones and ray differentials ----------------------------------------------------------
+
+TEST(RayDifferentials, TransferLandsOnTheTangentPlaneAlongTheRay)
+{
+    const V3 normal = glm::normalize(V3(0.2, -0.3, 0.9));
+    const V3 ray = glm::normalize(V3(0.5, 0.1, -0.8));
+    const V3 offset(0.01, -0.02, 0.005);
+    const V3 delta = rayDifferentialSurfaceDelta(offset, ray, normal);
+    EXPECT_NEAR(glm::dot(delta, normal), 0.0, 1e-15);                             // on the plane
+    EXPECT_NEAR(glm::length(glm::cross(offset - delta, ray)), 0.0, 1e-15);        // moved along the ray
+}
+
+TEST(RayDifferentials, ConeFootprintStretchesByOneOverCosine)
+{
+    // A plane z = 0 seen at 60 degrees from its normal: the axis in the plane of incidence grows by
+    // 1 / cos 60 = 2, the axis across it keeps the cone width spreadAngle * hitDistance.
+    const V3 normal(0.0, 0.0, 1.0);
+    const V3 ray(std::sin(std::numbers::pi / 3.0), 0.0, -std::cos(std::numbers::pi / 3.0));
+    const V3 acrossAxis(0.0, 1.0, 0.0);
+    const V3 inPlaneAxis = glm::cross(ray, acrossAxis);
+    const double spreadAngle = 1e-3, hitDistance = 7.0;
+    EXPECT_NEAR(glm::length(rayConeSurfaceDelta(acrossAxis, ray, normal, spreadAngle, hitDistance)), 7e-3, 1e-15);
+    EXPECT_NEAR(glm::length(rayConeSurfaceDelta(inPlaneAxis, ray, normal, spreadAngle, hitDistance)), 14e-3, 1e-14);
+    // Grazing: the stretch stops at 1 / SPECAA_MIN_COS_INCIDENCE = 64.
+    const V3 grazing(1.0, 0.0, 0.0);
+    EXPECT_NEAR(glm::length(rayConeSurfaceDelta(V3(0.0, 0.0, 1.0), grazing, normal, spreadAngle, hitDistance)),
+                glm::length(V3(0.0, 0.0, 1.0) - grazing * 64.0) * 7e-3, 1e-12);
+}
+
+TEST(RayDifferentials, NormalDeltaMatchesASphere)
+{
+    // On a sphere of radius 2, a small step along the surface turns the normal by step / radius.
+    const double radius = 2.0;
+    const V3 normal = glm::normalize(V3(0.3, 0.4, 0.866));
+    const V3 step = 1e-4 * glm::normalize(glm::cross(normal, V3(0.0, 0.0, 1.0)));
+    const V3 exact = glm::normalize(radius * normal + step) - normal;
+    const V3 delta = rayNormalDelta(step, normal, 1.0 / radius);
+    // The linearisation drops the second-order term, |exact|^2 / 2 (the normal's turn along the
+    // step is cos-like): the error must be that and no more.
+    EXPECT_LT(glm::length(delta - exact), glm::dot(exact, exact));
+    EXPECT_NEAR(glm::length(delta), 1e-4 / radius, 1e-15);
 }
 
 } // namespace

@@ -197,4 +197,23 @@ TEST(Targets, DocumentedFloat16DerivativeRouteCompiles)
     EXPECT_EQ(compileError(Language::Glsl, Stage::Fragment, shader), "") << shader;
 }
 
+TEST(Targets, DocumentedClosestHitShaderCompiles)
+{
+    std::ifstream file(kRoot / "docs" / "adoption.md");
+    std::stringstream markdown;
+    markdown << file.rdbuf();
+    const std::string text = markdown.str();
+    std::smatch match;
+    ASSERT_TRUE(std::regex_search(text, match, std::regex(R"(<!-- snippet: glsl closest-hit -->\s*```glsl\n([\s\S]*?)```)")));
+    EXPECT_FALSE(compile(Language::Glsl, Stage::ClosestHit, match[1].str()).empty());
+    // The same in HLSL: the helpers have the same names there.
+    EXPECT_EQ(compileError(Language::Hlsl, Stage::Compute,
+                           "#include \"specaa.hlsl\"\nRWStructuredBuffer<float> v;\n[numthreads(1, 1, 1)] void main() {\n"
+                           "float3 d = normalize(float3(v[0], v[1], -1.0)), n = float3(0.0, 0.0, 1.0);\n"
+                           "float3 u = specaaRayConeSurfaceDelta(float3(1.0, 0.0, 0.0), d, n, v[2], v[3]);\n"
+                           "float3 w = specaaRayDifferentialSurfaceDelta(float3(0.0, v[4], 0.0), d, n);\n"
+                           "v[5] = specaaFilterIsotropic(0.25, specaaRayNormalDelta(u, n, v[6]), specaaRayNormalDelta(w, n, v[6])); }\n"),
+              "");
+}
+
 } // namespace

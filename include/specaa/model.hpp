@@ -284,4 +284,29 @@ template <class T> Vec3<T> rotatedBitangent(Vec3<T> tangentWS, Vec3<T> bitangent
             cosSin.x * bitangentWS.z - cosSin.y * tangentWS.z};
 }
 
+// ---- ray tracing and compute: differences from ray cones and ray differentials -----------------
+inline constexpr double kMinCosIncidence = 1.0 / 64.0; // SPECAA_MIN_COS_INCIDENCE
+
+template <class T> Vec3<T> rayDifferentialSurfaceDelta(Vec3<T> offsetWS, Vec3<T> rayDirectionWS, Vec3<T> normalWS)
+{
+    T cosIncidence = dot(normalWS, rayDirectionWS);
+    T safeCosMagnitude = max(abs(cosIncidence), T(kMinCosIncidence));
+    T alongRayFront = dot(normalWS, offsetWS) / safeCosMagnitude;
+    T alongRay = selectIfGreaterEqual(cosIncidence, T(0), alongRayFront, -alongRayFront);
+    return {offsetWS.x - rayDirectionWS.x * alongRay, offsetWS.y - rayDirectionWS.y * alongRay, offsetWS.z - rayDirectionWS.z * alongRay};
+}
+
+template <class T> Vec3<T> rayConeSurfaceDelta(Vec3<T> axisWS, Vec3<T> rayDirectionWS, Vec3<T> normalWS, T spreadAngle, T hitDistance)
+{
+    T coneWidth = spreadAngle * hitDistance;
+    return rayDifferentialSurfaceDelta(Vec3<T>(axisWS.x * coneWidth, axisWS.y * coneWidth, axisWS.z * coneWidth), rayDirectionWS, normalWS);
+}
+
+template <class T> Vec3<T> rayNormalDelta(Vec3<T> positionDeltaWS, Vec3<T> normalWS, T curvature)
+{
+    T normalPart = dot(normalWS, positionDeltaWS);
+    return {(positionDeltaWS.x - normalWS.x * normalPart) * curvature, (positionDeltaWS.y - normalWS.y * normalPart) * curvature,
+            (positionDeltaWS.z - normalWS.z * normalPart) * curvature};
+}
+
 } // namespace specaa::model

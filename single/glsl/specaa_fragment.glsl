@@ -594,6 +594,72 @@ SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPE
 {
     return cosSin.x * bitangentWS - cosSin.y * tangentWS;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Ray tracing and compute: the differences the core forms take, without screen-space derivatives.
+// A pixel's footprint is carried by the ray: a ray cone (spread angle per pixel, hit distance) or
+// ray differentials (Igehy 1999). Its offsets are moved along the ray onto the surface's tangent
+// plane, and turned into normal differences with the surface's curvature, or by differentiating
+// the interpolated vertex normal with the barycentric differences (docs/adoption.md). The
+// isotropic filters use only the lengths and the dot product of the two differences, so any two
+// orthonormal axes perpendicular to the ray give the same filtered alpha2.
+// ---------------------------------------------------------------------------------------------
+
+// 1/64: the smallest |cos| of the incidence angle the transfer divides by, so grazing rays give a
+// footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at kappa long before)
+// and no input in the contract overflows fp16.
+#ifndef SPECAA_MIN_COS_INCIDENCE
+#define SPECAA_MIN_COS_INCIDENCE 0.015625
+#endif
+
+// Ray-differential transfer: the one-pixel offset of a ray, moved along the ray onto the tangent
+// plane of the hit point, offset - d (n . offset) / (n . d).
+// In:  offsetWS the difference between the pixel's ray and its neighbour's at the hit distance
+//      (a ray differential, or a ray cone's width along an axis perpendicular to the ray), finite,
+//      |components| <= sqrt(largest finite) / 4; rayDirectionWS, normalWS unit (world space, any
+//      orientation of the normal).
+// Out: the position difference on the surface, world units per pixel. |n . d| is taken at least
+//      SPECAA_MIN_COS_INCIDENCE with its sign, so at grazing incidence the result is bounded, and
+//      at exactly n . d = 0 it is that of n . d = +1/64.
+SPECAA_T3 specaaRayDifferentialSurfaceDelta(SPECAA_T3 offsetWS, SPECAA_T3 rayDirectionWS, SPECAA_T3 normalWS)
+{
+    SPECAA_T cosIncidence = dot(normalWS, rayDirectionWS);
+    // Divide by a magnitude kept away from 0 and apply the sign after: the quotient stays bounded
+    // however rounding places cosIncidence around 0. Both sides are computed first: with a compound
+    // operand glslang branches instead of selecting.
+    SPECAA_T safeCosMagnitude = max(abs(cosIncidence), SPECAA_T(SPECAA_MIN_COS_INCIDENCE));
+    SPECAA_T alongRayFront = dot(normalWS, offsetWS) / safeCosMagnitude;
+    SPECAA_T alongRayBack = -alongRayFront;
+    SPECAA_T alongRay = cosIncidence >= SPECAA_T(0.0) ? alongRayFront : alongRayBack;
+    return offsetWS - rayDirectionWS * alongRay;
+}
+
+// Ray cone (Akenine-Moeller et al. 2019): the cone's width at the hit, spreadAngle * hitDistance,
+// along axisWS, moved onto the surface as specaaRayDifferentialSurfaceDelta does.
+// In:  axisWS unit, perpendicular to the ray (call twice, with two orthonormal axes, for the two
+//      differences); rayDirectionWS, normalWS unit; spreadAngle in [0, 1] radians, the angle one
+//      pixel subtends (about 2 tan(fovY / 2) / heightInPixels for primary rays; add the surface
+//      spread of earlier bounces); hitDistance finite, |hitDistance| <= sqrt(largest finite) / 4.
+// Out: the position difference on the surface, world units per pixel.
+SPECAA_T3 specaaRayConeSurfaceDelta(SPECAA_T3 axisWS, SPECAA_T3 rayDirectionWS, SPECAA_T3 normalWS, SPECAA_T spreadAngle,
+                                    SPECAA_T hitDistance)
+{
+    SPECAA_T coneWidth = spreadAngle * hitDistance;
+    return specaaRayDifferentialSurfaceDelta(axisWS * coneWidth, rayDirectionWS, normalWS);
+}
+
+// The change of the normal over a position difference on a surface of curvature `curvature`
+// (1 / radius; the same in every direction, as on a sphere): curvature * (delta - n (n . delta)).
+// Feed two of these to the isotropic filters (dndx, dndy) in place of screen-space derivatives.
+// In:  positionDeltaWS from specaaRayConeSurfaceDelta or specaaRayDifferentialSurfaceDelta,
+//      finite, |components| <= sqrt(largest finite) / 4; normalWS unit; curvature finite,
+//      |curvature| <= sqrt(largest finite) / 4, world units^-1 (its sign does not matter to the filters).
+// Out: the normal difference, per pixel.
+SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SPECAA_T curvature)
+{
+    SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * dot(normalWS, positionDeltaWS);
+    return tangentialDelta * curvature;
+}
 // ---- end specaa_body.glsl ----
 #undef SPECAA_T
 #undef SPECAA_T2
@@ -1106,6 +1172,72 @@ SPECAA_T3 specaaRotatedTangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECA
 SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_T2 cosSin)
 {
     return cosSin.x * bitangentWS - cosSin.y * tangentWS;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Ray tracing and compute: the differences the core forms take, without screen-space derivatives.
+// A pixel's footprint is carried by the ray: a ray cone (spread angle per pixel, hit distance) or
+// ray differentials (Igehy 1999). Its offsets are moved along the ray onto the surface's tangent
+// plane, and turned into normal differences with the surface's curvature, or by differentiating
+// the interpolated vertex normal with the barycentric differences (docs/adoption.md). The
+// isotropic filters use only the lengths and the dot product of the two differences, so any two
+// orthonormal axes perpendicular to the ray give the same filtered alpha2.
+// ---------------------------------------------------------------------------------------------
+
+// 1/64: the smallest |cos| of the incidence angle the transfer divides by, so grazing rays give a
+// footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at kappa long before)
+// and no input in the contract overflows fp16.
+#ifndef SPECAA_MIN_COS_INCIDENCE
+#define SPECAA_MIN_COS_INCIDENCE 0.015625
+#endif
+
+// Ray-differential transfer: the one-pixel offset of a ray, moved along the ray onto the tangent
+// plane of the hit point, offset - d (n . offset) / (n . d).
+// In:  offsetWS the difference between the pixel's ray and its neighbour's at the hit distance
+//      (a ray differential, or a ray cone's width along an axis perpendicular to the ray), finite,
+//      |components| <= sqrt(largest finite) / 4; rayDirectionWS, normalWS unit (world space, any
+//      orientation of the normal).
+// Out: the position difference on the surface, world units per pixel. |n . d| is taken at least
+//      SPECAA_MIN_COS_INCIDENCE with its sign, so at grazing incidence the result is bounded, and
+//      at exactly n . d = 0 it is that of n . d = +1/64.
+SPECAA_T3 specaaRayDifferentialSurfaceDelta(SPECAA_T3 offsetWS, SPECAA_T3 rayDirectionWS, SPECAA_T3 normalWS)
+{
+    SPECAA_T cosIncidence = dot(normalWS, rayDirectionWS);
+    // Divide by a magnitude kept away from 0 and apply the sign after: the quotient stays bounded
+    // however rounding places cosIncidence around 0. Both sides are computed first: with a compound
+    // operand glslang branches instead of selecting.
+    SPECAA_T safeCosMagnitude = max(abs(cosIncidence), SPECAA_T(SPECAA_MIN_COS_INCIDENCE));
+    SPECAA_T alongRayFront = dot(normalWS, offsetWS) / safeCosMagnitude;
+    SPECAA_T alongRayBack = -alongRayFront;
+    SPECAA_T alongRay = cosIncidence >= SPECAA_T(0.0) ? alongRayFront : alongRayBack;
+    return offsetWS - rayDirectionWS * alongRay;
+}
+
+// Ray cone (Akenine-Moeller et al. 2019): the cone's width at the hit, spreadAngle * hitDistance,
+// along axisWS, moved onto the surface as specaaRayDifferentialSurfaceDelta does.
+// In:  axisWS unit, perpendicular to the ray (call twice, with two orthonormal axes, for the two
+//      differences); rayDirectionWS, normalWS unit; spreadAngle in [0, 1] radians, the angle one
+//      pixel subtends (about 2 tan(fovY / 2) / heightInPixels for primary rays; add the surface
+//      spread of earlier bounces); hitDistance finite, |hitDistance| <= sqrt(largest finite) / 4.
+// Out: the position difference on the surface, world units per pixel.
+SPECAA_T3 specaaRayConeSurfaceDelta(SPECAA_T3 axisWS, SPECAA_T3 rayDirectionWS, SPECAA_T3 normalWS, SPECAA_T spreadAngle,
+                                    SPECAA_T hitDistance)
+{
+    SPECAA_T coneWidth = spreadAngle * hitDistance;
+    return specaaRayDifferentialSurfaceDelta(axisWS * coneWidth, rayDirectionWS, normalWS);
+}
+
+// The change of the normal over a position difference on a surface of curvature `curvature`
+// (1 / radius; the same in every direction, as on a sphere): curvature * (delta - n (n . delta)).
+// Feed two of these to the isotropic filters (dndx, dndy) in place of screen-space derivatives.
+// In:  positionDeltaWS from specaaRayConeSurfaceDelta or specaaRayDifferentialSurfaceDelta,
+//      finite, |components| <= sqrt(largest finite) / 4; normalWS unit; curvature finite,
+//      |curvature| <= sqrt(largest finite) / 4, world units^-1 (its sign does not matter to the filters).
+// Out: the normal difference, per pixel.
+SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SPECAA_T curvature)
+{
+    SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * dot(normalWS, positionDeltaWS);
+    return tangentialDelta * curvature;
 }
 // ---- end specaa_body.glsl ----
 #undef SPECAA_T
