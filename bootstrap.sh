@@ -22,6 +22,7 @@ packages=(
   bsdutils                                       # script(1): the progress-line test runs specaa on a terminal
   debootstrap                                    # the fresh-root check of `./bootstrap.sh test`
   spirv-cross python3                            # tests: wrappers crossed to GLSL ES/MSL/HLSL; cmake/single_file.py
+  python3-venv                                   # Slang (second HLSL compiler) comes from PyPI's slangpy wheel, in a venv
 )
 
 install_packages() {
@@ -36,7 +37,15 @@ install_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
+# Slang ships only in PyPI's slangpy wheel (libslang-compiler.so and slang.h, no slangc), and
+# Debian's pip refuses system installs: a venv under build/ holds it; CMake finds it there.
+install_slang() {
+  [ -x build/slang-venv/bin/pip ] || python3 -m venv build/slang-venv
+  build/slang-venv/bin/pip show slangpy >/dev/null 2>&1 || build/slang-venv/bin/pip install --quiet --no-deps slangpy==0.43.1 # the library only: no numpy
+}
+
 build() {
+  install_slang
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
   cmake --build build
 }

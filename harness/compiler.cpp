@@ -15,6 +15,7 @@
 namespace specaa {
 
 const char* languageName(Language language) { return language == Language::Glsl ? "glsl" : "hlsl"; }
+const char* compilerName(Compiler compiler) { return compiler == Compiler::Glslang ? "glslang" : "slang"; }
 
 namespace {
 
@@ -135,6 +136,7 @@ std::string firstDiagnostic(const std::string& log, int& errorCount)
 
 std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
 {
+    if (source.language == Language::Hlsl && source.compiler == Compiler::Slang) return compileHlslWithSlang(source);
     initializeGlslangOnce();
     const EShLanguage stage = toGlslang(source.stage);
     glslang::TShader shader(stage);

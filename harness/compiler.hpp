@@ -13,6 +13,11 @@ enum class Stage { Compute, Vertex, Fragment, ClosestHit }; // ClosestHit: GL_EX
 
 [[nodiscard]] const char* languageName(Language language);
 
+// Which compiler turns HLSL into SPIR-V: glslang's HLSL front end, or Slang (from the slangpy
+// wheel that ./bootstrap.sh installs into build/slang-venv). GLSL always goes through glslang.
+enum class Compiler { Glslang, Slang };
+[[nodiscard]] const char* compilerName(Compiler compiler);
+
 struct ShaderSource {
     Language language = Language::Glsl;
     Stage stage = Stage::Compute;
@@ -20,6 +25,7 @@ struct ShaderSource {
     std::string name;                                // shown in diagnostics, e.g. "wrapper:specaaFilterIsotropic"
     std::vector<std::filesystem::path> includeDirs;  // searched for #include "..."
     bool enable16BitTypes = false;                   // HLSL: real half (glslang's -enable-16bit-types)
+    Compiler compiler = Compiler::Glslang;           // HLSL only
 };
 
 // Returns SPIR-V words; throws specaa::Error whose message starts with the first diagnostic
@@ -30,5 +36,9 @@ struct ShaderSource {
 // at the #version the text names, without generating SPIR-V; that is how GLSL ES 300 and desktop
 // GLSL 330/410, which have no SPIR-V target, are checked. Throws specaa::Error like compileToSpirv.
 void checkGlslForOpenGl(const ShaderSource& source);
+
+// HLSL through Slang (harness/slang_compiler.cpp); throws specaa::Error with Slang's first
+// diagnostic, or, in a build without Slang, one saying how to get it.
+[[nodiscard]] std::vector<std::uint32_t> compileHlslWithSlang(const ShaderSource& source);
 
 } // namespace specaa

@@ -357,6 +357,7 @@ std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Langu
     source.name = "wrapper-" + spec.name + "-" + precisionName(precision) + "." + languageName(language);
     source.includeDirs = {headerDirectory(options, language)};
     source.enable16BitTypes = precision == Precision::Fp16;
+    source.compiler = options.hlslCompiler;
     std::vector<std::uint32_t> spirv = compileToSpirv(source);
     if (options.precise) spirv = withNoContraction(spirv);
     // Relaxed precision declares no 16-bit type: its execution modes name float32 only.

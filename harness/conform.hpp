@@ -20,6 +20,7 @@ struct RunOptions {
     // models (Vulkan otherwise allows associativity and distributivity rewrites).
     bool precise = false;
     std::filesystem::path shaderRoot; // holds glsl/ and hlsl/
+    Compiler hlslCompiler = Compiler::Glslang; // --compiler: glslang or Slang for the HLSL wrappers
 };
 
 struct ConformOptions {

@@ -203,7 +203,8 @@ std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const Run
     ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert", {}, false};
     ShaderSource fragment{language, Stage::Fragment,
                           withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment),
-                          std::string("fragment-forms.") + languageName(language), {headerDirectory(options, language)}, false};
+                          std::string("fragment-forms.") + languageName(language), {headerDirectory(options, language)}, false,
+                          options.hlslCompiler};
     vk::raii::ShaderModule vertexModule = context.createShaderModule(compileToSpirv(vertex));
     vk::raii::ShaderModule fragmentModule = context.createShaderModule(compileToSpirv(fragment));
 

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <charconv>
+#include <map>
 #include <iostream>
 #include <set>
 
@@ -103,6 +104,9 @@ void addRunOptions(CLI::App& command, specaa::RunOptions& run)
     command.add_option("--device", run.device, "Vulkan device: index or part of its name (default: the first)")->check(kNonEmpty);
     command.add_flag("--validation", run.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
     command.add_option("--shader-root", run.shaderRoot, "folder holding glsl/ and hlsl/ (default: this source tree)")->check(kNonEmpty);
+    command.add_option("--compiler", run.hlslCompiler, "HLSL compiler: glslang (default) or slang")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, specaa::Compiler>{{"glslang", specaa::Compiler::Glslang},
+                                                                                   {"slang", specaa::Compiler::Slang}}));
     command.add_flag("--precise", run.precise,
                      "decorate the wrappers' arithmetic NoContraction, so the compiler may not rearrange it (see docs/conformance.md)");
 }

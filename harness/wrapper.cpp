@@ -40,7 +40,12 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
              "    uint invocation = gl_GlobalInvocationID.x;\n";
     } else {
         if (precision == Precision::Fp16) s << "#define SPECAA_ENABLE_FLOAT16 1\n";
-        if (precision == Precision::Relaxed) s << "#define SPECAA_HLSL_MIN16FLOAT 1\n";
+        if (precision == Precision::Relaxed) {
+            // Slang has no min16float; the header computes in float there (which relaxed
+            // precision allows), and the wrapper's own conversions follow.
+            s << "#define SPECAA_HLSL_MIN16FLOAT 1\n"
+                 "#ifdef __SLANG__\ntypedef float min16float;\ntypedef float2 min16float2;\ntypedef float3 min16float3;\ntypedef float4 min16float4;\n#endif\n";
+        }
         s << "#include \"specaa.hlsl\"\n"
              "[[vk::binding(0, 0)]] StructuredBuffer<float> specaaInputs;\n"
              "[[vk::binding(1, 0)]] RWStructuredBuffer<float> specaaOutputs;\n"

@@ -30,8 +30,14 @@
 #error "specaa: specaa_fragment.hlsl needs screen-space derivatives, which this stage lacks: include specaa.hlsl and call the core forms with explicit differences"
 #endif
 #endif
+// Nested, not `defined(X) && X < 5`: Slang warns about the undefined name even where && skips it.
+#if defined(__SHADER_TARGET_MAJOR) && !defined(SPECAA_PLAIN_DERIVATIVES)
+#if __SHADER_TARGET_MAJOR < 5
+#define SPECAA_PLAIN_DERIVATIVES 1
+#endif
+#endif
 #ifndef SPECAA_DDX
-#if defined(SPECAA_PLAIN_DERIVATIVES) || (defined(__SHADER_TARGET_MAJOR) && __SHADER_TARGET_MAJOR < 5)
+#if defined(SPECAA_PLAIN_DERIVATIVES)
 #define SPECAA_DDX(value) ddx(value)
 #define SPECAA_DDY(value) ddy(value)
 #else

@@ -20,7 +20,7 @@ target_compile_options(specaa_model_tests PRIVATE -Wall -Wextra -Wpedantic)
 gtest_discover_tests(specaa_model_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # These need a Vulkan device (lavapipe in CI) and the validation layers; a missing one fails them.
-add_executable(specaa_harness_tests headers_test.cpp targets_test.cpp cross_compile_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
+add_executable(specaa_harness_tests headers_test.cpp targets_test.cpp cross_compile_test.cpp slang_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
 target_link_libraries(specaa_harness_tests PRIVATE specaa_harness GTest::gtest_main)
 target_compile_options(specaa_harness_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_harness_tests PRIVATE
@@ -53,3 +53,9 @@ add_test(NAME SingleFiles.MatchTheBuild COMMAND diff -r ${PROJECT_SOURCE_DIR}/si
 add_test(NAME SingleFiles.Conform
   COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --shader-root ${PROJECT_BINARY_DIR}/single)
 set_tests_properties(SingleFiles.Conform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
+
+# Slang's SPIR-V through the same conformance run as glslang's (HLSL only; every precision, the
+# preserve runs and the fragment pass, with the validation layers; fewer random inputs).
+add_test(NAME SlangConform
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --compiler slang --language hlsl --count 16384 --validation)
+set_tests_properties(SlangConform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")

@@ -41,7 +41,7 @@
 //   * Tangent-space vectors (suffix TS) are (dot(t, w), dot(b, w), dot(n, w)) for a world vector w.
 //   * Stateless: no uniforms, no globals; every name starts with specaa / SPECAA_.
 //
-// INCLUDE (DXC, glslang -D, Slang; shader model 5.0 or later)
+// INCLUDE (glslang -D and Slang are tested; written for DXC too, untested: none here; SM 5.0 or later)
 //   #include "specaa.hlsl"            // core forms: explicit derivatives, any shader stage
 //   #include "specaa_fragment.hlsl"   // pixel-shader forms: derivatives through SPECAA_DDX / SPECAA_DDY
 // Or paste one self-contained file: single/hlsl/specaa.hlsl or single/hlsl/specaa_fragment.hlsl
@@ -95,7 +95,15 @@
 #endif
 
 // The body is written once over these type names and included once per precision.
-#ifdef SPECAA_HLSL_MIN16FLOAT
+#if defined(SPECAA_HLSL_MIN16FLOAT) && defined(__SLANG__)
+// Slang has no min16float; float is what min16float may always run in (relaxed precision allows
+// fp32), so under Slang the option compiles and computes in fp32.
+#define SPECAA_T float
+#define SPECAA_T2 float2
+#define SPECAA_T3 float3
+#define SPECAA_T4 float4
+#define SPECAA_T2X2 float2x2
+#elif defined(SPECAA_HLSL_MIN16FLOAT)
 #define SPECAA_T min16float
 #define SPECAA_T2 min16float2
 #define SPECAA_T3 min16float3
@@ -1272,8 +1280,14 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
 #error "specaa: specaa_fragment.hlsl needs screen-space derivatives, which this stage lacks: include specaa.hlsl and call the core forms with explicit differences"
 #endif
 #endif
+// Nested, not `defined(X) && X < 5`: Slang warns about the undefined name even where && skips it.
+#if defined(__SHADER_TARGET_MAJOR) && !defined(SPECAA_PLAIN_DERIVATIVES)
+#if __SHADER_TARGET_MAJOR < 5
+#define SPECAA_PLAIN_DERIVATIVES 1
+#endif
+#endif
 #ifndef SPECAA_DDX
-#if defined(SPECAA_PLAIN_DERIVATIVES) || (defined(__SHADER_TARGET_MAJOR) && __SHADER_TARGET_MAJOR < 5)
+#if defined(SPECAA_PLAIN_DERIVATIVES)
 #define SPECAA_DDX(value) ddx(value)
 #define SPECAA_DDY(value) ddy(value)
 #else
