@@ -15,6 +15,7 @@
 namespace specaa {
 
 const char* languageName(Language language) { return language == Language::Glsl ? "glsl" : "hlsl"; }
+const char* compilerName(Compiler compiler) { return compiler == Compiler::Glslang ? "glslang" : "slang"; }
 
 namespace {
 
@@ -33,6 +34,7 @@ EShLanguage toGlslang(Stage stage)
     case Stage::Compute: return EShLangCompute;
     case Stage::Vertex: return EShLangVertex;
     case Stage::Fragment: return EShLangFragment;
+    case Stage::ClosestHit: return EShLangClosestHit;
     }
     return EShLangCompute;
 }
@@ -134,6 +136,7 @@ std::string firstDiagnostic(const std::string& log, int& errorCount)
 
 std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
 {
+    if (source.language == Language::Hlsl && source.compiler == Compiler::Slang) return compileHlslWithSlang(source);
     initializeGlslangOnce();
     const EShLanguage stage = toGlslang(source.stage);
     glslang::TShader shader(stage);
@@ -142,8 +145,10 @@ std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
     shader.setStringsWithLengthsAndNames(&text, nullptr, &name, 1);
     const bool hlsl = source.language == Language::Hlsl;
     shader.setEnvInput(hlsl ? glslang::EShSourceHlsl : glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
-    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_1);
-    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_3);
+    // Ray tracing stages need SPIR-V 1.4 (Vulkan 1.2); everything else stays at Vulkan 1.1.
+    const bool rayTracing = source.stage == Stage::ClosestHit;
+    shader.setEnvClient(glslang::EShClientVulkan, rayTracing ? glslang::EShTargetVulkan_1_2 : glslang::EShTargetVulkan_1_1);
+    shader.setEnvTarget(glslang::EShTargetSpv, rayTracing ? glslang::EShTargetSpv_1_4 : glslang::EShTargetSpv_1_3);
     shader.setEntryPoint("main");
     int messages = EShMsgSpvRules | EShMsgVulkanRules;
     if (hlsl) messages |= EShMsgReadHlsl | EShMsgHlslOffsets;
@@ -175,6 +180,27 @@ std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
         throw Error("SPIR-V generation failed for " + source.name + ": " + boundedLine(messagesText));
     }
     return spirv;
+}
+
+void checkGlslForOpenGl(const ShaderSource& source)
+{
+    if (source.language != Language::Glsl) throw Error("checkGlslForOpenGl: GLSL only (" + source.name + ")");
+    initializeGlslangOnce();
+    const EShLanguage stage = toGlslang(source.stage);
+    glslang::TShader shader(stage);
+    const char* text = source.text.c_str();
+    const char* name = source.name.c_str();
+    shader.setStringsWithLengthsAndNames(&text, nullptr, &name, 1);
+    // No client: plain OpenGL GLSL, so the #version line (ES or desktop) decides the rules.
+    shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientNone, 0);
+    shader.setEntryPoint("main");
+    DirectoryIncluder includer(source.includeDirs);
+    int errorCount = 0;
+    if (!shader.parse(GetDefaultResources(), 100, false, EShMsgDefault, includer)) {
+        std::string first = firstDiagnostic(shader.getInfoLog(), errorCount);
+        throw Error("shader compile error: " + first +
+                    (errorCount > 1 ? " (and " + std::to_string(errorCount - 1) + " more)" : ""));
+    }
 }
 
 } // namespace specaa
