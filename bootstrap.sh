@@ -25,6 +25,7 @@ packages=(
   xvfb xdotool                                   # specaa view's tests: an X server they start, and key events sent to it
   spirv-cross python3                            # tests: wrappers crossed to GLSL ES/MSL/HLSL; cmake/single_file.py
   python3-venv                                   # Slang (second HLSL compiler) comes from PyPI's slangpy wheel, in a venv
+  ca-certificates                                # pip's HTTPS to PyPI
 )
 
 install_packages() {

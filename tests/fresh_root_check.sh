@@ -50,6 +50,14 @@ if [ -n "$sources_file" ]; then
   cp "$sources_file" "$root/etc/apt/sources.list.d/"
 fi
 cp -r /etc/apt/apt.conf.d/. "$root/etc/apt/apt.conf.d/"
+# This machine's own trust and pip settings (a local CA in front of the registries, say): the
+# network as this machine sees it, not a package. ca-certificates, installed by bootstrap.sh,
+# folds the local certificates into the root's bundle.
+if [ -d /usr/local/share/ca-certificates ]; then
+  mkdir -p "$root/usr/local/share/ca-certificates"
+  cp -r /usr/local/share/ca-certificates/. "$root/usr/local/share/ca-certificates/"
+fi
+[ -e /etc/pip.conf ] && cp /etc/pip.conf "$root/etc/pip.conf"
 
 # The checkout as git sees it (tracked and untracked files, not ignored ones: no build outputs).
 mkdir "$root/specaa"
