@@ -17,7 +17,7 @@ for mode in package subdirectory fetchcontent; do
   "$scratch/$mode/specaa_consumer"
 done
 # A version the package does not claim must be refused (the version file is installed and read).
-if cmake -S "$source_dir/tests/consumer" -B "$scratch/wrong-version" -DCMAKE_PREFIX_PATH="$prefix" \
+if cmake -S "$source_dir/tests/consumer" -B "$scratch/wrong-version" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
      -DSPECAA_CONSUMER_MODE=package -DSPECAA_WANT_VERSION=9.0 >"$scratch/wrong-version.log" 2>&1; then
   echo "consumer_check: find_package(specaa 9.0) succeeded against version $(grep -o 'PACKAGE_VERSION "[^"]*"' "$prefix"/lib*/cmake/specaa/specaaConfigVersion.cmake)" >&2
   exit 1
