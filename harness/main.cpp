@@ -176,8 +176,11 @@ int main(int argc, char** argv)
         const std::string command = argv[1];
         const auto commands = app.get_subcommands([](CLI::App*) { return true; });
         if (std::none_of(commands.begin(), commands.end(), [&](CLI::App* c) { return c->get_name() == command; })) {
-            std::cerr << "specaa: error: unknown command " << specaa::quoteBounded(command)
-                      << " (commands: conform, eval, study, trade, view, list; see specaa --help)\n";
+            // The list comes from the registered commands, so a build without the viewer names no viewer.
+            std::string names;
+            for (CLI::App* c : commands) names += (names.empty() ? "" : ", ") + c->get_name();
+            std::cerr << "specaa: error: unknown command " << specaa::quoteBounded(command) << " (commands: " << names
+                      << "; see specaa --help)\n";
             return kExitError;
         }
     }

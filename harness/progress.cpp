@@ -58,13 +58,13 @@ void Progress::advance(std::uint64_t work)
             drawn_ = false;
         }
     }
-    redraw(false);
+    redraw();
 }
 
 void Progress::stepDone()
 {
     ++steps_;
-    redraw(false);
+    redraw();
 }
 
 void Progress::finish()
@@ -73,11 +73,11 @@ void Progress::finish()
     drawn_ = false;
 }
 
-void Progress::redraw(bool force)
+void Progress::redraw()
 {
     if (!terminal_) return;
     const auto now = Clock::now();
-    if (!force && drawn_ && now - lastDraw_ < std::chrono::milliseconds(250)) return;
+    if (drawn_ && now - lastDraw_ < std::chrono::milliseconds(250)) return;
     lastDraw_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double rate = elapsed > 0 ? static_cast<double>(work_) / elapsed : 0.0;

@@ -28,7 +28,7 @@ public:
 
 private:
     using Clock = std::chrono::steady_clock;
-    void redraw(bool force);
+    void redraw();
 
     std::string task_, unit_, stepUnit_;
     std::uint64_t totalWork_, totalSteps_;
