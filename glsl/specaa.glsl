@@ -62,6 +62,10 @@
 // constant that is a normal number in every precision here (an fp32-sized guard would flush to 0
 // where relaxed precision runs in fp16).
 #define SPECAA_TINY 6.103515625e-05
+// 1/64: the smallest |cos| of the incidence angle the ray-differential transfer divides by, so
+// grazing rays give a footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at
+// kappa long before) and no input in the contract overflows fp16.
+#define SPECAA_MIN_COS_INCIDENCE 0.015625
 
 #ifndef SPECAA_DEFAULT_SIGMA2
 #define SPECAA_DEFAULT_SIGMA2 SPECAA_SIGMA2_JCGT2021

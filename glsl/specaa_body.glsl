@@ -501,13 +501,6 @@ SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPE
 // orthonormal axes perpendicular to the ray give the same filtered alpha2.
 // ---------------------------------------------------------------------------------------------
 
-// 1/64: the smallest |cos| of the incidence angle the transfer divides by, so grazing rays give a
-// footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at kappa long before)
-// and no input in the contract overflows fp16.
-#ifndef SPECAA_MIN_COS_INCIDENCE
-#define SPECAA_MIN_COS_INCIDENCE 0.015625
-#endif
-
 // Ray-differential transfer: the one-pixel offset of a ray, moved along the ray onto the tangent
 // plane of the hit point, offset - d (n . offset) / (n . d).
 // In:  offsetWS the difference between the pixel's ray and its neighbour's at the hit distance

@@ -12,6 +12,8 @@ add_library(specaa_harness STATIC
   progress.cpp
   report.cpp
   study.cpp
+  cost.cpp
+  spirv_cost.cpp
   slang_compiler.cpp)
 target_include_directories(specaa_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(specaa_harness PUBLIC
@@ -20,7 +22,7 @@ target_compile_options(specaa_harness PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(specaa_harness PUBLIC
   specaa_model
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
-  Vulkan::Vulkan nlohmann_json::nlohmann_json Threads::Threads)
+  SPIRV-Tools-opt Vulkan::Vulkan nlohmann_json::nlohmann_json Threads::Threads)
 
 # Slang, the second HLSL compiler: the slangpy wheel's library and header, which ./bootstrap.sh
 # installs into build/slang-venv. Without it the harness builds, `--compiler slang` says how to get

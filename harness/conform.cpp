@@ -431,7 +431,7 @@ ConformReport runConform(const ConformOptions& options)
     } else {
         for (const std::string& name : options.functions) {
             const FunctionSpec* spec = findFunction(name);
-            if (!spec) throw Error("unknown function '" + name + "' (specaa list shows them)");
+            if (!spec) throw Error("unknown function " + quoteBounded(name) + " (specaa list shows them)");
             selected.push_back(spec);
         }
     }

@@ -3,6 +3,7 @@
 //   specaa eval      one function on inputs from a JSON file, printed as JSON
 //   specaa study     the measured tables of docs/conformance.md
 //   specaa list      the functions under test
+//   specaa cost      each function's fp16/fp32 operations and conversions in SPIR-V (no device)
 //   specaa trade     speed against accuracy of every filter on analytic scenes (harness/trade/)
 //   specaa view      a live window over the trade scenes (harness/view/; builds with OpenImageIO)
 // Exit status: 0 pass, 1 conformance failure or validation message, 2 usage or setup error.
@@ -10,6 +11,7 @@
 #include "error.hpp"
 #include "eval.hpp"
 #include "functions.hpp"
+#include "cost.hpp"
 #include "study.hpp"
 #include "trade/trade.hpp"
 #if SPECAA_VIEW
@@ -161,6 +163,13 @@ int main(int argc, char** argv)
 
     CLI::App* listCommand = app.add_subcommand("list", "list the functions under test with their arguments");
 
+    specaa::CostOptions cost;
+    CLI::App* costCommand =
+        app.add_subcommand("cost", "count each function's fp16 and fp32 operations and conversions in SPIR-V after spirv-opt -O (no device)");
+    costCommand->add_option("--shader-root", cost.shaderRoot, "folder holding glsl/ and hlsl/ (default: this source tree)")->check(kNonEmpty);
+    costCommand->add_option("--function", cost.functions, "only these functions (repeatable; default all)");
+    costCommand->add_option("--json", cost.jsonPath, "also write the counts to this file")->check(kNonEmpty);
+
     specaa::trade::TradeOptions trade;
     CLI::App* tradeCommand = app.add_subcommand("trade", "render analytic scenes with every filter against a supersampled reference; time each");
     specaa::trade::addTradeOptions(*tradeCommand, trade);
@@ -206,6 +215,11 @@ int main(int argc, char** argv)
                 }
                 std::cout << ") -> " << (spec.resultIsMatrix ? "2x2" : std::to_string(spec.resultWidth)) << "\n";
             }
+            return 0;
+        }
+        if (*costCommand) {
+            if (!cost.jsonPath.empty()) checkReportPath("--json", cost.jsonPath);
+            specaa::runCost(cost, std::cout);
             return 0;
         }
 #if SPECAA_VIEW

@@ -17,10 +17,12 @@ std::string shaderTypeName(Language language, Precision precision, int width, bo
     return vector + std::to_string(width);
 }
 
-std::string computeWrapperSource(const FunctionSpec& spec, Language language, Precision precision)
+std::string computeWrapperSource(const FunctionSpec& spec, Language language, Precision precision, WrapperStorage storage)
 {
     const bool glsl = language == Language::Glsl;
-    const bool half = precision != Precision::Fp32; // inputs converted to the argument type
+    const bool native = storage == WrapperStorage::Native;
+    const bool half = precision != Precision::Fp32 && !native; // inputs converted to the argument type
+    const std::string storageType = native ? shaderTypeName(language, precision, 1) : "float";
     const int stride = spec.inputStride();
     std::ostringstream s;
     if (glsl) {
@@ -28,14 +30,19 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
              "#extension GL_GOOGLE_include_directive : require\n";
         if (precision == Precision::Fp16) {
             s << "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#define SPECAA_ENABLE_FLOAT16 1\n";
+            if (native) s << "#extension GL_EXT_shader_16bit_storage : require\n";
         }
         if (precision == Precision::Relaxed) s << "precision mediump float;\n";
         s << "#include \"specaa.glsl\"\n"
              "layout(local_size_x = "
           << kWorkgroupSize
           << ") in;\n"
-             "layout(std430, set = 0, binding = 0) readonly buffer SpecaaInputs { float specaaInputs[]; };\n"
-             "layout(std430, set = 0, binding = 1) writeonly buffer SpecaaOutputs { float specaaOutputs[]; };\n"
+             "layout(std430, set = 0, binding = 0) readonly buffer SpecaaInputs { "
+          << storageType
+          << " specaaInputs[]; };\n"
+             "layout(std430, set = 0, binding = 1) writeonly buffer SpecaaOutputs { "
+          << storageType
+          << " specaaOutputs[]; };\n"
              "void main()\n{\n"
              "    uint invocation = gl_GlobalInvocationID.x;\n";
     } else {
@@ -47,8 +54,12 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
                  "#ifdef __SLANG__\ntypedef float min16float;\ntypedef float2 min16float2;\ntypedef float3 min16float3;\ntypedef float4 min16float4;\n#endif\n";
         }
         s << "#include \"specaa.hlsl\"\n"
-             "[[vk::binding(0, 0)]] StructuredBuffer<float> specaaInputs;\n"
-             "[[vk::binding(1, 0)]] RWStructuredBuffer<float> specaaOutputs;\n"
+             "[[vk::binding(0, 0)]] StructuredBuffer<"
+          << storageType
+          << "> specaaInputs;\n"
+             "[[vk::binding(1, 0)]] RWStructuredBuffer<"
+          << storageType
+          << "> specaaOutputs;\n"
              "[numthreads("
           << kWorkgroupSize
           << ", 1, 1)]\n"
@@ -89,13 +100,13 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
                                  : "result[0][0] result[0][1] result[1][0] result[1][1]";
         std::istringstream entries(order);
         std::string entry;
-        for (int i = 0; entries >> entry; ++i) s << "    specaaOutputs[outputBase + " << i << "u] = float(" << entry << ");\n";
+        for (int i = 0; entries >> entry; ++i) s << "    specaaOutputs[outputBase + " << i << "u] = " << storageType << "(" << entry << ");\n";
     } else if (spec.resultWidth == 1) {
-        s << "    specaaOutputs[outputBase] = float(result);\n";
+        s << "    specaaOutputs[outputBase] = " << storageType << "(result);\n";
     } else {
         const char* components = "xyzw";
         for (int i = 0; i < spec.resultWidth; ++i) {
-            s << "    specaaOutputs[outputBase + " << i << "u] = float(result." << components[i] << ");\n";
+            s << "    specaaOutputs[outputBase + " << i << "u] = " << storageType << "(result." << components[i] << ");\n";
         }
     }
     s << "}\n";

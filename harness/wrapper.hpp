@@ -12,7 +12,13 @@ namespace specaa {
 
 inline constexpr std::uint32_t kWorkgroupSize = 64;
 
-[[nodiscard]] std::string computeWrapperSource(const FunctionSpec& spec, Language language, Precision precision);
+// How the wrapper's buffers hold arguments and results: float32 (what conform runs, on any device),
+// or the argument type itself (16-bit storage for fp16: compiled for `specaa cost` only, so that
+// every conversion in the module is the function's own).
+enum class WrapperStorage { Float32, Native };
+
+[[nodiscard]] std::string computeWrapperSource(const FunctionSpec& spec, Language language, Precision precision,
+                                               WrapperStorage storage = WrapperStorage::Float32);
 // The type of an argument or result of the given width in the given language and precision
 // ("vec3", "f16vec3", "float2x2", "half2x2").
 [[nodiscard]] std::string shaderTypeName(Language language, Precision precision, int width, bool matrix = false);

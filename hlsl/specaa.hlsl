@@ -33,8 +33,9 @@
 //                           overloads of the same names (needs real 16-bit types: DXC
 //                           -enable-16bit-types, glslang -D with 16-bit types enabled; without
 //                           them half is float and the overloads would collide). glslang's HLSL
-//                           front end evaluates intrinsics on half in fp32, hence the casts in
-//                           specaa_body.hlsl; results stay within fp16's bounds (specaa conform).
+//                           front end evaluates intrinsics on half in fp32: for it the half set
+//                           avoids all but sqrt and rsqrt (SPECAA_HLSL_HALF_INTRINSICS_NATIVE
+//                           below; `specaa cost` counts what is left).
 //   SPECAA_HLSL_MIN16FLOAT  declare the default set over min16float instead of float (relaxed
 //                           precision: each operation may run in fp16 or fp32). glslang treats
 //                           min16float as float when resolving overloads, so it replaces the float
@@ -65,6 +66,22 @@
 // constant that is a normal number in every precision here (an fp32-sized guard would flush to 0
 // where relaxed precision runs in fp16).
 #define SPECAA_TINY 6.103515625e-05
+// 1/64: the smallest |cos| of the incidence angle the ray-differential transfer divides by, so
+// grazing rays give a footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at
+// kappa long before) and no input in the contract overflows fp16.
+#define SPECAA_MIN_COS_INCIDENCE 0.015625
+
+// glslang's HLSL front end (the one compiler of the three that defines none of __HLSL_VERSION,
+// __hlsl_dx_compiler and __SLANG__) evaluates min, max, abs, saturate, dot, normalize, sqrt and
+// rsqrt on half in fp32, with a conversion each way. For it the half set writes the first six
+// without intrinsics (specaa_body.hlsl); DXC and Slang run them in half. Define it 0 or 1 to choose.
+#ifndef SPECAA_HLSL_HALF_INTRINSICS_NATIVE
+#if defined(__HLSL_VERSION) || defined(__hlsl_dx_compiler) || defined(__SLANG__)
+#define SPECAA_HLSL_HALF_INTRINSICS_NATIVE 1
+#else
+#define SPECAA_HLSL_HALF_INTRINSICS_NATIVE 0
+#endif
+#endif
 
 #ifndef SPECAA_DEFAULT_SIGMA2
 #define SPECAA_DEFAULT_SIGMA2 SPECAA_SIGMA2_JCGT2021
@@ -95,12 +112,28 @@
 #define SPECAA_T4 float4
 #define SPECAA_T2X2 float2x2
 #endif
+#define SPECAA_INTRINSICS_NATIVE 1
+#define SPECAA_T_ZERO SPECAA_T(0.0)
+#define SPECAA_T_ONE_HALF SPECAA_T(0.5)
+#define SPECAA_T_ONE SPECAA_T(1.0)
+#define SPECAA_T_TWO SPECAA_T(2.0)
+#define SPECAA_T_INV_PI SPECAA_T(SPECAA_INV_PI)
+#define SPECAA_T_TINY SPECAA_T(SPECAA_TINY)
+#define SPECAA_T_MIN_COS_INCIDENCE SPECAA_T(SPECAA_MIN_COS_INCIDENCE)
 #include "specaa_body.hlsl"
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
 #undef SPECAA_T4
 #undef SPECAA_T2X2
+#undef SPECAA_INTRINSICS_NATIVE
+#undef SPECAA_T_ZERO
+#undef SPECAA_T_ONE_HALF
+#undef SPECAA_T_ONE
+#undef SPECAA_T_TWO
+#undef SPECAA_T_INV_PI
+#undef SPECAA_T_TINY
+#undef SPECAA_T_MIN_COS_INCIDENCE
 
 #ifdef SPECAA_ENABLE_FLOAT16
 // Without real 16-bit types half is float and every half overload collides with its float twin
@@ -113,12 +146,30 @@ void SPECAA_ERROR_SPECAA_ENABLE_FLOAT16_needs_16bit_types_compile_with_enable_16
 #define SPECAA_T3 half3
 #define SPECAA_T4 half4
 #define SPECAA_T2X2 half2x2
+#define SPECAA_INTRINSICS_NATIVE SPECAA_HLSL_HALF_INTRINSICS_NATIVE
+// The constants above as half literals: glslang leaves half(2.0) a conversion in the SPIR-V, and
+// its preprocessor cannot paste the suffix on, so the digits are repeated here.
+#define SPECAA_T_ZERO 0.0h
+#define SPECAA_T_ONE_HALF 0.5h
+#define SPECAA_T_ONE 1.0h
+#define SPECAA_T_TWO 2.0h
+#define SPECAA_T_INV_PI 0.318309886183790672h
+#define SPECAA_T_TINY 6.103515625e-05h
+#define SPECAA_T_MIN_COS_INCIDENCE 0.015625h
 #include "specaa_body.hlsl"
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
 #undef SPECAA_T4
 #undef SPECAA_T2X2
+#undef SPECAA_INTRINSICS_NATIVE
+#undef SPECAA_T_ZERO
+#undef SPECAA_T_ONE_HALF
+#undef SPECAA_T_ONE
+#undef SPECAA_T_TWO
+#undef SPECAA_T_INV_PI
+#undef SPECAA_T_TINY
+#undef SPECAA_T_MIN_COS_INCIDENCE
 #endif
 
 #endif // SPECAA_HLSL

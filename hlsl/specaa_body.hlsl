@@ -4,10 +4,62 @@
 #ifndef SPECAA_T
 #error "specaa: do not include specaa_body.hlsl directly: include specaa.hlsl (core forms) or specaa_fragment.hlsl (fragment forms), which include it once per precision"
 #endif
-// Intrinsic results are cast back to SPECAA_T: glslang's HLSL front end returns float from
-// intrinsics on half, and cannot convert implicitly; for float (and for DXC) the casts are no-ops.
+// Constants are SPECAA_T_ZERO, SPECAA_T_ONE, ... (specaa.hlsl): half literals in the half set, so
+// that no conversion of a float constant is left in the SPIR-V. sqrt and rsqrt results are cast back to
+// SPECAA_T: glslang's HLSL front end computes them on half in float and cannot convert implicitly;
+// elsewhere the casts are no-ops.
 // Every function here has a twin of the same name and contract in glsl/specaa_body.glsl and an
 // op-for-op model in include/specaa/model.hpp; change all three together.
+
+// ---------------------------------------------------------------------------------------------
+// Internal building blocks, not API: min, max, abs, saturate, dot and normalize in SPECAA_T. Where
+// the intrinsics run in SPECAA_T they are the intrinsics. Where they do not (glslang's HLSL front
+// end on half, SPECAA_INTRINSICS_NATIVE 0: each would be an fp32 operation with a conversion each
+// way) they are selects, products and one rsqrt, with the same results; for NaN a select returns
+// one of the operands, which the intrinsics' contract allows too. The selects' operands are
+// computed first: with a compound operand glslang may branch instead of selecting. No intrinsic
+// here takes a call of a two-argument function directly: glslang 12 compiles sqrt(f(a, b)) on half
+// to the constant 0 (docs/adoption.md), so such a result goes through a local first.
+// ---------------------------------------------------------------------------------------------
+#if SPECAA_INTRINSICS_NATIVE
+SPECAA_T specaaImplMin(SPECAA_T a, SPECAA_T b) { return SPECAA_T(min(a, b)); }
+SPECAA_T2 specaaImplMin(SPECAA_T2 a, SPECAA_T2 b) { return SPECAA_T2(min(a, b)); }
+SPECAA_T specaaImplMax(SPECAA_T a, SPECAA_T b) { return SPECAA_T(max(a, b)); }
+SPECAA_T specaaImplAbs(SPECAA_T x) { return SPECAA_T(abs(x)); }
+SPECAA_T2 specaaImplAbs(SPECAA_T2 x) { return SPECAA_T2(abs(x)); }
+SPECAA_T specaaImplSaturate(SPECAA_T x) { return SPECAA_T(saturate(x)); }
+SPECAA_T2 specaaImplSaturate(SPECAA_T2 x) { return SPECAA_T2(saturate(x)); }
+SPECAA_T specaaImplDot(SPECAA_T3 a, SPECAA_T3 b) { return SPECAA_T(dot(a, b)); }
+SPECAA_T3 specaaImplNormalize(SPECAA_T3 v) { return SPECAA_T3(normalize(v)); }
+#else
+// Vector forms select per component (HLSL's ?: on vectors). Ties return the second operand:
+// max(-0, 0) and min(x, kappa) at x == kappa give the constant.
+SPECAA_T specaaImplMin(SPECAA_T a, SPECAA_T b) { return a < b ? a : b; }
+SPECAA_T2 specaaImplMin(SPECAA_T2 a, SPECAA_T2 b) { return a < b ? a : b; }
+SPECAA_T specaaImplMax(SPECAA_T a, SPECAA_T b) { return b < a ? a : b; }
+// 0 - x rather than -x, so that -0 gives +0 as abs does (with SignedZeroInfNanPreserve; without
+// it the sign of a zero is not kept anyway, and spirv-opt folds 0 - x to -x).
+SPECAA_T specaaImplAbs(SPECAA_T x)
+{
+    SPECAA_T negated = SPECAA_T_ZERO - x;
+    return x <= SPECAA_T_ZERO ? negated : x;
+}
+SPECAA_T2 specaaImplAbs(SPECAA_T2 x)
+{
+    SPECAA_T2 negated = SPECAA_T_ZERO - x;
+    return x <= SPECAA_T_ZERO ? negated : x;
+}
+SPECAA_T2 specaaImplMax(SPECAA_T2 a, SPECAA_T2 b) { return b < a ? a : b; }
+SPECAA_T specaaImplSaturate(SPECAA_T x) { return specaaImplMin(specaaImplMax(x, SPECAA_T_ZERO), SPECAA_T_ONE); }
+SPECAA_T2 specaaImplSaturate(SPECAA_T2 x) { return specaaImplMin(specaaImplMax(x, SPECAA_T2(SPECAA_T_ZERO, SPECAA_T_ZERO)), SPECAA_T2(SPECAA_T_ONE, SPECAA_T_ONE)); }
+SPECAA_T specaaImplDot(SPECAA_T3 a, SPECAA_T3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+// v * inversesqrt(dot(v, v)), the form the Vulkan precision rules give normalize: one fp32 rsqrt.
+SPECAA_T3 specaaImplNormalize(SPECAA_T3 v)
+{
+    SPECAA_T squaredLength = specaaImplDot(v, v);
+    return v * SPECAA_T(rsqrt(squaredLength));
+}
+#endif
 
 // ---------------------------------------------------------------------------------------------
 // Roughness domains. alpha (GGX/Beckmann roughness) = perceptualRoughness^2; alpha2 = alpha^2;
@@ -23,7 +75,8 @@ SPECAA_T specaaAlphaFromPerceptualRoughness(SPECAA_T perceptualRoughness)
 // alpha in [0, 1] -> perceptualRoughness in [0, 1]; alpha < 0 gives 0.
 SPECAA_T specaaPerceptualRoughnessFromAlpha(SPECAA_T alpha)
 {
-    return SPECAA_T(sqrt(max(alpha, SPECAA_T(0.0))));
+    SPECAA_T nonNegative = specaaImplMax(alpha, SPECAA_T_ZERO);
+    return SPECAA_T(sqrt(nonNegative));
 }
 
 // alpha in [0, 1] -> alpha2 in [0, 1].
@@ -35,7 +88,8 @@ SPECAA_T specaaAlpha2FromAlpha(SPECAA_T alpha)
 // alpha2 in [0, 1] -> alpha in [0, 1]; alpha2 < 0 gives 0.
 SPECAA_T specaaAlphaFromAlpha2(SPECAA_T alpha2)
 {
-    return SPECAA_T(sqrt(max(alpha2, SPECAA_T(0.0))));
+    SPECAA_T nonNegative = specaaImplMax(alpha2, SPECAA_T_ZERO);
+    return SPECAA_T(sqrt(nonNegative));
 }
 
 // perceptualRoughness in [0, 1] -> alpha2 = perceptualRoughness^4 in [0, 1].
@@ -48,13 +102,14 @@ SPECAA_T specaaAlpha2FromPerceptualRoughness(SPECAA_T perceptualRoughness)
 // alpha2 in [0, 1] -> perceptualRoughness = alpha2^(1/4) in [0, 1]; alpha2 < 0 gives 0.
 SPECAA_T specaaPerceptualRoughnessFromAlpha2(SPECAA_T alpha2)
 {
-    return SPECAA_T(sqrt(sqrt(max(alpha2, SPECAA_T(0.0)))));
+    SPECAA_T nonNegative = specaaImplMax(alpha2, SPECAA_T_ZERO);
+    return SPECAA_T(sqrt(sqrt(nonNegative)));
 }
 
 // smoothness in [0, 1] (Unity) -> alpha2 = (1 - smoothness)^4 in [0, 1].
 SPECAA_T specaaAlpha2FromSmoothness(SPECAA_T smoothness)
 {
-    SPECAA_T perceptualRoughness = SPECAA_T(1.0) - smoothness;
+    SPECAA_T perceptualRoughness = SPECAA_T_ONE - smoothness;
     SPECAA_T alpha = perceptualRoughness * perceptualRoughness;
     return alpha * alpha;
 }
@@ -62,7 +117,8 @@ SPECAA_T specaaAlpha2FromSmoothness(SPECAA_T smoothness)
 // alpha2 in [0, 1] -> smoothness = 1 - alpha2^(1/4) in [0, 1]; alpha2 < 0 gives 1.
 SPECAA_T specaaSmoothnessFromAlpha2(SPECAA_T alpha2)
 {
-    return SPECAA_T(1.0) - SPECAA_T(sqrt(sqrt(max(alpha2, SPECAA_T(0.0)))));
+    SPECAA_T nonNegative = specaaImplMax(alpha2, SPECAA_T_ZERO);
+    return SPECAA_T_ONE - SPECAA_T(sqrt(sqrt(nonNegative)));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -82,7 +138,7 @@ SPECAA_T2 specaaProjectedHalfvector(SPECAA_T3 halfvectorTS)
 // z != 0; z = +-0 returns +-Inf (or NaN for a zero xy component).
 SPECAA_T2 specaaSlopeHalfvector(SPECAA_T3 halfvectorTS)
 {
-    return halfvectorTS.xy / SPECAA_T(abs(halfvectorTS.z));
+    return halfvectorTS.xy / specaaImplAbs(halfvectorTS.z);
 }
 
 // Tangent-space half vector from world-space vectors.
@@ -92,8 +148,8 @@ SPECAA_T2 specaaSlopeHalfvector(SPECAA_T3 halfvectorTS)
 // Out: unit half vector in tangent space.
 SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_T3 normalWS, SPECAA_T3 viewWS, SPECAA_T3 lightWS)
 {
-    SPECAA_T3 halfvectorWS = SPECAA_T3(normalize(viewWS + lightWS));
-    return SPECAA_T3(SPECAA_T(dot(tangentWS, halfvectorWS)), SPECAA_T(dot(bitangentWS, halfvectorWS)), SPECAA_T(dot(normalWS, halfvectorWS)));
+    SPECAA_T3 halfvectorWS = specaaImplNormalize(viewWS + lightWS);
+    return SPECAA_T3(specaaImplDot(tangentWS, halfvectorWS), specaaImplDot(bitangentWS, halfvectorWS), specaaImplDot(normalWS, halfvectorWS));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -113,7 +169,7 @@ SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_
 // column-major mat2 computes D D^T; one explicit form serves both languages.
 SPECAA_T2X2 specaaFilterAnisotropic(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2)
 {
-    SPECAA_T twoSigma2 = SPECAA_T(2.0) * sigma2;
+    SPECAA_T twoSigma2 = SPECAA_T_TWO * sigma2;
     SPECAA_T alpha2XX = alpha2XY.x + twoSigma2 * (deltaU.x * deltaU.x + deltaV.x * deltaV.x);
     SPECAA_T alpha2XYOff = twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y);
     SPECAA_T alpha2YY = alpha2XY.y + twoSigma2 * (deltaU.y * deltaU.y + deltaV.y * deltaV.y);
@@ -133,9 +189,9 @@ SPECAA_T2X2 specaaFilterAnisotropic(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA
 // Out: (alphaX'^2, alphaY'^2) in [alpha2XY, 1]^2.
 SPECAA_T2 specaaFilterAxisAligned(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T2 boundingRectangle = SPECAA_T2(abs(deltaU)) + SPECAA_T2(abs(deltaV));
-    SPECAA_T2 kernelAlpha2 = SPECAA_T2(min((SPECAA_T(2.0) * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa)));
-    return SPECAA_T2(saturate(alpha2XY + kernelAlpha2));
+    SPECAA_T2 boundingRectangle = specaaImplAbs(deltaU) + specaaImplAbs(deltaV);
+    SPECAA_T2 kernelAlpha2 = specaaImplMin((SPECAA_T_TWO * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
+    return specaaImplSaturate(alpha2XY + kernelAlpha2);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -172,7 +228,7 @@ SPECAA_T2 specaaFilterKaplanyan2016(SPECAA_T2 alpha2XY, SPECAA_T2 deltaUSlope, S
 // Shared tail: alpha2' = saturate(alpha2 + min(kernelAlpha2, kappa)).
 SPECAA_T specaaAddClampedKernel(SPECAA_T alpha2, SPECAA_T kernelAlpha2, SPECAA_T kappa)
 {
-    return SPECAA_T(saturate(alpha2 + SPECAA_T(min(kernelAlpha2, kappa))));
+    return specaaImplSaturate(alpha2 + specaaImplMin(kernelAlpha2, kappa));
 }
 
 // Average-eigenvalue kernel (I3D 2019, recommended): k = sigma2 (|dndx|^2 + |dndy|^2), the trace
@@ -180,7 +236,7 @@ SPECAA_T specaaAddClampedKernel(SPECAA_T alpha2, SPECAA_T kernelAlpha2, SPECAA_T
 // cancel).
 SPECAA_T specaaFilterIsotropic(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T variance = sigma2 * (SPECAA_T(dot(dndx, dndx)) + SPECAA_T(dot(dndy, dndy)));
+    SPECAA_T variance = sigma2 * (specaaImplDot(dndx, dndx) + specaaImplDot(dndy, dndy));
     return specaaAddClampedKernel(alpha2, variance, kappa);
 }
 
@@ -194,17 +250,17 @@ SPECAA_T specaaFilterIsotropic(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy)
 // dndx and dndy (its eigenvalues are the nonzero ones of dndx dndx^T + dndy dndy^T).
 SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T gramXX = SPECAA_T(dot(dndx, dndx));
-    SPECAA_T gramYY = SPECAA_T(dot(dndy, dndy));
-    SPECAA_T gramXY = SPECAA_T(dot(dndx, dndy));
+    SPECAA_T gramXX = specaaImplDot(dndx, dndx);
+    SPECAA_T gramYY = specaaImplDot(dndy, dndy);
+    SPECAA_T gramXY = specaaImplDot(dndx, dndy);
     SPECAA_T trace = gramXX + gramYY;
-    SPECAA_T halfDifference = SPECAA_T(0.5) * (gramXX - gramYY);
-    SPECAA_T lambdaMax = SPECAA_T(0.5) * trace + SPECAA_T(sqrt(halfDifference * halfDifference + gramXY * gramXY));
+    SPECAA_T halfDifference = SPECAA_T_ONE_HALF * (gramXX - gramYY);
+    SPECAA_T lambdaMax = SPECAA_T_ONE_HALF * trace + SPECAA_T(sqrt(halfDifference * halfDifference + gramXY * gramXY));
     // lambdaMax >= trace / 2, so once sigma2 * trace reaches kappa the kernel is clamped anyway; the
     // select also keeps Inf - Inf (huge finite derivatives) from becoming NaN.
     // Both sides are computed first: with a compound operand glslang branches instead of selecting
     // (seen for GLSL mediump).
-    SPECAA_T kernelFromLambdaMax = (SPECAA_T(2.0) * sigma2) * lambdaMax;
+    SPECAA_T kernelFromLambdaMax = (SPECAA_T_TWO * sigma2) * lambdaMax;
     SPECAA_T kernelAlpha2 = (sigma2 * trace >= kappa) ? kappa : kernelFromLambdaMax;
     return specaaAddClampedKernel(alpha2, kernelAlpha2, kappa);
 }
@@ -218,8 +274,8 @@ SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPE
 // Sum-of-eigenvalues kernel, for comparison: k = 2 sigma2 (|dndx|^2 + |dndy|^2), twice the average.
 SPECAA_T specaaFilterIsotropicSumEigenvalues(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T trace = SPECAA_T(dot(dndx, dndx)) + SPECAA_T(dot(dndy, dndy));
-    return specaaAddClampedKernel(alpha2, (SPECAA_T(2.0) * sigma2) * trace, kappa);
+    SPECAA_T trace = specaaImplDot(dndx, dndx) + specaaImplDot(dndy, dndy);
+    return specaaAddClampedKernel(alpha2, (SPECAA_T_TWO * sigma2) * trace, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -236,10 +292,10 @@ SPECAA_T specaaFilterIsotropicSumEigenvalues(SPECAA_T alpha2, SPECAA_T3 dndx, SP
 // Out: alpha2' in [alpha2, 1].
 SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T2 boundingRectangle = SPECAA_T2(abs(deltaU)) + SPECAA_T2(abs(deltaV));
-    SPECAA_T maxWidth = SPECAA_T(max(boundingRectangle.x, boundingRectangle.y));
+    SPECAA_T2 boundingRectangle = specaaImplAbs(deltaU) + specaaImplAbs(deltaV);
+    SPECAA_T maxWidth = specaaImplMax(boundingRectangle.x, boundingRectangle.y);
     SPECAA_T variance = sigma2 * (maxWidth * maxWidth);
-    return specaaAddClampedKernel(alpha2, SPECAA_T(2.0) * variance, kappa);
+    return specaaAddClampedKernel(alpha2, SPECAA_T_TWO * variance, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -272,7 +328,7 @@ SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SP
 //      alpha2 outside [0, 1] is outside the contract (the denominator may reach 0).
 SPECAA_T2X2 specaaFilterAnisotropicStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2)
 {
-    SPECAA_T twoSigma2 = SPECAA_T(2.0) * sigma2;
+    SPECAA_T twoSigma2 = SPECAA_T_TWO * sigma2;
     SPECAA_T kernelXX = twoSigma2 * (deltaU.x * deltaU.x + deltaV.x * deltaV.x);
     SPECAA_T kernelXY = twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y);
     SPECAA_T kernelYY = twoSigma2 * (deltaU.y * deltaU.y + deltaV.y * deltaV.y);
@@ -285,10 +341,10 @@ SPECAA_T2X2 specaaFilterAnisotropicStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, 
     // denominator, 1 + kxx ex + kyy ey + det K ex ey, is written as numeratorXX + ex (1 + kyy ey)
     // (and likewise for yy), so it is never below the numerator: the diagonal never exceeds 1,
     // even rounded, and is exactly 1 where e = 0.
-    SPECAA_T oneMinusAlpha2X = SPECAA_T(1.0) - alpha2XY.x;
-    SPECAA_T oneMinusAlpha2Y = SPECAA_T(1.0) - alpha2XY.y;
-    SPECAA_T onePlusKernelXXScaled = SPECAA_T(1.0) + kernelXX * oneMinusAlpha2X;
-    SPECAA_T onePlusKernelYYScaled = SPECAA_T(1.0) + kernelYY * oneMinusAlpha2Y;
+    SPECAA_T oneMinusAlpha2X = SPECAA_T_ONE - alpha2XY.x;
+    SPECAA_T oneMinusAlpha2Y = SPECAA_T_ONE - alpha2XY.y;
+    SPECAA_T onePlusKernelXXScaled = SPECAA_T_ONE + kernelXX * oneMinusAlpha2X;
+    SPECAA_T onePlusKernelYYScaled = SPECAA_T_ONE + kernelYY * oneMinusAlpha2Y;
     SPECAA_T numeratorXX = alpha2XY.x * onePlusKernelYYScaled + oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y);
     SPECAA_T numeratorYY = alpha2XY.y * onePlusKernelXXScaled + oneMinusAlpha2Y * (kernelYY + kernelDeterminant * oneMinusAlpha2X);
     SPECAA_T denominatorXX = numeratorXX + oneMinusAlpha2X * onePlusKernelYYScaled;
@@ -315,10 +371,10 @@ SPECAA_T2X2 specaaFilterAnisotropicStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, 
 //      for zero derivatives or kappa = 0.
 SPECAA_T2 specaaFilterAxisAlignedStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T2 boundingRectangle = SPECAA_T2(abs(deltaU)) + SPECAA_T2(abs(deltaV));
-    SPECAA_T2 kernelProjected = SPECAA_T2(min((SPECAA_T(2.0) * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa)));
-    SPECAA_T2 kernelScaled = kernelProjected * (SPECAA_T2(1.0, 1.0) - alpha2XY);
-    return (alpha2XY + kernelScaled) / (SPECAA_T2(1.0, 1.0) + kernelScaled);
+    SPECAA_T2 boundingRectangle = specaaImplAbs(deltaU) + specaaImplAbs(deltaV);
+    SPECAA_T2 kernelProjected = specaaImplMin((SPECAA_T_TWO * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
+    SPECAA_T2 kernelScaled = kernelProjected * (SPECAA_T2(SPECAA_T_ONE, SPECAA_T_ONE) - alpha2XY);
+    return (alpha2XY + kernelScaled) / (SPECAA_T2(SPECAA_T_ONE, SPECAA_T_ONE) + kernelScaled);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -350,7 +406,7 @@ SPECAA_T2 specaaFilterAxisAlignedStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SP
 SPECAA_T specaaAlpha2QuadraticForm(SPECAA_T2X2 alpha2Matrix, SPECAA_T2 directionXY)
 {
     return (alpha2Matrix[0][0] * (directionXY.x * directionXY.x) + alpha2Matrix[1][1] * (directionXY.y * directionXY.y)) +
-           SPECAA_T(2.0) * (alpha2Matrix[0][1] * (directionXY.x * directionXY.y));
+           SPECAA_T_TWO * (alpha2Matrix[0][1] * (directionXY.x * directionXY.y));
 }
 
 // Normal distribution D(m) = chi+(m.z) / (pi sqrt(det A) (m.xy^T A^-1 m.xy + m.z^2)^2), normalised:
@@ -364,10 +420,10 @@ SPECAA_T specaaGgxMatrixD(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 microNormalTS)
     SPECAA_T2 m = microNormalTS.xy;
     // m.xy^T adj(A) m.xy with adj(A) = [[A11, -A01], [-A01, A00]].
     SPECAA_T adjugateForm = (alpha2Matrix[1][1] * (m.x * m.x) + alpha2Matrix[0][0] * (m.y * m.y)) -
-                            SPECAA_T(2.0) * (alpha2Matrix[0][1] * (m.x * m.y));
-    SPECAA_T lobe = SPECAA_T(1.0) / (microNormalTS.z * microNormalTS.z + adjugateForm * (SPECAA_T(1.0) / determinant));
-    SPECAA_T distribution = (SPECAA_T(rsqrt(determinant)) * lobe) * (lobe * SPECAA_T(SPECAA_INV_PI));
-    return microNormalTS.z >= SPECAA_T(0.0) ? distribution : SPECAA_T(0.0);
+                            SPECAA_T_TWO * (alpha2Matrix[0][1] * (m.x * m.y));
+    SPECAA_T lobe = SPECAA_T_ONE / (microNormalTS.z * microNormalTS.z + adjugateForm * (SPECAA_T_ONE / determinant));
+    SPECAA_T distribution = (SPECAA_T(rsqrt(determinant)) * lobe) * (lobe * SPECAA_T_INV_PI);
+    return microNormalTS.z >= SPECAA_T_ZERO ? distribution : SPECAA_T_ZERO;
 }
 
 // Smith Lambda(w) = (sqrt(1 + w.xy^T A w.xy / w.z^2) - 1) / 2, evaluated as
@@ -379,9 +435,9 @@ SPECAA_T specaaGgxMatrixD(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 microNormalTS)
 SPECAA_T specaaGgxMatrixLambda(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
 {
     SPECAA_T projectedAlpha2 = specaaAlpha2QuadraticForm(alpha2Matrix, directionTS.xy);
-    SPECAA_T cosine = SPECAA_T(max(directionTS.z, SPECAA_T(0.0)));
+    SPECAA_T cosine = specaaImplMax(directionTS.z, SPECAA_T_ZERO);
     SPECAA_T root = SPECAA_T(sqrt(directionTS.z * directionTS.z + projectedAlpha2));
-    return projectedAlpha2 / ((SPECAA_T(2.0) * cosine) * (cosine + root));
+    return projectedAlpha2 / ((SPECAA_T_TWO * cosine) * (cosine + root));
 }
 
 // Smith masking G1(w) = 1 / (1 + Lambda(w)) = 2 w.z / (w.z + sqrt(w.z^2 + w.xy^T A w.xy)).
@@ -391,8 +447,8 @@ SPECAA_T specaaGgxMatrixLambda(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
 SPECAA_T specaaGgxMatrixG1(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
 {
     SPECAA_T projectedAlpha2 = specaaAlpha2QuadraticForm(alpha2Matrix, directionTS.xy);
-    SPECAA_T cosine = SPECAA_T(max(directionTS.z, SPECAA_T(0.0)));
-    return (SPECAA_T(2.0) * cosine) / (cosine + SPECAA_T(sqrt(directionTS.z * directionTS.z + projectedAlpha2)));
+    SPECAA_T cosine = specaaImplMax(directionTS.z, SPECAA_T_ZERO);
+    return (SPECAA_T_TWO * cosine) / (cosine + SPECAA_T(sqrt(directionTS.z * directionTS.z + projectedAlpha2)));
 }
 
 // Height-correlated masking-shadowing G2(v, l) = 1 / (1 + Lambda(v) + Lambda(l)), evaluated as
@@ -404,11 +460,11 @@ SPECAA_T specaaGgxMatrixG1(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
 //      the exact value and below it, and both are under 2^-13.
 SPECAA_T specaaGgxMatrixG2(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 viewTS, SPECAA_T3 lightTS)
 {
-    SPECAA_T viewCosine = SPECAA_T(max(viewTS.z, SPECAA_T(0.0)));
-    SPECAA_T lightCosine = SPECAA_T(max(lightTS.z, SPECAA_T(0.0)));
+    SPECAA_T viewCosine = specaaImplMax(viewTS.z, SPECAA_T_ZERO);
+    SPECAA_T lightCosine = specaaImplMax(lightTS.z, SPECAA_T_ZERO);
     SPECAA_T viewRatio = viewCosine / SPECAA_T(sqrt(viewTS.z * viewTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, viewTS.xy)));
     SPECAA_T lightRatio = lightCosine / SPECAA_T(sqrt(lightTS.z * lightTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, lightTS.xy)));
-    return (SPECAA_T(2.0) * (viewRatio * lightRatio)) / SPECAA_T(max(viewRatio + lightRatio, SPECAA_T(SPECAA_TINY)));
+    return (SPECAA_T_TWO * (viewRatio * lightRatio)) / specaaImplMax(viewRatio + lightRatio, SPECAA_T_TINY);
 }
 
 // Specular microfacet term D(h) G2(v, l) / (4 |n.v| |n.l|) with h = normalize(v + l), written as
@@ -419,13 +475,13 @@ SPECAA_T specaaGgxMatrixG2(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 viewTS, SPECAA_T3
 // Out: the BRDF value in 1/sr, >= 0; 0 when either direction is on or below the horizon.
 SPECAA_T specaaGgxMatrixSpecular(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 viewTS, SPECAA_T3 lightTS)
 {
-    SPECAA_T distribution = specaaGgxMatrixD(alpha2Matrix, SPECAA_T3(normalize(viewTS + lightTS)));
-    SPECAA_T viewCosine = SPECAA_T(max(viewTS.z, SPECAA_T(0.0)));
-    SPECAA_T lightCosine = SPECAA_T(max(lightTS.z, SPECAA_T(0.0)));
+    SPECAA_T distribution = specaaGgxMatrixD(alpha2Matrix, specaaImplNormalize(viewTS + lightTS));
+    SPECAA_T viewCosine = specaaImplMax(viewTS.z, SPECAA_T_ZERO);
+    SPECAA_T lightCosine = specaaImplMax(lightTS.z, SPECAA_T_ZERO);
     SPECAA_T viewRoot = SPECAA_T(sqrt(viewTS.z * viewTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, viewTS.xy)));
     SPECAA_T lightRoot = SPECAA_T(sqrt(lightTS.z * lightTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, lightTS.xy)));
-    SPECAA_T specular = distribution / (SPECAA_T(2.0) * (lightCosine * viewRoot + viewCosine * lightRoot));
-    return SPECAA_T(min(viewTS.z, lightTS.z)) <= SPECAA_T(0.0) ? SPECAA_T(0.0) : specular;
+    SPECAA_T specular = distribution / (SPECAA_T_TWO * (lightCosine * viewRoot + viewCosine * lightRoot));
+    return specaaImplMin(viewTS.z, lightTS.z) <= SPECAA_T_ZERO ? SPECAA_T_ZERO : specular;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -453,29 +509,29 @@ SPECAA_T4 specaaEigenSplitAlpha2(SPECAA_T2X2 alpha2Matrix)
     // tan(2 theta) = 2b / (a - d). Both scaled into [-1, 1] by |a| + |d| (the trace, for a
     // positive semidefinite A), so that the guard below is relative; no 1 / scale, which would
     // overflow relaxed precision's range for a tiny matrix.
-    SPECAA_T scale = SPECAA_T(max(SPECAA_T(max(SPECAA_T(abs(a)) + SPECAA_T(abs(d)), SPECAA_T(abs(b + b)))), SPECAA_T(SPECAA_TINY)));
+    SPECAA_T scale = specaaImplMax(specaaImplMax(specaaImplAbs(a) + specaaImplAbs(d), specaaImplAbs(b + b)), SPECAA_T_TINY);
     SPECAA_T difference = (a - d) / scale;
     SPECAA_T offDiagonal = (b + b) / scale;
     // tan(theta) = sign(a - d) 2b / (|a - d| + hypot(a - d, 2b)), through the ratio of the smaller
     // to the larger of |a - d| and |2b|: no squares of entries (no overflow), no cancellation, and
     // a ratio in [0, 1] even for an isotropic matrix (0 / guard). The min with 1 changes no
     // value; it tells the interval model what the division cannot know.
-    SPECAA_T differenceSize = SPECAA_T(abs(difference));
-    SPECAA_T offDiagonalSize = SPECAA_T(abs(offDiagonal));
-    SPECAA_T ratio = SPECAA_T(min(SPECAA_T(min(differenceSize, offDiagonalSize)) / SPECAA_T(max(SPECAA_T(max(differenceSize, offDiagonalSize)), SPECAA_T(SPECAA_TINY))), SPECAA_T(1.0)));
-    SPECAA_T root = SPECAA_T(sqrt(SPECAA_T(1.0) + ratio * ratio));
+    SPECAA_T differenceSize = specaaImplAbs(difference);
+    SPECAA_T offDiagonalSize = specaaImplAbs(offDiagonal);
+    SPECAA_T ratio = specaaImplMin(specaaImplMin(differenceSize, offDiagonalSize) / specaaImplMax(specaaImplMax(differenceSize, offDiagonalSize), SPECAA_T_TINY), SPECAA_T_ONE);
+    SPECAA_T root = SPECAA_T(sqrt(SPECAA_T_ONE + ratio * ratio));
     // Both sides are computed and one is selected (no branch on data).
-    SPECAA_T tanWhenDifferenceLarger = ratio / (SPECAA_T(1.0) + root);
-    SPECAA_T tanWhenOffDiagonalLarger = SPECAA_T(1.0) / (ratio + root);
+    SPECAA_T tanWhenDifferenceLarger = ratio / (SPECAA_T_ONE + root);
+    SPECAA_T tanWhenOffDiagonalLarger = SPECAA_T_ONE / (ratio + root);
     SPECAA_T tanSize = differenceSize >= offDiagonalSize ? tanWhenDifferenceLarger : tanWhenOffDiagonalLarger;
     SPECAA_T tanNegative = -tanSize;
-    SPECAA_T tanTheta = difference * offDiagonal >= SPECAA_T(0.0) ? tanSize : tanNegative;
-    SPECAA_T cosTheta = SPECAA_T(rsqrt(SPECAA_T(1.0) + tanTheta * tanTheta));
+    SPECAA_T tanTheta = difference * offDiagonal >= SPECAA_T_ZERO ? tanSize : tanNegative;
+    SPECAA_T cosTheta = SPECAA_T(rsqrt(SPECAA_T_ONE + tanTheta * tanTheta));
     SPECAA_T sinTheta = tanTheta * cosTheta;
-    SPECAA_T crossTerm = SPECAA_T(2.0) * (b * (cosTheta * sinTheta));
+    SPECAA_T crossTerm = SPECAA_T_TWO * (b * (cosTheta * sinTheta));
     SPECAA_T alpha2X = (a * (cosTheta * cosTheta) + d * (sinTheta * sinTheta)) + crossTerm;
     SPECAA_T alpha2Y = (a * (sinTheta * sinTheta) + d * (cosTheta * cosTheta)) - crossTerm;
-    return SPECAA_T4(SPECAA_T(max(alpha2X, SPECAA_T(0.0))), SPECAA_T(max(alpha2Y, SPECAA_T(0.0))), cosTheta, sinTheta);
+    return SPECAA_T4(specaaImplMax(alpha2X, SPECAA_T_ZERO), specaaImplMax(alpha2Y, SPECAA_T_ZERO), cosTheta, sinTheta);
 }
 
 // The tangent turned by theta within the tangent plane: cos t + sin b.
@@ -504,13 +560,6 @@ SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPE
 // orthonormal axes perpendicular to the ray give the same filtered alpha2.
 // ---------------------------------------------------------------------------------------------
 
-// 1/64: the smallest |cos| of the incidence angle the transfer divides by, so grazing rays give a
-// footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at kappa long before)
-// and no input in the contract overflows fp16.
-#ifndef SPECAA_MIN_COS_INCIDENCE
-#define SPECAA_MIN_COS_INCIDENCE 0.015625
-#endif
-
 // Ray-differential transfer: the one-pixel offset of a ray, moved along the ray onto the tangent
 // plane of the hit point, offset - d (n . offset) / (n . d).
 // In:  offsetWS the difference between the pixel's ray and its neighbour's at the hit distance
@@ -522,14 +571,14 @@ SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPE
 //      at exactly n . d = 0 it is that of n . d = +1/64.
 SPECAA_T3 specaaRayDifferentialSurfaceDelta(SPECAA_T3 offsetWS, SPECAA_T3 rayDirectionWS, SPECAA_T3 normalWS)
 {
-    SPECAA_T cosIncidence = SPECAA_T(dot(normalWS, rayDirectionWS));
+    SPECAA_T cosIncidence = specaaImplDot(normalWS, rayDirectionWS);
     // Divide by a magnitude kept away from 0 and apply the sign after: the quotient stays bounded
     // however rounding places cosIncidence around 0. Both sides are computed first: with a compound
     // operand glslang branches instead of selecting.
-    SPECAA_T safeCosMagnitude = SPECAA_T(max(abs(cosIncidence), SPECAA_T(SPECAA_MIN_COS_INCIDENCE)));
-    SPECAA_T alongRayFront = SPECAA_T(dot(normalWS, offsetWS)) / safeCosMagnitude;
+    SPECAA_T safeCosMagnitude = specaaImplMax(specaaImplAbs(cosIncidence), SPECAA_T_MIN_COS_INCIDENCE);
+    SPECAA_T alongRayFront = specaaImplDot(normalWS, offsetWS) / safeCosMagnitude;
     SPECAA_T alongRayBack = -alongRayFront;
-    SPECAA_T alongRay = cosIncidence >= SPECAA_T(0.0) ? alongRayFront : alongRayBack;
+    SPECAA_T alongRay = cosIncidence >= SPECAA_T_ZERO ? alongRayFront : alongRayBack;
     return offsetWS - rayDirectionWS * alongRay;
 }
 
@@ -556,6 +605,6 @@ SPECAA_T3 specaaRayConeSurfaceDelta(SPECAA_T3 axisWS, SPECAA_T3 rayDirectionWS, 
 // Out: the normal difference, per pixel.
 SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SPECAA_T curvature)
 {
-    SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * SPECAA_T(dot(normalWS, positionDeltaWS));
+    SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * specaaImplDot(normalWS, positionDeltaWS);
     return tangentialDelta * curvature;
 }

@@ -20,7 +20,7 @@ target_compile_options(specaa_model_tests PRIVATE -Wall -Wextra -Wpedantic)
 gtest_discover_tests(specaa_model_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # These need a Vulkan device (lavapipe in CI) and the validation layers; a missing one fails them.
-add_executable(specaa_harness_tests headers_test.cpp targets_test.cpp cross_compile_test.cpp slang_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
+add_executable(specaa_harness_tests headers_test.cpp cost_test.cpp targets_test.cpp cross_compile_test.cpp slang_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
 target_link_libraries(specaa_harness_tests PRIVATE specaa_harness GTest::gtest_main)
 target_compile_options(specaa_harness_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_harness_tests PRIVATE

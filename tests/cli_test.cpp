@@ -38,6 +38,10 @@ TEST(Cli, UnknownFunction)
     std::ofstream(dir / "in.json") << "[]";
     expectOneLineError(runSpecaa("eval --function specaaNoSuchFilter --lang glsl --input " + (dir / "in.json").string()),
                        "unknown function");
+    expectOneLineError(runSpecaa("cost --function specaaNoSuchFilter"), "unknown function 'specaaNoSuchFilter'");
+    expectOneLineError(runSpecaa("cost --function specaaFilterIsotropic --function specaaFilterIsotropic"), "given twice");
+    expectOneLineError(runSpecaa("cost --shader-root /nonexistent"), "shader header not found");
+    expectOneLineError(runSpecaa("cost --json /nonexistent/dir/cost.json"), "--json");
 }
 
 TEST(Cli, MissingInputFile)

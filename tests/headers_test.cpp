@@ -124,9 +124,10 @@ TEST(Headers, WrapperPatchesAddFloatControlsAndNoContraction)
     EXPECT_EQ(countInstructions(preserve, 17, 1, 4466), 1);
     EXPECT_EQ(countInstructions(preserve, 16, 2, 4461), 2); // OpExecutionMode ... SignedZeroInfNanPreserve, widths 32 and 16
     EXPECT_EQ(countInstructions(plain, 71, 2, 42), 0);      // OpDecorate ... NoContraction
-    // Two OpDot, their sum, the product by sigma2 and the addition of alpha2 (min and clamp are
-    // GLSL.std.450 calls, which NoContraction does not apply to).
-    EXPECT_EQ(countInstructions(precise, 71, 2, 42), 5);
+    // One OpDot (in the dot helper, which both products call), their sum, the product by sigma2
+    // and the addition of alpha2 (min and clamp are GLSL.std.450 calls, which NoContraction does
+    // not apply to).
+    EXPECT_EQ(countInstructions(precise, 71, 2, 42), 4);
 }
 
 std::set<std::string> publicFunctions(Language language)
@@ -138,7 +139,8 @@ std::set<std::string> publicFunctions(Language language)
         std::string line;
         while (std::getline(file, line)) {
             std::smatch match;
-            if (std::regex_search(line, match, definition)) names.insert(match[1]);
+            // specaaImpl*: internal building blocks of one language's body, not API.
+            if (std::regex_search(line, match, definition) && match[1].str().rfind("specaaImpl", 0) != 0) names.insert(match[1]);
         }
     }
     return names;

@@ -1,8 +1,7 @@
 #include "trade/spirv_count.hpp"
 
 #include "error.hpp"
-
-#include <spirv-tools/optimizer.hpp>
+#include "spirv_cost.hpp"
 
 namespace specaa::trade {
 
@@ -21,10 +20,7 @@ bool within(std::uint32_t opcode, std::uint32_t lo, std::uint32_t hi) { return o
 
 InstructionCounts countOptimizedInstructions(const std::vector<std::uint32_t>& spirv)
 {
-    spvtools::Optimizer optimizer(SPV_ENV_VULKAN_1_1);
-    optimizer.RegisterPerformancePasses();
-    std::vector<std::uint32_t> optimized;
-    if (!optimizer.Run(spirv.data(), spirv.size(), &optimized)) throw Error("internal: spirv-opt -O refused a trade shader");
+    const std::vector<std::uint32_t> optimized = optimizeForPerformance(spirv);
     InstructionCounts counts;
     for (std::size_t at = 5; at < optimized.size();) {
         const std::uint32_t wordCount = optimized[at] >> 16, opcode = optimized[at] & 0xffffU;

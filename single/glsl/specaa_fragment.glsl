@@ -87,6 +87,10 @@
 // constant that is a normal number in every precision here (an fp32-sized guard would flush to 0
 // where relaxed precision runs in fp16).
 #define SPECAA_TINY 6.103515625e-05
+// 1/64: the smallest |cos| of the incidence angle the ray-differential transfer divides by, so
+// grazing rays give a footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at
+// kappa long before) and no input in the contract overflows fp16.
+#define SPECAA_MIN_COS_INCIDENCE 0.015625
 
 #ifndef SPECAA_DEFAULT_SIGMA2
 #define SPECAA_DEFAULT_SIGMA2 SPECAA_SIGMA2_JCGT2021
@@ -604,13 +608,6 @@ SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPE
 // isotropic filters use only the lengths and the dot product of the two differences, so any two
 // orthonormal axes perpendicular to the ray give the same filtered alpha2.
 // ---------------------------------------------------------------------------------------------
-
-// 1/64: the smallest |cos| of the incidence angle the transfer divides by, so grazing rays give a
-// footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at kappa long before)
-// and no input in the contract overflows fp16.
-#ifndef SPECAA_MIN_COS_INCIDENCE
-#define SPECAA_MIN_COS_INCIDENCE 0.015625
-#endif
 
 // Ray-differential transfer: the one-pixel offset of a ray, moved along the ray onto the tangent
 // plane of the hit point, offset - d (n . offset) / (n . d).
@@ -1183,13 +1180,6 @@ SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPE
 // isotropic filters use only the lengths and the dot product of the two differences, so any two
 // orthonormal axes perpendicular to the ray give the same filtered alpha2.
 // ---------------------------------------------------------------------------------------------
-
-// 1/64: the smallest |cos| of the incidence angle the transfer divides by, so grazing rays give a
-// footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at kappa long before)
-// and no input in the contract overflows fp16.
-#ifndef SPECAA_MIN_COS_INCIDENCE
-#define SPECAA_MIN_COS_INCIDENCE 0.015625
-#endif
 
 // Ray-differential transfer: the one-pixel offset of a ray, moved along the ray onto the tangent
 // plane of the hit point, offset - d (n . offset) / (n . d).

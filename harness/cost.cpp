@@ -1,0 +1,166 @@
+#include "cost.hpp"
+
+#include "compiler.hpp"
+#include "conform.hpp"
+#include "error.hpp"
+#include "functions.hpp"
+#include "spirv_cost.hpp"
+#include "wrapper.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <future>
+#include <mutex>
+#include <thread>
+
+namespace specaa {
+
+namespace {
+
+struct Target {
+    Language language;
+    Compiler compiler;
+    Precision precision;
+    const char* label;
+};
+
+// Relaxed precision is left out: it declares no 16-bit type, so its SPIR-V is fp32 with
+// RelaxedPrecision decorations and no conversion to count.
+std::vector<Target> costTargets()
+{
+    std::vector<Target> targets{{Language::Glsl, Compiler::Glslang, Precision::Fp32, "GLSL fp32"},
+                                {Language::Glsl, Compiler::Glslang, Precision::Fp16, "GLSL fp16"},
+                                {Language::Hlsl, Compiler::Glslang, Precision::Fp32, "HLSL fp32 glslang"},
+                                {Language::Hlsl, Compiler::Glslang, Precision::Fp16, "HLSL fp16 glslang"}};
+#ifdef SPECAA_HAVE_SLANG
+    targets.push_back({Language::Hlsl, Compiler::Slang, Precision::Fp32, "HLSL fp32 Slang"});
+    targets.push_back({Language::Hlsl, Compiler::Slang, Precision::Fp16, "HLSL fp16 Slang"});
+#endif
+    return targets;
+}
+
+FloatOperationCounts measure(const FunctionSpec& spec, const Target& target, const RunOptions& run)
+{
+    ShaderSource source;
+    source.language = target.language;
+    source.stage = Stage::Compute;
+    // Arguments and results are read and written in their own type, so every conversion and
+    // every fp32 operation left in the module belongs to the function.
+    source.text = computeWrapperSource(spec, target.language, target.precision, WrapperStorage::Native);
+    source.name = "cost-" + spec.name + "-" + precisionName(target.precision) + "." + languageName(target.language);
+    source.includeDirs = {headerDirectory(run, target.language)};
+    source.enable16BitTypes = target.precision == Precision::Fp16;
+    source.compiler = target.compiler;
+    return countFloatOperations(optimizeForPerformance(compileToSpirv(source)));
+}
+
+std::string cell(const FloatOperationCounts& counts, Precision precision)
+{
+    char text[32];
+    if (precision == Precision::Fp32) {
+        std::snprintf(text, sizeof text, "%d", counts.fp32);
+    } else {
+        std::snprintf(text, sizeof text, "%d/%d/%d%s", counts.fp16, counts.fp32, counts.conversions,
+                      counts.constantConversions ? ("+" + std::to_string(counts.constantConversions) + "c").c_str() : "");
+    }
+    return text;
+}
+
+nlohmann::json toJson(const FloatOperationCounts& counts)
+{
+    return {{"fp16Operations", counts.fp16},
+            {"fp32Operations", counts.fp32},
+            {"conversions", counts.conversions},
+            {"constantConversions", counts.constantConversions},
+            {"fp16ByName", counts.fp16ByName},
+            {"fp32ByName", counts.fp32ByName}};
+}
+
+} // namespace
+
+void runCost(const CostOptions& options, std::ostream& out)
+{
+    std::vector<const FunctionSpec*> selected;
+    if (options.functions.empty()) {
+        for (const FunctionSpec& spec : functionRegistry()) selected.push_back(&spec);
+    } else {
+        for (const std::string& name : options.functions) {
+            const FunctionSpec* spec = findFunction(name);
+            if (!spec) throw Error("unknown function " + quoteBounded(name) + " (specaa list shows them)");
+            if (std::find(selected.begin(), selected.end(), spec) != selected.end()) throw Error("--function " + quoteBounded(name) + " is given twice");
+            selected.push_back(spec);
+        }
+    }
+    RunOptions run;
+    run.shaderRoot = options.shaderRoot;
+    (void)headerDirectory(run, Language::Glsl); // fail early, clearly
+    (void)headerDirectory(run, Language::Hlsl);
+    std::ofstream json;
+    if (!options.jsonPath.empty()) {
+        json.open(options.jsonPath);
+        if (!json) throw Error("cannot write " + quoteBounded(options.jsonPath));
+    }
+
+    const std::vector<Target> targets = costTargets();
+    std::vector<FloatOperationCounts> counts(selected.size() * targets.size());
+    std::atomic<std::size_t> next{0};
+    std::mutex mutex;
+    std::string firstError;
+    auto worker = [&] {
+        for (std::size_t job = next++; job < counts.size(); job = next++) {
+            try {
+                counts[job] = measure(*selected[job / targets.size()], targets[job % targets.size()], run);
+            } catch (const std::exception& e) {
+                std::lock_guard lock(mutex);
+                if (firstError.empty()) firstError = e.what();
+            }
+        }
+    };
+    std::vector<std::future<void>> workers;
+    for (unsigned t = 0; t < std::max(1U, std::thread::hardware_concurrency()); ++t) workers.push_back(std::async(std::launch::async, worker));
+    for (auto& w : workers) w.get();
+    if (!firstError.empty()) throw Error(firstError);
+
+    out << "Float operations per function in SPIR-V after spirv-opt -O (a vector operation counts once).\n"
+           "fp32 columns: operations; fp16 columns: fp16 operations / fp32 operations / conversions\n"
+           "(+Nc: conversions of constants, which drivers fold and Debian 12's spirv-opt does not).\n";
+#ifndef SPECAA_HAVE_SLANG
+    out << "This build has no Slang (run ./bootstrap.sh and configure again): its columns are left out.\n";
+#endif
+    std::size_t nameWidth = 8;
+    for (const FunctionSpec* spec : selected) nameWidth = std::max(nameWidth, spec->name.size());
+    char line[512];
+    std::string header = std::string("function") + std::string(nameWidth - 8, ' ');
+    for (const Target& target : targets) {
+        std::snprintf(line, sizeof line, " | %17s", target.label);
+        header += line;
+    }
+    out << header << "\n" << std::string(header.size(), '-') << "\n";
+    nlohmann::json report = {{"optimizer", "spirv-opt -O"}, {"functions", nlohmann::json::array()}};
+    for (std::size_t f = 0; f < selected.size(); ++f) {
+        std::string row = selected[f]->name + std::string(nameWidth - selected[f]->name.size(), ' ');
+        nlohmann::json entry = {{"name", selected[f]->name}, {"targets", nlohmann::json::array()}};
+        for (std::size_t t = 0; t < targets.size(); ++t) {
+            const FloatOperationCounts& c = counts[f * targets.size() + t];
+            std::snprintf(line, sizeof line, " | %17s", cell(c, targets[t].precision).c_str());
+            row += line;
+            nlohmann::json target = toJson(c);
+            target["language"] = languageName(targets[t].language);
+            target["compiler"] = compilerName(targets[t].compiler);
+            target["precision"] = precisionName(targets[t].precision);
+            entry["targets"].push_back(std::move(target));
+        }
+        out << row << "\n";
+        report["functions"].push_back(std::move(entry));
+    }
+    if (json.is_open()) {
+        json << report.dump(2) << "\n";
+        if (!json.flush()) throw Error("cannot write " + quoteBounded(options.jsonPath));
+    }
+}
+
+} // namespace specaa

@@ -1,0 +1,21 @@
+// specaa cost: what each header function costs in SPIR-V after `spirv-opt -O`, per language,
+// compiler and precision: its float operations by the width they run in, and the conversions
+// between fp16 and fp32. No device is needed.
+#pragma once
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace specaa {
+
+struct CostOptions {
+    std::filesystem::path shaderRoot;  // holds glsl/ and hlsl/ (default: this source tree)
+    std::vector<std::string> functions; // empty: all
+    std::string jsonPath;               // also write the counts here
+};
+
+void runCost(const CostOptions& options, std::ostream& out);
+
+} // namespace specaa
