@@ -18,7 +18,8 @@
 //     kernel's contribution to alpha2. Presets: SPECAA_SIGMA2_I3D2019, SPECAA_SIGMA2_JCGT2021,
 //     SPECAA_KAPPA_DEFAULT. Overloads without them use SPECAA_DEFAULT_SIGMA2 / SPECAA_DEFAULT_KAPPA.
 //   * Tangent-space vectors (suffix TS) are (dot(t, w), dot(b, w), dot(n, w)) for a world vector w.
-//   * Stateless: no uniforms, no globals; every name starts with specaa / SPECAA_.
+//   * Stateless: no uniforms, no globals; every name starts with specaa / SPECAA_ (specaaImpl* and
+//     SPECAA_T* are internal building blocks, not API).
 //
 // INCLUDE (glslang -D and Slang are tested; written for DXC too, untested: none here; SM 5.0 or later)
 //   #include "specaa.hlsl"            // core forms: explicit derivatives, any shader stage
