@@ -81,11 +81,6 @@
 #define SPECAA_T4 vec4
 #define SPECAA_T2X2 mat2
 #include "specaa_body.glsl"
-#undef SPECAA_T
-#undef SPECAA_T2
-#undef SPECAA_T3
-#undef SPECAA_T4
-#undef SPECAA_T2X2
 
 #ifdef SPECAA_ENABLE_FLOAT16
 // float16_t is a type only once the extension is enabled; without it the body fails with a bare
@@ -101,11 +96,6 @@
 #define SPECAA_T4 f16vec4
 #define SPECAA_T2X2 f16mat2
 #include "specaa_body.glsl"
-#undef SPECAA_T
-#undef SPECAA_T2
-#undef SPECAA_T3
-#undef SPECAA_T4
-#undef SPECAA_T2X2
 #endif
 
 #endif // SPECAA_GLSL

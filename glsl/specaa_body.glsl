@@ -549,3 +549,10 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
     SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * dot(normalWS, positionDeltaWS);
     return tangentialDelta * curvature;
 }
+
+// Undefined here, so that specaa.glsl can define them again for the next precision.
+#undef SPECAA_T
+#undef SPECAA_T2
+#undef SPECAA_T3
+#undef SPECAA_T4
+#undef SPECAA_T2X2

@@ -425,16 +425,7 @@ bool recordOutput(CaseResult& result, const OutputCheck& check)
 ConformReport runConform(const ConformOptions& options)
 {
     const auto start = Clock::now();
-    std::vector<const FunctionSpec*> selected;
-    if (options.functions.empty()) {
-        for (const FunctionSpec& spec : functionRegistry()) selected.push_back(&spec);
-    } else {
-        for (const std::string& name : options.functions) {
-            const FunctionSpec* spec = findFunction(name);
-            if (!spec) throw Error("unknown function " + quoteBounded(name) + " (specaa list shows them)");
-            selected.push_back(spec);
-        }
-    }
+    const std::vector<const FunctionSpec*> selected = selectFunctions(options.functions);
     for (Language language : options.languages) (void)headerDirectory(options.run, language); // fail early, clearly
 
     VulkanContext context({options.run.device, options.run.validation});
@@ -493,28 +484,15 @@ ConformReport runConform(const ConformOptions& options)
                 work.push_back({i, key});
             }
         }
-        std::atomic<std::size_t> next{0};
         std::mutex mutex;
-        std::string firstError;
-        auto worker = [&] {
-            for (std::size_t w = next++; w < work.size(); w = next++) {
-                const Job& job = work[w];
-                try {
-                    const auto [language, precision, preserve] = job.key;
-                    auto spirv = compileComputeWrapper(*selected[job.function], language, precision, options.run, preserve);
-                    ComputePipeline pipeline = context.createComputePipeline(spirv, 2);
-                    std::lock_guard lock(mutex);
-                    compiled[job.function].pipelines[job.key] = std::move(pipeline);
-                } catch (const std::exception& e) {
-                    std::lock_guard lock(mutex);
-                    if (firstError.empty()) firstError = e.what();
-                }
-            }
-        };
-        std::vector<std::future<void>> jobs;
-        for (unsigned t = 0; t < std::max(1U, std::thread::hardware_concurrency()); ++t) jobs.push_back(std::async(std::launch::async, worker));
-        for (auto& job : jobs) job.get();
-        if (!firstError.empty()) throw Error(firstError);
+        runJobsOnAllCores(work.size(), [&](std::size_t w) {
+            const Job& job = work[w];
+            const auto [language, precision, preserve] = job.key;
+            auto spirv = compileComputeWrapper(*selected[job.function], language, precision, options.run, preserve);
+            ComputePipeline pipeline = context.createComputePipeline(spirv, 2);
+            std::lock_guard lock(mutex);
+            compiled[job.function].pipelines[job.key] = std::move(pipeline);
+        });
     }
     report.compileSeconds = secondsSince(start);
 

@@ -4,18 +4,15 @@
 #include "conform.hpp"
 #include "error.hpp"
 #include "functions.hpp"
+#include "parallel.hpp"
 #include "spirv_cost.hpp"
 #include "wrapper.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <fstream>
-#include <future>
-#include <mutex>
-#include <thread>
 
 namespace specaa {
 
@@ -64,8 +61,8 @@ std::string cell(const FloatOperationCounts& counts, Precision precision)
     if (precision == Precision::Fp32) {
         std::snprintf(text, sizeof text, "%d", counts.fp32);
     } else {
-        std::snprintf(text, sizeof text, "%d/%d/%d%s", counts.fp16, counts.fp32, counts.conversions,
-                      counts.constantConversions ? ("+" + std::to_string(counts.constantConversions) + "c").c_str() : "");
+        const int length = std::snprintf(text, sizeof text, "%d/%d/%d", counts.fp16, counts.fp32, counts.conversions);
+        if (counts.constantConversions) std::snprintf(text + length, sizeof text - length, "+%dc", counts.constantConversions);
     }
     return text;
 }
@@ -84,17 +81,7 @@ nlohmann::json toJson(const FloatOperationCounts& counts)
 
 void runCost(const CostOptions& options, std::ostream& out)
 {
-    std::vector<const FunctionSpec*> selected;
-    if (options.functions.empty()) {
-        for (const FunctionSpec& spec : functionRegistry()) selected.push_back(&spec);
-    } else {
-        for (const std::string& name : options.functions) {
-            const FunctionSpec* spec = findFunction(name);
-            if (!spec) throw Error("unknown function " + quoteBounded(name) + " (specaa list shows them)");
-            if (std::find(selected.begin(), selected.end(), spec) != selected.end()) throw Error("--function " + quoteBounded(name) + " is given twice");
-            selected.push_back(spec);
-        }
-    }
+    const std::vector<const FunctionSpec*> selected = selectFunctions(options.functions);
     RunOptions run;
     run.shaderRoot = options.shaderRoot;
     (void)headerDirectory(run, Language::Glsl); // fail early, clearly
@@ -107,23 +94,9 @@ void runCost(const CostOptions& options, std::ostream& out)
 
     const std::vector<Target> targets = costTargets();
     std::vector<FloatOperationCounts> counts(selected.size() * targets.size());
-    std::atomic<std::size_t> next{0};
-    std::mutex mutex;
-    std::string firstError;
-    auto worker = [&] {
-        for (std::size_t job = next++; job < counts.size(); job = next++) {
-            try {
-                counts[job] = measure(*selected[job / targets.size()], targets[job % targets.size()], run);
-            } catch (const std::exception& e) {
-                std::lock_guard lock(mutex);
-                if (firstError.empty()) firstError = e.what();
-            }
-        }
-    };
-    std::vector<std::future<void>> workers;
-    for (unsigned t = 0; t < std::max(1U, std::thread::hardware_concurrency()); ++t) workers.push_back(std::async(std::launch::async, worker));
-    for (auto& w : workers) w.get();
-    if (!firstError.empty()) throw Error(firstError);
+    runJobsOnAllCores(counts.size(), [&](std::size_t job) {
+        counts[job] = measure(*selected[job / targets.size()], targets[job % targets.size()], run);
+    });
 
     out << "Float operations per function in SPIR-V after spirv-opt -O (a vector operation counts once).\n"
            "fp32 columns: operations; fp16 columns: fp16 operations / fp32 operations / conversions\n"

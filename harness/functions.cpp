@@ -1,7 +1,9 @@
 #include "functions.hpp"
 
+#include "error.hpp"
 #include "specaa/model.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <utility>
@@ -311,6 +313,22 @@ const FunctionSpec* findFunction(const std::string& name)
         if (spec.name == name) return &spec;
     }
     return nullptr;
+}
+
+std::vector<const FunctionSpec*> selectFunctions(const std::vector<std::string>& names)
+{
+    std::vector<const FunctionSpec*> selected;
+    if (names.empty()) {
+        for (const FunctionSpec& spec : functionRegistry()) selected.push_back(&spec);
+        return selected;
+    }
+    for (const std::string& name : names) {
+        const FunctionSpec* spec = findFunction(name);
+        if (!spec) throw Error("unknown function " + quoteBounded(name) + " (specaa list shows them)");
+        if (std::find(selected.begin(), selected.end(), spec) != selected.end()) throw Error("--function " + quoteBounded(name) + " is given twice");
+        selected.push_back(spec);
+    }
+    return selected;
 }
 
 } // namespace specaa

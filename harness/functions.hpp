@@ -74,5 +74,8 @@ struct FunctionSpec {
 [[nodiscard]] const std::vector<FunctionSpec>& functionRegistry();
 // nullptr when no function has that name.
 [[nodiscard]] const FunctionSpec* findFunction(const std::string& name);
+// The functions named by --function options, in order; all of them for none. Throws
+// specaa::Error for an unknown name or one given twice.
+[[nodiscard]] std::vector<const FunctionSpec*> selectFunctions(const std::vector<std::string>& names);
 
 } // namespace specaa

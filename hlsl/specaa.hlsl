@@ -122,19 +122,6 @@
 #define SPECAA_T_TINY SPECAA_T(SPECAA_TINY)
 #define SPECAA_T_MIN_COS_INCIDENCE SPECAA_T(SPECAA_MIN_COS_INCIDENCE)
 #include "specaa_body.hlsl"
-#undef SPECAA_T
-#undef SPECAA_T2
-#undef SPECAA_T3
-#undef SPECAA_T4
-#undef SPECAA_T2X2
-#undef SPECAA_INTRINSICS_NATIVE
-#undef SPECAA_T_ZERO
-#undef SPECAA_T_ONE_HALF
-#undef SPECAA_T_ONE
-#undef SPECAA_T_TWO
-#undef SPECAA_T_INV_PI
-#undef SPECAA_T_TINY
-#undef SPECAA_T_MIN_COS_INCIDENCE
 
 #ifdef SPECAA_ENABLE_FLOAT16
 // Without real 16-bit types half is float and every half overload collides with its float twin
@@ -158,19 +145,6 @@ void SPECAA_ERROR_SPECAA_ENABLE_FLOAT16_needs_16bit_types_compile_with_enable_16
 #define SPECAA_T_TINY 6.103515625e-05h
 #define SPECAA_T_MIN_COS_INCIDENCE 0.015625h
 #include "specaa_body.hlsl"
-#undef SPECAA_T
-#undef SPECAA_T2
-#undef SPECAA_T3
-#undef SPECAA_T4
-#undef SPECAA_T2X2
-#undef SPECAA_INTRINSICS_NATIVE
-#undef SPECAA_T_ZERO
-#undef SPECAA_T_ONE_HALF
-#undef SPECAA_T_ONE
-#undef SPECAA_T_TWO
-#undef SPECAA_T_INV_PI
-#undef SPECAA_T_TINY
-#undef SPECAA_T_MIN_COS_INCIDENCE
 #endif
 
 #endif // SPECAA_HLSL

@@ -608,3 +608,18 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
     SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * specaaImplDot(normalWS, positionDeltaWS);
     return tangentialDelta * curvature;
 }
+
+// Undefined here, so that specaa.hlsl can define them again for the next precision.
+#undef SPECAA_T
+#undef SPECAA_T2
+#undef SPECAA_T3
+#undef SPECAA_T4
+#undef SPECAA_T2X2
+#undef SPECAA_INTRINSICS_NATIVE
+#undef SPECAA_T_ZERO
+#undef SPECAA_T_ONE_HALF
+#undef SPECAA_T_ONE
+#undef SPECAA_T_TWO
+#undef SPECAA_T_INV_PI
+#undef SPECAA_T_TINY
+#undef SPECAA_T_MIN_COS_INCIDENCE

@@ -657,12 +657,14 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
     SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * dot(normalWS, positionDeltaWS);
     return tangentialDelta * curvature;
 }
-// ---- end specaa_body.glsl ----
+
+// Undefined here, so that specaa.glsl can define them again for the next precision.
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
 #undef SPECAA_T4
 #undef SPECAA_T2X2
+// ---- end specaa_body.glsl ----
 
 #ifdef SPECAA_ENABLE_FLOAT16
 // float16_t is a type only once the extension is enabled; without it the body fails with a bare
@@ -1229,12 +1231,14 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
     SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * dot(normalWS, positionDeltaWS);
     return tangentialDelta * curvature;
 }
-// ---- end specaa_body.glsl ----
+
+// Undefined here, so that specaa.glsl can define them again for the next precision.
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
 #undef SPECAA_T4
 #undef SPECAA_T2X2
+// ---- end specaa_body.glsl ----
 #endif
 
 #endif // SPECAA_GLSL

@@ -753,7 +753,8 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
     SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * specaaImplDot(normalWS, positionDeltaWS);
     return tangentialDelta * curvature;
 }
-// ---- end specaa_body.hlsl ----
+
+// Undefined here, so that specaa.hlsl can define them again for the next precision.
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
@@ -767,6 +768,7 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
 #undef SPECAA_T_INV_PI
 #undef SPECAA_T_TINY
 #undef SPECAA_T_MIN_COS_INCIDENCE
+// ---- end specaa_body.hlsl ----
 
 #ifdef SPECAA_ENABLE_FLOAT16
 // Without real 16-bit types half is float and every half overload collides with its float twin
@@ -1400,7 +1402,8 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
     SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * specaaImplDot(normalWS, positionDeltaWS);
     return tangentialDelta * curvature;
 }
-// ---- end specaa_body.hlsl ----
+
+// Undefined here, so that specaa.hlsl can define them again for the next precision.
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
@@ -1414,6 +1417,7 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
 #undef SPECAA_T_INV_PI
 #undef SPECAA_T_TINY
 #undef SPECAA_T_MIN_COS_INCIDENCE
+// ---- end specaa_body.hlsl ----
 #endif
 
 #endif // SPECAA_HLSL
