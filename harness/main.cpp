@@ -210,8 +210,14 @@ int main(int argc, char** argv)
             for (const specaa::FunctionSpec& spec : specaa::functionRegistry()) {
                 std::cout << spec.name << "(";
                 for (std::size_t i = 0; i < spec.args.size(); ++i) {
-                    std::cout << (i ? ", " : "") << spec.args[i].name;
-                    if (spec.args[i].width > 1) std::cout << "[" << spec.args[i].width << "]";
+                    const specaa::ArgSpec& arg = spec.args[i];
+                    std::cout << (i ? ", " : "") << arg.name;
+                    // A matrix travels as its three distinct entries; say which.
+                    if (arg.domain == specaa::Domain::Alpha2Matrix) {
+                        std::cout << "[xx, xy, yy]";
+                    } else if (arg.width > 1) {
+                        std::cout << "[" << arg.width << "]";
+                    }
                 }
                 std::cout << ") -> " << (spec.resultIsMatrix ? "2x2" : std::to_string(spec.resultWidth)) << "\n";
             }

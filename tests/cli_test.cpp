@@ -1,4 +1,5 @@
 // Bad input gets one clear line on stderr and a non-zero exit, never a crash or a hang.
+#include "functions.hpp"
 #include "process.hpp"
 
 #include <gtest/gtest.h>
@@ -106,3 +107,11 @@ TEST(Cli, EvalPrintsDeviceOutputsAsJson)
 }
 
 } // namespace
+
+TEST(Cli, ListNamesEveryFunctionAndTheMatrixEntries)
+{
+    const auto result = runSpecaa("list");
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    for (const auto& spec : specaa::functionRegistry()) EXPECT_NE(result.out.find(spec.name + "("), std::string::npos) << spec.name;
+    EXPECT_NE(result.out.find("specaaGgxMatrixD(alpha2Matrix[xx, xy, yy], microNormalTS[3]) -> 1"), std::string::npos) << result.out;
+}
