@@ -4,6 +4,7 @@ add_library(specaa_harness STATIC
   functions.cpp
   inputs.cpp
   wrapper.cpp
+  gate.cpp
   conform.cpp
   fragment_check.cpp
   float_controls.cpp

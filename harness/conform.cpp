@@ -1,7 +1,6 @@
 #include "conform.hpp"
 
 #include "error.hpp"
-#include "float_controls.hpp"
 #include "fragment_check.hpp"
 #include "inputs.hpp"
 #include "parallel.hpp"
@@ -35,35 +34,6 @@ struct CompiledFunction {
     const FunctionSpec* spec = nullptr;
     std::map<PipelineKey, ComputePipeline> pipelines;
 };
-
-// The CPU types of one precision: the format evaluation and the interval, with the registry's
-// evaluators for them.
-template <class CpuType, class AllowedType, auto EvaluateCpu, auto EvaluateAllowed> struct PrecisionTypesOf {
-    using Cpu = CpuType;
-    using Allowed = AllowedType;
-    static void evaluate(const FunctionSpec& spec, const Cpu* in, Cpu* out) { (spec.*EvaluateCpu)(in, out); }
-    static void evaluate(const FunctionSpec& spec, const Allowed* in, Allowed* out) { (spec.*EvaluateAllowed)(in, out); }
-    static double toDouble(Cpu value) { return static_cast<double>(value); }
-};
-template <Precision P> struct PrecisionTypes;
-template <>
-struct PrecisionTypes<Precision::Fp32>
-    : PrecisionTypesOf<float, Interval32, &FunctionSpec::evaluateFloat, &FunctionSpec::evaluateInterval32> {};
-template <>
-struct PrecisionTypes<Precision::Fp16> : PrecisionTypesOf<Half, Interval16, &FunctionSpec::evaluateHalf, &FunctionSpec::evaluateInterval16> {};
-// Relaxed: binary16 arithmetic on the CPU, the narrower relaxed range for the gate.
-template <>
-struct PrecisionTypes<Precision::Relaxed>
-    : PrecisionTypesOf<Half, IntervalRelaxed, &FunctionSpec::evaluateHalf, &FunctionSpec::evaluateIntervalRelaxed> {};
-
-template <Precision P> void evaluateAllowedAs(const FunctionSpec& spec, const float* input, AllowedRange* out)
-{
-    using Allowed = typename PrecisionTypes<P>::Allowed;
-    std::vector<Allowed> in(static_cast<std::size_t>(spec.inputStride())), result(static_cast<std::size_t>(spec.resultWidth));
-    for (std::size_t k = 0; k < in.size(); ++k) in[k] = Allowed::ofFormatValue(input[k]);
-    PrecisionTypes<P>::evaluate(spec, in.data(), result.data());
-    for (std::size_t j = 0; j < result.size(); ++j) out[j] = AllowedRange::of(result[j]);
-}
 
 
 float roundToFormat(float value, Precision precision)
@@ -317,109 +287,10 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
 
 } // namespace
 
-void evaluateAllowed(const FunctionSpec& spec, Precision precision, const float* input, AllowedRange* out)
-{
-    switch (precision) {
-    case Precision::Fp32: evaluateAllowedAs<Precision::Fp32>(spec, input, out); break;
-    case Precision::Fp16: evaluateAllowedAs<Precision::Fp16>(spec, input, out); break;
-    case Precision::Relaxed: evaluateAllowedAs<Precision::Relaxed>(spec, input, out); break;
-    }
-}
-
 bool ConformReport::passed() const
 {
     if (!validationMessages.empty()) return false;
     return std::all_of(results.begin(), results.end(), [](const CaseResult& r) { return r.failures == 0; });
-}
-
-std::string variantName(const CaseResult& result)
-{
-    if (result.kind != "compute") return result.kind;
-    return std::string(precisionName(result.precision)) + (result.preserveNanInf ? "/preserve" : "");
-}
-
-std::filesystem::path headerDirectory(const RunOptions& options, Language language)
-{
-    std::filesystem::path root = options.shaderRoot.empty() ? std::filesystem::path(SPECAA_SOURCE_DIR) : options.shaderRoot;
-    std::filesystem::path dir = root / languageName(language);
-    std::filesystem::path header = dir / (std::string("specaa.") + languageName(language));
-    if (!std::filesystem::is_regular_file(header)) throw Error("shader header not found: " + header.string());
-    return dir;
-}
-
-std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
-                                                 const RunOptions& options, bool preserveNanInf)
-{
-    ShaderSource source;
-    source.language = language;
-    source.stage = Stage::Compute;
-    source.text = computeWrapperSource(spec, language, precision);
-    source.name = "wrapper-" + spec.name + "-" + precisionName(precision) + "." + languageName(language);
-    source.includeDirs = {headerDirectory(options, language)};
-    source.enable16BitTypes = precision == Precision::Fp16;
-    source.compiler = options.hlslCompiler;
-    std::vector<std::uint32_t> spirv = compileToSpirv(source);
-    if (options.precise) spirv = withNoContraction(spirv);
-    // Relaxed precision declares no 16-bit type: its execution modes name float32 only.
-    if (!preserveNanInf) return spirv;
-    std::vector<std::uint32_t> widths{32};
-    if (precision == Precision::Fp16) widths.push_back(16);
-    return withSignedZeroInfNanPreserve(spirv, widths);
-}
-
-bool recordOutput(CaseResult& result, const OutputCheck& check)
-{
-    ++result.inputs;
-    if (check.inContract) ++result.inContractInputs;
-    const FloatFormat& format = formatOf(result.precision);
-    bool outside = false;
-    bool nonFinite = false;
-    bool contractUnsafe = false; // some conforming implementation could overflow on an in-contract input
-    for (int j = 0; j < check.outputCount; ++j) {
-        if (!check.inContract) continue;
-        if (!std::isfinite(check.outputs[j])) nonFinite = true;
-        if (check.allowed[j].maybeNaN || check.allowed[j].reachedInfinity) contractUnsafe = true;
-    }
-    if (check.gated) ++result.gatedInputs;
-    // Error figures leave out denormal inputs (a device may flush them, which the gate allows) and
-    // count ULPs no finer than those of the smallest normal.
-    for (int j = 0; j < check.outputCount && check.gated; ++j) {
-        const double device = check.outputs[j];
-        if (!check.allowed[j].contains(device)) outside = true;
-        if (!std::isfinite(device) || !std::isfinite(check.ideal[j]) || !std::isfinite(check.cpu[j])) continue;
-        // ULPs are counted in the normal range: at 0 (or below the smallest normal) the spacing of
-        // the denormals would turn any flushed or cancelled result into astronomic figures.
-        const double ulpFloor = format.minNormal();
-        if (check.denormalInput) continue;
-        const double referenceMagnitude = std::max(std::fabs(check.ideal[j]), ulpFloor);
-        const double cpuMagnitude = std::max(std::fabs(check.cpu[j]), ulpFloor);
-        const double ulpIdeal = format.ulp(referenceMagnitude);
-        const double error = std::fabs(device - check.ideal[j]);
-        result.maxAbsError = std::max(result.maxAbsError, error);
-        result.maxUlp = std::max(result.maxUlp, error / ulpIdeal);
-        const double algorithm = std::fabs(check.cpu[j] - check.ideal[j]);
-        result.algorithmMaxAbs = std::max(result.algorithmMaxAbs, algorithm);
-        result.algorithmMaxUlp = std::max(result.algorithmMaxUlp, algorithm / ulpIdeal);
-        const double deviceError = std::fabs(device - check.cpu[j]);
-        result.deviceMaxAbs = std::max(result.deviceMaxAbs, deviceError);
-        result.deviceMaxUlp = std::max(result.deviceMaxUlp, deviceError / format.ulp(cpuMagnitude));
-    }
-    if (!outside && !nonFinite && !contractUnsafe) return true;
-    ++result.failures;
-    if (result.firstFailures.size() < kMaxLoggedFailures) {
-        Failure failure;
-        failure.inputIndex = check.inputIndex;
-        failure.label = check.label ? *check.label : std::string();
-        failure.inputs.assign(check.inputs, check.inputs + check.inputCount);
-        failure.outputs.assign(check.outputs, check.outputs + check.outputCount);
-        failure.ideal.assign(check.ideal, check.ideal + check.outputCount);
-        failure.allowed.assign(check.allowed, check.allowed + check.outputCount);
-        failure.reason = outside      ? "outside the allowed interval"
-                         : nonFinite  ? "non-finite result for an in-contract input"
-                                      : "in contract, yet the model admits Inf or NaN on the way (a contract error)";
-        result.firstFailures.push_back(std::move(failure));
-    }
-    return false;
 }
 
 ConformReport runConform(const ConformOptions& options)

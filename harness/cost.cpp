@@ -1,7 +1,6 @@
 #include "cost.hpp"
 
 #include "compiler.hpp"
-#include "conform.hpp"
 #include "error.hpp"
 #include "functions.hpp"
 #include "parallel.hpp"

@@ -2,6 +2,7 @@
 
 #include "error.hpp"
 #include "eval_input.hpp"
+#include "gate.hpp"
 #include "parallel.hpp"
 #include "inputs.hpp"
 #include "wrapper.hpp"

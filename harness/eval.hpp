@@ -1,8 +1,10 @@
 // specaa eval: one function on given inputs, on the device, printed as JSON.
 #pragma once
 
-#include "conform.hpp"
+#include "vulkan_context.hpp"
+#include "wrapper.hpp"
 
+#include <cstddef>
 #include <filesystem>
 #include <ostream>
 

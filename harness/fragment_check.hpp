@@ -2,7 +2,12 @@
 // fragment form with hardware derivatives; the model gets the same 2x2 quad values.
 #pragma once
 
-#include "conform.hpp"
+#include "gate.hpp"
+#include "vulkan_context.hpp"
+#include "wrapper.hpp"
+
+#include <cstddef>
+#include <vector>
 
 namespace specaa {
 

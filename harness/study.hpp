@@ -2,7 +2,8 @@
 // shipped headers: slope against projected space at grazing angles, and where fp16 is safe.
 #pragma once
 
-#include "conform.hpp"
+#include "vulkan_context.hpp"
+#include "wrapper.hpp"
 
 #include <ostream>
 

@@ -1,5 +1,8 @@
 #include "wrapper.hpp"
 
+#include "error.hpp"
+#include "float_controls.hpp"
+
 #include <sstream>
 #include <vector>
 
@@ -111,6 +114,35 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
     }
     s << "}\n";
     return s.str();
+}
+
+std::filesystem::path headerDirectory(const RunOptions& options, Language language)
+{
+    std::filesystem::path root = options.shaderRoot.empty() ? std::filesystem::path(SPECAA_SOURCE_DIR) : options.shaderRoot;
+    std::filesystem::path dir = root / languageName(language);
+    std::filesystem::path header = dir / (std::string("specaa.") + languageName(language));
+    if (!std::filesystem::is_regular_file(header)) throw Error("shader header not found: " + header.string());
+    return dir;
+}
+
+std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
+                                                 const RunOptions& options, bool preserveNanInf)
+{
+    ShaderSource source;
+    source.language = language;
+    source.stage = Stage::Compute;
+    source.text = computeWrapperSource(spec, language, precision);
+    source.name = "wrapper-" + spec.name + "-" + precisionName(precision) + "." + languageName(language);
+    source.includeDirs = {headerDirectory(options, language)};
+    source.enable16BitTypes = precision == Precision::Fp16;
+    source.compiler = options.hlslCompiler;
+    std::vector<std::uint32_t> spirv = compileToSpirv(source);
+    if (options.precise) spirv = withNoContraction(spirv);
+    // Relaxed precision declares no 16-bit type: its execution modes name float32 only.
+    if (!preserveNanInf) return spirv;
+    std::vector<std::uint32_t> widths{32};
+    if (precision == Precision::Fp16) widths.push_back(16);
+    return withSignedZeroInfNanPreserve(spirv, widths);
 }
 
 } // namespace specaa
