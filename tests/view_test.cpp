@@ -299,6 +299,64 @@ TEST_F(ViewTest, ResizeAndZeroSizeRecreateTheSwapchain)
     expectNoValidationMessages(*viewer);
 }
 
+// What a window manager's close button sends: a WM_PROTOCOLS client message carrying
+// WM_DELETE_WINDOW (a bare Xvfb has no window manager, and xdotool 3.2016 cannot send one). Python's
+// ctypes over libX11, which GLFW already needs.
+constexpr const char* kSendCloseRequest = R"(import ctypes, sys
+x11 = ctypes.CDLL("libX11.so.6")
+x11.XOpenDisplay.restype = ctypes.c_void_p
+x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+x11.XInternAtom.restype = ctypes.c_ulong
+x11.XInternAtom.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int]
+class ClientMessage(ctypes.Structure):
+    _fields_ = [("type", ctypes.c_int), ("serial", ctypes.c_ulong), ("send_event", ctypes.c_int),
+                ("display", ctypes.c_void_p), ("window", ctypes.c_ulong), ("message_type", ctypes.c_ulong),
+                ("format", ctypes.c_int), ("data", ctypes.c_long * 5)]
+class Event(ctypes.Union):
+    _fields_ = [("xclient", ClientMessage), ("pad", ctypes.c_long * 24)]
+x11.XSendEvent.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_int, ctypes.c_long, ctypes.POINTER(Event)]
+x11.XFlush.argtypes = [ctypes.c_void_p]
+display = x11.XOpenDisplay(sys.argv[1].encode())
+if not display:
+    sys.exit("cannot open display " + sys.argv[1])
+event = Event()
+event.xclient.type = 33  # ClientMessage
+event.xclient.window = int(sys.argv[2])
+event.xclient.message_type = x11.XInternAtom(display, b"WM_PROTOCOLS", 0)
+event.xclient.format = 32
+event.xclient.data[0] = x11.XInternAtom(display, b"WM_DELETE_WINDOW", 0)
+if not x11.XSendEvent(display, event.xclient.window, 0, 0, ctypes.byref(event)):
+    sys.exit("XSendEvent failed")
+x11.XFlush(display)
+)";
+
+TEST_F(ViewTest, CloseButtonExitsCleanly)
+{
+    ASSERT_TRUE(onPath("xdotool")) << "xdotool is missing (Debian: apt-get install xdotool; bootstrap.sh installs it)";
+    ASSERT_TRUE(onPath("python3")) << "python3 is missing (bootstrap.sh installs it)";
+    auto viewer = startViewer("--size 64x64 --paused --screenshot " + (dir_ / "view.png").string());
+    ASSERT_TRUE(viewer->started());
+    ASSERT_TRUE(viewer->waitFor("64x64 px", kStartSeconds)) << viewer->output() << readFile(dir_ / "view.err");
+    ASSERT_EQ(std::system(("DISPLAY=" + display_ + " timeout 10 xdotool search --sync --name 'specaa view' >" +
+                           (dir_ / "window-id").string() + " 2>>" + (dir_ / "xdotool.log").string())
+                              .c_str()),
+              0)
+        << readFile(dir_ / "xdotool.log");
+    std::string windowId = readFile(dir_ / "window-id");
+    windowId = windowId.substr(0, windowId.find('\n'));
+    ASSERT_FALSE(windowId.empty());
+    std::ofstream(dir_ / "close.py") << kSendCloseRequest;
+    ASSERT_EQ(std::system(("python3 " + (dir_ / "close.py").string() + " " + display_ + " " + windowId + " >>" +
+                           (dir_ / "close.log").string() + " 2>&1")
+                              .c_str()),
+              0)
+        << readFile(dir_ / "close.log");
+    // The close request ends the viewer as Escape does: exit 0, the screenshot written.
+    ASSERT_EQ(viewer->wait(kExitSeconds), 0) << readFile(dir_ / "view.err");
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir_ / "view.png"));
+    expectNoValidationMessages(*viewer);
+}
+
 TEST_F(ViewTest, NoVulkanSurfaceFailsWithOneLine)
 {
     // A display but no Vulkan driver: the loader then offers no window-surface support (or no
