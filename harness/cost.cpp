@@ -24,14 +24,17 @@ struct Target {
     const char* label;
 };
 
-// Relaxed precision is left out: it declares no 16-bit type, so its SPIR-V is fp32 with
-// RelaxedPrecision decorations and no conversion to count.
+// Relaxed precision declares no 16-bit type: its SPIR-V is fp32, and what counts is how many
+// operations carry RelaxedPrecision (the driver may run only those in fp16). Slang has no
+// min16float, so it has no relaxed column.
 std::vector<Target> costTargets()
 {
     std::vector<Target> targets{{Language::Glsl, Compiler::Glslang, Precision::Fp32, "GLSL fp32"},
                                 {Language::Glsl, Compiler::Glslang, Precision::Fp16, "GLSL fp16"},
+                                {Language::Glsl, Compiler::Glslang, Precision::Relaxed, "GLSL mediump"},
                                 {Language::Hlsl, Compiler::Glslang, Precision::Fp32, "HLSL fp32 glslang"},
-                                {Language::Hlsl, Compiler::Glslang, Precision::Fp16, "HLSL fp16 glslang"}};
+                                {Language::Hlsl, Compiler::Glslang, Precision::Fp16, "HLSL fp16 glslang"},
+                                {Language::Hlsl, Compiler::Glslang, Precision::Relaxed, "HLSL min16float"}};
 #ifdef SPECAA_HAVE_SLANG
     targets.push_back({Language::Hlsl, Compiler::Slang, Precision::Fp32, "HLSL fp32 Slang"});
     targets.push_back({Language::Hlsl, Compiler::Slang, Precision::Fp16, "HLSL fp16 Slang"});
@@ -59,6 +62,8 @@ std::string cell(const FloatOperationCounts& counts, Precision precision)
     char text[32];
     if (precision == Precision::Fp32) {
         std::snprintf(text, sizeof text, "%d", counts.fp32);
+    } else if (precision == Precision::Relaxed) {
+        std::snprintf(text, sizeof text, "%d of %d", counts.relaxed, counts.fp32);
     } else {
         const int length = std::snprintf(text, sizeof text, "%d/%d/%d", counts.fp16, counts.fp32, counts.conversions);
         if (counts.constantConversions) std::snprintf(text + length, sizeof text - length, "+%dc", counts.constantConversions);
@@ -70,6 +75,7 @@ nlohmann::json toJson(const FloatOperationCounts& counts)
 {
     return {{"fp16Operations", counts.fp16},
             {"fp32Operations", counts.fp32},
+            {"relaxedOperations", counts.relaxed},
             {"conversions", counts.conversions},
             {"constantConversions", counts.constantConversions},
             {"fp16ByName", counts.fp16ByName},
@@ -98,7 +104,8 @@ void runCost(const CostOptions& options, std::ostream& out)
     });
 
     out << "Float operations per function in SPIR-V after spirv-opt -O (a vector operation counts once).\n"
-           "fp32 columns: operations; fp16 columns: fp16 operations / fp32 operations / conversions\n"
+           "fp32 columns: operations; fp16 columns: fp16 operations / fp32 operations / conversions;\n"
+           "relaxed columns (mediump, min16float): operations decorated RelaxedPrecision of all\n"
            "(+Nc: conversions of constants, which drivers fold and Debian 12's spirv-opt does not).\n";
 #ifndef SPECAA_HAVE_SLANG
     out << "This build has no Slang (run ./bootstrap.sh and configure again): its columns are left out.\n";

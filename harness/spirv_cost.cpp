@@ -15,6 +15,7 @@ namespace {
 
 // Opcode numbers from the SPIR-V 1.6 unified grammar.
 constexpr std::uint32_t kOpConstant = 43, kOpConstantComposite = 44, kOpExtInst = 12, kOpTypeFloat = 22, kOpTypeVector = 23, kOpTypeMatrix = 24;
+constexpr std::uint32_t kOpDecorate = 71, kDecorationRelaxedPrecision = 0;
 constexpr std::uint32_t kOpFConvert = 115, kOpSelect = 169;
 constexpr std::uint32_t kFirstArithmetic = 126, kLastArithmetic = 152; // OpSNegate .. OpSMulExtended
 constexpr std::uint32_t kFirstComparison = 164, kLastComparison = 191; // OpLogicalEqual .. OpFUnordGreaterThanEqual
@@ -47,6 +48,7 @@ struct ParseState {
     std::unordered_map<std::uint32_t, std::uint32_t> floatWidthOfType; // scalar, vector or matrix type -> float width
     std::unordered_map<std::uint32_t, std::uint32_t> typeOfValue;
     std::unordered_set<std::uint32_t> constants;
+    std::unordered_set<std::uint32_t> relaxedIds; // decorations come before the code that uses them
     FloatOperationCounts counts;
 
     std::uint32_t widthOfValue(std::uint32_t id) const
@@ -56,7 +58,7 @@ struct ParseState {
         auto width = floatWidthOfType.find(type->second);
         return width == floatWidthOfType.end() ? 0 : width->second;
     }
-    void add(std::uint32_t width, const std::string& name)
+    void add(std::uint32_t width, const std::string& name, std::uint32_t resultId)
     {
         if (width == 16) {
             ++counts.fp16;
@@ -64,6 +66,7 @@ struct ParseState {
         } else if (width == 32) {
             ++counts.fp32;
             ++counts.fp32ByName[name];
+            if (relaxedIds.count(resultId)) ++counts.relaxed;
         }
     }
 };
@@ -80,6 +83,7 @@ spv_result_t onInstruction(void* userData, const spv_parsed_instruction_t* instr
     }
     if (instruction->result_id != 0 && instruction->type_id != 0) state.typeOfValue[instruction->result_id] = instruction->type_id;
     if (opcode == kOpConstant || opcode == kOpConstantComposite) state.constants.insert(instruction->result_id);
+    if (opcode == kOpDecorate && words[2] == kDecorationRelaxedPrecision) state.relaxedIds.insert(words[1]);
     if (instruction->type_id == 0) return SPV_SUCCESS;
     const auto resultWidth = [&] {
         auto width = state.floatWidthOfType.find(instruction->type_id);
@@ -88,11 +92,11 @@ spv_result_t onInstruction(void* userData, const spv_parsed_instruction_t* instr
     if (opcode == kOpFConvert) {
         ++(state.constants.count(words[3]) ? state.counts.constantConversions : state.counts.conversions);
     } else if (opcode == kOpExtInst && instruction->ext_inst_type == SPV_EXT_INST_TYPE_GLSL_STD_450) {
-        state.add(resultWidth(), glslStd450Name(words[4]));
+        state.add(resultWidth(), glslStd450Name(words[4]), instruction->result_id);
     } else if ((opcode >= kFirstArithmetic && opcode <= kLastArithmetic) || opcode == kOpSelect) {
-        state.add(resultWidth(), coreName(opcode));
+        state.add(resultWidth(), coreName(opcode), instruction->result_id);
     } else if (opcode >= kFirstComparison && opcode <= kLastComparison) {
-        state.add(state.widthOfValue(words[3]), coreName(opcode)); // words: opcode, type, result, operand 1
+        state.add(state.widthOfValue(words[3]), coreName(opcode), instruction->result_id); // words: opcode, type, result, operand 1
     }
     return SPV_SUCCESS;
 }

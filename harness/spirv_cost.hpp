@@ -22,6 +22,7 @@ struct FloatOperationCounts {
     // OpFConvert of a constant: a driver folds it, but the SPIRV-Tools of Debian 12 (2023.1) does
     // not, so it is counted apart.
     int constantConversions = 0;
+    int relaxed = 0;                     // of the fp32 ones, those decorated RelaxedPrecision
     std::map<std::string, int> fp32ByName; // "Sqrt": 2, "FMul": 1, ...: which operations ran in fp32
     std::map<std::string, int> fp16ByName;
 };

@@ -75,6 +75,21 @@ TEST(Cost, EveryFunctionAndTargetIsMeasuredSlangIncluded)
     // A build without Slang leaves its columns out; here that is a failure, not a skip.
     EXPECT_EQ(targetsOf("hlsl", "slang", "fp16").size(), functions);
     EXPECT_EQ(targetsOf("glsl", "glslang", "fp16").size(), functions);
+    EXPECT_EQ(targetsOf("hlsl", "glslang", "relaxed").size(), functions);
+}
+
+TEST(Cost, MediumpDecoratesTheArithmeticRelaxed)
+{
+    // `precision mediump float` makes glslang decorate float results RelaxedPrecision; comparisons,
+    // some selects and what spirv-opt creates afresh (a negation split out of a fused product) go
+    // without. So every function with arithmetic has relaxed operations, and never
+    // more than it has operations: a counter that lost the decorations, or counted them twice,
+    // fails here.
+    for (const auto& [name, target] : targetsOf("glsl", "glslang", "relaxed")) {
+        const int operations = target["fp32Operations"], relaxed = target["relaxedOperations"];
+        EXPECT_LE(relaxed, operations) << name;
+        if (operations > 0) EXPECT_GT(relaxed, 0) << name;
+    }
 }
 
 TEST(Cost, Fp32BuildsHaveNoHalfAndNoConversions)
