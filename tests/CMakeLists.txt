@@ -20,7 +20,7 @@ target_compile_options(specaa_model_tests PRIVATE -Wall -Wextra -Wpedantic)
 gtest_discover_tests(specaa_model_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # These need a Vulkan device (lavapipe in CI) and the validation layers; a missing one fails them.
-add_executable(specaa_harness_tests headers_test.cpp cost_test.cpp targets_test.cpp cross_compile_test.cpp slang_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
+add_executable(specaa_harness_tests headers_test.cpp targets_test.cpp cross_compile_test.cpp slang_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
 target_link_libraries(specaa_harness_tests PRIVATE specaa_harness GTest::gtest_main)
 target_compile_options(specaa_harness_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_harness_tests PRIVATE
@@ -28,6 +28,15 @@ target_compile_definitions(specaa_harness_tests PRIVATE
   SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 add_dependencies(specaa_harness_tests specaa)
 gtest_discover_tests(specaa_harness_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
+
+# specaa cost: one process for all Cost tests, so the measurement (every function on every target)
+# runs once; gtest prints which test failed.
+add_executable(specaa_cost_tests cost_test.cpp)
+target_link_libraries(specaa_cost_tests PRIVATE specaa_harness GTest::gtest_main)
+target_compile_options(specaa_cost_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(specaa_cost_tests PRIVATE SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+add_test(NAME Cost COMMAND specaa_cost_tests)
+set_tests_properties(Cost PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # specaa trade, small (tests/trade_test.cpp): runs the binary and reads its images back.
 if(SPECAA_TRADE_OPENIMAGEIO)

@@ -12,11 +12,13 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string>
 
 namespace {
 
 const std::filesystem::path kTmp = SPECAA_TEST_TMP;
 
+// Measured once for all tests of this process (ctest runs them as one test, `Cost`).
 nlohmann::json measuredCosts()
 {
     std::filesystem::create_directories(kTmp);
