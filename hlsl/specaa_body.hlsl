@@ -5,9 +5,9 @@
 #error "specaa: do not include specaa_body.hlsl directly: include specaa.hlsl (core forms) or specaa_fragment.hlsl (fragment forms), which include it once per precision"
 #endif
 // Constants are SPECAA_T_ZERO, SPECAA_T_ONE, ... (specaa.hlsl): half literals in the half set, so
-// that no conversion of a float constant is left in the SPIR-V. sqrt and rsqrt results are cast back to
-// SPECAA_T: glslang's HLSL front end computes them on half in float and cannot convert implicitly;
-// elsewhere the casts are no-ops.
+// that no conversion of a float constant is left in the SPIR-V. sqrt and rsqrt results are cast
+// back to SPECAA_T: glslang's HLSL front end computes them on half in float and cannot convert
+// implicitly; elsewhere the casts are no-ops.
 // Every function here has a twin of the same name and contract in glsl/specaa_body.glsl and an
 // op-for-op model in include/specaa/model.hpp; change all three together.
 
