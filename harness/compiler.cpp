@@ -132,6 +132,14 @@ std::string firstDiagnostic(const std::string& log, int& errorCount)
     return boundedLine(first);
 }
 
+// The first diagnostic of a failed parse ("file:line: message"), and how many more there were.
+[[noreturn]] void throwCompileError(glslang::TShader& shader)
+{
+    int errorCount = 0;
+    const std::string first = firstDiagnostic(shader.getInfoLog(), errorCount);
+    throw Error("shader compile error: " + first + (errorCount > 1 ? " (and " + std::to_string(errorCount - 1) + " more)" : ""));
+}
+
 } // namespace
 
 std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
@@ -155,15 +163,11 @@ std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
     if (hlsl && source.enable16BitTypes) messages |= EShMsgHlslEnable16BitTypes;
 
     DirectoryIncluder includer(source.includeDirs);
-    int errorCount = 0;
-    if (!shader.parse(GetDefaultResources(), 450, false, static_cast<EShMessages>(messages), includer)) {
-        std::string first = firstDiagnostic(shader.getInfoLog(), errorCount);
-        throw Error("shader compile error: " + first +
-                    (errorCount > 1 ? " (and " + std::to_string(errorCount - 1) + " more)" : ""));
-    }
+    if (!shader.parse(GetDefaultResources(), 450, false, static_cast<EShMessages>(messages), includer)) throwCompileError(shader);
     glslang::TProgram program;
     program.addShader(&shader);
     if (!program.link(static_cast<EShMessages>(messages))) {
+        int errorCount = 0;
         throw Error("shader link error in " + source.name + ": " + firstDiagnostic(program.getInfoLog(), errorCount));
     }
     std::vector<std::uint32_t> spirv;
@@ -195,12 +199,7 @@ void checkGlslForOpenGl(const ShaderSource& source)
     shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientNone, 0);
     shader.setEntryPoint("main");
     DirectoryIncluder includer(source.includeDirs);
-    int errorCount = 0;
-    if (!shader.parse(GetDefaultResources(), 100, false, EShMsgDefault, includer)) {
-        std::string first = firstDiagnostic(shader.getInfoLog(), errorCount);
-        throw Error("shader compile error: " + first +
-                    (errorCount > 1 ? " (and " + std::to_string(errorCount - 1) + " more)" : ""));
-    }
+    if (!shader.parse(GetDefaultResources(), 100, false, EShMsgDefault, includer)) throwCompileError(shader);
 }
 
 } // namespace specaa

@@ -1,6 +1,5 @@
 #include "cost.hpp"
 
-#include "compiler.hpp"
 #include "error.hpp"
 #include "functions.hpp"
 #include "parallel.hpp"
@@ -42,19 +41,13 @@ std::vector<Target> costTargets()
     return targets;
 }
 
-FloatOperationCounts measure(const FunctionSpec& spec, const Target& target, const RunOptions& run)
+FloatOperationCounts measure(const FunctionSpec& spec, const Target& target, RunOptions run)
 {
-    ShaderSource source;
-    source.language = target.language;
-    source.stage = Stage::Compute;
+    run.hlslCompiler = target.compiler;
     // Arguments and results are read and written in their own type, so every conversion and
     // every fp32 operation left in the module belongs to the function.
-    source.text = computeWrapperSource(spec, target.language, target.precision, WrapperStorage::Native);
-    source.name = "cost-" + spec.name + "-" + precisionName(target.precision) + "." + languageName(target.language);
-    source.includeDirs = {headerDirectory(run, target.language)};
-    source.enable16BitTypes = target.precision == Precision::Fp16;
-    source.compiler = target.compiler;
-    return countFloatOperations(optimizeForPerformance(compileToSpirv(source)));
+    const auto spirv = compileComputeWrapper(spec, target.language, target.precision, run, false, WrapperStorage::Native);
+    return countFloatOperations(optimizeForPerformance(spirv));
 }
 
 std::string cell(const FloatOperationCounts& counts, Precision precision)

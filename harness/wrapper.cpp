@@ -126,12 +126,12 @@ std::filesystem::path headerDirectory(const RunOptions& options, Language langua
 }
 
 std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
-                                                 const RunOptions& options, bool preserveNanInf)
+                                                 const RunOptions& options, bool preserveNanInf, WrapperStorage storage)
 {
     ShaderSource source;
     source.language = language;
     source.stage = Stage::Compute;
-    source.text = computeWrapperSource(spec, language, precision);
+    source.text = computeWrapperSource(spec, language, precision, storage);
     source.name = "wrapper-" + spec.name + "-" + precisionName(precision) + "." + languageName(language);
     source.includeDirs = {headerDirectory(options, language)};
     source.enable16BitTypes = precision == Precision::Fp16;

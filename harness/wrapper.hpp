@@ -43,6 +43,7 @@ enum class WrapperStorage { Float32, Native };
 [[nodiscard]] std::filesystem::path headerDirectory(const RunOptions& options, Language language);
 // Compiles the compute wrapper of `spec` for `language` and `precision` from the shipped headers.
 [[nodiscard]] std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
-                                                               const RunOptions& options, bool preserveNanInf = false);
+                                                               const RunOptions& options, bool preserveNanInf = false,
+                                                               WrapperStorage storage = WrapperStorage::Float32);
 
 } // namespace specaa
