@@ -62,7 +62,8 @@ set(SPECAA_SINGLE_FILES)
 foreach(file glsl/specaa.glsl glsl/specaa_fragment.glsl hlsl/specaa.hlsl hlsl/specaa_fragment.hlsl)
   list(APPEND SPECAA_SINGLE_FILES ${PROJECT_BINARY_DIR}/single/${file})
 endforeach()
-file(GLOB SPECAA_SHADER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/glsl/* ${PROJECT_SOURCE_DIR}/hlsl/*)
+file(GLOB SPECAA_SHADER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/glsl/* ${PROJECT_SOURCE_DIR}/hlsl/*
+  ${PROJECT_SOURCE_DIR}/include/specaa/shader/*)
 add_custom_command(OUTPUT ${SPECAA_SINGLE_FILES}
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/single
   DEPENDS ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${SPECAA_SHADER_HEADERS}

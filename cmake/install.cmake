@@ -2,6 +2,8 @@
 # file. Layout under the prefix:
 #   include/specaa/*.hpp          the double-precision model (target specaa::model)
 #   share/specaa/glsl, .../hlsl   the shader headers (SPECAA_GLSL_INCLUDE_DIR, SPECAA_HLSL_INCLUDE_DIR)
+#   share/specaa/include/specaa/shader   the body both include, at the same place relative to them
+#                                 as in the source tree
 #   lib/cmake/specaa/             specaaConfig.cmake, specaaConfigVersion.cmake, specaaTargets.cmake
 #   share/pkgconfig/specaa.pc     Cflags for the model; variables glsldir and hlsldir
 include(GNUInstallDirs)
@@ -10,8 +12,9 @@ include(CMakePackageConfigHelpers)
 set(SPECAA_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/specaa)
 set(SPECAA_INSTALL_SHADERDIR ${CMAKE_INSTALL_DATADIR}/specaa)
 
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/specaa DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/specaa DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN shader EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/glsl ${PROJECT_SOURCE_DIR}/hlsl DESTINATION ${SPECAA_INSTALL_SHADERDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/specaa/shader DESTINATION ${SPECAA_INSTALL_SHADERDIR}/include/specaa)
 install(TARGETS specaa_model EXPORT specaaTargets)
 install(EXPORT specaaTargets NAMESPACE specaa:: DESTINATION ${SPECAA_INSTALL_CMAKEDIR})
 

@@ -12,6 +12,7 @@
 namespace {
 
 using specaa::test::copyOfHeaders;
+using specaa::test::sharedBody;
 using specaa::test::expectOneLineError;
 using specaa::test::lineCount;
 using specaa::test::readFile;
@@ -48,16 +49,16 @@ TEST(BadInput, HeaderIncludedTwiceAtEveryLevelEndsWithoutExponentialWork)
 {
     // Without a limit on the number of includes this is 2^32 expansions.
     const auto root = copyOfHeaders("include-twice");
-    writeFile(root / "hlsl" / "specaa_body.hlsl", "#include \"specaa_body.hlsl\"\n#include \"specaa_body.hlsl\"\n");
+    writeFile(root / "hlsl" / "specaa_intrinsics.hlsl", "#include \"specaa_intrinsics.hlsl\"\n#include \"specaa_intrinsics.hlsl\"\n");
     const auto result = runSpecaa("conform --language hlsl --function specaaFilterIsotropic --count 0 --shader-root " + root.string());
-    expectOneLineError(result, "specaa_body.hlsl");
+    expectOneLineError(result, "specaa_intrinsics.hlsl");
 }
 
 TEST(BadInput, CycleBetweenTwoHeaders)
 {
     const auto root = copyOfHeaders("include-cycle");
-    writeFile(root / "glsl" / "specaa_body.glsl", "#include \"cycle.glsl\"\n");
-    writeFile(root / "glsl" / "cycle.glsl", "#include \"specaa_body.glsl\"\n");
+    writeFile(sharedBody(root), "#include \"cycle.h\"\n");
+    writeFile(sharedBody(root, "cycle.h"), "#include \"specaa_body.h\"\n");
     const auto result = runSpecaa("conform --language glsl --function specaaFilterIsotropic --count 0 --shader-root " + root.string());
     expectOneLineError(result, "#include nested more than 32 deep");
 }
@@ -91,7 +92,7 @@ TEST(BadInput, ConformanceFailureStaysExitOneWhenAReportCannotBeWritten)
     // /dev/full passes the early check (it exists and is writable) and fails on write: the failing
     // run must still exit 1, and the valid JUnit report must still be written.
     const auto root = copyOfHeaders("report-write-failure");
-    const auto body = root / "hlsl" / "specaa_body.hlsl";
+    const auto body = sharedBody(root);
     std::string text = readFile(body);
     const std::string from = "SPECAA_T variance = sigma2 * (";
     ASSERT_NE(text.find(from), std::string::npos);

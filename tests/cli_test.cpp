@@ -70,8 +70,8 @@ TEST(Cli, MissingShaderRoot)
 TEST(Cli, ShaderCompileErrorNamesFileAndLine)
 {
     const auto root = copyOfHeaders("compile-error");
-    // Break line 20 of the GLSL body: the message must point there.
-    const auto body = root / "glsl" / "specaa_body.glsl";
+    // Break line 20 of the shared body: the message must point there.
+    const auto body = specaa::test::sharedBody(root);
     std::string text = specaa::test::readFile(body);
     std::size_t position = 0;
     for (int line = 1; line < 20; ++line) position = text.find('\n', position) + 1;
@@ -79,7 +79,7 @@ TEST(Cli, ShaderCompileErrorNamesFileAndLine)
     std::ofstream(body) << text;
     const auto result = runSpecaa("conform --language glsl --function specaaFilterIsotropic --shader-root " + root.string());
     expectOneLineError(result, "shader compile error: ");
-    EXPECT_NE(result.err.find("specaa_body.glsl:20:"), std::string::npos) << result.err;
+    EXPECT_NE(result.err.find("specaa_body.h:20:"), std::string::npos) << result.err;
 }
 
 TEST(Cli, NoVulkanDevice)

@@ -14,6 +14,7 @@ using specaa::test::readFile;
 using specaa::test::runSpecaa;
 using specaa::test::copyOfHeaders;
 using specaa::test::scratchDirectory;
+using specaa::test::sharedBody;
 
 // False (and a test failure) when `from` is not in the file: a stale mutant must not run the real headers.
 bool replaceInFile(const std::filesystem::path& path, const std::string& from, const std::string& to)
@@ -86,13 +87,14 @@ TEST(Conform, CatchesTheColumnMajorTransposeInTheAnisotropicFilter)
 {
     // D D^T instead of D^T D: the off-diagonal mixes the x and y derivatives the wrong way.
     const auto root = copyOfHeaders("mutant-transpose");
-    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y)",
+    // The body is shared, so both languages must fail, in every precision.
+    ASSERT_TRUE(replaceInFile(sharedBody(root), "twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y)",
                               "twoSigma2 * (deltaU.x * deltaV.x + deltaU.y * deltaV.y)"));
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterAnisotropic --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
-    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropic glsl fp32"), std::string::npos) << result.out;
-    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropic glsl fp16"), std::string::npos) << result.out;
-    EXPECT_EQ(result.out.find("FAIL specaaFilterAnisotropic hlsl"), std::string::npos) << result.out;
+    for (const char* variant : {"glsl fp32", "glsl fp16", "hlsl fp32", "hlsl fp16"}) {
+        EXPECT_NE(result.out.find(std::string("FAIL specaaFilterAnisotropic ") + variant), std::string::npos) << variant << "\n" << result.out;
+    }
     EXPECT_NE(result.out.find("inputs failed"), std::string::npos);
 }
 
@@ -100,10 +102,10 @@ TEST(Conform, CatchesAFactorTwoInTheIsotropicKernel)
 {
     // The factor 2 some ports add to the average-eigenvalue kernel (coefficient 0.5 instead of 0.25).
     const auto root = copyOfHeaders("mutant-factor-two");
-    ASSERT_TRUE(replaceInFile(root / "hlsl" / "specaa_body.hlsl", "SPECAA_T variance = sigma2 * (",
-                              "SPECAA_T variance = SPECAA_T(2.0) * sigma2 * ("));
+    ASSERT_TRUE(replaceInFile(sharedBody(root), "SPECAA_T variance = sigma2 * (", "SPECAA_T variance = SPECAA_T_TWO * sigma2 * ("));
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterIsotropic --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterIsotropic glsl fp32"), std::string::npos) << result.out;
     EXPECT_NE(result.out.find("FAIL specaaFilterIsotropic hlsl fp32"), std::string::npos) << result.out;
 }
 
@@ -112,11 +114,11 @@ TEST(Conform, CatchesAnUnnormalisedMatrixGgx)
     // D without its 1 / sqrt(det A): the shape is right, the integral is not (an NDF found
     // "normalised" by eye in the wild).
     const auto root = copyOfHeaders("mutant-ggx-normalisation");
-    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "(inversesqrt(determinant) * lobe)", "lobe"));
+    ASSERT_TRUE(replaceInFile(sharedBody(root), "(SPECAA_RSQRT(determinant) * lobe)", "lobe"));
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaGgxMatrixD --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
     EXPECT_NE(result.out.find("FAIL specaaGgxMatrixD glsl fp32"), std::string::npos) << result.out;
-    EXPECT_EQ(result.out.find("FAIL specaaGgxMatrixD hlsl"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("FAIL specaaGgxMatrixD hlsl fp32"), std::string::npos) << result.out;
 }
 
 TEST(Conform, CatchesAnEigenSplitThatTurnsTheWrongWay)
@@ -124,19 +126,19 @@ TEST(Conform, CatchesAnEigenSplitThatTurnsTheWrongWay)
     // The rotation's sign flipped: the eigenvalues land on the wrong axes for any rotated matrix,
     // which a diagonal-only test would never see.
     const auto root = copyOfHeaders("mutant-eigen-sign");
-    ASSERT_TRUE(replaceInFile(root / "hlsl" / "specaa_body.hlsl", "difference * offDiagonal >= SPECAA_T_ZERO ? tanSize : tanNegative",
+    ASSERT_TRUE(replaceInFile(sharedBody(root), "difference * offDiagonal >= SPECAA_T_ZERO ? tanSize : tanNegative",
                               "difference * offDiagonal >= SPECAA_T_ZERO ? tanNegative : tanSize"));
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaEigenSplitAlpha2 --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
     EXPECT_NE(result.out.find("FAIL specaaEigenSplitAlpha2 hlsl fp32"), std::string::npos) << result.out;
-    EXPECT_EQ(result.out.find("FAIL specaaEigenSplitAlpha2 glsl"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("FAIL specaaEigenSplitAlpha2 glsl fp32"), std::string::npos) << result.out;
 }
 
 TEST(Conform, CatchesAStableFilterThatDropsTheKernelDeterminant)
 {
     // det P expanded without det K: right for parallel derivatives (rank-one K), wrong otherwise.
     const auto root = copyOfHeaders("mutant-stable-determinant");
-    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y)",
+    ASSERT_TRUE(replaceInFile(sharedBody(root), "oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y)",
                               "oneMinusAlpha2X * kernelXX"));
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterAnisotropicStable --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
@@ -147,12 +149,13 @@ TEST(Conform, CatchesAWrongDerivativeInAFragmentForm)
 {
     // Godot once shipped dndv = dFdx(n): only the fragment pass can see such a typo.
     const auto root = copyOfHeaders("mutant-derivative");
-    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_fragment.glsl",
+    ASSERT_TRUE(replaceInFile(sharedBody(root, "specaa_fragment_body.h"),
                               "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), sigma2, kappa);",
                               "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDX(normalWS), sigma2, kappa);"));
-    const auto result = runSpecaa("conform --language glsl --count 0 --shader-root " + root.string());
+    const auto result = runSpecaa("conform --count 0 --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
     EXPECT_NE(result.out.find("FAIL specaaFilterIsotropicFragment glsl fragment"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("FAIL specaaFilterIsotropicFragment hlsl fragment"), std::string::npos) << result.out;
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -130,18 +131,27 @@ TEST(Headers, WrapperPatchesAddFloatControlsAndNoContraction)
     EXPECT_EQ(countInstructions(precise, 71, 2, 42), 4);
 }
 
+// The functions each language's fragment entry declares, read from its single-file copy (the
+// entry with every include inlined, as cmake/single_file.py writes it): what a user of that
+// language gets, the shared body included.
 std::set<std::string> publicFunctions(Language language)
 {
+    static const std::filesystem::path single = [] {
+        const std::filesystem::path out = std::filesystem::path(SPECAA_TEST_TMP) / "headers-single";
+        const std::string command = "python3 " + (kRoot / "cmake" / "single_file.py").string() + " " + kRoot.string() + " " + out.string();
+        EXPECT_EQ(std::system(command.c_str()), 0) << command;
+        return out;
+    }();
+    const std::string name = std::string(specaa::languageName(language));
+    std::ifstream file(single / name / ("specaa_fragment." + name));
+    EXPECT_TRUE(file) << "no single-file copy for " << name;
     std::set<std::string> names;
     const std::regex definition(R"(^\s*[A-Za-z0-9_]+\s+(specaa[A-Za-z0-9_]*)\s*\()");
-    for (const auto& entry : std::filesystem::directory_iterator(kRoot / specaa::languageName(language))) {
-        std::ifstream file(entry.path());
-        std::string line;
-        while (std::getline(file, line)) {
-            std::smatch match;
-            // specaaImpl*: internal building blocks of one language's body, not API.
-            if (std::regex_search(line, match, definition) && match[1].str().rfind("specaaImpl", 0) != 0) names.insert(match[1]);
-        }
+    std::string line;
+    while (std::getline(file, line)) {
+        std::smatch match;
+        // specaaImpl*: HLSL's building blocks behind SPECAA_MIN and the like, not API.
+        if (std::regex_search(line, match, definition) && match[1].str().rfind("specaaImpl", 0) != 0) names.insert(match[1]);
     }
     return names;
 }

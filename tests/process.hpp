@@ -37,13 +37,21 @@ inline std::filesystem::path scratchDirectory(const std::string& name)
     return dir;
 }
 
-// Copies glsl/ and hlsl/ so a test can break a header without touching the real ones.
+// The shared body under a shader tree (glsl/ and hlsl/ include it as ../include/specaa/shader/).
+inline std::filesystem::path sharedBody(const std::filesystem::path& root, const std::string& file = "specaa_body.h")
+{
+    return root / "include" / "specaa" / "shader" / file;
+}
+
+// Copies glsl/, hlsl/ and the shared body they include, so a test can break a header without
+// touching the real ones.
 inline std::filesystem::path copyOfHeaders(const std::string& name)
 {
     const std::filesystem::path dir = scratchDirectory(name);
-    for (const char* language : {"glsl", "hlsl"}) {
-        std::filesystem::copy(std::filesystem::path(SPECAA_SOURCE_DIR) / language, dir / language);
-    }
+    const std::filesystem::path source(SPECAA_SOURCE_DIR);
+    for (const char* language : {"glsl", "hlsl"}) std::filesystem::copy(source / language, dir / language);
+    std::filesystem::create_directories(sharedBody(dir).parent_path());
+    std::filesystem::copy(sharedBody(source).parent_path(), sharedBody(dir).parent_path());
     return dir;
 }
 

@@ -71,10 +71,10 @@ TEST(Slang, Min16floatOptionCompiles)
 TEST(Slang, ErrorsNameTheSlangDiagnostic)
 {
     try {
-        (void)compileWithSlang(Stage::Compute, "#include \"specaa_body.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n");
+        (void)compileWithSlang(Stage::Compute, "#include \"../include/specaa/shader/specaa_body.h\"\n[numthreads(1, 1, 1)] void main() {}\n");
         FAIL() << "including the body directly compiled under Slang";
     } catch (const specaa::Error& error) {
-        EXPECT_NE(std::string(error.what()).find("do not include specaa_body.hlsl directly"), std::string::npos) << error.what();
+        EXPECT_NE(std::string(error.what()).find("do not include specaa_body.h directly"), std::string::npos) << error.what();
     }
 }
 

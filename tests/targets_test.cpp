@@ -118,7 +118,7 @@ TEST(Targets, OpenGlProfilesWithoutSpirvCompile)
 TEST(Targets, GlslFloat16WithoutTheShadersExtensionCompiles)
 {
     // The header enables GL_EXT_shader_explicit_arithmetic_types_float16 itself (it used to fail
-    // with a bare "syntax error, unexpected IDENTIFIER" in specaa_body.glsl).
+    // with a bare "syntax error, unexpected IDENTIFIER" in the body).
     EXPECT_FALSE(compile(Language::Glsl, Stage::Compute,
                          "#version 450\n#extension GL_GOOGLE_include_directive : require\n"
                          "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.glsl\"\n"
@@ -142,11 +142,16 @@ TEST(Targets, HlslFloat16WithoutHalfTypesSaysWhatToDo)
 TEST(Targets, IncludingTheBodyDirectlySaysWhatToInclude)
 {
     const std::string glsl = compileError(Language::Glsl, Stage::Compute,
-                                          "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa_body.glsl\"\n"
+                                          "#version 450\n#extension GL_GOOGLE_include_directive : require\n"
+                                          "#include \"../include/specaa/shader/specaa_body.h\"\n"
                                           "layout(local_size_x = 1) in;\nvoid main() {}\n");
-    EXPECT_NE(glsl.find("do not include specaa_body.glsl directly: include specaa.glsl"), std::string::npos) << glsl;
-    const std::string hlsl = compileError(Language::Hlsl, Stage::Compute, "#include \"specaa_body.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n");
-    EXPECT_NE(hlsl.find("do not include specaa_body.hlsl directly: include specaa.hlsl"), std::string::npos) << hlsl;
+    EXPECT_NE(glsl.find("do not include specaa_body.h directly: include specaa.glsl"), std::string::npos) << glsl;
+    const std::string hlsl =
+        compileError(Language::Hlsl, Stage::Compute, "#include \"../include/specaa/shader/specaa_body.h\"\n[numthreads(1, 1, 1)] void main() {}\n");
+    EXPECT_NE(hlsl.find("do not include specaa_body.h directly: include specaa.glsl / specaa.hlsl"), std::string::npos) << hlsl;
+    const std::string fragment = compileError(Language::Hlsl, Stage::Fragment,
+                                              "#include \"../include/specaa/shader/specaa_fragment_body.h\"\nfloat4 main() : SV_Target { return 0; }\n");
+    EXPECT_NE(fragment.find("do not include specaa_fragment_body.h directly"), std::string::npos) << fragment;
 }
 
 TEST(Targets, GlslFragmentFormsInComputeNameTheMissingDerivatives)
@@ -159,7 +164,7 @@ TEST(Targets, GlslFragmentFormsInComputeNameTheMissingDerivatives)
                                              "void main() { v[0] = specaaFilterIsotropicFragment(v[1], vec3(v[2])); }\n");
     EXPECT_NE(message.find("dFdxFine"), std::string::npos) << message;
     EXPECT_NE(message.find("compute_shader_derivatives"), std::string::npos) << message;
-    EXPECT_NE(message.find("specaa_fragment.glsl"), std::string::npos) << message;
+    EXPECT_NE(message.find("specaa_fragment_body.h"), std::string::npos) << message;
 }
 
 const std::string kFloat16Fragment = "#version 450\n#extension GL_GOOGLE_include_directive : require\n"

@@ -1,64 +1,91 @@
-// specaa function bodies, written over SPECAA_T / SPECAA_T2 / SPECAA_T3 / SPECAA_T2X2.
+// specaa: the filters' formulas, written once for GLSL and HLSL.
 // SPDX-License-Identifier: MIT
-// Do not include directly: specaa.hlsl includes it once per precision (no include guard on purpose).
-#ifndef SPECAA_T
-#error "specaa: do not include specaa_body.hlsl directly: include specaa.hlsl (core forms) or specaa_fragment.hlsl (fragment forms), which include it once per precision"
-#endif
-// Constants are SPECAA_T_ZERO, SPECAA_T_ONE, ... (specaa.hlsl): half literals in the half set, so
-// that no conversion of a float constant is left in the SPIR-V. sqrt and rsqrt results are cast
-// back to SPECAA_T: glslang's HLSL front end computes them on half in float and cannot convert
-// implicitly; elsewhere the casts are no-ops.
-// Every function here has a twin of the same name and contract in glsl/specaa_body.glsl and an
-// op-for-op model in include/specaa/model.hpp; change all three together.
+//
+// Widens GGX roughness by the spread of the half vector (forward shading) or of the normal
+// (deferred shading) over a pixel, estimated from screen-space differences:
+//   Kaplanyan, Hill, Patney, Lefohn 2016, "Filtering Distributions of Normals for Shading Antialiasing";
+//   Tokuyoshi, Kaplanyan 2019, "Improved Geometric Specular Antialiasing" (I3D);
+//   Tokuyoshi, Kaplanyan 2021, "Stable Geometric Specular Antialiasing with Projected-Space NDF
+//   Filtering" (JCGT 10(2)).
+//
+// Do not include this file yourself: include glsl/specaa.glsl or hlsl/specaa.hlsl (or their
+// _fragment forms). They define, per precision, the type names SPECAA_T (scalar), SPECAA_T2,
+// SPECAA_T3, SPECAA_T4, SPECAA_T2X2 (optionally the constants SPECAA_T_ZERO, ... below) and
+// the building blocks SPECAA_MIN, SPECAA_MAX, SPECAA_ABS, SPECAA_SATURATE, SPECAA_DOT,
+// SPECAA_NORMALIZE, SPECAA_SQRT, SPECAA_RSQRT, SPECAA_FOURTH_ROOT (the language's intrinsics, or
+// where those would leave the precision, their equivalents), then include this file once per
+// precision: it has no include guard on purpose, and undefines the per-precision names at its end.
+// None of these names is API. Every function here has an op-for-op model in
+// include/specaa/model.hpp (double, float and interval arithmetic): change both together.
+//
+// INPUT CONTRACT (all functions)
+//   * Roughness is passed in the domain named by the argument: `alpha2` is GGX alpha squared
+//     (alpha = perceptualRoughness^2), never perceptual roughness or smoothness. Convert with the
+//     specaa*From* helpers below; adding the kernel to the wrong domain is the most common bug.
+//   * `deltaU`/`deltaV` are screen-space differences over one pixel step in x and y (ddx/ddy) of the
+//     quantity named by the function; units: that quantity per pixel.
+//   * `sigma2` is the variance of the Gaussian pixel filter in pixels^2, `kappa` the clamp on the
+//     kernel's contribution to alpha2. Presets: SPECAA_SIGMA2_I3D2019, SPECAA_SIGMA2_JCGT2021,
+//     SPECAA_KAPPA_DEFAULT. Overloads without them use SPECAA_DEFAULT_SIGMA2 / SPECAA_DEFAULT_KAPPA.
+//   * Tangent-space vectors (suffix TS) are (dot(t, w), dot(b, w), dot(n, w)) for a world vector w.
+//   * Stateless: no uniforms, no globals; every name starts with specaa / SPECAA_.
+//
+// CONTRACT LIMITS AND NaN/Inf (checked by specaa conform for every conforming implementation)
+//   Inside each function's contract (roughness in [0, 1], derivatives finite with
+//   |d| <= sqrt(largest finite) / 4 = 4.6e18 in fp32 and 64 in fp16, sigma2 in [1/256, 1], kappa in
+//   [0, 1], unit vectors within 1% of length 1; for the matrix GGX, alpha2 matrices with eigenvalues
+//   in [2^-16, 1] in fp32 and [2^-6, 1] in fp16 / relaxed, as each function states) no intermediate
+//   can overflow, and the results are finite. Outside it: with the SignedZeroInfNanPreserve
+//   execution mode results follow IEEE rules as each contract says (min/max/clamp may return either
+//   operand for NaN); without it a NaN or Inf operand, or an overflowing intermediate, gives an
+//   undefined value. Nothing here loops or branches on data, so no input can hang a shader.
+//
+// Written for both languages at once: constructors (SPECAA_T2(x, y)), swizzles, [i][j] on symmetric
+// matrices only (the same entry in column-major GLSL and row-major HLSL), ?: on scalars only. No
+// intrinsic takes a call of a two-argument function directly: glslang 12 compiles sqrt(f(a, b)) on
+// HLSL half to the constant 0 (docs/adoption.md), so such a result goes through a local first.
 
-// ---------------------------------------------------------------------------------------------
-// Internal building blocks, not API: min, max, abs, saturate, dot and normalize in SPECAA_T. Where
-// the intrinsics run in SPECAA_T they are the intrinsics. Where they do not (glslang's HLSL front
-// end on half, SPECAA_INTRINSICS_NATIVE 0: each would be an fp32 operation with a conversion each
-// way) they are selects, products and one rsqrt, with the same results; for NaN a select returns
-// one of the operands, which the intrinsics' contract allows too. The selects' operands are
-// computed first: with a compound operand glslang may branch instead of selecting. No intrinsic
-// here takes a call of a two-argument function directly: glslang 12 compiles sqrt(f(a, b)) on half
-// to the constant 0 (docs/adoption.md), so such a result goes through a local first.
-// ---------------------------------------------------------------------------------------------
-#if SPECAA_INTRINSICS_NATIVE
-SPECAA_T specaaImplMin(SPECAA_T a, SPECAA_T b) { return SPECAA_T(min(a, b)); }
-SPECAA_T2 specaaImplMin(SPECAA_T2 a, SPECAA_T2 b) { return SPECAA_T2(min(a, b)); }
-SPECAA_T specaaImplMax(SPECAA_T a, SPECAA_T b) { return SPECAA_T(max(a, b)); }
-SPECAA_T specaaImplAbs(SPECAA_T x) { return SPECAA_T(abs(x)); }
-SPECAA_T2 specaaImplAbs(SPECAA_T2 x) { return SPECAA_T2(abs(x)); }
-SPECAA_T specaaImplSaturate(SPECAA_T x) { return SPECAA_T(saturate(x)); }
-SPECAA_T2 specaaImplSaturate(SPECAA_T2 x) { return SPECAA_T2(saturate(x)); }
-SPECAA_T specaaImplDot(SPECAA_T3 a, SPECAA_T3 b) { return SPECAA_T(dot(a, b)); }
-SPECAA_T3 specaaImplNormalize(SPECAA_T3 v) { return SPECAA_T3(normalize(v)); }
-#else
-// Vector forms select per component (HLSL's ?: on vectors). Ties return the second operand:
-// max(-0, 0) and min(x, kappa) at x == kappa give the constant.
-SPECAA_T specaaImplMin(SPECAA_T a, SPECAA_T b) { return a < b ? a : b; }
-SPECAA_T2 specaaImplMin(SPECAA_T2 a, SPECAA_T2 b) { return a < b ? a : b; }
-SPECAA_T specaaImplMax(SPECAA_T a, SPECAA_T b) { return b < a ? a : b; }
-// 0 - x rather than -x, so that -0 gives +0 as abs does (with SignedZeroInfNanPreserve; without
-// it the sign of a zero is not kept anyway, and spirv-opt folds 0 - x to -x).
-SPECAA_T specaaImplAbs(SPECAA_T x)
-{
-    SPECAA_T negated = SPECAA_T_ZERO - x;
-    return x <= SPECAA_T_ZERO ? negated : x;
-}
-SPECAA_T2 specaaImplAbs(SPECAA_T2 x)
-{
-    SPECAA_T2 negated = SPECAA_T_ZERO - x;
-    return x <= SPECAA_T_ZERO ? negated : x;
-}
-SPECAA_T2 specaaImplMax(SPECAA_T2 a, SPECAA_T2 b) { return b < a ? a : b; }
-SPECAA_T specaaImplSaturate(SPECAA_T x) { return specaaImplMin(specaaImplMax(x, SPECAA_T_ZERO), SPECAA_T_ONE); }
-SPECAA_T2 specaaImplSaturate(SPECAA_T2 x) { return specaaImplMin(specaaImplMax(x, SPECAA_T2(SPECAA_T_ZERO, SPECAA_T_ZERO)), SPECAA_T2(SPECAA_T_ONE, SPECAA_T_ONE)); }
-SPECAA_T specaaImplDot(SPECAA_T3 a, SPECAA_T3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-// v * inversesqrt(dot(v, v)), the form the Vulkan precision rules give normalize: one fp32 rsqrt.
-SPECAA_T3 specaaImplNormalize(SPECAA_T3 v)
-{
-    SPECAA_T squaredLength = specaaImplDot(v, v);
-    return v * SPECAA_T(rsqrt(squaredLength));
-}
+#ifndef SPECAA_T
+#error "specaa: do not include specaa_body.h directly: include specaa.glsl / specaa.hlsl (core forms) or specaa_fragment.glsl / specaa_fragment.hlsl (fragment forms), which include it once per precision"
+#endif
+
+#ifndef SPECAA_BODY_CONSTANTS
+#define SPECAA_BODY_CONSTANTS 1
+// sigma^2 of the Gaussian pixel filter, pixels^2.
+#define SPECAA_SIGMA2_I3D2019 0.25                  // sigma = 1/2 pixel (I3D 2019 slides)
+#define SPECAA_SIGMA2_JCGT2021 0.159154943091895336 // 1/(2 pi): unit peak, like a 1-pixel box (JCGT 2021)
+// Clamp on the kernel's contribution to alpha^2 (I3D 2019 and JCGT 2021).
+#define SPECAA_KAPPA_DEFAULT 0.18
+// 1/pi, for the GGX normal distribution.
+#define SPECAA_INV_PI 0.318309886183790672
+// 2^-14, the smallest normal binary16 value: the guard against 0/0 in the eigen split and G2. One
+// constant that is a normal number in every precision here (an fp32-sized guard would flush to 0
+// where relaxed precision runs in fp16).
+#define SPECAA_TINY 6.103515625e-05
+// 1/64: the smallest |cos| of the incidence angle the ray-differential transfer divides by, so
+// grazing rays give a footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at
+// kappa long before) and no input in the contract overflows fp16.
+#define SPECAA_MIN_COS_INCIDENCE 0.015625
+
+#ifndef SPECAA_DEFAULT_SIGMA2
+#define SPECAA_DEFAULT_SIGMA2 SPECAA_SIGMA2_JCGT2021
+#endif
+#ifndef SPECAA_DEFAULT_KAPPA
+#define SPECAA_DEFAULT_KAPPA SPECAA_KAPPA_DEFAULT
+#endif
+#endif // SPECAA_BODY_CONSTANTS
+
+// The constants in SPECAA_T. A prelude may define all of them itself (HLSL's half set writes half
+// literals, since glslang leaves half(2.0) a conversion in the SPIR-V); by default they are
+// constructors, which compilers fold.
+#ifndef SPECAA_T_ZERO
+#define SPECAA_T_ZERO SPECAA_T(0.0)
+#define SPECAA_T_ONE_HALF SPECAA_T(0.5)
+#define SPECAA_T_ONE SPECAA_T(1.0)
+#define SPECAA_T_TWO SPECAA_T(2.0)
+#define SPECAA_T_INV_PI SPECAA_T(SPECAA_INV_PI)
+#define SPECAA_T_TINY SPECAA_T(SPECAA_TINY)
+#define SPECAA_T_MIN_COS_INCIDENCE SPECAA_T(SPECAA_MIN_COS_INCIDENCE)
 #endif
 
 // ---------------------------------------------------------------------------------------------
@@ -75,8 +102,8 @@ SPECAA_T specaaAlphaFromPerceptualRoughness(SPECAA_T perceptualRoughness)
 // alpha in [0, 1] -> perceptualRoughness in [0, 1]; alpha < 0 gives 0.
 SPECAA_T specaaPerceptualRoughnessFromAlpha(SPECAA_T alpha)
 {
-    SPECAA_T nonNegative = specaaImplMax(alpha, SPECAA_T_ZERO);
-    return SPECAA_T(sqrt(nonNegative));
+    SPECAA_T nonNegative = SPECAA_MAX(alpha, SPECAA_T_ZERO);
+    return SPECAA_SQRT(nonNegative);
 }
 
 // alpha in [0, 1] -> alpha2 in [0, 1].
@@ -88,8 +115,8 @@ SPECAA_T specaaAlpha2FromAlpha(SPECAA_T alpha)
 // alpha2 in [0, 1] -> alpha in [0, 1]; alpha2 < 0 gives 0.
 SPECAA_T specaaAlphaFromAlpha2(SPECAA_T alpha2)
 {
-    SPECAA_T nonNegative = specaaImplMax(alpha2, SPECAA_T_ZERO);
-    return SPECAA_T(sqrt(nonNegative));
+    SPECAA_T nonNegative = SPECAA_MAX(alpha2, SPECAA_T_ZERO);
+    return SPECAA_SQRT(nonNegative);
 }
 
 // perceptualRoughness in [0, 1] -> alpha2 = perceptualRoughness^4 in [0, 1].
@@ -102,8 +129,8 @@ SPECAA_T specaaAlpha2FromPerceptualRoughness(SPECAA_T perceptualRoughness)
 // alpha2 in [0, 1] -> perceptualRoughness = alpha2^(1/4) in [0, 1]; alpha2 < 0 gives 0.
 SPECAA_T specaaPerceptualRoughnessFromAlpha2(SPECAA_T alpha2)
 {
-    SPECAA_T nonNegative = specaaImplMax(alpha2, SPECAA_T_ZERO);
-    return SPECAA_T(sqrt(sqrt(nonNegative)));
+    SPECAA_T nonNegative = SPECAA_MAX(alpha2, SPECAA_T_ZERO);
+    return SPECAA_FOURTH_ROOT(nonNegative);
 }
 
 // smoothness in [0, 1] (Unity) -> alpha2 = (1 - smoothness)^4 in [0, 1].
@@ -117,8 +144,8 @@ SPECAA_T specaaAlpha2FromSmoothness(SPECAA_T smoothness)
 // alpha2 in [0, 1] -> smoothness = 1 - alpha2^(1/4) in [0, 1]; alpha2 < 0 gives 1.
 SPECAA_T specaaSmoothnessFromAlpha2(SPECAA_T alpha2)
 {
-    SPECAA_T nonNegative = specaaImplMax(alpha2, SPECAA_T_ZERO);
-    return SPECAA_T_ONE - SPECAA_T(sqrt(sqrt(nonNegative)));
+    SPECAA_T nonNegative = SPECAA_MAX(alpha2, SPECAA_T_ZERO);
+    return SPECAA_T_ONE - SPECAA_FOURTH_ROOT(nonNegative);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -138,7 +165,7 @@ SPECAA_T2 specaaProjectedHalfvector(SPECAA_T3 halfvectorTS)
 // z != 0; z = +-0 returns +-Inf (or NaN for a zero xy component).
 SPECAA_T2 specaaSlopeHalfvector(SPECAA_T3 halfvectorTS)
 {
-    return halfvectorTS.xy / specaaImplAbs(halfvectorTS.z);
+    return halfvectorTS.xy / SPECAA_ABS(halfvectorTS.z);
 }
 
 // Tangent-space half vector from world-space vectors.
@@ -148,8 +175,8 @@ SPECAA_T2 specaaSlopeHalfvector(SPECAA_T3 halfvectorTS)
 // Out: unit half vector in tangent space.
 SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_T3 normalWS, SPECAA_T3 viewWS, SPECAA_T3 lightWS)
 {
-    SPECAA_T3 halfvectorWS = specaaImplNormalize(viewWS + lightWS);
-    return SPECAA_T3(specaaImplDot(tangentWS, halfvectorWS), specaaImplDot(bitangentWS, halfvectorWS), specaaImplDot(normalWS, halfvectorWS));
+    SPECAA_T3 halfvectorWS = SPECAA_NORMALIZE(viewWS + lightWS);
+    return SPECAA_T3(SPECAA_DOT(tangentWS, halfvectorWS), SPECAA_DOT(bitangentWS, halfvectorWS), SPECAA_DOT(normalWS, halfvectorWS));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -164,9 +191,9 @@ SPECAA_T3 specaaHalfvectorTS(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPECAA_
 //      fp16) keep every entry finite; beyond it entries may be +Inf, and the off-diagonal NaN.
 // Out: the symmetric 2x2 slope-space roughness matrix A' (A'[0][1] == A'[1][0] exactly), positive
 //      semidefinite up to rounding; no clamp, so entries may exceed 1.
-// The entries are written out one by one on purpose: the seed's float2x2 delta = { deltaU, deltaV }
-// with mul(transpose(delta), delta) is right in HLSL (rows), but the same code ported to GLSL's
-// column-major mat2 computes D D^T; one explicit form serves both languages.
+// The entries are written out one by one on purpose: the I3D 2019 slides' float2x2 delta =
+// { deltaU, deltaV } with mul(transpose(delta), delta) is right in HLSL (rows), but the same code
+// ported to GLSL's column-major mat2 computes D D^T; one explicit form serves both languages.
 SPECAA_T2X2 specaaFilterAnisotropic(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2)
 {
     SPECAA_T twoSigma2 = SPECAA_T_TWO * sigma2;
@@ -189,9 +216,9 @@ SPECAA_T2X2 specaaFilterAnisotropic(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA
 // Out: (alphaX'^2, alphaY'^2) in [alpha2XY, 1]^2.
 SPECAA_T2 specaaFilterAxisAligned(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T2 boundingRectangle = specaaImplAbs(deltaU) + specaaImplAbs(deltaV);
-    SPECAA_T2 kernelAlpha2 = specaaImplMin((SPECAA_T_TWO * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
-    return specaaImplSaturate(alpha2XY + kernelAlpha2);
+    SPECAA_T2 boundingRectangle = SPECAA_ABS(deltaU) + SPECAA_ABS(deltaV);
+    SPECAA_T2 kernelAlpha2 = SPECAA_MIN((SPECAA_T_TWO * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
+    return SPECAA_SATURATE(alpha2XY + kernelAlpha2);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -228,7 +255,7 @@ SPECAA_T2 specaaFilterKaplanyan2016(SPECAA_T2 alpha2XY, SPECAA_T2 deltaUSlope, S
 // Shared tail: alpha2' = saturate(alpha2 + min(kernelAlpha2, kappa)).
 SPECAA_T specaaAddClampedKernel(SPECAA_T alpha2, SPECAA_T kernelAlpha2, SPECAA_T kappa)
 {
-    return specaaImplSaturate(alpha2 + specaaImplMin(kernelAlpha2, kappa));
+    return SPECAA_SATURATE(alpha2 + SPECAA_MIN(kernelAlpha2, kappa));
 }
 
 // Average-eigenvalue kernel (I3D 2019, recommended): k = sigma2 (|dndx|^2 + |dndy|^2), the trace
@@ -236,7 +263,7 @@ SPECAA_T specaaAddClampedKernel(SPECAA_T alpha2, SPECAA_T kernelAlpha2, SPECAA_T
 // cancel).
 SPECAA_T specaaFilterIsotropic(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T variance = sigma2 * (specaaImplDot(dndx, dndx) + specaaImplDot(dndy, dndy));
+    SPECAA_T variance = sigma2 * (SPECAA_DOT(dndx, dndx) + SPECAA_DOT(dndy, dndy));
     return specaaAddClampedKernel(alpha2, variance, kappa);
 }
 
@@ -250,12 +277,12 @@ SPECAA_T specaaFilterIsotropic(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy)
 // dndx and dndy (its eigenvalues are the nonzero ones of dndx dndx^T + dndy dndy^T).
 SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T gramXX = specaaImplDot(dndx, dndx);
-    SPECAA_T gramYY = specaaImplDot(dndy, dndy);
-    SPECAA_T gramXY = specaaImplDot(dndx, dndy);
+    SPECAA_T gramXX = SPECAA_DOT(dndx, dndx);
+    SPECAA_T gramYY = SPECAA_DOT(dndy, dndy);
+    SPECAA_T gramXY = SPECAA_DOT(dndx, dndy);
     SPECAA_T trace = gramXX + gramYY;
     SPECAA_T halfDifference = SPECAA_T_ONE_HALF * (gramXX - gramYY);
-    SPECAA_T lambdaMax = SPECAA_T_ONE_HALF * trace + SPECAA_T(sqrt(halfDifference * halfDifference + gramXY * gramXY));
+    SPECAA_T lambdaMax = SPECAA_T_ONE_HALF * trace + SPECAA_SQRT(halfDifference * halfDifference + gramXY * gramXY);
     // lambdaMax >= trace / 2, so once sigma2 * trace reaches kappa the kernel is clamped anyway; the
     // select also keeps Inf - Inf (huge finite derivatives) from becoming NaN.
     // Both sides are computed first: with a compound operand glslang branches instead of selecting
@@ -274,7 +301,7 @@ SPECAA_T specaaFilterIsotropicMaxEigenvalue(SPECAA_T alpha2, SPECAA_T3 dndx, SPE
 // Sum-of-eigenvalues kernel, for comparison: k = 2 sigma2 (|dndx|^2 + |dndy|^2), twice the average.
 SPECAA_T specaaFilterIsotropicSumEigenvalues(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T trace = specaaImplDot(dndx, dndx) + specaaImplDot(dndy, dndy);
+    SPECAA_T trace = SPECAA_DOT(dndx, dndx) + SPECAA_DOT(dndy, dndy);
     return specaaAddClampedKernel(alpha2, (SPECAA_T_TWO * sigma2) * trace, kappa);
 }
 
@@ -292,8 +319,8 @@ SPECAA_T specaaFilterIsotropicSumEigenvalues(SPECAA_T alpha2, SPECAA_T3 dndx, SP
 // Out: alpha2' in [alpha2, 1].
 SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T2 boundingRectangle = specaaImplAbs(deltaU) + specaaImplAbs(deltaV);
-    SPECAA_T maxWidth = specaaImplMax(boundingRectangle.x, boundingRectangle.y);
+    SPECAA_T2 boundingRectangle = SPECAA_ABS(deltaU) + SPECAA_ABS(deltaV);
+    SPECAA_T maxWidth = SPECAA_MAX(boundingRectangle.x, boundingRectangle.y);
     SPECAA_T variance = sigma2 * (maxWidth * maxWidth);
     return specaaAddClampedKernel(alpha2, SPECAA_T_TWO * variance, kappa);
 }
@@ -371,8 +398,8 @@ SPECAA_T2X2 specaaFilterAnisotropicStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, 
 //      for zero derivatives or kappa = 0.
 SPECAA_T2 specaaFilterAxisAlignedStable(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T sigma2, SPECAA_T kappa)
 {
-    SPECAA_T2 boundingRectangle = specaaImplAbs(deltaU) + specaaImplAbs(deltaV);
-    SPECAA_T2 kernelProjected = specaaImplMin((SPECAA_T_TWO * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
+    SPECAA_T2 boundingRectangle = SPECAA_ABS(deltaU) + SPECAA_ABS(deltaV);
+    SPECAA_T2 kernelProjected = SPECAA_MIN((SPECAA_T_TWO * sigma2) * (boundingRectangle * boundingRectangle), SPECAA_T2(kappa, kappa));
     SPECAA_T2 kernelScaled = kernelProjected * (SPECAA_T2(SPECAA_T_ONE, SPECAA_T_ONE) - alpha2XY);
     return (alpha2XY + kernelScaled) / (SPECAA_T2(SPECAA_T_ONE, SPECAA_T_ONE) + kernelScaled);
 }
@@ -422,7 +449,7 @@ SPECAA_T specaaGgxMatrixD(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 microNormalTS)
     SPECAA_T adjugateForm = (alpha2Matrix[1][1] * (m.x * m.x) + alpha2Matrix[0][0] * (m.y * m.y)) -
                             SPECAA_T_TWO * (alpha2Matrix[0][1] * (m.x * m.y));
     SPECAA_T lobe = SPECAA_T_ONE / (microNormalTS.z * microNormalTS.z + adjugateForm * (SPECAA_T_ONE / determinant));
-    SPECAA_T distribution = (SPECAA_T(rsqrt(determinant)) * lobe) * (lobe * SPECAA_T_INV_PI);
+    SPECAA_T distribution = (SPECAA_RSQRT(determinant) * lobe) * (lobe * SPECAA_T_INV_PI);
     return microNormalTS.z >= SPECAA_T_ZERO ? distribution : SPECAA_T_ZERO;
 }
 
@@ -435,8 +462,8 @@ SPECAA_T specaaGgxMatrixD(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 microNormalTS)
 SPECAA_T specaaGgxMatrixLambda(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
 {
     SPECAA_T projectedAlpha2 = specaaAlpha2QuadraticForm(alpha2Matrix, directionTS.xy);
-    SPECAA_T cosine = specaaImplMax(directionTS.z, SPECAA_T_ZERO);
-    SPECAA_T root = SPECAA_T(sqrt(directionTS.z * directionTS.z + projectedAlpha2));
+    SPECAA_T cosine = SPECAA_MAX(directionTS.z, SPECAA_T_ZERO);
+    SPECAA_T root = SPECAA_SQRT(directionTS.z * directionTS.z + projectedAlpha2);
     return projectedAlpha2 / ((SPECAA_T_TWO * cosine) * (cosine + root));
 }
 
@@ -447,8 +474,8 @@ SPECAA_T specaaGgxMatrixLambda(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
 SPECAA_T specaaGgxMatrixG1(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
 {
     SPECAA_T projectedAlpha2 = specaaAlpha2QuadraticForm(alpha2Matrix, directionTS.xy);
-    SPECAA_T cosine = specaaImplMax(directionTS.z, SPECAA_T_ZERO);
-    return (SPECAA_T_TWO * cosine) / (cosine + SPECAA_T(sqrt(directionTS.z * directionTS.z + projectedAlpha2)));
+    SPECAA_T cosine = SPECAA_MAX(directionTS.z, SPECAA_T_ZERO);
+    return (SPECAA_T_TWO * cosine) / (cosine + SPECAA_SQRT(directionTS.z * directionTS.z + projectedAlpha2));
 }
 
 // Height-correlated masking-shadowing G2(v, l) = 1 / (1 + Lambda(v) + Lambda(l)), evaluated as
@@ -460,11 +487,11 @@ SPECAA_T specaaGgxMatrixG1(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 directionTS)
 //      the exact value and below it, and both are under 2^-13.
 SPECAA_T specaaGgxMatrixG2(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 viewTS, SPECAA_T3 lightTS)
 {
-    SPECAA_T viewCosine = specaaImplMax(viewTS.z, SPECAA_T_ZERO);
-    SPECAA_T lightCosine = specaaImplMax(lightTS.z, SPECAA_T_ZERO);
-    SPECAA_T viewRatio = viewCosine / SPECAA_T(sqrt(viewTS.z * viewTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, viewTS.xy)));
-    SPECAA_T lightRatio = lightCosine / SPECAA_T(sqrt(lightTS.z * lightTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, lightTS.xy)));
-    return (SPECAA_T_TWO * (viewRatio * lightRatio)) / specaaImplMax(viewRatio + lightRatio, SPECAA_T_TINY);
+    SPECAA_T viewCosine = SPECAA_MAX(viewTS.z, SPECAA_T_ZERO);
+    SPECAA_T lightCosine = SPECAA_MAX(lightTS.z, SPECAA_T_ZERO);
+    SPECAA_T viewRatio = viewCosine / SPECAA_SQRT(viewTS.z * viewTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, viewTS.xy));
+    SPECAA_T lightRatio = lightCosine / SPECAA_SQRT(lightTS.z * lightTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, lightTS.xy));
+    return (SPECAA_T_TWO * (viewRatio * lightRatio)) / SPECAA_MAX(viewRatio + lightRatio, SPECAA_T_TINY);
 }
 
 // Specular microfacet term D(h) G2(v, l) / (4 |n.v| |n.l|) with h = normalize(v + l), written as
@@ -475,13 +502,13 @@ SPECAA_T specaaGgxMatrixG2(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 viewTS, SPECAA_T3
 // Out: the BRDF value in 1/sr, >= 0; 0 when either direction is on or below the horizon.
 SPECAA_T specaaGgxMatrixSpecular(SPECAA_T2X2 alpha2Matrix, SPECAA_T3 viewTS, SPECAA_T3 lightTS)
 {
-    SPECAA_T distribution = specaaGgxMatrixD(alpha2Matrix, specaaImplNormalize(viewTS + lightTS));
-    SPECAA_T viewCosine = specaaImplMax(viewTS.z, SPECAA_T_ZERO);
-    SPECAA_T lightCosine = specaaImplMax(lightTS.z, SPECAA_T_ZERO);
-    SPECAA_T viewRoot = SPECAA_T(sqrt(viewTS.z * viewTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, viewTS.xy)));
-    SPECAA_T lightRoot = SPECAA_T(sqrt(lightTS.z * lightTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, lightTS.xy)));
+    SPECAA_T distribution = specaaGgxMatrixD(alpha2Matrix, SPECAA_NORMALIZE(viewTS + lightTS));
+    SPECAA_T viewCosine = SPECAA_MAX(viewTS.z, SPECAA_T_ZERO);
+    SPECAA_T lightCosine = SPECAA_MAX(lightTS.z, SPECAA_T_ZERO);
+    SPECAA_T viewRoot = SPECAA_SQRT(viewTS.z * viewTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, viewTS.xy));
+    SPECAA_T lightRoot = SPECAA_SQRT(lightTS.z * lightTS.z + specaaAlpha2QuadraticForm(alpha2Matrix, lightTS.xy));
     SPECAA_T specular = distribution / (SPECAA_T_TWO * (lightCosine * viewRoot + viewCosine * lightRoot));
-    return specaaImplMin(viewTS.z, lightTS.z) <= SPECAA_T_ZERO ? SPECAA_T_ZERO : specular;
+    return SPECAA_MIN(viewTS.z, lightTS.z) <= SPECAA_T_ZERO ? SPECAA_T_ZERO : specular;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -509,29 +536,29 @@ SPECAA_T4 specaaEigenSplitAlpha2(SPECAA_T2X2 alpha2Matrix)
     // tan(2 theta) = 2b / (a - d). Both scaled into [-1, 1] by |a| + |d| (the trace, for a
     // positive semidefinite A), so that the guard below is relative; no 1 / scale, which would
     // overflow relaxed precision's range for a tiny matrix.
-    SPECAA_T scale = specaaImplMax(specaaImplMax(specaaImplAbs(a) + specaaImplAbs(d), specaaImplAbs(b + b)), SPECAA_T_TINY);
+    SPECAA_T scale = SPECAA_MAX(SPECAA_MAX(SPECAA_ABS(a) + SPECAA_ABS(d), SPECAA_ABS(b + b)), SPECAA_T_TINY);
     SPECAA_T difference = (a - d) / scale;
     SPECAA_T offDiagonal = (b + b) / scale;
     // tan(theta) = sign(a - d) 2b / (|a - d| + hypot(a - d, 2b)), through the ratio of the smaller
     // to the larger of |a - d| and |2b|: no squares of entries (no overflow), no cancellation, and
     // a ratio in [0, 1] even for an isotropic matrix (0 / guard). The min with 1 changes no
     // value; it tells the interval model what the division cannot know.
-    SPECAA_T differenceSize = specaaImplAbs(difference);
-    SPECAA_T offDiagonalSize = specaaImplAbs(offDiagonal);
-    SPECAA_T ratio = specaaImplMin(specaaImplMin(differenceSize, offDiagonalSize) / specaaImplMax(specaaImplMax(differenceSize, offDiagonalSize), SPECAA_T_TINY), SPECAA_T_ONE);
-    SPECAA_T root = SPECAA_T(sqrt(SPECAA_T_ONE + ratio * ratio));
+    SPECAA_T differenceSize = SPECAA_ABS(difference);
+    SPECAA_T offDiagonalSize = SPECAA_ABS(offDiagonal);
+    SPECAA_T ratio = SPECAA_MIN(SPECAA_MIN(differenceSize, offDiagonalSize) / SPECAA_MAX(SPECAA_MAX(differenceSize, offDiagonalSize), SPECAA_T_TINY), SPECAA_T_ONE);
+    SPECAA_T root = SPECAA_SQRT(SPECAA_T_ONE + ratio * ratio);
     // Both sides are computed and one is selected (no branch on data).
     SPECAA_T tanWhenDifferenceLarger = ratio / (SPECAA_T_ONE + root);
     SPECAA_T tanWhenOffDiagonalLarger = SPECAA_T_ONE / (ratio + root);
     SPECAA_T tanSize = differenceSize >= offDiagonalSize ? tanWhenDifferenceLarger : tanWhenOffDiagonalLarger;
     SPECAA_T tanNegative = -tanSize;
     SPECAA_T tanTheta = difference * offDiagonal >= SPECAA_T_ZERO ? tanSize : tanNegative;
-    SPECAA_T cosTheta = SPECAA_T(rsqrt(SPECAA_T_ONE + tanTheta * tanTheta));
+    SPECAA_T cosTheta = SPECAA_RSQRT(SPECAA_T_ONE + tanTheta * tanTheta);
     SPECAA_T sinTheta = tanTheta * cosTheta;
     SPECAA_T crossTerm = SPECAA_T_TWO * (b * (cosTheta * sinTheta));
     SPECAA_T alpha2X = (a * (cosTheta * cosTheta) + d * (sinTheta * sinTheta)) + crossTerm;
     SPECAA_T alpha2Y = (a * (sinTheta * sinTheta) + d * (cosTheta * cosTheta)) - crossTerm;
-    return SPECAA_T4(specaaImplMax(alpha2X, SPECAA_T_ZERO), specaaImplMax(alpha2Y, SPECAA_T_ZERO), cosTheta, sinTheta);
+    return SPECAA_T4(SPECAA_MAX(alpha2X, SPECAA_T_ZERO), SPECAA_MAX(alpha2Y, SPECAA_T_ZERO), cosTheta, sinTheta);
 }
 
 // The tangent turned by theta within the tangent plane: cos t + sin b.
@@ -571,12 +598,12 @@ SPECAA_T3 specaaRotatedBitangent(SPECAA_T3 tangentWS, SPECAA_T3 bitangentWS, SPE
 //      at exactly n . d = 0 it is that of n . d = +1/64.
 SPECAA_T3 specaaRayDifferentialSurfaceDelta(SPECAA_T3 offsetWS, SPECAA_T3 rayDirectionWS, SPECAA_T3 normalWS)
 {
-    SPECAA_T cosIncidence = specaaImplDot(normalWS, rayDirectionWS);
+    SPECAA_T cosIncidence = SPECAA_DOT(normalWS, rayDirectionWS);
     // Divide by a magnitude kept away from 0 and apply the sign after: the quotient stays bounded
     // however rounding places cosIncidence around 0. Both sides are computed first: with a compound
     // operand glslang branches instead of selecting.
-    SPECAA_T safeCosMagnitude = specaaImplMax(specaaImplAbs(cosIncidence), SPECAA_T_MIN_COS_INCIDENCE);
-    SPECAA_T alongRayFront = specaaImplDot(normalWS, offsetWS) / safeCosMagnitude;
+    SPECAA_T safeCosMagnitude = SPECAA_MAX(SPECAA_ABS(cosIncidence), SPECAA_T_MIN_COS_INCIDENCE);
+    SPECAA_T alongRayFront = SPECAA_DOT(normalWS, offsetWS) / safeCosMagnitude;
     SPECAA_T alongRayBack = -alongRayFront;
     SPECAA_T alongRay = cosIncidence >= SPECAA_T_ZERO ? alongRayFront : alongRayBack;
     return offsetWS - rayDirectionWS * alongRay;
@@ -605,17 +632,16 @@ SPECAA_T3 specaaRayConeSurfaceDelta(SPECAA_T3 axisWS, SPECAA_T3 rayDirectionWS, 
 // Out: the normal difference, per pixel.
 SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SPECAA_T curvature)
 {
-    SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * specaaImplDot(normalWS, positionDeltaWS);
+    SPECAA_T3 tangentialDelta = positionDeltaWS - normalWS * SPECAA_DOT(normalWS, positionDeltaWS);
     return tangentialDelta * curvature;
 }
 
-// Undefined here, so that specaa.hlsl can define them again for the next precision.
+// Undefined here, so that the language's entry header can define them again for the next precision.
 #undef SPECAA_T
 #undef SPECAA_T2
 #undef SPECAA_T3
 #undef SPECAA_T4
 #undef SPECAA_T2X2
-#undef SPECAA_INTRINSICS_NATIVE
 #undef SPECAA_T_ZERO
 #undef SPECAA_T_ONE_HALF
 #undef SPECAA_T_ONE
