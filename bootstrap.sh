@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# specaa on a fresh Debian 12 machine, one command each:
-#   ./bootstrap.sh            install the Debian packages, build, run `specaa conform` on lavapipe
-#   ./bootstrap.sh test       everything CI runs (.ci/run calls exactly this): install, build, the test
-#                             suite (ctest), the test suite again under ASan + UBSan, and the
-#                             fresh-root check (the two commands above in a new Debian 12 root; root only)
-#   ./bootstrap.sh check      install, build, the test suite only (the quick loop while developing)
-#   ./bootstrap.sh deps       install the Debian packages only
+# specaa on a fresh Debian 12 machine, as root or as a user with sudo (apt-get runs through sudo):
+#   ./bootstrap.sh              install the Debian packages, build, run `specaa conform` on lavapipe
+#   ./bootstrap.sh test         install, build, run the test suite (ctest): the README's test command
+#   ./bootstrap.sh sanitize     the test suite again in a build with ASan + UBSan (build-sanitize/)
+#   ./bootstrap.sh fresh-root   the fresh-root check: the two commands above in a new Debian 12 root
+#                               (debootstrap minbase + chroot; needs root: without root or debootstrap
+#                               it says so in one line and passes, except under CI=true, where it fails)
+#   ./bootstrap.sh ci           everything CI runs (.ci/run): test, sanitize, fresh-root
+#   ./bootstrap.sh deps         install the Debian packages only
 # Extra arguments after `conform` go to specaa conform (e.g. ./bootstrap.sh conform --count 4096).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -20,7 +22,7 @@ packages=(
   libgtest-dev                                   # tests
   libopenimageio-dev python3-matplotlib          # specaa trade: images and metrics; its error/cost plot
   bsdutils                                       # script(1): the progress-line test runs specaa on a terminal
-  debootstrap                                    # the fresh-root check of `./bootstrap.sh test`
+  debootstrap                                    # the fresh-root check (./bootstrap.sh fresh-root, ci)
   libglfw3-dev                                   # specaa view: window, keys, Vulkan surface
   xvfb xdotool                                   # specaa view's tests: an X server they start, and key events sent to it
   spirv-cross python3                            # tests: wrappers crossed to GLSL ES/MSL/HLSL; cmake/single_file.py
@@ -64,12 +66,20 @@ run_sanitized_tests() {
   ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
 }
 
-# Inside the fresh-root check (tests/fresh_root_check.sh sets SPECAA_INSIDE_FRESH_ROOT), `test`
-# proves the packages: install, build, the suite. The sanitizer stage needs nothing beyond g++,
-# already proved, and a root within the root would prove nothing more; both run outside only.
-inside_fresh_root() { [ "${SPECAA_INSIDE_FRESH_ROOT:-0}" = 1 ]; }
-
+# The check needs root and debootstrap. A developer without them gets one line and a pass; CI, which
+# has both, fails (a missing tool there is a failure, never a skip).
 run_fresh_root_check() {
+  local missing=""
+  [ "$(id -u)" -eq 0 ] || missing="root (debootstrap and chroot)"
+  [ -n "$missing" ] || command -v debootstrap >/dev/null || missing="debootstrap (apt-get install debootstrap)"
+  if [ -n "$missing" ]; then
+    if [ "${CI:-}" = true ]; then
+      echo "bootstrap: fresh-root check: needs $missing" >&2
+      return 2
+    fi
+    echo "bootstrap: fresh-root check not run: it needs $missing (CI runs it)"
+    return 0
+  fi
   tests/fresh_root_check.sh
 }
 
@@ -81,14 +91,10 @@ mode="${1:-conform}"
 [ $# -gt 0 ] && shift
 case "$mode" in
   deps) install_packages ;;
-  check) install_packages; build; run_tests ;;
-  test)
-    install_packages; build; run_tests
-    if inside_fresh_root; then
-      echo "bootstrap: inside the fresh-root check: the sanitizer stage and the check itself run outside"
-    else
-      run_sanitized_tests; run_fresh_root_check
-    fi ;;
+  test | check) install_packages; build; run_tests ;; # check: the old name, kept for one release
+  sanitize) install_packages; install_slang; run_sanitized_tests ;;
+  fresh-root) run_fresh_root_check ;;
+  ci) install_packages; build; run_tests; run_sanitized_tests; run_fresh_root_check ;;
   conform) install_packages; build; exec ./build/specaa conform --device llvmpipe "$@" ;;
-  *) echo "usage: $0 [conform [specaa conform options] | test | check | deps]" >&2; exit 2 ;;
+  *) echo "usage: $0 [conform [specaa conform options] | test | sanitize | fresh-root | ci | deps]" >&2; exit 2 ;;
 esac

@@ -114,6 +114,11 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     if (validation_) messenger_ = vk::raii::DebugUtilsMessengerEXT(instance_, messengerInfo);
 
     vk::raii::PhysicalDevices devices(instance_);
+#if defined(__SANITIZE_ADDRESS__)
+    // The loader has loaded every driver now: pin them before any error below can end the run
+    // (a bad --device index exits here, and the drivers' globals would look leaked).
+    pinLoadedLibraries();
+#endif
     if (devices.empty()) {
         throw Error("no Vulkan device found; install a driver, e.g. Mesa lavapipe (apt-get install mesa-vulkan-drivers)");
     }
@@ -219,7 +224,7 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     device_ = vk::raii::Device(physicalDevice_, deviceInfo);
     queue_ = device_.getQueue(queueFamily_, 0);
 #if defined(__SANITIZE_ADDRESS__)
-    pinLoadedLibraries();
+    pinLoadedLibraries(); // and whatever the device brought in
 #endif
 }
 

@@ -2,7 +2,9 @@
 # The README's two commands on a Debian 12 machine that never had the packages: a minimal root made
 # by debootstrap (variant minbase), this checkout copied in, then `./bootstrap.sh` and
 # `./bootstrap.sh test` run inside it with chroot. A package missing from bootstrap.sh fails here,
-# where a machine that already has it would pass (the glslang-tools bug of issue 6).
+# where a machine that already has it would pass (glslang-dev's CMake package names
+# glslangValidator, which only glslang-tools ships). SPECAA_FRESH_ROOT_SANITIZE=1 also runs
+# `./bootstrap.sh sanitize` inside (the sanitizer stage on the fresh root's libraries and drivers).
 #
 # Needs root, debootstrap, and the Debian archive that apt uses on this machine (read from its
 # sources, so the fresh root gets the same suite, updates and security packages). About 2 minutes
@@ -72,8 +74,9 @@ mount --bind /dev/pts "$root/dev/pts"
 run_inside() {
   echo "fresh-root check: $*"
   chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 \
-    SPECAA_INSIDE_FRESH_ROOT=1 /bin/bash -c "cd /specaa && $*"
+    /bin/bash -c "cd /specaa && $*"
 }
 run_inside ./bootstrap.sh
 run_inside ./bootstrap.sh test
+[ "${SPECAA_FRESH_ROOT_SANITIZE:-0}" = 1 ] && run_inside ./bootstrap.sh sanitize
 echo "fresh-root check: passed in $((SECONDS - start)) s"
