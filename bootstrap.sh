@@ -64,13 +64,13 @@ run_sanitized_tests() {
   ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
 }
 
-# Inside the fresh-root check (tests/fresh_root_check.sh sets SPECAA_INSIDE_FRESH_ROOT), `test`
+# Inside the fresh-root check (tests/install/fresh_root_check.sh sets SPECAA_INSIDE_FRESH_ROOT), `test`
 # proves the packages: install, build, the suite. The sanitizer stage needs nothing beyond g++,
 # already proved, and a root within the root would prove nothing more; both run outside only.
 inside_fresh_root() { [ "${SPECAA_INSIDE_FRESH_ROOT:-0}" = 1 ]; }
 
 run_fresh_root_check() {
-  tests/fresh_root_check.sh
+  tests/install/fresh_root_check.sh
 }
 
 # Mesa and the validation layers cache under ~/.cache otherwise.

@@ -1,29 +1,44 @@
-add_library(specaa_harness STATIC
-  compiler.cpp
-  vulkan_context.cpp
-  functions.cpp
-  inputs.cpp
-  wrapper.cpp
-  gate.cpp
-  conform.cpp
-  fragment_check.cpp
-  float_controls.cpp
-  eval.cpp
-  eval_input.cpp
-  progress.cpp
-  report.cpp
-  study.cpp
-  cost.cpp
-  spirv_cost.cpp
-  slang_compiler.cpp)
-target_include_directories(specaa_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(specaa_harness PUBLIC
+# The harness in layers; each folder is a library and includes only from the folders below it
+# (paths from harness/, e.g. "gpu/compiler.hpp"):
+#   main.cpp   the command line: one table of commands
+#   view/      specaa view              -> trade
+#   trade/     specaa trade             -> gpu, common
+#   cost/      specaa cost              -> conform (registry, wrappers), gpu, common
+#   conform/   conform, eval, study, list: registry, inputs, wrapper, gate, fragment pass, report -> gpu, common
+#   gpu/       device, compilers (glslang, Slang), SPIR-V walker and patches, shader tree and recipe -> common
+#   common/    errors, jobs on all cores, progress line
+add_library(specaa_gpu STATIC
+  common/progress.cpp
+  gpu/device.cpp
+  gpu/compiler.cpp
+  gpu/slang_compiler.cpp
+  gpu/spirv.cpp
+  gpu/float_controls.cpp)
+target_include_directories(specaa_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(specaa_gpu PUBLIC
   SPECAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_compile_options(specaa_harness PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(specaa_harness PUBLIC
-  specaa_model
+target_compile_options(specaa_gpu PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(specaa_gpu PUBLIC
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
-  SPIRV-Tools-opt Vulkan::Vulkan nlohmann_json::nlohmann_json Threads::Threads)
+  SPIRV-Tools-opt Vulkan::Vulkan CLI11::CLI11 Threads::Threads)
+
+add_library(specaa_conform STATIC
+  conform/functions.cpp
+  conform/inputs.cpp
+  conform/wrapper.cpp
+  conform/gate.cpp
+  conform/conform.cpp
+  conform/fragment_check.cpp
+  conform/report.cpp
+  conform/eval.cpp
+  conform/eval_input.cpp
+  conform/study.cpp)
+target_compile_options(specaa_conform PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(specaa_conform PUBLIC specaa_gpu specaa_model nlohmann_json::nlohmann_json)
+
+add_library(specaa_cost STATIC cost/cost.cpp cost/spirv_cost.cpp)
+target_compile_options(specaa_cost PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(specaa_cost PUBLIC specaa_conform)
 
 # Slang, the second HLSL compiler: the slangpy wheel's library and header, which ./bootstrap.sh
 # installs into build/slang-venv. Without it the harness builds, `--compiler slang` says how to get
@@ -35,10 +50,10 @@ if(SPECAA_SLANG_LIBRARY)
   list(GET SPECAA_SLANG_LIBRARY 0 SPECAA_SLANG_LIBRARY)
   get_filename_component(SPECAA_SLANG_DIR ${SPECAA_SLANG_LIBRARY} DIRECTORY)
   message(STATUS "Slang: ${SPECAA_SLANG_LIBRARY}")
-  target_compile_definitions(specaa_harness PUBLIC SPECAA_HAVE_SLANG=1)
-  target_include_directories(specaa_harness SYSTEM PRIVATE ${SPECAA_SLANG_DIR}/include)
-  target_link_libraries(specaa_harness PUBLIC ${SPECAA_SLANG_LIBRARY})
-  set_property(TARGET specaa_harness APPEND PROPERTY INTERFACE_LINK_OPTIONS "-Wl,-rpath,${SPECAA_SLANG_DIR}")
+  target_compile_definitions(specaa_gpu PUBLIC SPECAA_HAVE_SLANG=1)
+  target_include_directories(specaa_gpu SYSTEM PRIVATE ${SPECAA_SLANG_DIR}/include)
+  target_link_libraries(specaa_gpu PUBLIC ${SPECAA_SLANG_LIBRARY})
+  set_property(TARGET specaa_gpu APPEND PROPERTY INTERFACE_LINK_OPTIONS "-Wl,-rpath,${SPECAA_SLANG_DIR}")
 else()
   message(STATUS "Slang: not found under ${SPECAA_SLANG_VENV} (run ./bootstrap.sh); the Slang tests will fail")
 endif()
@@ -50,7 +65,7 @@ endif()
 
 add_executable(specaa main.cpp)
 target_compile_options(specaa PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(specaa PRIVATE specaa_harness specaa_trade CLI11::CLI11)
+target_link_libraries(specaa PRIVATE specaa_conform specaa_cost specaa_trade CLI11::CLI11)
 if(SPECAA_TRADE_OPENIMAGEIO)
   target_link_libraries(specaa PRIVATE specaa_view)
   target_compile_definitions(specaa PRIVATE SPECAA_VIEW=1)

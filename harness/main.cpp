@@ -7,12 +7,13 @@
 //   specaa trade     speed against accuracy of every filter on analytic scenes (harness/trade/)
 //   specaa view      a live window over the trade scenes (harness/view/; builds with OpenImageIO)
 // Exit status: 0 pass, 1 conformance failure or validation message, 2 usage or setup error.
-#include "conform.hpp"
-#include "error.hpp"
-#include "eval.hpp"
-#include "functions.hpp"
-#include "cost.hpp"
-#include "study.hpp"
+#include "conform/conform.hpp"
+#include "conform/report.hpp"
+#include "common/error.hpp"
+#include "conform/eval.hpp"
+#include "conform/functions.hpp"
+#include "cost/cost.hpp"
+#include "conform/study.hpp"
 #include "trade/trade.hpp"
 #if SPECAA_VIEW
 #include "view/view.hpp"

@@ -6,7 +6,7 @@ set(SPECAA_TEST_ENVIRONMENT
   "MESA_SHADER_CACHE_DIR=${PROJECT_BINARY_DIR}/cache/mesa"
   "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/cache")
 if(SPECAA_SANITIZE)
-  # Leak detection stays on, with no suppressions: see pinLoadedLibraries in harness/vulkan_context.cpp
+  # Leak detection stays on, with no suppressions: see pinLoadedLibraries in harness/gpu/device.cpp
   # for the one false report (an unloaded driver's globals) and how it is avoided.
   list(APPEND SPECAA_TEST_ENVIRONMENT
     "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1"
@@ -14,14 +14,18 @@ if(SPECAA_SANITIZE)
 endif()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/cache/mesa) # Mesa prints a warning when it is missing
 
-add_executable(specaa_model_tests model_test.cpp interval_test.cpp ggx_matrix_test.cpp)
+add_executable(specaa_model_tests model/model_test.cpp model/interval_test.cpp model/ggx_matrix_test.cpp)
 target_link_libraries(specaa_model_tests PRIVATE specaa_model GTest::gtest_main)
 target_compile_options(specaa_model_tests PRIVATE -Wall -Wextra -Wpedantic)
 gtest_discover_tests(specaa_model_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # These need a Vulkan device (lavapipe in CI) and the validation layers; a missing one fails them.
-add_executable(specaa_harness_tests headers_test.cpp targets_test.cpp cross_compile_test.cpp slang_test.cpp cli_test.cpp bad_input_test.cpp conform_test.cpp)
-target_link_libraries(specaa_harness_tests PRIVATE specaa_harness GTest::gtest_main)
+add_executable(specaa_harness_tests
+  gpu/targets_test.cpp gpu/cross_compile_test.cpp gpu/slang_test.cpp
+  conform/headers_test.cpp conform/conform_test.cpp
+  cli/cli_test.cpp cli/bad_input_test.cpp)
+target_include_directories(specaa_harness_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(specaa_harness_tests PRIVATE specaa_conform GTest::gtest_main)
 target_compile_options(specaa_harness_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_harness_tests PRIVATE
   SPECAA_BINARY="$<TARGET_FILE:specaa>"
@@ -31,16 +35,17 @@ gtest_discover_tests(specaa_harness_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_
 
 # specaa cost: one process for all Cost tests, so the measurement (every function on every target)
 # runs once; gtest prints which test failed.
-add_executable(specaa_cost_tests cost_test.cpp)
-target_link_libraries(specaa_cost_tests PRIVATE specaa_harness GTest::gtest_main)
+add_executable(specaa_cost_tests cost/cost_test.cpp)
+target_link_libraries(specaa_cost_tests PRIVATE specaa_cost GTest::gtest_main)
 target_compile_options(specaa_cost_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_cost_tests PRIVATE SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
 add_test(NAME Cost COMMAND specaa_cost_tests)
 set_tests_properties(Cost PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
-# specaa trade, small (tests/trade_test.cpp): runs the binary and reads its images back.
+# specaa trade, small (tests/trade/trade_test.cpp): runs the binary and reads its images back.
 if(SPECAA_TRADE_OPENIMAGEIO)
-add_executable(specaa_trade_tests trade_test.cpp)
+add_executable(specaa_trade_tests trade/trade_test.cpp)
+target_include_directories(specaa_trade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(specaa_trade_tests PRIVATE specaa_trade GTest::gtest_main)
 target_compile_options(specaa_trade_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_trade_tests PRIVATE
@@ -49,9 +54,10 @@ target_compile_definitions(specaa_trade_tests PRIVATE
 add_dependencies(specaa_trade_tests specaa)
 gtest_discover_tests(specaa_trade_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
 
-# specaa view (tests/view_test.cpp): under an Xvfb the tests start themselves; Xvfb and xdotool
+# specaa view (tests/view/view_test.cpp): under an Xvfb the tests start themselves; Xvfb and xdotool
 # missing is a failure. Built where the viewer is (with OpenImageIO).
-add_executable(specaa_view_tests view_test.cpp)
+add_executable(specaa_view_tests view/view_test.cpp)
+target_include_directories(specaa_view_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(specaa_view_tests PRIVATE specaa_trade GTest::gtest_main)
 target_compile_options(specaa_view_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_view_tests PRIVATE
@@ -62,9 +68,9 @@ gtest_discover_tests(specaa_view_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENV
 endif()
 
 # The install tree, the CMake package (find_package, add_subdirectory, FetchContent) and the
-# pkg-config file, each used by a small consumer project (tests/consumer).
+# pkg-config file, each used by a small consumer project (tests/install/consumer).
 add_test(NAME Install.ConsumerProjects
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_check.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/test-tmp/consumer)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_check.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/test-tmp/consumer)
 
 # The committed single-file copies are what the build produces from the headers, byte for byte,
 # and pass the conformance run (fewer random inputs than the default: the extreme cases, the

@@ -1,5 +1,5 @@
-# specaa trade: the speed/accuracy study. Depends on the GPU-level code in specaa_harness, never
-# the other way round.
+# specaa trade: the speed/accuracy study. Depends on the GPU layer (specaa_gpu), never the other
+# way round.
 option(SPECAA_TRADE_OPENIMAGEIO "specaa trade: metrics and images through OpenImageIO (OFF: own loops, no images; for a machine without OpenImageIO's shared libraries)" ON)
 
 add_library(specaa_trade STATIC
@@ -10,9 +10,8 @@ add_library(specaa_trade STATIC
   spirv_count.cpp
   passes.cpp
   trade.cpp)
-target_include_directories(specaa_trade PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_options(specaa_trade PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(specaa_trade PUBLIC specaa_harness SPIRV-Tools-opt CLI11::CLI11)
+target_link_libraries(specaa_trade PUBLIC specaa_gpu nlohmann_json::nlohmann_json)
 if(SPECAA_TRADE_OPENIMAGEIO)
   find_package(PkgConfig REQUIRED)
   # OpenImageIO 2.4's CMake target lists /usr/include/opencv4, absent here: use pkg-config instead.

@@ -1,6 +1,6 @@
 #include "trade/metrics.hpp"
 
-#include "error.hpp"
+#include "common/error.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #include "trade/passes.hpp"
 
-#include "compiler.hpp"
-#include "error.hpp"
+#include "gpu/compiler.hpp"
+#include "common/error.hpp"
 
 #include <algorithm>
 #include <fstream>

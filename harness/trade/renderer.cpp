@@ -1,7 +1,7 @@
 #include "trade/renderer.hpp"
 
-#include "compiler.hpp"
-#include "error.hpp"
+#include "gpu/compiler.hpp"
+#include "common/error.hpp"
 
 #include <algorithm>
 #include <cstring>

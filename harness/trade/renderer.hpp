@@ -2,7 +2,7 @@
 // with timestamp queries. Knows nothing of scenes or variants: it takes compiled SPIR-V.
 #pragma once
 
-#include "vulkan_context.hpp"
+#include "gpu/device.hpp"
 
 #include <cstdint>
 #include <map>

@@ -1,6 +1,6 @@
 #include "trade/scene.hpp"
 
-#include "error.hpp"
+#include "common/error.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -7,7 +7,7 @@
 namespace specaa::trade {
 
 struct InstructionCounts {
-    int arithmetic = 0;  // float/int arithmetic, GLSL.std.450 calls, comparisons and selects, conversions
+    int arithmetic = 0;  // float/int arithmetic, GLSL.std.450 calls, comparisons and selects, conversions and bitcasts
     int derivatives = 0; // OpDPdx ... OpFwidthCoarse
     int total = 0;       // every instruction of the optimised module
 };

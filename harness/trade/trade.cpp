@@ -1,14 +1,14 @@
 #include "trade/trade.hpp"
 
-#include "compiler.hpp"
-#include "error.hpp"
+#include "gpu/compiler.hpp"
+#include "common/error.hpp"
 #include "trade/metrics.hpp"
 #include "trade/passes.hpp"
 #include "trade/renderer.hpp"
 #include "trade/scene.hpp"
 #include "trade/spirv_count.hpp"
 #include "trade/variants.hpp"
-#include "vulkan_context.hpp"
+#include "gpu/device.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

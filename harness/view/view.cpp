@@ -1,13 +1,13 @@
 #include "view/view.hpp"
 
-#include "error.hpp"
+#include "common/error.hpp"
 #include "trade/metrics.hpp"
 #include "trade/passes.hpp"
 #include "trade/renderer.hpp"
 #include "trade/scene.hpp"
 #include "trade/variants.hpp"
 #include "view/window.hpp"
-#include "vulkan_context.hpp"
+#include "gpu/device.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 #include "view/window.hpp"
 
-#include "error.hpp"
+#include "common/error.hpp"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>

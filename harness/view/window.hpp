@@ -3,7 +3,7 @@
 // swapchain image, so the viewer has no second renderer.
 #pragma once
 
-#include "vulkan_context.hpp"
+#include "gpu/device.hpp"
 
 #include <cstdint>
 #include <string>

@@ -1,0 +1,47 @@
+// specaa conform: every header function, in each language, against the model's interval gate.
+#pragma once
+
+#include "conform/gate.hpp"
+#include "gpu/device.hpp"
+#include "conform/wrapper.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace specaa {
+
+struct ConformOptions {
+    RunOptions run;
+    std::uint64_t randomCount = 1ULL << 20; // random inputs per function in fp32, on top of the extreme cases (see randomInputsOf)
+    std::uint64_t seed = 1;
+    std::vector<std::string> functions;      // empty: all
+    std::vector<Language> languages{Language::Glsl, Language::Hlsl};
+    std::vector<Precision> precisions{Precision::Fp32, Precision::Fp16, Precision::Relaxed};
+    // Also run each wrapper with SignedZeroInfNanPreserve, where non-finite inputs are gated too
+    // (on the extreme cases plus randomCount / 16 random inputs).
+    bool preserveNanInf = true;
+    bool fragment = true;                    // also run the fragment-form pass
+};
+
+// Random inputs one run takes: randomCount in fp32, a quarter in fp16, a sixteenth in relaxed
+// precision and with SignedZeroInfNanPreserve (each the start of the function's one stream).
+[[nodiscard]] std::uint64_t randomInputsOf(std::uint64_t randomCount, Precision precision, bool preserve);
+
+struct ConformReport {
+    DeviceInfo device;
+    std::uint64_t seed = 0;
+    std::uint64_t randomCount = 0;
+    std::vector<CaseResult> results;
+    std::vector<std::string> validationMessages;
+    bool validationEnabled = false;
+    bool precise = false;
+    double compileSeconds = 0.0;
+    double totalSeconds = 0.0;
+    [[nodiscard]] bool passed() const;
+};
+
+[[nodiscard]] ConformReport runConform(const ConformOptions& options);
+
+} // namespace specaa

@@ -1,0 +1,142 @@
+#include "conform/eval.hpp"
+
+#include "common/error.hpp"
+#include "conform/eval_input.hpp"
+#include "conform/gate.hpp"
+#include "common/parallel.hpp"
+#include "conform/inputs.hpp"
+#include "conform/wrapper.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+namespace specaa {
+
+namespace {
+
+nlohmann::json jsonNumber(double value)
+{
+    if (std::isnan(value)) return "NaN";
+    if (std::isinf(value)) return value > 0 ? "Inf" : "-Inf";
+    return value;
+}
+
+nlohmann::json shaped(const FunctionSpec& spec, const std::vector<nlohmann::json>& values)
+{
+    if (spec.resultWidth == 1) return values[0];
+    if (spec.resultIsMatrix) return nlohmann::json::array({{values[0], values[1]}, {values[2], values[3]}});
+    return nlohmann::json(values);
+}
+
+// The arguments of one input in the file's shape: scalars and arrays.
+nlohmann::json argumentsJson(const FunctionSpec& spec, const float* values)
+{
+    nlohmann::json arguments = nlohmann::json::array();
+    for (const ArgSpec& arg : spec.args) {
+        if (arg.width == 1) {
+            arguments.push_back(jsonNumber(*values++));
+            continue;
+        }
+        nlohmann::json vector = nlohmann::json::array();
+        for (int i = 0; i < arg.width; ++i) vector.push_back(jsonNumber(*values++));
+        arguments.push_back(std::move(vector));
+    }
+    return arguments;
+}
+
+} // namespace
+
+static_assert(kMaxEvalInputs == std::size_t{65535} * kWorkgroupSize);
+
+std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language, Precision precision,
+                                    const RunOptions& options, const std::vector<float>& inputs)
+{
+    const auto stride = static_cast<std::size_t>(spec.inputStride());
+    const std::size_t count = inputs.size() / stride;
+    if (count > kMaxEvalInputs) throw Error("at most " + std::to_string(kMaxEvalInputs) + " inputs per evaluation (use specaa conform for more)");
+    ComputePipeline pipeline = context.createComputePipeline(compileComputeWrapper(spec, language, precision, options), 2);
+    const std::size_t padded = std::max<std::size_t>(1, (count + kWorkgroupSize - 1) / kWorkgroupSize) * kWorkgroupSize;
+    HostBuffer inputBuffer = context.createHostBuffer(padded * stride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+    HostBuffer outputBuffer =
+        context.createHostBuffer(padded * static_cast<std::size_t>(spec.resultWidth) * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+    std::memset(inputBuffer.mapped, 0, inputBuffer.size);
+    if (!inputs.empty()) std::memcpy(inputBuffer.mapped, inputs.data(), inputs.size() * sizeof(float));
+    if (count > 0) {
+        VulkanContext::Submission submission(context);
+        submission.dispatch(pipeline, {&inputBuffer, &outputBuffer}, static_cast<std::uint32_t>(padded / kWorkgroupSize));
+        submission.submit();
+        submission.wait();
+    }
+    const auto* outputs = static_cast<const float*>(outputBuffer.mapped);
+    return {outputs, outputs + count * static_cast<std::size_t>(spec.resultWidth)};
+}
+
+int runEval(const EvalOptions& options, std::ostream& out)
+{
+    const FunctionSpec* spec = findFunction(options.function);
+    if (!spec) throw Error("unknown function " + quoteBounded(options.function) + " (specaa list shows them)");
+    const EvalInputs inputs =
+        readEvalInputs(options.inputPath, *spec, formatOf(options.precision), precisionName(options.precision), kMaxEvalInputs);
+
+    VulkanContext context({options.run.device, options.run.validation});
+    if (options.precision == Precision::Fp16 && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
+    const std::vector<float> deviceOutputs = evaluateOnDevice(context, *spec, options.language, options.precision, options.run, inputs.values);
+    context.device().waitIdle();
+    const auto messages = context.validationMessages();
+
+    // Streamed: the results are written in chunks as they are judged, never held as one document.
+    out << "{\n  \"function\": " << nlohmann::json(spec->name) << ",\n  \"language\": \"" << languageName(options.language)
+        << "\",\n  \"precision\": \"" << precisionName(options.precision) << "\",\n  \"device\": " << nlohmann::json(context.info().name)
+        << ",\n  \"results\": [";
+    const std::size_t stride = static_cast<std::size_t>(spec->inputStride());
+    const int width = spec->resultWidth;
+    constexpr std::size_t kChunk = 4096;
+    std::vector<std::string> lines(kChunk);
+    std::vector<char> passes(kChunk);
+    bool allPassed = true;
+    for (std::size_t chunkStart = 0; chunkStart < inputs.count; chunkStart += kChunk) {
+        const std::size_t chunkCount = std::min(kChunk, inputs.count - chunkStart);
+        parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) {
+                const std::size_t i = chunkStart + k;
+                const float* in = inputs.values.data() + i * stride;
+                std::vector<double> inDouble(in, in + stride);
+                std::vector<double> ideal(static_cast<std::size_t>(width));
+                std::vector<AllowedRange> allowed(static_cast<std::size_t>(width));
+                spec->evaluateDouble(inDouble.data(), ideal.data());
+                evaluateAllowed(*spec, options.precision, in, allowed.data());
+                const bool gated = allFinite(in, static_cast<int>(stride));
+                bool passed = true;
+                std::vector<nlohmann::json> device, model, bounds;
+                for (int j = 0; j < width; ++j) {
+                    const float value = deviceOutputs[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(j)];
+                    device.push_back(jsonNumber(value));
+                    model.push_back(jsonNumber(ideal[j]));
+                    bounds.push_back({jsonNumber(allowed[j].lo), jsonNumber(allowed[j].hi)});
+                    passed = passed && (!gated || allowed[j].contains(value));
+                }
+                nlohmann::json result = {{"output", shaped(*spec, device)},
+                                         {"model", shaped(*spec, model)},
+                                         {"allowed", shaped(*spec, bounds)},
+                                         {"gated", gated},
+                                         {"pass", passed}};
+                // What ran, where the file's numbers had to be rounded to the format.
+                if (inputs.changed[i]) result["inputUsed"] = argumentsJson(*spec, in);
+                lines[k] = result.dump();
+                passes[k] = passed;
+            }
+        });
+        for (std::size_t k = 0; k < chunkCount; ++k) {
+            out << (chunkStart + k ? ",\n    " : "\n    ") << lines[k];
+            allPassed = allPassed && passes[k];
+        }
+    }
+    out << "\n  ],\n  \"validationMessages\": " << nlohmann::json(messages).dump() << "\n}\n";
+    return (allPassed && messages.empty()) ? 0 : 1;
+}
+
+} // namespace specaa

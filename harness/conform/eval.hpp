@@ -1,0 +1,32 @@
+// specaa eval: one function on given inputs, on the device, printed as JSON.
+#pragma once
+
+#include "gpu/device.hpp"
+#include "conform/wrapper.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <ostream>
+
+namespace specaa {
+
+// One dispatch of at most the guaranteed group count (65535) of 64-invocation workgroups.
+inline constexpr std::size_t kMaxEvalInputs = std::size_t{65535} * 64;
+
+struct EvalOptions {
+    RunOptions run;
+    std::string function;
+    Language language = Language::Glsl;
+    Precision precision = Precision::Fp32;
+    std::filesystem::path inputPath;
+};
+
+// Returns the process exit status: 0 when every output lies in its allowed interval.
+int runEval(const EvalOptions& options, std::ostream& out);
+
+// Runs one function's compute wrapper on `inputs` (inputStride() floats each, already in the target
+// format) and returns resultWidth floats per input.
+[[nodiscard]] std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language,
+                                                  Precision precision, const RunOptions& options, const std::vector<float>& inputs);
+
+} // namespace specaa

@@ -1,0 +1,308 @@
+#include "conform/fragment_check.hpp"
+
+#include "common/error.hpp"
+#include "conform/inputs.hpp"
+#include "specaa/model_fragment.hpp"
+
+#include <array>
+#include <cstring>
+
+namespace specaa {
+
+namespace {
+
+constexpr std::uint32_t kImageSize = 64; // even, so every 2x2 quad is whole
+
+// Per pixel the shader writes its inputs, then each fragment form's result.
+constexpr int kNormal = 0, kTangent = 3, kBitangent = 6, kHalfvector = 9, kFragCoord = 12;
+constexpr int kResults = 14;
+constexpr int kModelValues = 18; // the forms' result floats, in kForms order
+struct FragmentForm {
+    const char* name;
+    int width;
+};
+constexpr std::array<FragmentForm, 9> kForms{{{"specaaFilterAnisotropicFragment", 4},
+                                              {"specaaFilterAxisAlignedFragment", 2},
+                                              {"specaaFilterAnisotropicStableFragment", 4},
+                                              {"specaaFilterAxisAlignedStableFragment", 2},
+                                              {"specaaFilterKaplanyan2016Fragment", 2},
+                                              {"specaaFilterIsotropicFragment", 1},
+                                              {"specaaFilterIsotropicMaxEigenvalueFragment", 1},
+                                              {"specaaFilterIsotropicSumEigenvaluesFragment", 1},
+                                              {"specaaFilterKaplanyan2016DeferredFragment", 1}}};
+
+// Constants shared by the shader text and the model: roughness, filter parameters.
+constexpr float kAlpha2 = 0.0004F;
+constexpr float kAlpha2X = 0.0001F, kAlpha2Y = 0.0025F;
+constexpr float kSigma2 = 0.25F;
+constexpr float kKappa = 0.18F;
+
+const char* kVertexShader = R"(#version 450
+// A triangle covering the whole viewport.
+void main()
+{
+    vec2 corner = vec2(float((gl_VertexIndex << 1) & 2), float(gl_VertexIndex & 2));
+    gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
+// The surface: a height field z = A sin(kx x) sin(ky y) over pixel coordinates, seen from above,
+// lit from a fixed direction: curvature varies in strength and orientation across the image.
+const char* kGlslFragment = R"(#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "specaa_fragment.glsl"
+layout(std430, set = 0, binding = 0) writeonly buffer SpecaaPixels { float specaaPixels[]; };
+void main()
+{
+    vec2 fragCoord = gl_FragCoord.xy;
+    const vec2 frequency = vec2(0.29, 0.19);
+    const float amplitude = 2.5;
+    vec2 phase = fragCoord * frequency;
+    vec2 slope = amplitude * frequency * vec2(cos(phase.x) * sin(phase.y), sin(phase.x) * cos(phase.y));
+    vec3 normalWS = normalize(vec3(-slope, 1.0));
+    vec3 tangentWS = normalize(vec3(1.0, 0.0, slope.x));
+    vec3 bitangentWS = cross(normalWS, tangentWS);
+    vec3 halfvectorTS = specaaHalfvectorTS(tangentWS, bitangentWS, normalWS, vec3(0.0, 0.0, 1.0), normalize(vec3(0.3, 0.2, 1.0)));
+    mat2 anisotropic = specaaFilterAnisotropicFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
+    vec2 axisAligned = specaaFilterAxisAlignedFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2, KAPPA);
+    mat2 anisotropicStable = specaaFilterAnisotropicStableFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
+    vec2 axisAlignedStable = specaaFilterAxisAlignedStableFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS);
+    vec2 kaplanyan = specaaFilterKaplanyan2016Fragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS);
+    float isotropic = specaaFilterIsotropicFragment(ALPHA2, normalWS);
+    float maxEigenvalue = specaaFilterIsotropicMaxEigenvalueFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
+    float sumEigenvalues = specaaFilterIsotropicSumEigenvaluesFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
+    float deferred = specaaFilterKaplanyan2016DeferredFragment(ALPHA2, normalWS, tangentWS, bitangentWS, normalWS, fragCoord, SIGMA2, KAPPA);
+    float values[STRIDE] = float[STRIDE](normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
+        bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, fragCoord.x, fragCoord.y,
+        anisotropic[0][0], anisotropic[1][0], anisotropic[0][1], anisotropic[1][1], axisAligned.x, axisAligned.y,
+        anisotropicStable[0][0], anisotropicStable[1][0], anisotropicStable[0][1], anisotropicStable[1][1],
+        axisAlignedStable.x, axisAlignedStable.y,
+        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred);
+    uint base = (uint(fragCoord.y) * SIZE + uint(fragCoord.x)) * uint(STRIDE);
+    for (int i = 0; i < STRIDE; ++i) specaaPixels[base + uint(i)] = values[i];
+}
+)";
+
+const char* kHlslFragment = R"(#include "specaa_fragment.hlsl"
+[[vk::binding(0, 0)]] RWStructuredBuffer<float> specaaPixels;
+void main(float4 position : SV_Position)
+{
+    float2 fragCoord = position.xy;
+    const float2 frequency = float2(0.29, 0.19);
+    const float amplitude = 2.5;
+    float2 phase = fragCoord * frequency;
+    float2 slope = amplitude * frequency * float2(cos(phase.x) * sin(phase.y), sin(phase.x) * cos(phase.y));
+    float3 normalWS = normalize(float3(-slope, 1.0));
+    float3 tangentWS = normalize(float3(1.0, 0.0, slope.x));
+    float3 bitangentWS = cross(normalWS, tangentWS);
+    float3 halfvectorTS = specaaHalfvectorTS(tangentWS, bitangentWS, normalWS, float3(0.0, 0.0, 1.0), normalize(float3(0.3, 0.2, 1.0)));
+    float2x2 anisotropic = specaaFilterAnisotropicFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
+    float2 axisAligned = specaaFilterAxisAlignedFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2, KAPPA);
+    float2x2 anisotropicStable = specaaFilterAnisotropicStableFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
+    float2 axisAlignedStable = specaaFilterAxisAlignedStableFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS);
+    float2 kaplanyan = specaaFilterKaplanyan2016Fragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS);
+    float isotropic = specaaFilterIsotropicFragment(ALPHA2, normalWS);
+    float maxEigenvalue = specaaFilterIsotropicMaxEigenvalueFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
+    float sumEigenvalues = specaaFilterIsotropicSumEigenvaluesFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
+    float deferred = specaaFilterKaplanyan2016DeferredFragment(ALPHA2, normalWS, tangentWS, bitangentWS, normalWS, fragCoord, SIGMA2, KAPPA);
+    float values[STRIDE] = {normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
+        bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, fragCoord.x, fragCoord.y,
+        anisotropic[0][0], anisotropic[0][1], anisotropic[1][0], anisotropic[1][1], axisAligned.x, axisAligned.y,
+        anisotropicStable[0][0], anisotropicStable[0][1], anisotropicStable[1][0], anisotropicStable[1][1],
+        axisAlignedStable.x, axisAlignedStable.y,
+        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred};
+    uint base = (uint(fragCoord.y) * SIZE + uint(fragCoord.x)) * uint(STRIDE);
+    for (int i = 0; i < STRIDE; ++i) specaaPixels[base + uint(i)] = values[i];
+}
+)";
+
+std::string withConstants(const char* text)
+{
+    char defines[512];
+    std::snprintf(defines, sizeof defines,
+                  "#define ALPHA2 %.9g\n#define ALPHA2X %.9g\n#define ALPHA2Y %.9g\n#define SIGMA2 %.9g\n#define KAPPA %.9g\n"
+                  "#define SIZE %uu\n#define STRIDE %d\n",
+                  static_cast<double>(kAlpha2), static_cast<double>(kAlpha2X), static_cast<double>(kAlpha2Y),
+                  static_cast<double>(kSigma2), static_cast<double>(kKappa), kImageSize, kResults + kModelValues);
+    std::string source(text);
+    // After #version (GLSL requires it first); HLSL has none.
+    std::size_t insertAt = source.rfind("#version", 0) == 0 ? source.find('\n') + 1 : 0;
+    source.insert(insertAt, defines);
+    return source;
+}
+
+// Evaluates every fragment form's model at one pixel from its quad's shader inputs.
+template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std::uint32_t y, T* out)
+{
+    using model::Quad;
+    using model::Vec2;
+    using model::Vec3;
+    const std::uint32_t stride = kResults + kModelValues;
+    auto load3 = [&](int offset) {
+        Quad<Vec3<T>> quad;
+        for (int i = 0; i < 4; ++i) {
+            const std::uint32_t px = (x & ~1U) + static_cast<std::uint32_t>(i & 1);
+            const std::uint32_t py = (y & ~1U) + static_cast<std::uint32_t>(i >> 1);
+            const float* p = pixels + (py * kImageSize + px) * stride + offset;
+            quad[i] = Vec3<T>(T(p[0]), T(p[1]), T(p[2]));
+        }
+        return quad;
+    };
+    Quad<Vec2<T>> fragCoord;
+    for (int i = 0; i < 4; ++i) {
+        Vec3<T> v = load3(kFragCoord)[i];
+        fragCoord[i] = Vec2<T>(v.x, v.y);
+    }
+    const model::QuadPixel pixel{static_cast<int>(x & 1U), static_cast<int>(y & 1U)};
+    const auto normal = load3(kNormal);
+    const auto tangent = load3(kTangent);
+    const auto bitangent = load3(kBitangent);
+    const auto halfvector = load3(kHalfvector);
+    const Vec2<T> alpha2XY{T(kAlpha2X), T(kAlpha2Y)};
+    const T sigma2 = T(kSigma2), kappa = T(kKappa), alpha2 = T(kAlpha2);
+    const T defaultSigma2 = T(model::kDefaultSigma2), defaultKappa = T(model::kDefaultKappa);
+    model::Mat2<T> anisotropic = model::filterAnisotropicFragment(alpha2XY, halfvector, pixel, sigma2);
+    Vec2<T> axisAligned = model::filterAxisAlignedFragment(alpha2XY, halfvector, pixel, sigma2, kappa);
+    model::Mat2<T> anisotropicStable = model::filterAnisotropicStableFragment(alpha2XY, halfvector, pixel, sigma2);
+    Vec2<T> axisAlignedStable = model::filterAxisAlignedStableFragment(alpha2XY, halfvector, pixel, defaultSigma2, defaultKappa);
+    Vec2<T> kaplanyan = model::filterKaplanyan2016Fragment(alpha2XY, halfvector, pixel, defaultSigma2, defaultKappa);
+    T values[kModelValues] = {anisotropic[0][0],
+                    anisotropic[1][0],
+                    anisotropic[0][1],
+                    anisotropic[1][1],
+                    axisAligned.x,
+                    axisAligned.y,
+                    anisotropicStable[0][0],
+                    anisotropicStable[1][0],
+                    anisotropicStable[0][1],
+                    anisotropicStable[1][1],
+                    axisAlignedStable.x,
+                    axisAlignedStable.y,
+                    kaplanyan.x,
+                    kaplanyan.y,
+                    model::filterIsotropicFragment(alpha2, normal, pixel, defaultSigma2, defaultKappa),
+                    model::filterIsotropicMaxEigenvalueFragment(alpha2, normal, pixel, sigma2, kappa),
+                    model::filterIsotropicSumEigenvaluesFragment(alpha2, normal, pixel, sigma2, kappa),
+                    model::filterKaplanyan2016DeferredFragment(alpha2, normal, tangent, bitangent, normal, fragCoord, pixel, sigma2,
+                                                               kappa)};
+    for (int i = 0; i < kModelValues; ++i) out[i] = values[i];
+}
+
+} // namespace
+
+std::size_t fragmentCaseCount() { return kForms.size(); }
+
+std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const RunOptions& options, Language language)
+{
+    if (!context.info().fragmentStoresAndAtomics) {
+        throw Error("device " + context.info().name + " lacks fragmentStoresAndAtomics, needed by the fragment-form pass");
+    }
+    const vk::raii::Device& device = context.device();
+    const std::uint32_t stride = kResults + kModelValues;
+
+    ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert", {}, false};
+    ShaderSource fragment{language, Stage::Fragment,
+                          withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment),
+                          std::string("fragment-forms.") + languageName(language), {headerDirectory(options, language)}, false,
+                          options.hlslCompiler};
+    vk::raii::ShaderModule vertexModule = context.createShaderModule(compileToSpirv(vertex));
+    vk::raii::ShaderModule fragmentModule = context.createShaderModule(compileToSpirv(fragment));
+
+    HostBuffer pixels = context.createHostBuffer(std::uint64_t{kImageSize} * kImageSize * stride * sizeof(float),
+                                                 vk::BufferUsageFlagBits::eStorageBuffer);
+    std::memset(pixels.mapped, 0xff, pixels.size); // NaN: a pixel the draw missed cannot pass
+
+    vk::DescriptorSetLayoutBinding binding(0, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eFragment);
+    vk::raii::DescriptorSetLayout setLayout(device, vk::DescriptorSetLayoutCreateInfo({}, binding));
+    vk::DescriptorSetLayout setLayoutHandle = *setLayout;
+    vk::raii::PipelineLayout pipelineLayout(device, vk::PipelineLayoutCreateInfo({}, setLayoutHandle));
+
+    vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics);
+    vk::SubpassDependency dependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eFragmentShader,
+                                     vk::PipelineStageFlagBits::eHost, vk::AccessFlagBits::eShaderWrite,
+                                     vk::AccessFlagBits::eHostRead);
+    vk::raii::RenderPass renderPass(device, vk::RenderPassCreateInfo({}, {}, subpass, dependency));
+    vk::FramebufferCreateInfo framebufferInfo({}, *renderPass, {}, kImageSize, kImageSize, 1);
+    vk::raii::Framebuffer framebuffer(device, framebufferInfo);
+
+    std::array<vk::PipelineShaderStageCreateInfo, 2> stages{
+        vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vertexModule, "main"),
+        vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *fragmentModule, "main")};
+    vk::PipelineVertexInputStateCreateInfo vertexInput;
+    vk::PipelineInputAssemblyStateCreateInfo inputAssembly({}, vk::PrimitiveTopology::eTriangleList);
+    vk::Viewport viewport(0.0F, 0.0F, static_cast<float>(kImageSize), static_cast<float>(kImageSize), 0.0F, 1.0F);
+    vk::Rect2D scissor({0, 0}, {kImageSize, kImageSize});
+    vk::PipelineViewportStateCreateInfo viewportState({}, viewport, scissor);
+    vk::PipelineRasterizationStateCreateInfo rasterization({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone,
+                                                           vk::FrontFace::eCounterClockwise, false, 0.0F, 0.0F, 0.0F, 1.0F);
+    vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
+    vk::PipelineColorBlendStateCreateInfo colorBlend;
+    vk::GraphicsPipelineCreateInfo pipelineInfo({}, stages, &vertexInput, &inputAssembly, nullptr, &viewportState, &rasterization,
+                                                &multisample, nullptr, &colorBlend, nullptr, *pipelineLayout, *renderPass, 0);
+    vk::raii::Pipeline pipeline(device, nullptr, pipelineInfo);
+
+    vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, 1);
+    vk::raii::DescriptorPool descriptorPool(device,
+                                            vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
+    vk::raii::DescriptorSets sets(device, vk::DescriptorSetAllocateInfo(*descriptorPool, setLayoutHandle));
+    vk::DescriptorBufferInfo bufferInfo(*pixels.buffer, 0, VK_WHOLE_SIZE);
+    device.updateDescriptorSets(vk::WriteDescriptorSet(*sets[0], 0, 0, vk::DescriptorType::eStorageBuffer, nullptr, bufferInfo), {});
+
+    VulkanContext::Submission submission(context);
+    const vk::raii::CommandBuffer& commands = submission.commands();
+    commands.beginRenderPass(vk::RenderPassBeginInfo(*renderPass, *framebuffer, scissor), vk::SubpassContents::eInline);
+    commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline);
+    commands.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *pipelineLayout, 0, *sets[0], {});
+    commands.draw(3, 1, 0, 0);
+    commands.endRenderPass();
+    submission.submit();
+    submission.wait();
+
+    std::vector<CaseResult> results(kForms.size());
+    for (std::size_t f = 0; f < kForms.size(); ++f) {
+        results[f].function = kForms[f].name;
+        results[f].language = language;
+        results[f].kind = "fragment";
+    }
+    const auto* data = static_cast<const float*>(pixels.mapped);
+    for (std::uint32_t y = 0; y < kImageSize; ++y) {
+        for (std::uint32_t x = 0; x < kImageSize; ++x) {
+            double ideal[kModelValues];
+            float cpuFloat[kModelValues];
+            double cpu[kModelValues];
+            Interval32 intervals[kModelValues];
+            AllowedRange allowed[kModelValues];
+            evaluateModel<double>(data, x, y, ideal);
+            evaluateModel<float>(data, x, y, cpuFloat);
+            evaluateModel<Interval32>(data, x, y, intervals);
+            for (int i = 0; i < kModelValues; ++i) {
+                cpu[i] = cpuFloat[i];
+                allowed[i] = AllowedRange::of(intervals[i]);
+            }
+            const float* pixel = data + (y * kImageSize + x) * stride;
+            const std::string label = "pixel (" + std::to_string(x) + ", " + std::to_string(y) + ")";
+            int offset = 0;
+            for (std::size_t f = 0; f < kForms.size(); ++f) {
+                OutputCheck check;
+                check.inputIndex = y * kImageSize + x;
+                check.label = &label;
+                check.inputs = pixel;
+                check.inputCount = kResults;
+                check.outputs = pixel + kResults + offset;
+                check.ideal = ideal + offset;
+                check.cpu = cpu + offset;
+                check.allowed = allowed + offset;
+                check.outputCount = kForms[f].width;
+                // A smooth surface, unit normals, a fixed light: every pixel is in contract, and one
+                // the draw missed (still NaN) fails as a non-finite result.
+                check.gated = allFinite(pixel, kResults);
+                check.inContract = true;
+                (void)recordOutput(results[f], check);
+                offset += kForms[f].width;
+            }
+        }
+    }
+    return results;
+}
+
+} // namespace specaa

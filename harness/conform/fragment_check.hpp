@@ -1,0 +1,19 @@
+// The fragment forms, tested for real: an offscreen draw over an analytic surface calls each
+// fragment form with hardware derivatives; the model gets the same 2x2 quad values.
+#pragma once
+
+#include "conform/gate.hpp"
+#include "gpu/device.hpp"
+#include "conform/wrapper.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace specaa {
+
+// The number of cases runFragmentCheck returns for one language (one per fragment form).
+[[nodiscard]] std::size_t fragmentCaseCount();
+
+[[nodiscard]] std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const RunOptions& options, Language language);
+
+} // namespace specaa

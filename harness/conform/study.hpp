@@ -1,0 +1,14 @@
+// specaa study: the measured tables of docs/conformance.md, computed on the device through the
+// shipped headers: slope against projected space at grazing angles, and where fp16 is safe.
+#pragma once
+
+#include "gpu/device.hpp"
+#include "conform/wrapper.hpp"
+
+#include <ostream>
+
+namespace specaa {
+
+void runStudy(const RunOptions& options, std::ostream& out);
+
+} // namespace specaa

@@ -1,0 +1,148 @@
+#include "conform/wrapper.hpp"
+
+#include "common/error.hpp"
+#include "gpu/float_controls.hpp"
+
+#include <sstream>
+#include <vector>
+
+namespace specaa {
+
+std::string shaderTypeName(Language language, Precision precision, int width, bool matrix)
+{
+    const bool glsl = language == Language::Glsl;
+    // GLSL relaxed precision is plain float under `precision mediump float;`.
+    const std::string scalar = glsl ? (precision == Precision::Fp16 ? "float16_t" : "float")
+                                    : (precision == Precision::Fp16 ? "half" : (precision == Precision::Relaxed ? "min16float" : "float"));
+    const std::string vector = glsl ? (precision == Precision::Fp16 ? "f16vec" : "vec") : scalar;
+    if (matrix) return glsl ? (precision == Precision::Fp16 ? "f16mat2" : "mat2") : (precision == Precision::Relaxed ? "float2x2" : scalar + "2x2");
+    if (width == 1) return scalar;
+    return vector + std::to_string(width);
+}
+
+std::string computeWrapperSource(const FunctionSpec& spec, Language language, Precision precision, WrapperStorage storage)
+{
+    const bool glsl = language == Language::Glsl;
+    const bool native = storage == WrapperStorage::Native;
+    const bool half = precision != Precision::Fp32 && !native; // inputs converted to the argument type
+    const std::string storageType = native ? shaderTypeName(language, precision, 1) : "float";
+    const int stride = spec.inputStride();
+    std::ostringstream s;
+    if (glsl) {
+        s << "#version 450\n"
+             "#extension GL_GOOGLE_include_directive : require\n";
+        if (precision == Precision::Fp16) {
+            s << "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#define SPECAA_ENABLE_FLOAT16 1\n";
+            if (native) s << "#extension GL_EXT_shader_16bit_storage : require\n";
+        }
+        if (precision == Precision::Relaxed) s << "precision mediump float;\n";
+        s << "#include \"specaa.glsl\"\n"
+             "layout(local_size_x = "
+          << kWorkgroupSize
+          << ") in;\n"
+             "layout(std430, set = 0, binding = 0) readonly buffer SpecaaInputs { "
+          << storageType
+          << " specaaInputs[]; };\n"
+             "layout(std430, set = 0, binding = 1) writeonly buffer SpecaaOutputs { "
+          << storageType
+          << " specaaOutputs[]; };\n"
+             "void main()\n{\n"
+             "    uint invocation = gl_GlobalInvocationID.x;\n";
+    } else {
+        if (precision == Precision::Fp16) s << "#define SPECAA_ENABLE_FLOAT16 1\n";
+        if (precision == Precision::Relaxed) {
+            // Slang has no min16float; the header computes in float there (which relaxed
+            // precision allows), and the wrapper's own conversions follow.
+            s << "#define SPECAA_HLSL_MIN16FLOAT 1\n"
+                 "#ifdef __SLANG__\ntypedef float min16float;\ntypedef float2 min16float2;\ntypedef float3 min16float3;\ntypedef float4 min16float4;\n#endif\n";
+        }
+        s << "#include \"specaa.hlsl\"\n"
+             "[[vk::binding(0, 0)]] StructuredBuffer<"
+          << storageType
+          << "> specaaInputs;\n"
+             "[[vk::binding(1, 0)]] RWStructuredBuffer<"
+          << storageType
+          << "> specaaOutputs;\n"
+             "[numthreads("
+          << kWorkgroupSize
+          << ", 1, 1)]\n"
+             "void main(uint3 dispatchThreadId : SV_DispatchThreadID)\n{\n"
+             "    uint invocation = dispatchThreadId.x;\n";
+    }
+    s << "    uint inputBase = invocation * " << stride << "u;\n";
+    const std::string scalar = shaderTypeName(language, precision, 1);
+    int offset = 0;
+    std::ostringstream call;
+    call << spec.name << "(";
+    for (std::size_t i = 0; i < spec.args.size(); ++i) {
+        const ArgSpec& arg = spec.args[i];
+        const bool matrix = arg.domain == Domain::Alpha2Matrix;
+        const std::string type = shaderTypeName(language, precision, arg.width, matrix);
+        s << "    " << type << " " << arg.name << " = " << type << "(";
+        // The host rounds fp16 inputs to binary16 first, so these conversions are exact. A matrix
+        // comes as (xx, xy, yy) and is built symmetric, so its layout is the same in both languages.
+        const std::vector<int> components = matrix ? std::vector<int>{0, 1, 1, 2} : [&] {
+            std::vector<int> all;
+            for (int c = 0; c < arg.width; ++c) all.push_back(c);
+            return all;
+        }();
+        for (std::size_t c = 0; c < components.size(); ++c) {
+            s << (c ? ", " : "") << (half ? scalar : "") << (half ? "(" : "") << "specaaInputs[inputBase + " << offset + components[c]
+              << "u]" << (half ? ")" : "");
+        }
+        s << ");\n";
+        offset += arg.width;
+        call << (i ? ", " : "") << arg.name;
+    }
+    call << ")";
+    s << "    " << shaderTypeName(language, precision, spec.resultWidth, spec.resultIsMatrix) << " result = " << call.str() << ";\n";
+    s << "    uint outputBase = invocation * " << spec.resultWidth << "u;\n";
+    if (spec.resultIsMatrix) {
+        // Row-major entries in both languages: GLSL indexes [column][row], HLSL [row][column].
+        const char* order = glsl ? "result[0][0] result[1][0] result[0][1] result[1][1]"
+                                 : "result[0][0] result[0][1] result[1][0] result[1][1]";
+        std::istringstream entries(order);
+        std::string entry;
+        for (int i = 0; entries >> entry; ++i) s << "    specaaOutputs[outputBase + " << i << "u] = " << storageType << "(" << entry << ");\n";
+    } else if (spec.resultWidth == 1) {
+        s << "    specaaOutputs[outputBase] = " << storageType << "(result);\n";
+    } else {
+        const char* components = "xyzw";
+        for (int i = 0; i < spec.resultWidth; ++i) {
+            s << "    specaaOutputs[outputBase + " << i << "u] = " << storageType << "(result." << components[i] << ");\n";
+        }
+    }
+    s << "}\n";
+    return s.str();
+}
+
+std::filesystem::path headerDirectory(const RunOptions& options, Language language)
+{
+    std::filesystem::path root = options.shaderRoot.empty() ? std::filesystem::path(SPECAA_SOURCE_DIR) : options.shaderRoot;
+    std::filesystem::path dir = root / languageName(language);
+    std::filesystem::path header = dir / (std::string("specaa.") + languageName(language));
+    if (!std::filesystem::is_regular_file(header)) throw Error("shader header not found: " + header.string());
+    return dir;
+}
+
+std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
+                                                 const RunOptions& options, bool preserveNanInf, WrapperStorage storage)
+{
+    ShaderSource source;
+    source.language = language;
+    source.stage = Stage::Compute;
+    source.text = computeWrapperSource(spec, language, precision, storage);
+    source.name = "wrapper-" + spec.name + "-" + precisionName(precision) + "." + languageName(language);
+    source.includeDirs = {headerDirectory(options, language)};
+    source.enable16BitTypes = precision == Precision::Fp16;
+    source.compiler = options.hlslCompiler;
+    std::vector<std::uint32_t> spirv = compileToSpirv(source);
+    if (options.precise) spirv = withNoContraction(spirv);
+    // Relaxed precision declares no 16-bit type: its execution modes name float32 only.
+    if (!preserveNanInf) return spirv;
+    std::vector<std::uint32_t> widths{32};
+    if (precision == Precision::Fp16) widths.push_back(16);
+    return withSignedZeroInfNanPreserve(spirv, widths);
+}
+
+} // namespace specaa

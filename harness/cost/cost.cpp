@@ -1,0 +1,139 @@
+#include "cost/cost.hpp"
+
+#include "common/error.hpp"
+#include "conform/functions.hpp"
+#include "common/parallel.hpp"
+#include "cost/spirv_cost.hpp"
+#include "gpu/spirv.hpp"
+#include "conform/wrapper.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+namespace specaa {
+
+namespace {
+
+struct Target {
+    Language language;
+    Compiler compiler;
+    Precision precision;
+    const char* label;
+};
+
+// Relaxed precision declares no 16-bit type: its SPIR-V is fp32, and what counts is how many
+// operations carry RelaxedPrecision (the driver may run only those in fp16). Slang has no
+// min16float, so it has no relaxed column.
+std::vector<Target> costTargets()
+{
+    std::vector<Target> targets{{Language::Glsl, Compiler::Glslang, Precision::Fp32, "GLSL fp32"},
+                                {Language::Glsl, Compiler::Glslang, Precision::Fp16, "GLSL fp16"},
+                                {Language::Glsl, Compiler::Glslang, Precision::Relaxed, "GLSL mediump"},
+                                {Language::Hlsl, Compiler::Glslang, Precision::Fp32, "HLSL fp32 glslang"},
+                                {Language::Hlsl, Compiler::Glslang, Precision::Fp16, "HLSL fp16 glslang"},
+                                {Language::Hlsl, Compiler::Glslang, Precision::Relaxed, "HLSL min16float"}};
+#ifdef SPECAA_HAVE_SLANG
+    targets.push_back({Language::Hlsl, Compiler::Slang, Precision::Fp32, "HLSL fp32 Slang"});
+    targets.push_back({Language::Hlsl, Compiler::Slang, Precision::Fp16, "HLSL fp16 Slang"});
+#endif
+    return targets;
+}
+
+FloatOperationCounts measure(const FunctionSpec& spec, const Target& target, RunOptions run)
+{
+    run.hlslCompiler = target.compiler;
+    // Arguments and results are read and written in their own type, so every conversion and
+    // every fp32 operation left in the module belongs to the function.
+    const auto spirv = compileComputeWrapper(spec, target.language, target.precision, run, false, WrapperStorage::Native);
+    return countFloatOperations(spirv::optimizeForPerformance(spirv));
+}
+
+std::string cell(const FloatOperationCounts& counts, Precision precision)
+{
+    char text[32];
+    if (precision == Precision::Fp32) {
+        std::snprintf(text, sizeof text, "%d", counts.fp32);
+    } else if (precision == Precision::Relaxed) {
+        std::snprintf(text, sizeof text, "%d of %d", counts.relaxed, counts.fp32);
+    } else {
+        const int length = std::snprintf(text, sizeof text, "%d/%d/%d", counts.fp16, counts.fp32, counts.conversions);
+        if (counts.constantConversions) std::snprintf(text + length, sizeof text - length, "+%dc", counts.constantConversions);
+    }
+    return text;
+}
+
+nlohmann::json toJson(const FloatOperationCounts& counts)
+{
+    return {{"fp16Operations", counts.fp16},
+            {"fp32Operations", counts.fp32},
+            {"relaxedOperations", counts.relaxed},
+            {"conversions", counts.conversions},
+            {"constantConversions", counts.constantConversions},
+            {"fp16ByName", counts.fp16ByName},
+            {"fp32ByName", counts.fp32ByName}};
+}
+
+} // namespace
+
+void runCost(const CostOptions& options, std::ostream& out)
+{
+    const std::vector<const FunctionSpec*> selected = selectFunctions(options.functions);
+    RunOptions run;
+    run.shaderRoot = options.shaderRoot;
+    (void)headerDirectory(run, Language::Glsl); // fail early, clearly
+    (void)headerDirectory(run, Language::Hlsl);
+    std::ofstream json;
+    if (!options.jsonPath.empty()) {
+        json.open(options.jsonPath);
+        if (!json) throw Error("cannot write " + quoteBounded(options.jsonPath));
+    }
+
+    const std::vector<Target> targets = costTargets();
+    std::vector<FloatOperationCounts> counts(selected.size() * targets.size());
+    runJobsOnAllCores(counts.size(), [&](std::size_t job) {
+        counts[job] = measure(*selected[job / targets.size()], targets[job % targets.size()], run);
+    });
+
+    out << "Float operations per function in SPIR-V after spirv-opt -O (a vector operation counts once).\n"
+           "fp32 columns: operations; fp16 columns: fp16 operations / fp32 operations / conversions;\n"
+           "relaxed columns (mediump, min16float): operations decorated RelaxedPrecision of all\n"
+           "(+Nc: conversions of constants, which drivers fold and Debian 12's spirv-opt does not).\n";
+#ifndef SPECAA_HAVE_SLANG
+    out << "This build has no Slang (run ./bootstrap.sh and configure again): its columns are left out.\n";
+#endif
+    std::size_t nameWidth = 8;
+    for (const FunctionSpec* spec : selected) nameWidth = std::max(nameWidth, spec->name.size());
+    char line[512];
+    std::string header = std::string("function") + std::string(nameWidth - 8, ' ');
+    for (const Target& target : targets) {
+        std::snprintf(line, sizeof line, " | %17s", target.label);
+        header += line;
+    }
+    out << header << "\n" << std::string(header.size(), '-') << "\n";
+    nlohmann::json report = {{"optimizer", "spirv-opt -O"}, {"functions", nlohmann::json::array()}};
+    for (std::size_t f = 0; f < selected.size(); ++f) {
+        std::string row = selected[f]->name + std::string(nameWidth - selected[f]->name.size(), ' ');
+        nlohmann::json entry = {{"name", selected[f]->name}, {"targets", nlohmann::json::array()}};
+        for (std::size_t t = 0; t < targets.size(); ++t) {
+            const FloatOperationCounts& c = counts[f * targets.size() + t];
+            std::snprintf(line, sizeof line, " | %17s", cell(c, targets[t].precision).c_str());
+            row += line;
+            nlohmann::json target = toJson(c);
+            target["language"] = languageName(targets[t].language);
+            target["compiler"] = compilerName(targets[t].compiler);
+            target["precision"] = precisionName(targets[t].precision);
+            entry["targets"].push_back(std::move(target));
+        }
+        out << row << "\n";
+        report["functions"].push_back(std::move(entry));
+    }
+    if (json.is_open()) {
+        json << report.dump(2) << "\n";
+        if (!json.flush()) throw Error("cannot write " + quoteBounded(options.jsonPath));
+    }
+}
+
+} // namespace specaa

@@ -1,0 +1,291 @@
+// Hostile and careless input: every case ends in bounded time and memory with one clear line and
+// the documented exit status (2 for usage and setup errors, 1 for a conformance failure).
+#include "common/process.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/resource.h>
+
+#include <fstream>
+
+namespace {
+
+using specaa::test::copyOfHeaders;
+using specaa::test::expectOneLineError;
+using specaa::test::lineCount;
+using specaa::test::readFile;
+using specaa::test::runSpecaa;
+using specaa::test::scratchDirectory;
+
+constexpr int kConformanceFailure = 1;
+
+
+std::string evalCommand(const std::string& function, const std::filesystem::path& input, const std::string& extra = "")
+{
+    return "eval --function " + function + " --lang glsl " + extra + " --input " + input.string();
+}
+
+std::filesystem::path writeFile(const std::filesystem::path& path, const std::string& text)
+{
+    std::ofstream(path) << text;
+    return path;
+}
+
+// ---- 1. include cycles ------------------------------------------------------------------------
+
+TEST(BadInput, HeaderThatIncludesItselfStopsAndNamesTheFile)
+{
+    const auto root = copyOfHeaders("include-self");
+    const auto header = root / "glsl" / "specaa.glsl";
+    writeFile(header, "#include \"specaa.glsl\"\n" + readFile(header));
+    const auto result = runSpecaa("conform --language glsl --function specaaFilterIsotropic --count 0 --shader-root " + root.string());
+    expectOneLineError(result, "#include nested more than 32 deep");
+    EXPECT_NE(result.err.find("specaa.glsl"), std::string::npos) << result.err;
+}
+
+TEST(BadInput, HeaderIncludedTwiceAtEveryLevelEndsWithoutExponentialWork)
+{
+    // Without a limit on the number of includes this is 2^32 expansions.
+    const auto root = copyOfHeaders("include-twice");
+    writeFile(root / "hlsl" / "specaa_body.hlsl", "#include \"specaa_body.hlsl\"\n#include \"specaa_body.hlsl\"\n");
+    const auto result = runSpecaa("conform --language hlsl --function specaaFilterIsotropic --count 0 --shader-root " + root.string());
+    expectOneLineError(result, "specaa_body.hlsl");
+}
+
+TEST(BadInput, CycleBetweenTwoHeaders)
+{
+    const auto root = copyOfHeaders("include-cycle");
+    writeFile(root / "glsl" / "specaa_body.glsl", "#include \"cycle.glsl\"\n");
+    writeFile(root / "glsl" / "cycle.glsl", "#include \"specaa_body.glsl\"\n");
+    const auto result = runSpecaa("conform --language glsl --function specaaFilterIsotropic --count 0 --shader-root " + root.string());
+    expectOneLineError(result, "#include nested more than 32 deep");
+}
+
+// ---- 2. deep nesting in eval --------------------------------------------------------------------
+
+TEST(BadInput, EvalArgumentNestedOneHundredThousandDeep)
+{
+    const auto dir = scratchDirectory("eval-deep");
+    const std::size_t depth = 100000;
+    // The vector argument itself nested 100,000 deep, as the error message once serialised it.
+    const auto input = writeFile(dir / "deep.json", "[[" + std::string(depth, '[') + "0.5" + std::string(depth, ']') + "]]");
+    expectOneLineError(runSpecaa(evalCommand("specaaProjectedHalfvector", input)), "argument halfvectorTS[0]: nested deeper than a vector");
+}
+
+// ---- 3. report paths --------------------------------------------------------------------------
+
+TEST(BadInput, ReportPathsAreCheckedBeforeAnyDeviceWork)
+{
+    const auto dir = scratchDirectory("report-paths");
+    // No Vulkan driver at all: a path error must come first, so the run never reached the device.
+    const std::string noDevice = "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json";
+    expectOneLineError(runSpecaa("conform --json /nonexistent/folder/report.json", noDevice), "--json '/nonexistent/folder/report.json'");
+    expectOneLineError(runSpecaa("conform --junit " + dir.string(), noDevice), "is a directory");
+    expectOneLineError(runSpecaa("conform --json ''", noDevice), "--json");
+    expectOneLineError(runSpecaa("conform --junit ''", noDevice), "--junit");
+}
+
+TEST(BadInput, ConformanceFailureStaysExitOneWhenAReportCannotBeWritten)
+{
+    // /dev/full passes the early check (it exists and is writable) and fails on write: the failing
+    // run must still exit 1, and the valid JUnit report must still be written.
+    const auto root = copyOfHeaders("report-write-failure");
+    const auto body = root / "hlsl" / "specaa_body.hlsl";
+    std::string text = readFile(body);
+    const std::string from = "SPECAA_T variance = sigma2 * (";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), "SPECAA_T variance = SPECAA_T(3.0) * sigma2 * (");
+    writeFile(body, text);
+    const auto dir = scratchDirectory("report-write-failure-out");
+    const auto result = runSpecaa("conform --language hlsl --precision fp32 --no-preserve --count 256 --function specaaFilterIsotropic "
+                                  "--json /dev/full --junit " +
+                                  (dir / "report.xml").string() + " --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, kConformanceFailure) << result.out << result.err;
+    EXPECT_NE(result.err.find("--json"), std::string::npos) << result.err;
+    EXPECT_NE(readFile(dir / "report.xml").find("inputs failed"), std::string::npos);
+}
+
+TEST(BadInput, PassingRunWithAnUnwritableReportExitsTwo)
+{
+    const auto result = runSpecaa("conform --precision fp32 --no-preserve --count 16 --function specaaAlphaFromAlpha2 --json /dev/full");
+    expectOneLineError(result, "--json: error writing /dev/full");
+}
+
+// ---- 4. eval limits and memory ------------------------------------------------------------------
+
+std::filesystem::path writeScalarInputs(const std::filesystem::path& path, std::size_t count)
+{
+    std::ofstream file(path);
+    file << "[";
+    for (std::size_t i = 0; i < count; ++i) file << (i ? ",[0.5]" : "[0.5]");
+    file << "]";
+    return path;
+}
+
+TEST(BadInput, EvalRefusesMoreInputsThanOneEvaluationTakes)
+{
+    const auto dir = scratchDirectory("eval-too-many");
+    constexpr std::size_t kMaxInputs = std::size_t{65535} * 64;
+    const auto input = writeScalarInputs(dir / "many.json", kMaxInputs + 1);
+    expectOneLineError(runSpecaa(evalCommand("specaaAlphaFromAlpha2", input)), "more than 4194240 inputs");
+}
+
+long peakChildResidentKiB()
+{
+    rusage usage{};
+    getrusage(RUSAGE_CHILDREN, &usage);
+    return usage.ru_maxrss;
+}
+
+TEST(BadInput, EvalMemoryPerInputStaysWithinItsBudget)
+{
+    // The budget: every value is held at most four times (the parsed inputs with the vector's
+    // growth slack, the device buffer, the output copy), 4 x 4 bytes per float of input and output:
+    // 16 x (11 + 1) = 192 bytes per input of specaaFilterIsotropic. The fixed cost (driver, glslang)
+    // cancels in the difference between two sizes. A document held in memory costs over 1 KB per input.
+    const auto dir = scratchDirectory("eval-memory");
+    auto writeInputs = [&](const std::string& name, std::size_t count) {
+        std::ofstream file(dir / name);
+        file << "[";
+        for (std::size_t i = 0; i < count; ++i) file << (i ? "," : "") << "[0.25,[0.1,0.2,0.3],[0.05,-0.02,0.01],0.25,0.18]";
+        file << "]";
+        return dir / name;
+    };
+    constexpr std::size_t kSmall = std::size_t{1} << 14, kLarge = std::size_t{1} << 19;
+    const auto small = writeInputs("small.json", kSmall);
+    const auto large = writeInputs("large.json", kLarge);
+    // In the sanitizer build, AddressSanitizer's quarantine would hold every freed buffer; without it
+    // its cost is the 1/8 shadow of what the program touches. (Ignored by uninstrumented builds.)
+    const std::string noQuarantine = "ASAN_OPTIONS=quarantine_size_mb=0:detect_leaks=1:halt_on_error=1";
+    ASSERT_EQ(runSpecaa(evalCommand("specaaFilterIsotropic", small), noQuarantine).exitCode, 0);
+    const long smallKiB = peakChildResidentKiB();
+    ASSERT_EQ(runSpecaa(evalCommand("specaaFilterIsotropic", large), noQuarantine).exitCode, 0);
+    const long largeKiB = peakChildResidentKiB();
+    const double bytesPerInput = static_cast<double>(largeKiB - smallKiB) * 1024.0 / static_cast<double>(kLarge - kSmall);
+    RecordProperty("bytesPerInput", std::to_string(bytesPerInput));
+    EXPECT_LE(bytesPerInput, 192.0) << "peak " << smallKiB << " KiB at " << kSmall << " inputs, " << largeKiB << " KiB at " << kLarge;
+}
+
+// ---- 5. no silent input changes -----------------------------------------------------------------
+
+TEST(BadInput, EvalKeepsNegativeZeroAndShowsRoundedInputs)
+{
+    const auto dir = scratchDirectory("eval-negative-zero");
+    const auto input = writeFile(dir / "in.json", "[[-0], [0.1], [0.5]]");
+    const auto result = runSpecaa(evalCommand("specaaAlpha2FromAlpha", input));
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    const auto report = nlohmann::json::parse(result.out);
+    const auto& results = report["results"];
+    ASSERT_EQ(results.size(), 3U);
+    // -0 is a float value: used as written, so no inputUsed entry.
+    EXPECT_FALSE(results[0].contains("inputUsed")) << results[0];
+    ASSERT_TRUE(results[1].contains("inputUsed")) << results[1]; // 0.1 is not a float
+    EXPECT_EQ(results[1]["inputUsed"][0].get<double>(), static_cast<double>(0.1F));
+    EXPECT_FALSE(results[2].contains("inputUsed")); // 0.5 is exact
+}
+
+TEST(BadInput, EvalNegativeZeroReachesTheDevice)
+{
+    // specaaProjectedHalfvector returns its input's x and y: a -0 written must come back as -0.
+    const auto dir = scratchDirectory("eval-negative-zero-device");
+    const auto input = writeFile(dir / "in.json", "[[[-0, -0.0, 1]]]");
+    const auto result = runSpecaa(evalCommand("specaaProjectedHalfvector", input));
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    EXPECT_NE(result.out.find("\"output\":[-0.0,-0.0]"), std::string::npos) << result.out;
+}
+
+TEST(BadInput, EvalRefusesNumbersBeyondTheTargetFormat)
+{
+    const auto dir = scratchDirectory("eval-range");
+    const auto fp32 = writeFile(dir / "fp32.json", "[[1e39]]");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", fp32)), "fp32.json'");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", fp32)), "argument alpha: '1e+39' is beyond the fp32 range");
+    const auto fp16 = writeFile(dir / "fp16.json", "[[70000]]");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", fp16, "--precision fp16")), "'70000' is beyond the fp16 range");
+    const auto huge = writeFile(dir / "huge.json", "[[1e400]]");
+    const auto result = runSpecaa(evalCommand("specaaAlpha2FromAlpha", huge));
+    expectOneLineError(result, "--input '" + huge.string() + "': input 0, argument alpha: '1e400' is beyond the fp32 range");
+}
+
+TEST(BadInput, EvalRefusesBadStructureNamingTheInput)
+{
+    const auto dir = scratchDirectory("eval-structure");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", writeFile(dir / "a.json", "[[0.5], [true]]"))),
+                       "input 1, argument alpha: expected a number");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", writeFile(dir / "b.json", "[[0.5, 0.5]]"))), "more than the 1 arguments");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", writeFile(dir / "c.json", "{\"alpha\": 1}"))), "expected an array of inputs");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", writeFile(dir / "d.json", "[[\"" + std::string(100000, 'x') + "\"]]"))),
+                       "a string token longer than 64 characters");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", writeFile(dir / "e.json", "[[1" + std::string(100000, '0') + "]]"))),
+                       "a number token longer than 256 characters");
+}
+
+// ---- 6. numbers are never wrapped -----------------------------------------------------------------
+
+TEST(BadInput, NumbersAreNeverWrapped)
+{
+    expectOneLineError(runSpecaa("conform --seed -1"), "--seed: '-1' is not a whole number");
+    expectOneLineError(runSpecaa("conform --seed 99999999999999999999999"), "--seed: '99999999999999999999999' is not a whole number");
+    expectOneLineError(runSpecaa("conform --device 99999999999999999999999 --count 0"), "--device '99999999999999999999999': no such device");
+    expectOneLineError(runSpecaa("conform --count 2e40"), "--count: '2e40' is not a whole number from 0 to 1099511627776");
+    expectOneLineError(runSpecaa("conform --count 1.5"), "--count: '1.5'");
+}
+
+TEST(BadInput, CountInExponentFormIsTakenExactly)
+{
+    const auto dir = scratchDirectory("count-exponent");
+    const auto result = runSpecaa("conform --precision fp32 --no-preserve --language glsl --count 1e3 --function specaaAlphaFromAlpha2 --json " +
+                                  (dir / "r.json").string());
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    const auto report = nlohmann::json::parse(readFile(dir / "r.json"));
+    EXPECT_EQ(report["randomInputsPerFunction"].get<std::uint64_t>(), 1000U);
+}
+
+TEST(BadInput, DirectoryAsInputAndUnknownCommand)
+{
+    const auto dir = scratchDirectory("input-directory");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", dir)), "is a directory");
+    expectOneLineError(runSpecaa("conformm --count 1"), "unknown command 'conformm'");
+}
+
+// ---- 7. nothing checked is not a success ---------------------------------------------------------
+
+TEST(BadInput, NothingCheckedIsNotASuccess)
+{
+    const auto dir = scratchDirectory("nothing-checked");
+    expectOneLineError(runSpecaa(evalCommand("specaaAlpha2FromAlpha", writeFile(dir / "empty.json", "[]"))), "no inputs");
+    expectOneLineError(runSpecaa("conform --function specaaFilterIsotropic --function specaaFilterIsotropic"), "given twice");
+}
+
+// ---- 8. long runs -------------------------------------------------------------------------------
+
+TEST(BadInput, LongRunShowsProgressOnATerminalAndAnEstimate)
+{
+    // script(1) gives the run a terminal; it is stopped once the estimate and a progress line are
+    // on screen (after at most 60 s, however loaded the machine: the estimate needs 1 s of work).
+    const auto dir = scratchDirectory("progress");
+    const std::string log = (dir / "terminal.log").string();
+    const std::string run = std::string(SPECAA_BINARY) +
+                            " conform --count 1e12 --language glsl --precision fp32 --no-preserve --function specaaFilterIsotropic";
+    const std::string command = "script -qfec '" + run + "' " + log + " >/dev/null 2>&1 & pid=$!; " +
+                                "for i in $(seq 600); do grep -q 'inputs to go at' " + log + " 2>/dev/null && grep -q ' left' " + log +
+                                " && break; sleep 0.1; done; kill $pid; wait $pid";
+    (void)std::system(command.c_str()); // std::system runs it with /bin/sh
+    const std::string seen = readFile(log);
+    EXPECT_NE(seen.find("conform: 0/1 cases"), std::string::npos) << seen.substr(0, 400);
+    EXPECT_NE(seen.find("inputs to go at"), std::string::npos) << seen.substr(0, 400);
+    EXPECT_NE(seen.find(" left"), std::string::npos) << seen.substr(0, 400);
+}
+
+TEST(BadInput, ReportsAndPipesCarryNoProgress)
+{
+    const auto dir = scratchDirectory("no-progress");
+    const auto result = runSpecaa("conform --count 4096 --no-fragment --function specaaFilterIsotropic --json " + (dir / "r.json").string());
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    EXPECT_EQ(result.err, "");
+    EXPECT_EQ(result.out.find('\r'), std::string::npos);
+    EXPECT_EQ(readFile(dir / "r.json").find('\r'), std::string::npos);
+}
+
+} // namespace

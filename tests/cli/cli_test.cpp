@@ -1,0 +1,117 @@
+// Bad input gets one clear line on stderr and a non-zero exit, never a crash or a hang.
+#include "conform/functions.hpp"
+#include "common/process.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+namespace {
+
+using specaa::test::lineCount;
+using specaa::test::runSpecaa;
+using specaa::test::copyOfHeaders;
+using specaa::test::expectOneLineError;
+using specaa::test::scratchDirectory;
+
+
+
+TEST(Cli, UnknownOption)
+{
+    expectOneLineError(runSpecaa("conform --no-such-option"), "no-such-option");
+}
+
+TEST(Cli, BadOptionValue)
+{
+    expectOneLineError(runSpecaa("conform --count many"), "--count");
+}
+
+TEST(Cli, MissingSubcommand)
+{
+    expectOneLineError(runSpecaa(""), "subcommand");
+}
+
+TEST(Cli, UnknownFunction)
+{
+    expectOneLineError(runSpecaa("conform --function specaaNoSuchFilter"), "unknown function 'specaaNoSuchFilter'");
+    const auto dir = scratchDirectory("unknown-function");
+    std::ofstream(dir / "in.json") << "[]";
+    expectOneLineError(runSpecaa("eval --function specaaNoSuchFilter --lang glsl --input " + (dir / "in.json").string()),
+                       "unknown function");
+    expectOneLineError(runSpecaa("cost --function specaaNoSuchFilter"), "unknown function 'specaaNoSuchFilter'");
+    expectOneLineError(runSpecaa("cost --function specaaFilterIsotropic --function specaaFilterIsotropic"), "given twice");
+    expectOneLineError(runSpecaa("cost --shader-root /nonexistent"), "shader header not found");
+    expectOneLineError(runSpecaa("cost --json /nonexistent/dir/cost.json"), "--json");
+}
+
+TEST(Cli, MissingInputFile)
+{
+    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --lang glsl --input /nonexistent/inputs.json"),
+                       "cannot open /nonexistent/inputs.json");
+}
+
+TEST(Cli, MalformedInputs)
+{
+    const auto dir = scratchDirectory("malformed-inputs");
+    std::ofstream(dir / "bad.json") << "[[0.5, [1, 2], [0, 0, 0], 0.25, 0.18]]";
+    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --lang glsl --input " + (dir / "bad.json").string()),
+                       "argument dndx: expected an array of 3 numbers");
+    std::ofstream(dir / "broken.json") << "[[0.5,";
+    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --lang glsl --input " + (dir / "broken.json").string()),
+                       "invalid JSON");
+}
+
+TEST(Cli, MissingShaderRoot)
+{
+    expectOneLineError(runSpecaa("conform --shader-root /nonexistent/specaa"), "shader header not found: /nonexistent/specaa/glsl/specaa.glsl");
+}
+
+TEST(Cli, ShaderCompileErrorNamesFileAndLine)
+{
+    const auto root = copyOfHeaders("compile-error");
+    // Break line 20 of the GLSL body: the message must point there.
+    const auto body = root / "glsl" / "specaa_body.glsl";
+    std::string text = specaa::test::readFile(body);
+    std::size_t position = 0;
+    for (int line = 1; line < 20; ++line) position = text.find('\n', position) + 1;
+    text.insert(position, "this is not GLSL;\n");
+    std::ofstream(body) << text;
+    const auto result = runSpecaa("conform --language glsl --function specaaFilterIsotropic --shader-root " + root.string());
+    expectOneLineError(result, "shader compile error: ");
+    EXPECT_NE(result.err.find("specaa_body.glsl:20:"), std::string::npos) << result.err;
+}
+
+TEST(Cli, NoVulkanDevice)
+{
+    // The loader finds no driver at all: a clear error, not a crash or a silent pass.
+    expectOneLineError(runSpecaa("conform --function specaaFilterIsotropic", "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json"),
+                       "no Vulkan device");
+}
+
+TEST(Cli, DeviceIndexOutOfRange)
+{
+    expectOneLineError(runSpecaa("conform --device 99 --function specaaFilterIsotropic"), "--device '99'");
+}
+
+TEST(Cli, EvalPrintsDeviceOutputsAsJson)
+{
+    const auto dir = scratchDirectory("eval");
+    std::ofstream(dir / "in.json") << R"([[0.25, [0.1, 0.2, 0.3], [0.05, -0.02, 0.01], 0.25, 0.18], [0.5, [0, 0, 0], [0, 0, 0], 0.25, 0.18]])";
+    const auto result = runSpecaa("eval --validation --function specaaFilterIsotropic --lang hlsl --input " + (dir / "in.json").string());
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    const auto report = nlohmann::json::parse(result.out);
+    ASSERT_EQ(report["results"].size(), 2U);
+    EXPECT_EQ(report["results"][1]["output"].get<double>(), 0.5); // zero derivatives: alpha2 back exactly
+    for (const auto& entry : report["results"]) EXPECT_TRUE(entry["pass"].get<bool>()) << entry;
+}
+
+} // namespace
+
+TEST(Cli, ListNamesEveryFunctionAndTheMatrixEntries)
+{
+    const auto result = runSpecaa("list");
+    ASSERT_EQ(result.exitCode, 0) << result.err;
+    for (const auto& spec : specaa::functionRegistry()) EXPECT_NE(result.out.find(spec.name + "("), std::string::npos) << spec.name;
+    EXPECT_NE(result.out.find("specaaGgxMatrixD(alpha2Matrix[xx, xy, yy], microNormalTS[3]) -> 1"), std::string::npos) << result.out;
+}

@@ -1,0 +1,158 @@
+// specaa conform end to end on the default device (lavapipe in CI), validation layers on: it
+// passes on the shipped headers and fails on headers with the bugs found in the wild.
+#include "common/process.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <map>
+
+namespace {
+
+using specaa::test::readFile;
+using specaa::test::runSpecaa;
+using specaa::test::copyOfHeaders;
+using specaa::test::scratchDirectory;
+
+// False (and a test failure) when `from` is not in the file: a stale mutant must not run the real headers.
+bool replaceInFile(const std::filesystem::path& path, const std::string& from, const std::string& to)
+{
+    std::string text = readFile(path);
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from << " not in " << path;
+    if (at == std::string::npos) return false;
+    text.replace(at, from.size(), to);
+    std::ofstream(path) << text;
+    return true;
+}
+
+TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
+{
+    const auto dir = scratchDirectory("conform-default");
+    const auto result = runSpecaa("conform --validation --json " + (dir / "report.json").string());
+    ASSERT_EQ(result.exitCode, 0) << result.out << result.err;
+    EXPECT_NE(result.out.find("PASS: "), std::string::npos);
+    const auto report = nlohmann::json::parse(readFile(dir / "report.json"));
+    EXPECT_TRUE(report["passed"].get<bool>());
+    EXPECT_TRUE(report["validationEnabled"].get<bool>());
+    EXPECT_TRUE(report["validationMessages"].empty());
+    EXPECT_FALSE(report["device"]["name"].get<std::string>().empty());
+    std::map<std::string, int> casesPerVariant; // "glsl fp32", "hlsl fp16/preserve", ...
+    int fragment = 0;
+    bool sawOverflowCase = false;
+    for (const auto& c : report["cases"]) {
+        EXPECT_EQ(c["failures"].get<int>(), 0) << c["function"];
+        if (c["kind"] == "fragment") {
+            ++fragment;
+            EXPECT_EQ(c["gatedInputs"].get<int>(), 64 * 64) << c["function"]; // every pixel drawn and gated
+            continue;
+        }
+        EXPECT_FALSE(c["unsupported"].get<bool>()) << "lavapipe supports SignedZeroInfNanPreserve";
+        const bool preserve = c["signedZeroInfNanPreserve"].get<bool>();
+        // 2^20 random inputs plus the extreme cases per function and language in fp32, 2^20 / 4
+        // in fp16; the SignedZeroInfNanPreserve and relaxed-precision runs take 2^20 / 16.
+        const bool reduced = preserve || c["precision"] == "relaxed";
+        const std::uint64_t random = reduced ? (1ULL << 16) : (c["precision"] == "fp16" ? (1ULL << 18) : (1ULL << 20));
+        EXPECT_EQ(c["inputs"].get<std::uint64_t>(), random + c["extremeInputs"].get<std::uint64_t>());
+        EXPECT_GT(c["extremeInputs"].get<int>(), 10);
+        EXPECT_EQ(c["extremeCases"].size(), c["extremeInputs"].get<std::size_t>());
+        EXPECT_GT(c["inContractInputs"].get<std::uint64_t>(), random / 2) << c["function"];
+        for (const auto& extreme : c["extremeCases"]) {
+            EXPECT_TRUE(extreme["passed"].get<bool>()) << extreme["name"];
+            if (extreme["name"].get<std::string>().find("=1e+19") != std::string::npos) sawOverflowCase = true;
+        }
+        ++casesPerVariant[c["language"].get<std::string>() + " " + c["precision"].get<std::string>() + (preserve ? "/preserve" : "")];
+    }
+    EXPECT_TRUE(sawOverflowCase);
+    ASSERT_EQ(casesPerVariant.size(), 12U); // 2 languages x 3 precisions x with and without preserve
+    for (const auto& [variant, count] : casesPerVariant) EXPECT_EQ(count, casesPerVariant.begin()->second) << variant;
+    EXPECT_GE(casesPerVariant.begin()->second, 28);
+    EXPECT_EQ(fragment, 18);
+}
+
+TEST(Conform, WritesJunitWithOneTestcasePerCase)
+{
+    const auto dir = scratchDirectory("conform-junit");
+    const auto result = runSpecaa("conform --count 256 --no-fragment --function specaaFilterIsotropic --junit " + (dir / "report.xml").string());
+    ASSERT_EQ(result.exitCode, 0) << result.out << result.err;
+    const std::string xml = readFile(dir / "report.xml");
+    EXPECT_NE(xml.find("<testsuites name=\"specaa conform\" tests=\"13\" failures=\"0\""), std::string::npos) << xml;
+    EXPECT_NE(xml.find("<testsuite name=\"specaa.hlsl.fp16/preserve\""), std::string::npos) << xml;
+    EXPECT_NE(xml.find("name=\"specaaFilterIsotropic\""), std::string::npos);
+}
+
+TEST(Conform, CatchesTheColumnMajorTransposeInTheAnisotropicFilter)
+{
+    // D D^T instead of D^T D: the off-diagonal mixes the x and y derivatives the wrong way.
+    const auto root = copyOfHeaders("mutant-transpose");
+    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "twoSigma2 * (deltaU.x * deltaU.y + deltaV.x * deltaV.y)",
+                              "twoSigma2 * (deltaU.x * deltaV.x + deltaU.y * deltaV.y)"));
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterAnisotropic --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropic glsl fp32"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropic glsl fp16"), std::string::npos) << result.out;
+    EXPECT_EQ(result.out.find("FAIL specaaFilterAnisotropic hlsl"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("inputs failed"), std::string::npos);
+}
+
+TEST(Conform, CatchesAFactorTwoInTheIsotropicKernel)
+{
+    // The factor 2 some ports add to the average-eigenvalue kernel (coefficient 0.5 instead of 0.25).
+    const auto root = copyOfHeaders("mutant-factor-two");
+    ASSERT_TRUE(replaceInFile(root / "hlsl" / "specaa_body.hlsl", "SPECAA_T variance = sigma2 * (",
+                              "SPECAA_T variance = SPECAA_T(2.0) * sigma2 * ("));
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterIsotropic --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterIsotropic hlsl fp32"), std::string::npos) << result.out;
+}
+
+TEST(Conform, CatchesAnUnnormalisedMatrixGgx)
+{
+    // D without its 1 / sqrt(det A): the shape is right, the integral is not (an NDF found
+    // "normalised" by eye in the wild).
+    const auto root = copyOfHeaders("mutant-ggx-normalisation");
+    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "(inversesqrt(determinant) * lobe)", "lobe"));
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaGgxMatrixD --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaGgxMatrixD glsl fp32"), std::string::npos) << result.out;
+    EXPECT_EQ(result.out.find("FAIL specaaGgxMatrixD hlsl"), std::string::npos) << result.out;
+}
+
+TEST(Conform, CatchesAnEigenSplitThatTurnsTheWrongWay)
+{
+    // The rotation's sign flipped: the eigenvalues land on the wrong axes for any rotated matrix,
+    // which a diagonal-only test would never see.
+    const auto root = copyOfHeaders("mutant-eigen-sign");
+    ASSERT_TRUE(replaceInFile(root / "hlsl" / "specaa_body.hlsl", "difference * offDiagonal >= SPECAA_T_ZERO ? tanSize : tanNegative",
+                              "difference * offDiagonal >= SPECAA_T_ZERO ? tanNegative : tanSize"));
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaEigenSplitAlpha2 --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaEigenSplitAlpha2 hlsl fp32"), std::string::npos) << result.out;
+    EXPECT_EQ(result.out.find("FAIL specaaEigenSplitAlpha2 glsl"), std::string::npos) << result.out;
+}
+
+TEST(Conform, CatchesAStableFilterThatDropsTheKernelDeterminant)
+{
+    // det P expanded without det K: right for parallel derivatives (rank-one K), wrong otherwise.
+    const auto root = copyOfHeaders("mutant-stable-determinant");
+    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_body.glsl", "oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y)",
+                              "oneMinusAlpha2X * kernelXX"));
+    const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterAnisotropicStable --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropicStable glsl fp32"), std::string::npos) << result.out;
+}
+
+TEST(Conform, CatchesAWrongDerivativeInAFragmentForm)
+{
+    // Godot once shipped dndv = dFdx(n): only the fragment pass can see such a typo.
+    const auto root = copyOfHeaders("mutant-derivative");
+    ASSERT_TRUE(replaceInFile(root / "glsl" / "specaa_fragment.glsl",
+                              "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), sigma2, kappa);",
+                              "return specaaFilterIsotropic(alpha2, SPECAA_DDX(normalWS), SPECAA_DDX(normalWS), sigma2, kappa);"));
+    const auto result = runSpecaa("conform --language glsl --count 0 --shader-root " + root.string());
+    EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
+    EXPECT_NE(result.out.find("FAIL specaaFilterIsotropicFragment glsl fragment"), std::string::npos) << result.out;
+}
+
+} // namespace

@@ -1,0 +1,212 @@
+// Each public header compiles on its own, in its language, with and without fp16; GLSL and HLSL
+// declare the same public functions; the harness's registry covers what the headers declare.
+#include "gpu/compiler.hpp"
+#include "conform/conform.hpp"
+#include "gpu/float_controls.hpp"
+#include "common/error.hpp"
+#include "conform/functions.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace {
+
+using specaa::Language;
+using specaa::ShaderSource;
+using specaa::Stage;
+
+const std::filesystem::path kRoot = SPECAA_SOURCE_DIR;
+
+std::vector<std::uint32_t> compile(Language language, Stage stage, const std::string& text, bool half = false)
+{
+    ShaderSource source;
+    source.language = language;
+    source.stage = stage;
+    source.text = text;
+    source.name = "header-test";
+    source.includeDirs = {kRoot / specaa::languageName(language)};
+    source.enable16BitTypes = half;
+    return specaa::compileToSpirv(source);
+}
+
+TEST(Headers, GlslCoreCompilesAloneInCompute)
+{
+    EXPECT_FALSE(compile(Language::Glsl, Stage::Compute,
+                         "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa.glsl\"\n"
+                         "layout(local_size_x = 1) in;\nvoid main() {}\n")
+                     .empty());
+}
+
+TEST(Headers, GlslCoreCompilesWithFloat16Overloads)
+{
+    EXPECT_FALSE(compile(Language::Glsl, Stage::Compute,
+                         "#version 450\n#extension GL_GOOGLE_include_directive : require\n"
+                         "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n"
+                         "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.glsl\"\n"
+                         "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { float v[]; };\n"
+                         "void main() { v[0] = float(specaaFilterIsotropic(float16_t(v[1]), f16vec3(v[2]), f16vec3(v[3]))); }\n")
+                     .empty());
+}
+
+TEST(Headers, GlslFragmentCompilesAlone)
+{
+    EXPECT_FALSE(compile(Language::Glsl, Stage::Fragment,
+                         "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa_fragment.glsl\"\n"
+                         "void main() {}\n")
+                     .empty());
+}
+
+TEST(Headers, HlslCoreCompilesAloneInCompute)
+{
+    EXPECT_FALSE(compile(Language::Hlsl, Stage::Compute, "#include \"specaa.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n").empty());
+}
+
+TEST(Headers, HlslCoreCompilesWithHalfOverloads)
+{
+    EXPECT_FALSE(compile(Language::Hlsl, Stage::Compute,
+                         "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.hlsl\"\nRWStructuredBuffer<float> v;\n"
+                         "[numthreads(1, 1, 1)] void main() { v[0] = float(specaaFilterIsotropic(half(v[1]), half3(v[2], v[2], v[2]), "
+                         "half3(v[3], v[3], v[3]))) + specaaFilterIsotropic(v[1], float3(v[2], v[2], v[2]), float3(v[3], v[3], v[3])); }\n",
+                         true)
+                     .empty());
+}
+
+TEST(Headers, HlslCoreCompilesOverMin16float)
+{
+    EXPECT_FALSE(compile(Language::Hlsl, Stage::Compute,
+                         "#define SPECAA_HLSL_MIN16FLOAT 1\n#include \"specaa.hlsl\"\nRWStructuredBuffer<float> v;\n"
+                         "[numthreads(1, 1, 1)] void main() { min16float3 n = min16float3(v[2], v[2], v[2]);\n"
+                         "v[0] = specaaFilterIsotropic((min16float)v[1], n, n); }\n")
+                     .empty());
+}
+
+TEST(Headers, HlslFragmentCompilesAlone)
+{
+    EXPECT_FALSE(compile(Language::Hlsl, Stage::Fragment,
+                         "#include \"specaa_fragment.hlsl\"\nfloat4 main(float4 p : SV_Position) : SV_Target { return p; }\n")
+                     .empty());
+}
+
+TEST(Headers, FragmentFormsRefuseToCompileInCompute)
+{
+    // Derivatives do not exist in compute here: the fragment header must not be mistaken for core.
+    EXPECT_THROW((void)compile(Language::Glsl, Stage::Compute,
+                               "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa_fragment.glsl\"\n"
+                               "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { float v[]; };\n"
+                               "void main() { v[0] = specaaFilterIsotropicFragment(v[1], vec3(v[2])); }\n"),
+                 specaa::Error);
+}
+
+// Counts instructions with `opcode` whose word `operandIndex` equals `operand`.
+int countInstructions(const std::vector<std::uint32_t>& spirv, std::uint32_t opcode, std::size_t operandIndex, std::uint32_t operand)
+{
+    int count = 0;
+    for (std::size_t at = 5; at < spirv.size(); at += spirv[at] >> 16) {
+        if ((spirv[at] & 0xffffU) == opcode && (spirv[at] >> 16) > operandIndex && spirv[at + operandIndex] == operand) ++count;
+    }
+    return count;
+}
+
+TEST(Headers, WrapperPatchesAddFloatControlsAndNoContraction)
+{
+    const specaa::FunctionSpec* spec = specaa::findFunction("specaaFilterIsotropic");
+    ASSERT_NE(spec, nullptr);
+    specaa::RunOptions options;
+    const auto plain = specaa::compileComputeWrapper(*spec, Language::Glsl, specaa::Precision::Fp16, options, false);
+    const auto preserve = specaa::compileComputeWrapper(*spec, Language::Glsl, specaa::Precision::Fp16, options, true);
+    options.precise = true;
+    const auto precise = specaa::compileComputeWrapper(*spec, Language::Hlsl, specaa::Precision::Fp32, options, false);
+    EXPECT_EQ(countInstructions(plain, 17, 1, 4466), 0);    // OpCapability SignedZeroInfNanPreserve
+    EXPECT_EQ(countInstructions(preserve, 17, 1, 4466), 1);
+    EXPECT_EQ(countInstructions(preserve, 16, 2, 4461), 2); // OpExecutionMode ... SignedZeroInfNanPreserve, widths 32 and 16
+    EXPECT_EQ(countInstructions(plain, 71, 2, 42), 0);      // OpDecorate ... NoContraction
+    // One OpDot (in the dot helper, which both products call), their sum, the product by sigma2
+    // and the addition of alpha2 (min and clamp are GLSL.std.450 calls, which NoContraction does
+    // not apply to).
+    EXPECT_EQ(countInstructions(precise, 71, 2, 42), 4);
+}
+
+std::set<std::string> publicFunctions(Language language)
+{
+    std::set<std::string> names;
+    const std::regex definition(R"(^\s*[A-Za-z0-9_]+\s+(specaa[A-Za-z0-9_]*)\s*\()");
+    for (const auto& entry : std::filesystem::directory_iterator(kRoot / specaa::languageName(language))) {
+        std::ifstream file(entry.path());
+        std::string line;
+        while (std::getline(file, line)) {
+            std::smatch match;
+            // specaaImpl*: internal building blocks of one language's body, not API.
+            if (std::regex_search(line, match, definition) && match[1].str().rfind("specaaImpl", 0) != 0) names.insert(match[1]);
+        }
+    }
+    return names;
+}
+
+TEST(Headers, GlslAndHlslDeclareTheSameFunctions)
+{
+    const auto glsl = publicFunctions(Language::Glsl);
+    const auto hlsl = publicFunctions(Language::Hlsl);
+    EXPECT_GE(glsl.size(), 20U);
+    EXPECT_EQ(glsl, hlsl);
+}
+
+TEST(Headers, EveryCoreFunctionIsInTheConformanceRegistry)
+{
+    std::set<std::string> registered;
+    for (const auto& spec : specaa::functionRegistry()) registered.insert(spec.name);
+    for (const std::string& name : publicFunctions(Language::Glsl)) {
+        if (name.find("Fragment") != std::string::npos) continue; // the fragment pass covers these
+        if (name == "specaaAddClampedKernel") continue;           // shared tail, covered through every isotropic filter
+        if (name == "specaaAlpha2QuadraticForm") continue;        // shared by Lambda, G1, G2 and the specular term, covered there
+        EXPECT_TRUE(registered.count(name)) << name << " is public but not checked by specaa conform";
+    }
+}
+
+TEST(Headers, NoFunctionBranchesOnData)
+{
+    // Every registered function, in both languages and every precision: selects (OpSelect) only,
+    // never a conditional branch (OpBranchConditional, opcode 250) or a switch (251), so that no
+    // input can diverge a wave or hang a shader.
+    specaa::RunOptions options;
+    int wrappers = 0;
+    for (const specaa::FunctionSpec& spec : specaa::functionRegistry()) {
+        for (Language language : {Language::Glsl, Language::Hlsl}) {
+            for (specaa::Precision precision : {specaa::Precision::Fp32, specaa::Precision::Fp16, specaa::Precision::Relaxed}) {
+                const auto spirv = specaa::compileComputeWrapper(spec, language, precision, options, false);
+                int branches = 0;
+                for (std::size_t at = 5; at < spirv.size(); at += spirv[at] >> 16) {
+                    const std::uint32_t opcode = spirv[at] & 0xffffU;
+                    if (opcode == 250 || opcode == 251) ++branches;
+                }
+                EXPECT_EQ(branches, 0) << spec.name << " " << specaa::languageName(language) << " " << specaa::precisionName(precision);
+                ++wrappers;
+            }
+        }
+    }
+    EXPECT_GE(wrappers, 28 * 6);
+}
+
+TEST(Headers, DocumentationSnippetsCompile)
+{
+    // Every code block of docs/filters.md marked "<!-- snippet: LANGUAGE fragment -->" is a whole
+    // fragment shader: it compiles against the shipped headers, so the docs cannot rot.
+    std::ifstream file(kRoot / "docs" / "filters.md");
+    std::stringstream text;
+    text << file.rdbuf();
+    const std::string markdown = text.str();
+    const std::regex snippet(R"(<!-- snippet: (glsl|hlsl) fragment -->\s*```(glsl|hlsl)\n([\s\S]*?)```)");
+    int compiled = 0;
+    for (auto it = std::sregex_iterator(markdown.begin(), markdown.end(), snippet); it != std::sregex_iterator(); ++it) {
+        const Language language = (*it)[1] == "glsl" ? Language::Glsl : Language::Hlsl;
+        EXPECT_EQ((*it)[1], (*it)[2]);
+        EXPECT_FALSE(compile(language, Stage::Fragment, (*it)[3]).empty()) << (*it)[3];
+        ++compiled;
+    }
+    EXPECT_EQ(compiled, 4); // the matrix GGX and the eigen split, in GLSL and HLSL
+}
+
+} // namespace

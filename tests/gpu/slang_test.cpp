@@ -1,0 +1,81 @@
+// Slang as the second HLSL compiler: every public header compiles through it, in fp32, real fp16
+// and with SPECAA_HLSL_MIN16FLOAT; `specaa conform --compiler slang` runs in CMake (SlangConform).
+// A build without Slang fails these (bootstrap.sh installs it), never skips them.
+#include "gpu/compiler.hpp"
+#include "common/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using specaa::Language;
+using specaa::Stage;
+
+const std::filesystem::path kRoot = SPECAA_SOURCE_DIR;
+
+std::vector<std::uint32_t> compileWithSlang(Stage stage, const std::string& text)
+{
+    specaa::ShaderSource source;
+    source.language = Language::Hlsl;
+    source.stage = stage;
+    source.text = text;
+    source.name = "slang-test";
+    source.includeDirs = {kRoot / "hlsl"};
+    source.compiler = specaa::Compiler::Slang;
+    return specaa::compileToSpirv(source);
+}
+
+// OpTypeFloat (22) of the given width.
+bool declaresFloatOfWidth(const std::vector<std::uint32_t>& spirv, std::uint32_t width)
+{
+    for (std::size_t at = 5; at < spirv.size() && (spirv[at] >> 16) != 0; at += spirv[at] >> 16) {
+        if ((spirv[at] & 0xffffU) == 22 && spirv[at + 2] == width) return true;
+    }
+    return false;
+}
+
+const std::string kCompute = "RWStructuredBuffer<float> v;\n[numthreads(1, 1, 1)] void main() {\n"
+                             "float3 n = float3(v[2], v[3], v[4]);\n";
+
+TEST(Slang, CoreAndFragmentHeadersCompile)
+{
+    EXPECT_FALSE(compileWithSlang(Stage::Compute, "#include \"specaa.hlsl\"\n" + kCompute +
+                                                      "v[0] = specaaFilterIsotropic(v[1], n, n) + specaaGgxMatrixD(float2x2(v[1], 0.0, 0.0, v[1]), n); }\n")
+                     .empty());
+    EXPECT_FALSE(compileWithSlang(Stage::Fragment, "#include \"specaa_fragment.hlsl\"\n"
+                                                   "float4 main(float3 normalWS : NORMAL) : SV_Target { return specaaFilterIsotropicFragment(0.25, normalWS).xxxx; }\n")
+                     .empty());
+}
+
+TEST(Slang, Float16OverloadsAreRealHalf)
+{
+    // Slang's half is 16-bit without a flag, so the overloads are distinct and the probe pair of
+    // specaa.hlsl does not collide.
+    const auto spirv = compileWithSlang(Stage::Compute, "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.hlsl\"\n" + kCompute +
+                                                            "half3 h = half3(n);\nv[0] = float(specaaFilterIsotropic(half(v[1]), h, h)); }\n");
+    EXPECT_TRUE(declaresFloatOfWidth(spirv, 16));
+}
+
+TEST(Slang, Min16floatOptionCompiles)
+{
+    // Slang has no min16float: the option falls back to float there (relaxed precision allows it).
+    const auto spirv = compileWithSlang(Stage::Compute, "#define SPECAA_HLSL_MIN16FLOAT 1\n#include \"specaa.hlsl\"\n" + kCompute +
+                                                            "v[0] = specaaFilterIsotropic(v[1], n, n); }\n");
+    EXPECT_FALSE(declaresFloatOfWidth(spirv, 16));
+}
+
+TEST(Slang, ErrorsNameTheSlangDiagnostic)
+{
+    try {
+        (void)compileWithSlang(Stage::Compute, "#include \"specaa_body.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n");
+        FAIL() << "including the body directly compiled under Slang";
+    } catch (const specaa::Error& error) {
+        EXPECT_NE(std::string(error.what()).find("do not include specaa_body.hlsl directly"), std::string::npos) << error.what();
+    }
+}
+
+} // namespace

@@ -1,0 +1,219 @@
+// Adoption (issue 10): the derivative defaults per target, and errors that say what to do. Each
+// misuse test checks the words of the message, not only that compilation fails.
+#include "gpu/compiler.hpp"
+#include "common/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using specaa::Language;
+using specaa::ShaderSource;
+using specaa::Stage;
+
+const std::filesystem::path kRoot = SPECAA_SOURCE_DIR;
+
+ShaderSource makeSource(Language language, Stage stage, const std::string& text, bool half = false)
+{
+    ShaderSource source;
+    source.language = language;
+    source.stage = stage;
+    source.text = text;
+    source.name = "targets-test";
+    source.includeDirs = {kRoot / specaa::languageName(language)};
+    source.enable16BitTypes = half;
+    return source;
+}
+
+std::vector<std::uint32_t> compile(Language language, Stage stage, const std::string& text, bool half = false)
+{
+    return specaa::compileToSpirv(makeSource(language, stage, text, half));
+}
+
+// The message compileToSpirv throws, or "" when the shader compiled.
+std::string compileError(Language language, Stage stage, const std::string& text, bool half = false)
+{
+    try {
+        (void)compile(language, stage, text, half);
+    } catch (const specaa::Error& error) {
+        return error.what();
+    }
+    return "";
+}
+
+// OpCapability DerivativeControl (17, operand 51): present exactly when fine derivatives are used.
+bool usesFineDerivatives(const std::vector<std::uint32_t>& spirv)
+{
+    for (std::size_t at = 5; at < spirv.size(); at += spirv[at] >> 16) {
+        if ((spirv[at] & 0xffffU) == 17 && spirv[at + 1] == 51) return true;
+    }
+    return false;
+}
+
+const std::string kGlslFragmentBody = "#extension GL_GOOGLE_include_directive : require\n#include \"specaa_fragment.glsl\"\n"
+                                      "layout(location = 0) in vec3 normalWS;\nlayout(location = 0) out vec4 colour;\n"
+                                      "void main() { colour = vec4(specaaFilterIsotropicFragment(0.25, normalWS)); }\n";
+const std::string kHlslFragment = "#include \"specaa_fragment.hlsl\"\n"
+                                  "float4 main(float3 normalWS : NORMAL) : SV_Target { return specaaFilterIsotropicFragment(0.25, normalWS).xxxx; }\n";
+
+TEST(Targets, DesktopGlsl450DefaultsToFineDerivatives)
+{
+    EXPECT_TRUE(usesFineDerivatives(compile(Language::Glsl, Stage::Fragment, "#version 450\n" + kGlslFragmentBody)));
+}
+
+TEST(Targets, GlslEs310DefaultsToPlainDerivatives)
+{
+    // GLSL ES has no dFdxFine: the default must fall back, or this does not compile at all.
+    const auto spirv = compile(Language::Glsl, Stage::Fragment, "#version 310 es\nprecision highp float;\n" + kGlslFragmentBody);
+    EXPECT_FALSE(usesFineDerivatives(spirv));
+}
+
+TEST(Targets, PlainDerivativesOptionDropsFineDerivatives)
+{
+    // For SPIR-V that SPIRV-Cross will turn into GLSL ES or MSL.
+    EXPECT_FALSE(usesFineDerivatives(
+        compile(Language::Glsl, Stage::Fragment, "#version 450\n#define SPECAA_PLAIN_DERIVATIVES 1\n" + kGlslFragmentBody)));
+    EXPECT_TRUE(usesFineDerivatives(compile(Language::Hlsl, Stage::Fragment, kHlslFragment)));
+    EXPECT_FALSE(usesFineDerivatives(compile(Language::Hlsl, Stage::Fragment, "#define SPECAA_PLAIN_DERIVATIVES 1\n" + kHlslFragment)));
+}
+
+TEST(Targets, OverriddenDerivativesAreUsed)
+{
+    const std::string text = "#version 450\n#define SPECAA_DDX(value) dFdxCoarse(value)\n#define SPECAA_DDY(value) dFdyCoarse(value)\n" +
+                             kGlslFragmentBody;
+    EXPECT_TRUE(usesFineDerivatives(compile(Language::Glsl, Stage::Fragment, text))); // Coarse is DerivativeControl too
+    const std::string plain = "#version 450\n#define SPECAA_DDX(value) dFdx(value)\n#define SPECAA_DDY(value) dFdy(value)\n" +
+                              kGlslFragmentBody;
+    EXPECT_FALSE(usesFineDerivatives(compile(Language::Glsl, Stage::Fragment, plain)));
+}
+
+TEST(Targets, OpenGlProfilesWithoutSpirvCompile)
+{
+    // GLSL ES 300 (WebGL 2), ES 310 and 320, desktop 330 and 410 (macOS OpenGL 4.1) as an OpenGL
+    // driver parses them: the core and the fragment forms, each with the plain-derivative default.
+    for (const std::string version : {"300 es", "310 es", "320 es", "330", "410"}) {
+        const bool es = version.find("es") != std::string::npos;
+        const std::string text = "#version " + version + "\n" + (es ? "precision highp float;\n" : "") +
+                                 "#extension GL_GOOGLE_include_directive : require\n#include \"specaa_fragment.glsl\"\n"
+                                 "in vec3 normalWS;\nout vec4 colour;\n"
+                                 "void main() { colour = vec4(specaaFilterIsotropicFragment(0.25, normalWS), "
+                                 "specaaFilterAnisotropicFragment(vec2(0.1, 0.2), normalize(normalWS))[0][0], "
+                                 "specaaFilterIsotropic(0.25, vec3(0.1), vec3(0.2)), 1.0); }\n";
+        EXPECT_NO_THROW(specaa::checkGlslForOpenGl(makeSource(Language::Glsl, Stage::Fragment, text))) << version;
+        // The checker is the driver's strictness, not a rubber stamp: fine derivatives are refused
+        // where the profile has none (the old default).
+        const std::string fine = "#define SPECAA_DDX(value) dFdxFine(value)\n#define SPECAA_DDY(value) dFdyFine(value)\n";
+        const std::string forcedFine = text.substr(0, text.find('\n') + 1) + fine + text.substr(text.find('\n') + 1);
+        EXPECT_THROW(specaa::checkGlslForOpenGl(makeSource(Language::Glsl, Stage::Fragment, forcedFine)), specaa::Error) << version;
+    }
+}
+
+TEST(Targets, GlslFloat16WithoutTheShadersExtensionCompiles)
+{
+    // The header enables GL_EXT_shader_explicit_arithmetic_types_float16 itself (it used to fail
+    // with a bare "syntax error, unexpected IDENTIFIER" in specaa_body.glsl).
+    EXPECT_FALSE(compile(Language::Glsl, Stage::Compute,
+                         "#version 450\n#extension GL_GOOGLE_include_directive : require\n"
+                         "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.glsl\"\n"
+                         "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { float v[]; };\n"
+                         "void main() { v[0] = float(specaaFilterIsotropic(float16_t(v[1]), f16vec3(v[2]), f16vec3(v[3]))); }\n")
+                     .empty());
+}
+
+TEST(Targets, HlslFloat16WithoutHalfTypesSaysWhatToDo)
+{
+    const std::string message =
+        compileError(Language::Hlsl, Stage::Compute, "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n");
+    EXPECT_NE(message.find("SPECAA_ENABLE_FLOAT16_needs_16bit_types_compile_with_enable_16bit_types"), std::string::npos) << message;
+    EXPECT_NE(message.find("specaa.hlsl"), std::string::npos) << message; // the first error, not one of the collisions after it
+    // With real 16-bit types the probe pair is two distinct overloads.
+    EXPECT_EQ(compileError(Language::Hlsl, Stage::Compute,
+                           "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n", true),
+              "");
+}
+
+TEST(Targets, IncludingTheBodyDirectlySaysWhatToInclude)
+{
+    const std::string glsl = compileError(Language::Glsl, Stage::Compute,
+                                          "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa_body.glsl\"\n"
+                                          "layout(local_size_x = 1) in;\nvoid main() {}\n");
+    EXPECT_NE(glsl.find("do not include specaa_body.glsl directly: include specaa.glsl"), std::string::npos) << glsl;
+    const std::string hlsl = compileError(Language::Hlsl, Stage::Compute, "#include \"specaa_body.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n");
+    EXPECT_NE(hlsl.find("do not include specaa_body.hlsl directly: include specaa.hlsl"), std::string::npos) << hlsl;
+}
+
+TEST(Targets, GlslFragmentFormsInComputeNameTheMissingDerivatives)
+{
+    // GLSL has no macro naming the stage; glslang's message names the derivative and the extension
+    // a compute shader would need, which the fragment header's banner explains.
+    const std::string message = compileError(Language::Glsl, Stage::Compute,
+                                             "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"specaa_fragment.glsl\"\n"
+                                             "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { float v[]; };\n"
+                                             "void main() { v[0] = specaaFilterIsotropicFragment(v[1], vec3(v[2])); }\n");
+    EXPECT_NE(message.find("dFdxFine"), std::string::npos) << message;
+    EXPECT_NE(message.find("compute_shader_derivatives"), std::string::npos) << message;
+    EXPECT_NE(message.find("specaa_fragment.glsl"), std::string::npos) << message;
+}
+
+const std::string kFloat16Fragment = "#version 450\n#extension GL_GOOGLE_include_directive : require\n"
+                                     "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n"
+                                     "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.glsl\"\n"
+                                     "layout(location = 0) in vec3 normalWS;\nlayout(location = 0) out vec4 colour;\n";
+
+TEST(Targets, Float16DerivativesAreInvalidAndTheFp32RouteWorks)
+{
+    // Vulkan's derivative instructions take 32-bit floats only: dFdxFine(f16vec3) gives SPIR-V
+    // that the validator rejects. docs/filters.md shows the route that works: differentiate in
+    // fp32, then convert.
+    const std::string wrong = kFloat16Fragment +
+                              "void main() { f16vec3 n = f16vec3(normalWS);\n"
+                              "colour = vec4(float(specaaFilterIsotropic(float16_t(0.25), dFdxFine(n), dFdyFine(n)))); }\n";
+    const std::string message = compileError(Language::Glsl, Stage::Fragment, wrong);
+    EXPECT_NE(message.find("SPIR-V generation failed"), std::string::npos) << message;
+    EXPECT_NE(message.find("width must be 32 bits"), std::string::npos) << message;
+    const std::string right = kFloat16Fragment +
+                              "void main() { f16vec3 n = f16vec3(normalWS);\n"
+                              "f16vec3 deltaU = f16vec3(dFdxFine(vec3(n))), deltaV = f16vec3(dFdyFine(vec3(n)));\n"
+                              "colour = vec4(float(specaaFilterIsotropic(float16_t(0.25), deltaU, deltaV))); }\n";
+    EXPECT_EQ(compileError(Language::Glsl, Stage::Fragment, right), "");
+}
+
+TEST(Targets, DocumentedFloat16DerivativeRouteCompiles)
+{
+    std::ifstream file(kRoot / "docs" / "adoption.md");
+    std::stringstream markdown;
+    markdown << file.rdbuf();
+    const std::string text = markdown.str();
+    std::smatch match;
+    ASSERT_TRUE(std::regex_search(text, match, std::regex(R"(<!-- snippet: glsl fp16-derivatives -->\s*```glsl\n([\s\S]*?)```)")));
+    const std::string shader = kFloat16Fragment + "void main() {\n" + match[1].str() + "colour = vec4(float(alpha2)); }\n";
+    EXPECT_EQ(compileError(Language::Glsl, Stage::Fragment, shader), "") << shader;
+}
+
+TEST(Targets, DocumentedClosestHitShaderCompiles)
+{
+    std::ifstream file(kRoot / "docs" / "adoption.md");
+    std::stringstream markdown;
+    markdown << file.rdbuf();
+    const std::string text = markdown.str();
+    std::smatch match;
+    ASSERT_TRUE(std::regex_search(text, match, std::regex(R"(<!-- snippet: glsl closest-hit -->\s*```glsl\n([\s\S]*?)```)")));
+    EXPECT_FALSE(compile(Language::Glsl, Stage::ClosestHit, match[1].str()).empty());
+    // The same in HLSL: the helpers have the same names there.
+    EXPECT_EQ(compileError(Language::Hlsl, Stage::Compute,
+                           "#include \"specaa.hlsl\"\nRWStructuredBuffer<float> v;\n[numthreads(1, 1, 1)] void main() {\n"
+                           "float3 d = normalize(float3(v[0], v[1], -1.0)), n = float3(0.0, 0.0, 1.0);\n"
+                           "float3 u = specaaRayConeSurfaceDelta(float3(1.0, 0.0, 0.0), d, n, v[2], v[3]);\n"
+                           "float3 w = specaaRayDifferentialSurfaceDelta(float3(0.0, v[4], 0.0), d, n);\n"
+                           "v[5] = specaaFilterIsotropic(0.25, specaaRayNormalDelta(u, n, v[6]), specaaRayNormalDelta(w, n, v[6])); }\n"),
+              "");
+}
+
+} // namespace
