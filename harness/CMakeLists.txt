@@ -13,7 +13,9 @@ add_library(specaa_gpu STATIC
   gpu/compiler.cpp
   gpu/slang_compiler.cpp
   gpu/spirv.cpp
-  gpu/float_controls.cpp)
+  gpu/float_controls.cpp
+  gpu/recipe.cpp
+  gpu/options.cpp)
 target_include_directories(specaa_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(specaa_gpu PUBLIC
   SPECAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,6 +10,7 @@
 #include "conform/conform.hpp"
 #include "conform/report.hpp"
 #include "common/error.hpp"
+#include "gpu/options.hpp"
 #include "conform/eval.hpp"
 #include "conform/functions.hpp"
 #include "cost/cost.hpp"
@@ -24,7 +25,6 @@
 #include <unistd.h>
 
 #include <charconv>
-#include <map>
 #include <iostream>
 #include <set>
 
@@ -106,17 +106,14 @@ template <class Write> bool writeReport(Write write)
 const CLI::Validator kNonEmpty(
     [](const std::string& value) { return value.empty() ? std::string("an empty value") : std::string(); }, "NONEMPTY");
 
-void addRunOptions(CLI::App& command, specaa::RunOptions& run)
+void addRunOptions(CLI::App& command, specaa::RunOptions& run, specaa::ShaderOptions& shaders)
 {
     command.add_option("--device", run.device, "Vulkan device: index or part of its name (default: the first)")->check(kNonEmpty);
     command.add_flag("--validation", run.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
-    command.add_option("--shader-root", run.shaderRoot, "folder holding glsl/ and hlsl/ (default: this source tree)")->check(kNonEmpty);
-    command.add_option("--compiler", run.hlslCompiler, "HLSL compiler: glslang (default) or slang")
-        ->transform(CLI::CheckedTransformer(std::map<std::string, specaa::Compiler>{{"glslang", specaa::Compiler::Glslang},
-                                                                                   {"slang", specaa::Compiler::Slang}}));
-    command.add_flag("--precise", run.precise,
-                     "decorate the wrappers' arithmetic NoContraction, so the compiler may not rearrange it (see docs/conformance.md)");
+    specaa::addShaderOptions(command, shaders);
 }
+
+const std::vector<specaa::Language> kBothLanguages{specaa::Language::Glsl, specaa::Language::Hlsl};
 
 } // namespace
 
@@ -126,10 +123,11 @@ int main(int argc, char** argv)
     app.require_subcommand(1);
 
     specaa::ConformOptions conform;
+    specaa::ShaderOptions conformShaders;
     std::string conformJson;
     std::string conformLanguage = "both";
     CLI::App* conformCommand = app.add_subcommand("conform", "check every header function on a Vulkan device against the model");
-    addRunOptions(*conformCommand, conform.run);
+    addRunOptions(*conformCommand, conform.run, conformShaders);
     std::string conformCount, conformSeed;
     conformCommand->add_option("--count", conformCount, "random inputs per function and language in fp32, 0 to 2^40 (default 2^20; 1e6 is fine; fp16 takes a quarter, relaxed and preserve runs a sixteenth)");
     conformCommand->add_option("--seed", conformSeed, "seed of the random inputs, 0 to 2^64 - 1 (default 1)");
@@ -146,11 +144,12 @@ int main(int argc, char** argv)
     conformCommand->add_option("--junit", conformJunit, "write a JUnit XML report to this file")->check(kNonEmpty);
 
     specaa::EvalOptions eval;
+    specaa::ShaderOptions evalShaders;
     std::string evalLanguage;
     CLI::App* evalCommand = app.add_subcommand("eval", "evaluate one function on the device for inputs from a JSON file");
-    addRunOptions(*evalCommand, eval.run);
+    addRunOptions(*evalCommand, eval.run, evalShaders);
     evalCommand->add_option("--function", eval.function, "the function's name, e.g. specaaFilterIsotropic")->required();
-    evalCommand->add_option("--lang", evalLanguage, "glsl or hlsl")->required()->check(CLI::IsMember({"glsl", "hlsl"}));
+    evalCommand->add_option("--language,--lang", evalLanguage, "glsl or hlsl (--lang is its old name, kept for one release)")->required()->check(CLI::IsMember({"glsl", "hlsl"}));
     std::string evalPrecision = "fp32";
     evalCommand->add_option("--precision", evalPrecision, "fp32 (default), fp16 or relaxed")->check(CLI::IsMember({"fp32", "fp16", "relaxed"}));
     evalCommand->add_option("--input", eval.inputPath,
@@ -159,15 +158,17 @@ int main(int argc, char** argv)
         ->check(kNonEmpty);
 
     specaa::RunOptions study;
+    specaa::ShaderOptions studyShaders;
     CLI::App* studyCommand = app.add_subcommand("study", "print the measured tables of docs/conformance.md (grazing angles, fp16 ranges)");
-    addRunOptions(*studyCommand, study);
+    addRunOptions(*studyCommand, study, studyShaders);
 
     CLI::App* listCommand = app.add_subcommand("list", "list the functions under test with their arguments");
 
     specaa::CostOptions cost;
+    std::filesystem::path costShaderRoot;
     CLI::App* costCommand =
         app.add_subcommand("cost", "count each function's fp16 and fp32 operations and conversions in SPIR-V after spirv-opt -O (no device)");
-    costCommand->add_option("--shader-root", cost.shaderRoot, "folder holding glsl/ and hlsl/ (default: this source tree)")->check(kNonEmpty);
+    specaa::addShaderRootOption(*costCommand, costShaderRoot, "glsl/ and hlsl/");
     costCommand->add_option("--function", cost.functions, "only these functions (repeatable; default all)");
     costCommand->add_option("--json", cost.jsonPath, "also write the counts to this file")->check(kNonEmpty);
 
@@ -226,15 +227,17 @@ int main(int argc, char** argv)
         }
         if (*costCommand) {
             if (!cost.jsonPath.empty()) checkReportPath("--json", cost.jsonPath);
-            specaa::runCost(cost, std::cout);
+            specaa::runCost(cost, specaa::ShaderTree(costShaderRoot, kBothLanguages), std::cout);
             return 0;
         }
 #if SPECAA_VIEW
-        if (*viewCommand) return specaa::view::runView(view) == 0 ? 0 : kExitFailed;
+        if (*viewCommand) return specaa::view::runView(view, specaa::ShaderOptions{view.shaderRoot}.resolve({specaa::Language::Glsl})) == 0 ? 0 : kExitFailed;
 #endif
-        if (*tradeCommand) return specaa::trade::runTrade(trade, std::cout) == 0 ? 0 : kExitFailed;
+        if (*tradeCommand) {
+            return specaa::trade::runTrade(trade, specaa::ShaderOptions{trade.shaderRoot}.resolve({specaa::Language::Glsl}), std::cout) == 0 ? 0 : kExitFailed;
+        }
         if (*studyCommand) {
-            specaa::runStudy(study, std::cout);
+            specaa::runStudy(study, studyShaders.resolve(kBothLanguages), std::cout);
             return 0;
         }
         if (*evalCommand) {
@@ -242,7 +245,7 @@ int main(int argc, char** argv)
             eval.precision = evalPrecision == "fp16"      ? specaa::Precision::Fp16
                              : evalPrecision == "relaxed" ? specaa::Precision::Relaxed
                                                           : specaa::Precision::Fp32;
-            return specaa::runEval(eval, std::cout) == 0 ? 0 : kExitFailed;
+            return specaa::runEval(eval, evalShaders.resolve({eval.language}), std::cout) == 0 ? 0 : kExitFailed;
         }
         if (!conformCount.empty()) conform.randomCount = parseWholeNumber("--count", conformCount, std::uint64_t{1} << 40);
         if (!conformSeed.empty()) conform.seed = parseWholeNumber("--seed", conformSeed, ~std::uint64_t{0});
@@ -256,7 +259,7 @@ int main(int argc, char** argv)
         if (conformPrecision == "fp32") conform.precisions = {specaa::Precision::Fp32};
         if (conformPrecision == "fp16") conform.precisions = {specaa::Precision::Fp16};
         if (conformPrecision == "relaxed") conform.precisions = {specaa::Precision::Relaxed};
-        specaa::ConformReport report = specaa::runConform(conform);
+        specaa::ConformReport report = specaa::runConform(conform, conformShaders.resolve(conform.languages));
         specaa::printReport(report, std::cout);
         // Both reports are attempted; a conformance failure stays exit 1 whatever happens to them.
         bool written = true;

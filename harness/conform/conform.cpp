@@ -6,6 +6,7 @@
 #include "common/parallel.hpp"
 #include "common/progress.hpp"
 #include "conform/wrapper.hpp"
+#include "gpu/spirv.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -285,6 +286,18 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
     }
 }
 
+// Adds one compiled module to the report's record of its pass and language.
+void recordModule(std::vector<CompiledModules>& records, const std::string& pass, Language language, const std::vector<std::uint32_t>& spirv)
+{
+    const std::string generator = spirv::generatorName(spirv);
+    auto record = std::find_if(records.begin(), records.end(), [&](const CompiledModules& r) {
+        return r.pass == pass && r.language == language && r.generator == generator;
+    });
+    if (record == records.end()) record = records.insert(records.end(), CompiledModules{pass, language, generator});
+    ++record->modules;
+    if (spirv::noContractionCount(spirv) > 0) ++record->withNoContraction;
+}
+
 } // namespace
 
 bool ConformReport::passed() const
@@ -293,11 +306,10 @@ bool ConformReport::passed() const
     return std::all_of(results.begin(), results.end(), [](const CaseResult& r) { return r.failures == 0; });
 }
 
-ConformReport runConform(const ConformOptions& options)
+ConformReport runConform(const ConformOptions& options, const CompileRecipe& recipe)
 {
     const auto start = Clock::now();
     const std::vector<const FunctionSpec*> selected = selectFunctions(options.functions);
-    for (Language language : options.languages) (void)headerDirectory(options.run, language); // fail early, clearly
 
     VulkanContext context({options.run.device, options.run.validation});
     const bool wantsHalf = std::find(options.precisions.begin(), options.precisions.end(), Precision::Fp16) != options.precisions.end();
@@ -309,7 +321,7 @@ ConformReport runConform(const ConformOptions& options)
     report.seed = options.seed;
     report.randomCount = options.randomCount;
     report.validationEnabled = options.run.validation;
-    report.precise = options.run.precise;
+    report.precise = recipe.precise;
 
     // The variants to run: each language and precision, with and without SignedZeroInfNanPreserve
     // where the device supports it (where not, the case is reported as unsupported).
@@ -359,9 +371,10 @@ ConformReport runConform(const ConformOptions& options)
         runJobsOnAllCores(work.size(), [&](std::size_t w) {
             const Job& job = work[w];
             const auto [language, precision, preserve] = job.key;
-            auto spirv = compileComputeWrapper(*selected[job.function], language, precision, options.run, preserve);
+            auto spirv = compileComputeWrapper(*selected[job.function], language, precision, recipe, preserve);
             ComputePipeline pipeline = context.createComputePipeline(spirv, 2);
             std::lock_guard lock(mutex);
+            recordModule(report.compiledModules, "compute", language, spirv);
             compiled[job.function].pipelines[job.key] = std::move(pipeline);
         });
     }
@@ -408,7 +421,9 @@ ConformReport runConform(const ConformOptions& options)
 
     if (fragmentPass) {
         for (Language language : options.languages) {
-            for (CaseResult& r : runFragmentCheck(context, options.run, language)) {
+            FragmentPass pass = runFragmentCheck(context, recipe, language);
+            recordModule(report.compiledModules, "fragment", language, pass.fragmentModule);
+            for (CaseResult& r : pass.cases) {
                 report.results.push_back(std::move(r));
                 progress.stepDone();
             }

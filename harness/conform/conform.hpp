@@ -3,6 +3,7 @@
 
 #include "conform/gate.hpp"
 #include "gpu/device.hpp"
+#include "gpu/recipe.hpp"
 #include "conform/wrapper.hpp"
 
 #include <cstdint>
@@ -29,6 +30,17 @@ struct ConformOptions {
 // precision and with SignedZeroInfNanPreserve (each the start of the function's one stream).
 [[nodiscard]] std::uint64_t randomInputsOf(std::uint64_t randomCount, Precision precision, bool preserve);
 
+// The modules of one pass and language that one compiler wrote, as read back from their SPIR-V (the
+// generator word of the header, the NoContraction decorations): what --compiler and --precise
+// reached, pass by pass.
+struct CompiledModules {
+    std::string pass; // "compute" or "fragment"
+    Language language = Language::Glsl;
+    std::string generator;
+    std::size_t modules = 0;
+    std::size_t withNoContraction = 0;
+};
+
 struct ConformReport {
     DeviceInfo device;
     std::uint64_t seed = 0;
@@ -37,11 +49,12 @@ struct ConformReport {
     std::vector<std::string> validationMessages;
     bool validationEnabled = false;
     bool precise = false;
+    std::vector<CompiledModules> compiledModules;
     double compileSeconds = 0.0;
     double totalSeconds = 0.0;
     [[nodiscard]] bool passed() const;
 };
 
-[[nodiscard]] ConformReport runConform(const ConformOptions& options);
+[[nodiscard]] ConformReport runConform(const ConformOptions& options, const CompileRecipe& recipe);
 
 } // namespace specaa

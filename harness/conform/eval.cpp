@@ -53,12 +53,12 @@ nlohmann::json argumentsJson(const FunctionSpec& spec, const float* values)
 static_assert(kMaxEvalInputs == std::size_t{65535} * kWorkgroupSize);
 
 std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language, Precision precision,
-                                    const RunOptions& options, const std::vector<float>& inputs)
+                                    const CompileRecipe& recipe, const std::vector<float>& inputs)
 {
     const auto stride = static_cast<std::size_t>(spec.inputStride());
     const std::size_t count = inputs.size() / stride;
     if (count > kMaxEvalInputs) throw Error("at most " + std::to_string(kMaxEvalInputs) + " inputs per evaluation (use specaa conform for more)");
-    ComputePipeline pipeline = context.createComputePipeline(compileComputeWrapper(spec, language, precision, options), 2);
+    ComputePipeline pipeline = context.createComputePipeline(compileComputeWrapper(spec, language, precision, recipe), 2);
     const std::size_t padded = std::max<std::size_t>(1, (count + kWorkgroupSize - 1) / kWorkgroupSize) * kWorkgroupSize;
     HostBuffer inputBuffer = context.createHostBuffer(padded * stride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
     HostBuffer outputBuffer =
@@ -75,7 +75,7 @@ std::vector<float> evaluateOnDevice(const VulkanContext& context, const Function
     return {outputs, outputs + count * static_cast<std::size_t>(spec.resultWidth)};
 }
 
-int runEval(const EvalOptions& options, std::ostream& out)
+int runEval(const EvalOptions& options, const CompileRecipe& recipe, std::ostream& out)
 {
     const FunctionSpec* spec = findFunction(options.function);
     if (!spec) throw Error("unknown function " + quoteBounded(options.function) + " (specaa list shows them)");
@@ -84,7 +84,7 @@ int runEval(const EvalOptions& options, std::ostream& out)
 
     VulkanContext context({options.run.device, options.run.validation});
     if (options.precision == Precision::Fp16 && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
-    const std::vector<float> deviceOutputs = evaluateOnDevice(context, *spec, options.language, options.precision, options.run, inputs.values);
+    const std::vector<float> deviceOutputs = evaluateOnDevice(context, *spec, options.language, options.precision, recipe, inputs.values);
     context.device().waitIdle();
     const auto messages = context.validationMessages();
 

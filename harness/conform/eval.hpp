@@ -22,11 +22,11 @@ struct EvalOptions {
 };
 
 // Returns the process exit status: 0 when every output lies in its allowed interval.
-int runEval(const EvalOptions& options, std::ostream& out);
+int runEval(const EvalOptions& options, const CompileRecipe& recipe, std::ostream& out);
 
 // Runs one function's compute wrapper on `inputs` (inputStride() floats each, already in the target
 // format) and returns resultWidth floats per input.
 [[nodiscard]] std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language,
-                                                  Precision precision, const RunOptions& options, const std::vector<float>& inputs);
+                                                  Precision precision, const CompileRecipe& recipe, const std::vector<float>& inputs);
 
 } // namespace specaa

@@ -192,7 +192,7 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
 
 std::size_t fragmentCaseCount() { return kForms.size(); }
 
-std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const RunOptions& options, Language language)
+FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe& recipe, Language language)
 {
     if (!context.info().fragmentStoresAndAtomics) {
         throw Error("device " + context.info().name + " lacks fragmentStoresAndAtomics, needed by the fragment-form pass");
@@ -200,13 +200,14 @@ std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const Run
     const vk::raii::Device& device = context.device();
     const std::uint32_t stride = kResults + kModelValues;
 
-    ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert", {}, false};
-    ShaderSource fragment{language, Stage::Fragment,
-                          withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment),
-                          std::string("fragment-forms.") + languageName(language), {headerDirectory(options, language)}, false,
-                          options.hlslCompiler};
-    vk::raii::ShaderModule vertexModule = context.createShaderModule(compileToSpirv(vertex));
-    vk::raii::ShaderModule fragmentModule = context.createShaderModule(compileToSpirv(fragment));
+    // Both stages by the recipe the compute wrappers take, so --compiler and --precise reach this pass.
+    ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert"};
+    ShaderSource fragment{language, Stage::Fragment, withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment),
+                          std::string("fragment-forms.") + languageName(language)};
+    FragmentPass pass;
+    pass.fragmentModule = recipe.compile(fragment);
+    vk::raii::ShaderModule vertexModule = context.createShaderModule(recipe.compile(vertex));
+    vk::raii::ShaderModule fragmentModule = context.createShaderModule(pass.fragmentModule);
 
     HostBuffer pixels = context.createHostBuffer(std::uint64_t{kImageSize} * kImageSize * stride * sizeof(float),
                                                  vk::BufferUsageFlagBits::eStorageBuffer);
@@ -258,7 +259,8 @@ std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const Run
     submission.submit();
     submission.wait();
 
-    std::vector<CaseResult> results(kForms.size());
+    std::vector<CaseResult>& results = pass.cases;
+    results.resize(kForms.size());
     for (std::size_t f = 0; f < kForms.size(); ++f) {
         results[f].function = kForms[f].name;
         results[f].language = language;
@@ -302,7 +304,7 @@ std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const Run
             }
         }
     }
-    return results;
+    return pass;
 }
 
 } // namespace specaa

@@ -14,6 +14,11 @@ namespace specaa {
 // The number of cases runFragmentCheck returns for one language (one per fragment form).
 [[nodiscard]] std::size_t fragmentCaseCount();
 
-[[nodiscard]] std::vector<CaseResult> runFragmentCheck(const VulkanContext& context, const RunOptions& options, Language language);
+struct FragmentPass {
+    std::vector<CaseResult> cases;
+    std::vector<std::uint32_t> fragmentModule; // the SPIR-V it drew with, for the report's record
+};
+
+[[nodiscard]] FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe& recipe, Language language);
 
 } // namespace specaa

@@ -135,6 +135,14 @@ void writeJsonReport(const ConformReport& report, const std::filesystem::path& p
     json["randomInputsPerFunction"] = report.randomCount;
     json["validationEnabled"] = report.validationEnabled;
     json["precise"] = report.precise;
+    json["compiledModules"] = nlohmann::json::array();
+    for (const CompiledModules& m : report.compiledModules) {
+        json["compiledModules"].push_back({{"pass", m.pass},
+                                           {"language", languageName(m.language)},
+                                           {"generator", m.generator},
+                                           {"modules", m.modules},
+                                           {"withNoContraction", m.withNoContraction}});
+    }
     json["validationMessages"] = report.validationMessages;
     json["compileSeconds"] = report.compileSeconds;
     json["totalSeconds"] = report.totalSeconds;

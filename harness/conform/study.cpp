@@ -27,7 +27,7 @@ std::string format(const char* pattern, double value)
 
 // The half vector turns by kTurn radians per pixel in x (towards the normal) and about the x axis
 // in y: a fixed angular footprint, seen from normal incidence down to a grazing half vector.
-void grazingTable(const VulkanContext& context, const RunOptions& options, std::ostream& out)
+void grazingTable(const VulkanContext& context, const CompileRecipe& recipe, std::ostream& out)
 {
     constexpr double kTurn = 0.01;
     const double heights[] = {1.0, 0.5, 0.1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8, 0.0};
@@ -41,8 +41,8 @@ void grazingTable(const VulkanContext& context, const RunOptions& options, std::
             for (double c : v) halfvectors.push_back(static_cast<float>(c));
         }
     }
-    const auto projected = evaluateOnDevice(context, function("specaaProjectedHalfvector"), Language::Glsl, Precision::Fp32, options, halfvectors);
-    const auto slope = evaluateOnDevice(context, function("specaaSlopeHalfvector"), Language::Glsl, Precision::Fp32, options, halfvectors);
+    const auto projected = evaluateOnDevice(context, function("specaaProjectedHalfvector"), Language::Glsl, Precision::Fp32, recipe, halfvectors);
+    const auto slope = evaluateOnDevice(context, function("specaaSlopeHalfvector"), Language::Glsl, Precision::Fp32, recipe, halfvectors);
 
     // Differences as ddx/ddy take them, then the filters: alpha = 0.01 (the slides' roughness).
     const float alpha2 = 1e-4F, sigma2 = static_cast<float>(model::kDefaultSigma2), kappa = 0.18F;
@@ -60,10 +60,10 @@ void grazingTable(const VulkanContext& context, const RunOptions& options, std::
         anisotropicProjected.insert(anisotropicProjected.end(), {alpha2, alpha2, du[0], du[1], dv[0], dv[1], sigma2});
         anisotropicSlope.insert(anisotropicSlope.end(), {alpha2, alpha2, duS[0], duS[1], dvS[0], dvS[1], sigma2});
     }
-    const auto axis = evaluateOnDevice(context, function("specaaFilterAxisAligned"), Language::Glsl, Precision::Fp32, options, axisInputs);
-    const auto kaplanyan = evaluateOnDevice(context, function("specaaFilterKaplanyan2016"), Language::Glsl, Precision::Fp32, options, kaplanyanInputs);
-    const auto matrixProjected = evaluateOnDevice(context, function("specaaFilterAnisotropic"), Language::Glsl, Precision::Fp32, options, anisotropicProjected);
-    const auto matrixSlope = evaluateOnDevice(context, function("specaaFilterAnisotropic"), Language::Glsl, Precision::Fp32, options, anisotropicSlope);
+    const auto axis = evaluateOnDevice(context, function("specaaFilterAxisAligned"), Language::Glsl, Precision::Fp32, recipe, axisInputs);
+    const auto kaplanyan = evaluateOnDevice(context, function("specaaFilterKaplanyan2016"), Language::Glsl, Precision::Fp32, recipe, kaplanyanInputs);
+    const auto matrixProjected = evaluateOnDevice(context, function("specaaFilterAnisotropic"), Language::Glsl, Precision::Fp32, recipe, anisotropicProjected);
+    const auto matrixSlope = evaluateOnDevice(context, function("specaaFilterAnisotropic"), Language::Glsl, Precision::Fp32, recipe, anisotropicSlope);
 
     out << "### Slope against projected space at grazing half vectors\n\n"
         << "The half vector turns by " << kTurn << " rad per pixel; alpha = 0.01 (alpha2 = 1e-4), sigma2 = 1/(2 pi), kappa = 0.18; "
@@ -81,7 +81,7 @@ void grazingTable(const VulkanContext& context, const RunOptions& options, std::
 
 // The isotropic filter's kernel in fp16 against fp32 as the normal's derivative shrinks, and the
 // roughness fp16 can hold.
-void halfPrecisionTable(const VulkanContext& context, const RunOptions& options, std::ostream& out)
+void halfPrecisionTable(const VulkanContext& context, const CompileRecipe& recipe, std::ostream& out)
 {
     const FunctionSpec& isotropic = function("specaaFilterIsotropic");
     const float sigma2 = static_cast<float>(model::kDefaultSigma2);
@@ -92,9 +92,9 @@ void halfPrecisionTable(const VulkanContext& context, const RunOptions& options,
         exponents.push_back(e);
         inputs.insert(inputs.end(), {0.0F, d, 0.0F, 0.0F, 0.0F, d, 0.0F, sigma2, 1.0F}); // kappa 1: the raw kernel
     }
-    const auto full = evaluateOnDevice(context, isotropic, Language::Glsl, Precision::Fp32, options, inputs);
-    const auto halfGlsl = evaluateOnDevice(context, isotropic, Language::Glsl, Precision::Fp16, options, inputs);
-    const auto halfHlsl = evaluateOnDevice(context, isotropic, Language::Hlsl, Precision::Fp16, options, inputs);
+    const auto full = evaluateOnDevice(context, isotropic, Language::Glsl, Precision::Fp32, recipe, inputs);
+    const auto halfGlsl = evaluateOnDevice(context, isotropic, Language::Glsl, Precision::Fp16, recipe, inputs);
+    const auto halfHlsl = evaluateOnDevice(context, isotropic, Language::Hlsl, Precision::Fp16, recipe, inputs);
     out << "### fp16: the isotropic kernel as the normal derivative shrinks\n\n"
         << "dndx = (d, 0, 0), dndy = (0, d, 0), alpha2 = 0, sigma2 = 1/(2 pi), kappa = 1, on " << context.info().name
         << ": the kernel is sigma2 * 2 d^2.\n\n"
@@ -111,7 +111,7 @@ void halfPrecisionTable(const VulkanContext& context, const RunOptions& options,
         roughness.insert(roughness.end(), {std::ldexp(1.0F, e), 0.0F, 0.0F, 0.0F, 0.0F, 0.0F, 0.0F, sigma2, 0.18F});
     }
     for (float& value : roughness) value = Half::round(value);
-    const auto kept = evaluateOnDevice(context, isotropic, Language::Glsl, Precision::Fp16, options, roughness);
+    const auto kept = evaluateOnDevice(context, isotropic, Language::Glsl, Precision::Fp16, recipe, roughness);
     out << "\n### fp16: the smallest alpha2 that survives (zero derivatives return alpha2)\n\n"
         << "| alpha2 | fp16 result |\n| --- | --- |\n";
     for (std::size_t i = 0; i < roughnessExponents.size(); ++i) {
@@ -123,14 +123,12 @@ void halfPrecisionTable(const VulkanContext& context, const RunOptions& options,
 
 } // namespace
 
-void runStudy(const RunOptions& options, std::ostream& out)
+void runStudy(const RunOptions& options, const CompileRecipe& recipe, std::ostream& out)
 {
-    (void)headerDirectory(options, Language::Glsl);
-    (void)headerDirectory(options, Language::Hlsl);
     VulkanContext context({options.device, options.validation});
     if (!context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16, which the fp16 table needs");
-    grazingTable(context, options, out);
-    halfPrecisionTable(context, options, out);
+    grazingTable(context, recipe, out);
+    halfPrecisionTable(context, recipe, out);
     context.device().waitIdle();
     const auto messages = context.validationMessages();
     if (!messages.empty()) throw Error(std::to_string(messages.size()) + " validation message(s) during the study");

@@ -9,6 +9,6 @@
 
 namespace specaa {
 
-void runStudy(const RunOptions& options, std::ostream& out);
+void runStudy(const RunOptions& options, const CompileRecipe& recipe, std::ostream& out);
 
 } // namespace specaa

@@ -1,6 +1,5 @@
 #include "conform/wrapper.hpp"
 
-#include "common/error.hpp"
 #include "gpu/float_controls.hpp"
 
 #include <sstream>
@@ -116,28 +115,16 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
     return s.str();
 }
 
-std::filesystem::path headerDirectory(const RunOptions& options, Language language)
-{
-    std::filesystem::path root = options.shaderRoot.empty() ? std::filesystem::path(SPECAA_SOURCE_DIR) : options.shaderRoot;
-    std::filesystem::path dir = root / languageName(language);
-    std::filesystem::path header = dir / (std::string("specaa.") + languageName(language));
-    if (!std::filesystem::is_regular_file(header)) throw Error("shader header not found: " + header.string());
-    return dir;
-}
-
 std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
-                                                 const RunOptions& options, bool preserveNanInf, WrapperStorage storage)
+                                                 const CompileRecipe& recipe, bool preserveNanInf, WrapperStorage storage)
 {
     ShaderSource source;
     source.language = language;
     source.stage = Stage::Compute;
     source.text = computeWrapperSource(spec, language, precision, storage);
     source.name = "wrapper-" + spec.name + "-" + precisionName(precision) + "." + languageName(language);
-    source.includeDirs = {headerDirectory(options, language)};
     source.enable16BitTypes = precision == Precision::Fp16;
-    source.compiler = options.hlslCompiler;
-    std::vector<std::uint32_t> spirv = compileToSpirv(source);
-    if (options.precise) spirv = withNoContraction(spirv);
+    const std::vector<std::uint32_t> spirv = recipe.compile(source);
     // Relaxed precision declares no 16-bit type: its execution modes name float32 only.
     if (!preserveNanInf) return spirv;
     std::vector<std::uint32_t> widths{32};

@@ -1,9 +1,9 @@
 // Generates the compute shader that wraps one header function: it includes the shipped header
 // unchanged, reads each invocation's arguments from buffer 0 and writes the result to buffer 1;
-// and compiles it with the options every device command takes.
+// and compiles it by the recipe every pass takes.
 #pragma once
 
-#include "gpu/compiler.hpp"
+#include "gpu/recipe.hpp"
 #include "conform/functions.hpp"
 
 #include <cstdint>
@@ -13,15 +13,10 @@
 
 namespace specaa {
 
-// What every command that builds wrappers takes (conform, eval, study, cost) and runs them with.
+// The device every device command (conform, eval, study) runs on.
 struct RunOptions {
     std::string device;
     bool validation = false;
-    // Decorate the wrappers' arithmetic NoContraction: no rearrangement beyond what the interval
-    // models (Vulkan otherwise allows associativity and distributivity rewrites).
-    bool precise = false;
-    std::filesystem::path shaderRoot; // holds glsl/ and hlsl/
-    Compiler hlslCompiler = Compiler::Glslang; // --compiler: glslang or Slang for the HLSL wrappers
 };
 
 inline constexpr std::uint32_t kWorkgroupSize = 64;
@@ -37,13 +32,9 @@ enum class WrapperStorage { Float32, Native };
 // ("vec3", "f16vec3", "float2x2", "half2x2").
 [[nodiscard]] std::string shaderTypeName(Language language, Precision precision, int width, bool matrix = false);
 
-
-// The folder of the shipped headers of `language` under options.shaderRoot (default: this source
-// tree); throws specaa::Error when its main header is missing.
-[[nodiscard]] std::filesystem::path headerDirectory(const RunOptions& options, Language language);
-// Compiles the compute wrapper of `spec` for `language` and `precision` from the shipped headers.
+// Compiles the compute wrapper of `spec` for `language` and `precision` by `recipe`.
 [[nodiscard]] std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
-                                                               const RunOptions& options, bool preserveNanInf = false,
+                                                               const CompileRecipe& recipe, bool preserveNanInf = false,
                                                                WrapperStorage storage = WrapperStorage::Float32);
 
 } // namespace specaa

@@ -42,12 +42,12 @@ std::vector<Target> costTargets()
     return targets;
 }
 
-FloatOperationCounts measure(const FunctionSpec& spec, const Target& target, RunOptions run)
+FloatOperationCounts measure(const FunctionSpec& spec, const Target& target, const ShaderTree& tree)
 {
-    run.hlslCompiler = target.compiler;
+    const CompileRecipe recipe{tree, target.compiler, false};
     // Arguments and results are read and written in their own type, so every conversion and
     // every fp32 operation left in the module belongs to the function.
-    const auto spirv = compileComputeWrapper(spec, target.language, target.precision, run, false, WrapperStorage::Native);
+    const auto spirv = compileComputeWrapper(spec, target.language, target.precision, recipe, false, WrapperStorage::Native);
     return countFloatOperations(spirv::optimizeForPerformance(spirv));
 }
 
@@ -78,13 +78,9 @@ nlohmann::json toJson(const FloatOperationCounts& counts)
 
 } // namespace
 
-void runCost(const CostOptions& options, std::ostream& out)
+void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& out)
 {
     const std::vector<const FunctionSpec*> selected = selectFunctions(options.functions);
-    RunOptions run;
-    run.shaderRoot = options.shaderRoot;
-    (void)headerDirectory(run, Language::Glsl); // fail early, clearly
-    (void)headerDirectory(run, Language::Hlsl);
     std::ofstream json;
     if (!options.jsonPath.empty()) {
         json.open(options.jsonPath);
@@ -94,7 +90,7 @@ void runCost(const CostOptions& options, std::ostream& out)
     const std::vector<Target> targets = costTargets();
     std::vector<FloatOperationCounts> counts(selected.size() * targets.size());
     runJobsOnAllCores(counts.size(), [&](std::size_t job) {
-        counts[job] = measure(*selected[job / targets.size()], targets[job % targets.size()], run);
+        counts[job] = measure(*selected[job / targets.size()], targets[job % targets.size()], tree);
     });
 
     out << "Float operations per function in SPIR-V after spirv-opt -O (a vector operation counts once).\n"

@@ -3,7 +3,8 @@
 // between fp16 and fp32. No device is needed.
 #pragma once
 
-#include <filesystem>
+#include "gpu/recipe.hpp"
+
 #include <ostream>
 #include <string>
 #include <vector>
@@ -11,11 +12,11 @@
 namespace specaa {
 
 struct CostOptions {
-    std::filesystem::path shaderRoot;  // holds glsl/ and hlsl/ (default: this source tree)
     std::vector<std::string> functions; // empty: all
     std::string jsonPath;               // also write the counts here
 };
 
-void runCost(const CostOptions& options, std::ostream& out);
+// Counts through `tree`, checked for both languages.
+void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& out);
 
 } // namespace specaa

@@ -1,6 +1,5 @@
 #include "trade/passes.hpp"
 
-#include "gpu/compiler.hpp"
 #include "common/error.hpp"
 
 #include <algorithm>
@@ -12,29 +11,24 @@ namespace specaa::trade {
 namespace {
 
 std::filesystem::path shaderDirectory(const std::filesystem::path& root) { return root / "harness" / "trade" / "shaders"; }
-std::filesystem::path headerDirectory(const std::filesystem::path& root) { return root / "glsl"; }
 
 // trade.frag with the scene's and the mode's #defines after its #version line.
-std::vector<std::uint32_t> compileTradeShader(const std::filesystem::path& root, const std::string& shaderText, const Scene& scene,
+std::vector<std::uint32_t> compileTradeShader(const CompileRecipe& recipe, const std::string& shaderText, const Scene& scene,
                                               const std::string& modeDefines, const std::string& name)
 {
     std::string text = shaderText;
     const std::size_t afterVersion = text.find('\n') + 1;
     text.insert(afterVersion, sceneDefines(scene) + modeDefines);
-    ShaderSource source{Language::Glsl, Stage::Fragment, text, "trade:" + scene.name + ":" + name,
-                        {shaderDirectory(root), headerDirectory(root)}, false};
-    return compileToSpirv(source);
+    return recipe.compile({Language::Glsl, Stage::Fragment, text, "trade:" + scene.name + ":" + name, {shaderDirectory(recipe.tree.root())}});
 }
 
 } // namespace
-
-std::filesystem::path builtSourceRoot() { return SPECAA_SOURCE_DIR; }
 
 std::string readTradeShader(const std::filesystem::path& sourceRoot)
 {
     const std::filesystem::path path = shaderDirectory(sourceRoot) / "trade.frag";
     std::ifstream file(path, std::ios::binary);
-    if (!file) throw Error("cannot read " + path.string() + " (point --source-root at the specaa source tree)");
+    if (!file) throw Error("cannot read " + path.string() + " (point --shader-root at the specaa source tree)");
     std::ostringstream text;
     text << file.rdbuf();
     return text.str();
@@ -53,21 +47,21 @@ Scene loadSceneEntry(const std::filesystem::path& sourceRoot, const std::string&
     return loadScene(builtin ? builtinScenePath(sourceRoot, entry) : std::filesystem::path(entry));
 }
 
-std::vector<std::uint32_t> compileVariantShader(const std::filesystem::path& sourceRoot, const std::string& shaderText,
+std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText,
                                                 const Scene& scene, const Variant& variant)
 {
     const std::string mode = variant.family == Family::Supersampling
                                  ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(variant.supersample) + "\n"
                                  : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + variant.glslFunction + "\n#define TRADE_SHADE " +
                                        variant.glslShade + "\n";
-    return compileTradeShader(sourceRoot, shaderText, scene, mode, variant.id);
+    return compileTradeShader(recipe, shaderText, scene, mode, variant.id);
 }
 
-std::vector<std::uint32_t> compileReferenceShader(const std::filesystem::path& sourceRoot, const std::string& shaderText,
+std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText,
                                                   const Scene& scene, std::uint32_t strata)
 {
     const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n";
-    return compileTradeShader(sourceRoot, shaderText, scene, mode, "reference");
+    return compileTradeShader(recipe, shaderText, scene, mode, "reference");
 }
 
 FrameConstants cameraFrame(std::uint32_t frame, std::uint32_t frames)

@@ -2,6 +2,7 @@
 // the study's shader per scene and variant, the camera motion, and the two-half reference pass.
 #pragma once
 
+#include "gpu/recipe.hpp"
 #include "trade/renderer.hpp"
 #include "trade/scene.hpp"
 #include "trade/variants.hpp"
@@ -13,20 +14,18 @@
 
 namespace specaa::trade {
 
-// The source tree this binary was built from (holds glsl/ and harness/trade/).
-[[nodiscard]] std::filesystem::path builtSourceRoot();
-
 // harness/trade/shaders/trade.frag under `sourceRoot`. Throws specaa::Error when unreadable.
 [[nodiscard]] std::string readTradeShader(const std::filesystem::path& sourceRoot);
 
 // A built-in scene name or a scene file path (with / or .json). Throws specaa::Error (one line).
 [[nodiscard]] Scene loadSceneEntry(const std::filesystem::path& sourceRoot, const std::string& entry);
 
-// Fragment SPIR-V of one variant (mode 0 or, for supersampling, 1) of one scene.
-[[nodiscard]] std::vector<std::uint32_t> compileVariantShader(const std::filesystem::path& sourceRoot, const std::string& shaderText,
+// Fragment SPIR-V of one variant (mode 0 or, for supersampling, 1) of one scene, by `recipe`
+// (whose tree holds harness/trade/shaders too).
+[[nodiscard]] std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText,
                                                               const Scene& scene, const Variant& variant);
 // Fragment SPIR-V of the reference (mode 2) with strata x strata samples per pixel (strata even).
-[[nodiscard]] std::vector<std::uint32_t> compileReferenceShader(const std::filesystem::path& sourceRoot, const std::string& shaderText,
+[[nodiscard]] std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText,
                                                                 const Scene& scene, std::uint32_t strata);
 
 // Frame `frame` of a camera path of `frames` frames: it pans one pixel right and half a pixel down

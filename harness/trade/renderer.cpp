@@ -56,10 +56,10 @@ struct Renderer::Target2D {
     vk::raii::Framebuffer framebuffer = nullptr;
 };
 
-Renderer::Renderer(const VulkanContext& context) : context_(context)
+Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe) : context_(context)
 {
     const vk::raii::Device& device = context_.device();
-    vertexModule_ = context_.createShaderModule(compileToSpirv({Language::Glsl, Stage::Vertex, kVertexShader, "trade-fullscreen.vert", {}, false}));
+    vertexModule_ = context_.createShaderModule(recipe.compile({Language::Glsl, Stage::Vertex, kVertexShader, "trade-fullscreen.vert"}));
     vk::PushConstantRange pushConstants(vk::ShaderStageFlagBits::eFragment, 0, sizeof(FrameConstants));
     layout_ = vk::raii::PipelineLayout(device, vk::PipelineLayoutCreateInfo({}, {}, pushConstants));
     for (Target target : {Target::Readback, Target::Timing}) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "gpu/device.hpp"
+#include "gpu/recipe.hpp"
 
 #include <cstdint>
 #include <map>
@@ -27,7 +28,8 @@ class Renderer {
 public:
     // Accuracy passes write RGBA32F (read back); timed passes write RGBA16F, what an engine's
     // lighting target would be. Validation messages are the context's business.
-    explicit Renderer(const VulkanContext& context);
+    // Its full-screen vertex shader is compiled by `recipe`, as every pass is.
+    Renderer(const VulkanContext& context, const CompileRecipe& recipe);
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
     ~Renderer();

@@ -1,6 +1,6 @@
 #include "trade/trade.hpp"
 
-#include "gpu/compiler.hpp"
+#include "gpu/options.hpp"
 #include "common/error.hpp"
 #include "trade/metrics.hpp"
 #include "trade/passes.hpp"
@@ -41,12 +41,6 @@ using nlohmann::json;
 constexpr double kMaxReferenceShadings = 17179869184.0; // 2^34 reference samples over all frames of one scene
 constexpr double kCostTie = 0.05;                       // advice: time ratios this close are a tie
 
-// The source tree the study reads at run time (its shaders, the shipped headers, the built-in
-// scenes, the plot script): --source-root, or the tree this binary was built from.
-std::filesystem::path sourceRoot(const TradeOptions& options)
-{
-    return options.sourceRoot.empty() ? builtSourceRoot() : options.sourceRoot;
-}
 
 std::pair<std::uint32_t, std::uint32_t> parseSize(const std::string& text)
 {
@@ -312,12 +306,12 @@ std::vector<const Variant*> selectedVariants(const TradeOptions& options)
     return chosen;
 }
 
-std::vector<Scene> loadScenes(const TradeOptions& options)
+std::vector<Scene> loadScenes(const TradeOptions& options, const std::filesystem::path& root)
 {
     std::vector<std::string> requested = options.scenes;
     if (requested.empty()) requested = builtinSceneNames();
     std::vector<Scene> scenes;
-    for (const std::string& entry : requested) scenes.push_back(loadSceneEntry(sourceRoot(options), entry));
+    for (const std::string& entry : requested) scenes.push_back(loadSceneEntry(root, entry));
     return scenes;
 }
 
@@ -342,7 +336,7 @@ struct Study {
     const TradeOptions& options;
     Renderer& renderer;
     const Progress& progress;
-    std::filesystem::path root;
+    const CompileRecipe& recipe;
     std::string shaderText; // trade.frag
     std::vector<const Variant*> variants;
     std::uint32_t strata;   // the reference's K (K x K samples per pixel)
@@ -364,7 +358,7 @@ ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResul
 {
     ScenePipelines pipelines;
     for (const Variant* v : study.variants) {
-        const std::vector<std::uint32_t> spirv = compileVariantShader(study.root, study.shaderText, scene, *v);
+        const std::vector<std::uint32_t> spirv = compileVariantShader(study.recipe, study.shaderText, scene, *v);
         VariantResult vr;
         vr.variant = v;
         vr.spirv = countOptimizedInstructions(spirv);
@@ -375,7 +369,7 @@ ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResul
         }
         result.variants.push_back(vr);
     }
-    pipelines.reference = &study.renderer.createPipeline(compileReferenceShader(study.root, study.shaderText, scene, study.strata),
+    pipelines.reference = &study.renderer.createPipeline(compileReferenceShader(study.recipe, study.shaderText, scene, study.strata),
                                                         Renderer::Target::Readback);
     return pipelines;
 }
@@ -506,12 +500,11 @@ void addTradeOptions(CLI::App& command, TradeOptions& options)
     command.add_flag("!--no-images", options.images, "write no EXR/PNG images");
     command.add_option("--json", options.jsonPath, "also write the machine-readable report to this file");
     command.add_flag("--plot", options.plot, "draw error against cost per scene (harness/trade/plot_trade.py, matplotlib)");
-    command.add_option("--source-root", options.sourceRoot,
-                       "the specaa source tree (glsl/, harness/trade/), read at run time (default: the tree this binary was built from)");
+    addShaderRootOption(command, options.shaderRoot, "glsl/ and harness/trade/ (shaders, scenes, plot script), read at run time");
     command.add_flag("!--no-progress", options.progress, "no progress line (it is shown only on a terminal anyway)");
 }
 
-int runTrade(const TradeOptions& options, std::ostream& out)
+int runTrade(const TradeOptions& options, const CompileRecipe& recipe, std::ostream& out)
 {
     const auto started = std::chrono::steady_clock::now();
     // Everything a user can get wrong is checked before the device starts.
@@ -531,12 +524,12 @@ int runTrade(const TradeOptions& options, std::ostream& out)
         throw Error("this specaa was built without OpenImageIO (SPECAA_TRADE_OPENIMAGEIO=OFF): pass --no-images (and no --plot)");
     }
     const std::vector<const Variant*> variants = selectedVariants(options);
-    const std::vector<Scene> scenes = loadScenes(options);
-    const std::filesystem::path root = sourceRoot(options);
+    const std::filesystem::path& root = recipe.tree.root();
+    const std::vector<Scene> scenes = loadScenes(options, root);
     const std::string shaderText = readTradeShader(root);
 
     VulkanContext context({options.device, options.validation, true});
-    Renderer renderer(context);
+    Renderer renderer(context, recipe);
     Progress progress(options.progress);
 
     out << "specaa trade on " << context.info().name << " (" << context.info().driverName << " " << context.info().driverInfo << ")\n";
@@ -547,7 +540,7 @@ int runTrade(const TradeOptions& options, std::ostream& out)
         out << "  a CPU device: read the times as ratios only\n";
     }
 
-    const Study study{options, renderer, progress, root, shaderText, variants, strata, timingSizes};
+    const Study study{options, renderer, progress, recipe, shaderText, variants, strata, timingSizes};
     std::vector<SceneResult> results;
     for (std::size_t s = 0; s < scenes.size(); ++s) {
         const std::string where = "[" + std::to_string(s + 1) + "/" + std::to_string(scenes.size()) + "] " + scenes[s].name;
@@ -579,7 +572,7 @@ int runTrade(const TradeOptions& options, std::ostream& out)
         file << report.dump(2) << "\n";
         if (!file) throw Error("cannot write " + path.string());
     }
-    if (options.plot) runPlot(sourceRoot(options), jsonPaths.front(), options.outputDirectory);
+    if (options.plot) runPlot(root, jsonPaths.front(), options.outputDirectory);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     out << "\n" << scenes.size() << " scene(s), " << variants.size() << " variants in " << std::setprecision(3) << seconds << " s\n";
     if (!context.validationMessages().empty()) {

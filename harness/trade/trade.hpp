@@ -3,6 +3,8 @@
 // reports RMSE, flicker and bias against that reference, and SPIR-V and timestamp cost.
 #pragma once
 
+#include "gpu/recipe.hpp"
+
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
@@ -33,7 +35,7 @@ struct TradeOptions {
     std::filesystem::path jsonPath;            // also written to outputDirectory/trade.json
     bool plot = false;                         // run harness/trade/plot_trade.py on the JSON
     bool progress = true;                      // on a terminal only
-    std::filesystem::path sourceRoot;          // holds glsl/ and harness/trade/; empty: this source tree
+    std::filesystem::path shaderRoot;          // holds glsl/ and harness/trade/; empty: this source tree
 };
 
 // Adds the trade command's options to `command` (used by main.cpp).
@@ -41,6 +43,6 @@ void addTradeOptions(CLI::App& command, TradeOptions& options);
 
 // Runs the study; prints a table per scene to `out`. Returns 0, or 1 when a validation message was
 // recorded. Throws specaa::Error (one line) for bad options or scene files.
-[[nodiscard]] int runTrade(const TradeOptions& options, std::ostream& out);
+[[nodiscard]] int runTrade(const TradeOptions& options, const CompileRecipe& recipe, std::ostream& out);
 
 } // namespace specaa::trade

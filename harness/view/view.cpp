@@ -1,6 +1,7 @@
 #include "view/view.hpp"
 
 #include "common/error.hpp"
+#include "gpu/options.hpp"
 #include "trade/metrics.hpp"
 #include "trade/passes.hpp"
 #include "trade/renderer.hpp"
@@ -79,11 +80,10 @@ nlohmann::json readTradeReport(const std::filesystem::path& path)
 
 class Viewer {
 public:
-    Viewer(const ViewOptions& options, Renderer& renderer, Window& window, std::vector<Scene> scenes, std::size_t sceneIndex,
-           std::size_t variantIndex, nlohmann::json report)
+    Viewer(const ViewOptions& options, const CompileRecipe& recipe, Renderer& renderer, Window& window, std::vector<Scene> scenes,
+           std::size_t sceneIndex, std::size_t variantIndex, nlohmann::json report)
         : options_(options), renderer_(renderer), window_(window),
-          root_(options.sourceRoot.empty() ? trade::builtSourceRoot() : options.sourceRoot),
-          shaderText_(trade::readTradeShader(root_)), scenes_(std::move(scenes)), report_(std::move(report)),
+          recipe_(recipe), shaderText_(trade::readTradeShader(recipe.tree.root())), scenes_(std::move(scenes)), report_(std::move(report)),
           sceneIndex_(sceneIndex), variantIndex_(variantIndex), paused_(options.paused),
           strata_(static_cast<std::uint32_t>(std::lround(std::sqrt(double(options.referenceSamples)))))
     {
@@ -147,8 +147,8 @@ private:
                       scene.alphaX, scene.alphaY, scene.sigma2, scene.kappa);
         auto found = pipelines_.find(key);
         if (found != pipelines_.end()) return *found->second;
-        const std::vector<std::uint32_t> spirv = variant ? trade::compileVariantShader(root_, shaderText_, scene, *variant)
-                                                         : trade::compileReferenceShader(root_, shaderText_, scene, strata_);
+        const std::vector<std::uint32_t> spirv = variant ? trade::compileVariantShader(recipe_, shaderText_, scene, *variant)
+                                                         : trade::compileReferenceShader(recipe_, shaderText_, scene, strata_);
         const Renderer::Pipeline& created = renderer_.createPipeline(spirv, Renderer::Target::Readback);
         pipelines_.emplace(key, &created);
         return created;
@@ -272,7 +272,7 @@ private:
     const ViewOptions& options_;
     Renderer& renderer_;
     Window& window_;
-    std::filesystem::path root_;
+    const CompileRecipe& recipe_;
     std::string shaderText_;
     std::vector<Scene> scenes_;
     nlohmann::json report_;
@@ -325,12 +325,11 @@ void addViewOptions(CLI::App& command, ViewOptions& options)
         ->check(CLI::IsMember({"variant", "split", "heat"}));
     command.add_flag("--paused", options.paused, "start with the camera still (Space moves it)");
     command.add_option("--trade-json", options.tradeJson, "a specaa trade --json report: show its RMSE, flicker and cost per variant");
-    command.add_option("--source-root", options.sourceRoot,
-                       "the specaa source tree (glsl/, harness/trade/) (default: the tree this binary was built from)");
+    addShaderRootOption(command, options.shaderRoot, "glsl/ and harness/trade/ (shaders, scenes), read at run time");
     command.footer(keyList());
 }
 
-int runView(const ViewOptions& options)
+int runView(const ViewOptions& options, const CompileRecipe& recipe)
 {
     // Everything a user can get wrong is checked before a window opens.
     const auto [width, height] = parseWindowSize(options.size);
@@ -338,7 +337,7 @@ int runView(const ViewOptions& options)
     if (strata * strata != options.referenceSamples || strata % 2) {
         throw Error("--reference-samples: must be K*K for an even K (e.g. 16, 64, 256)");
     }
-    const std::filesystem::path root = options.sourceRoot.empty() ? trade::builtSourceRoot() : options.sourceRoot;
+    const std::filesystem::path& root = recipe.tree.root();
     const auto& table = trade::variantTable();
     const auto chosen = std::find_if(table.begin(), table.end(), [&](const Variant& v) { return v.id == options.variant; });
     if (chosen == table.end()) {
@@ -363,7 +362,7 @@ int runView(const ViewOptions& options)
 
     WindowSystem windowSystem;
     VulkanContext context({options.device, options.validation, false, WindowSystem::requiredInstanceExtensions(), true});
-    Renderer renderer(context);
+    Renderer renderer(context, recipe);
     Window window(context, width, height, "specaa view");
     std::cout << "specaa view on " << context.info().name << " (" << context.info().driverName << "); K prints the keys" << std::endl;
 
@@ -372,7 +371,7 @@ int runView(const ViewOptions& options)
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
-    Viewer viewer(options, renderer, window, std::move(scenes), sceneIndex, std::size_t(chosen - table.begin()), std::move(report));
+    Viewer viewer(options, recipe, renderer, window, std::move(scenes), sceneIndex, std::size_t(chosen - table.begin()), std::move(report));
     viewer.run();
     context.device().waitIdle();
     if (!context.validationMessages().empty()) {

@@ -3,6 +3,8 @@
 // difference as a heat map, keys to switch variant, scene and parameters.
 #pragma once
 
+#include "gpu/recipe.hpp"
+
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -25,7 +27,7 @@ struct ViewOptions {
     std::string show = "variant";           // first view mode: variant, split or heat
     bool paused = false;                    // start with the camera still
     std::filesystem::path tradeJson;        // a `specaa trade --json` report: RMSE and cost per variant
-    std::filesystem::path sourceRoot;       // holds glsl/ and harness/trade/; empty: this source tree
+    std::filesystem::path shaderRoot;       // holds glsl/ and harness/trade/; empty: this source tree
 };
 
 // The key list, as printed by --help and the K key.
@@ -36,6 +38,6 @@ void addViewOptions(CLI::App& command, ViewOptions& options);
 // Opens the window and runs until it is closed, Escape, Ctrl+C or --frames. Returns 0, or 1 when
 // a validation message was recorded. Throws specaa::Error (one line) for bad options, no window
 // system or no Vulkan surface support.
-[[nodiscard]] int runView(const ViewOptions& options);
+[[nodiscard]] int runView(const ViewOptions& options, const CompileRecipe& recipe);
 
 } // namespace specaa::view

@@ -155,4 +155,45 @@ TEST(Conform, CatchesAWrongDerivativeInAFragmentForm)
     EXPECT_NE(result.out.find("FAIL specaaFilterIsotropicFragment glsl fragment"), std::string::npos) << result.out;
 }
 
+// --compiler and --precise reach every pass, the fragment pass included: the report records, per
+// pass and language, which compiler wrote the modules and how many carry NoContraction, read back
+// from the SPIR-V each pass ran. Without --precise none does, so the count is the flag's doing.
+std::map<std::string, nlohmann::json> compiledModulesOf(const std::string& options, const std::string& name)
+{
+    const auto dir = scratchDirectory(name);
+    const auto result = runSpecaa("conform " + options + " --precision fp32 --no-preserve --count 0 --json " + (dir / "report.json").string());
+    EXPECT_EQ(result.exitCode, 0) << result.out << result.err;
+    if (result.exitCode != 0) return {};
+    const auto report = nlohmann::json::parse(readFile(dir / "report.json"));
+    std::map<std::string, nlohmann::json> byPass; // "fragment hlsl" -> its record
+    for (const auto& record : report["compiledModules"]) {
+        const std::string key = record["pass"].get<std::string>() + " " + record["language"].get<std::string>();
+        EXPECT_EQ(byPass.count(key), 0U) << key << ": modules from two compilers";
+        byPass[key] = record;
+    }
+    return byPass;
+}
+
+TEST(Conform, CompilerAndPreciseReachTheComputeAndFragmentPasses)
+{
+    auto precise = compiledModulesOf("--compiler slang --precise", "conform-recipe-precise");
+    auto plain = compiledModulesOf("--compiler slang", "conform-recipe-plain");
+    for (const std::string pass : {"compute", "fragment"}) {
+        for (const std::string language : {"glsl", "hlsl"}) {
+            const std::string key = pass + " " + language;
+            ASSERT_EQ(precise.count(key), 1U) << key << " missing";
+            ASSERT_EQ(plain.count(key), 1U) << key << " missing";
+            // GLSL always goes through glslang; --compiler picks the HLSL compiler.
+            const std::string compiler = language == "hlsl" ? "slang" : "glslang";
+            EXPECT_EQ(precise[key]["generator"], compiler) << key;
+            EXPECT_EQ(plain[key]["generator"], compiler) << key;
+            EXPECT_GT(precise[key]["withNoContraction"].get<int>(), 0) << key << ": --precise did not reach it";
+            EXPECT_EQ(plain[key]["withNoContraction"].get<int>(), 0) << key << ": NoContraction without --precise";
+        }
+    }
+    // The fragment pass compiles one module per language, and it has arithmetic to decorate.
+    EXPECT_EQ(precise["fragment hlsl"]["withNoContraction"], 1);
+    EXPECT_EQ(precise["fragment glsl"]["withNoContraction"], 1);
+}
+
 } // namespace

@@ -115,7 +115,7 @@ TEST(Headers, WrapperPatchesAddFloatControlsAndNoContraction)
 {
     const specaa::FunctionSpec* spec = specaa::findFunction("specaaFilterIsotropic");
     ASSERT_NE(spec, nullptr);
-    specaa::RunOptions options;
+    specaa::CompileRecipe options{specaa::ShaderTree({}, {Language::Glsl, Language::Hlsl})};
     const auto plain = specaa::compileComputeWrapper(*spec, Language::Glsl, specaa::Precision::Fp16, options, false);
     const auto preserve = specaa::compileComputeWrapper(*spec, Language::Glsl, specaa::Precision::Fp16, options, true);
     options.precise = true;
@@ -171,7 +171,7 @@ TEST(Headers, NoFunctionBranchesOnData)
     // Every registered function, in both languages and every precision: selects (OpSelect) only,
     // never a conditional branch (OpBranchConditional, opcode 250) or a switch (251), so that no
     // input can diverge a wave or hang a shader.
-    specaa::RunOptions options;
+    specaa::CompileRecipe options{specaa::ShaderTree({}, {Language::Glsl, Language::Hlsl})};
     int wrappers = 0;
     for (const specaa::FunctionSpec& spec : specaa::functionRegistry()) {
         for (Language language : {Language::Glsl, Language::Hlsl}) {

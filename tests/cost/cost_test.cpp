@@ -26,7 +26,7 @@ nlohmann::json measuredCosts()
     specaa::CostOptions options;
     options.jsonPath = (kTmp / "cost.json").string();
     std::ostringstream table;
-    specaa::runCost(options, table);
+    specaa::runCost(options, specaa::ShaderTree({}, {specaa::Language::Glsl, specaa::Language::Hlsl}), table);
     std::ifstream file(options.jsonPath);
     return nlohmann::json::parse(file);
 }

@@ -57,7 +57,7 @@ TEST(CrossCompile, EveryWrapperCrossesToGlslEsMslAndHlsl)
 {
     // fp32 and relaxed precision (mediump / min16float, which ES keeps as mediump); the fp16
     // wrappers need float16 support that GLSL ES 3.1 and MSL targets may lack, so they stay out.
-    specaa::RunOptions options;
+    specaa::CompileRecipe options{specaa::ShaderTree({}, {Language::Glsl, Language::Hlsl})};
     int crossed = 0;
     for (const specaa::FunctionSpec& spec : specaa::functionRegistry()) {
         for (Language language : {Language::Glsl, Language::Hlsl}) {
