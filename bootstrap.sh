@@ -80,7 +80,7 @@ run_fresh_root_check() {
     echo "bootstrap: fresh-root check not run: it needs $missing (CI runs it)"
     return 0
   fi
-  tests/fresh_root_check.sh
+  tests/install/fresh_root_check.sh
 }
 
 # Mesa and the validation layers cache under ~/.cache otherwise.

@@ -2,7 +2,8 @@
 // with timestamp queries. Knows nothing of scenes or variants: it takes compiled SPIR-V.
 #pragma once
 
-#include "vulkan_context.hpp"
+#include "gpu/device.hpp"
+#include "gpu/recipe.hpp"
 
 #include <cstdint>
 #include <map>
@@ -27,7 +28,8 @@ class Renderer {
 public:
     // Accuracy passes write RGBA32F (read back); timed passes write RGBA16F, what an engine's
     // lighting target would be. Validation messages are the context's business.
-    explicit Renderer(const VulkanContext& context);
+    // Its full-screen vertex shader is compiled by `recipe`, as every pass is.
+    Renderer(const VulkanContext& context, const CompileRecipe& recipe);
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
     ~Renderer();
