@@ -8,6 +8,7 @@
 #   gpu/       device, compilers (glslang, Slang), SPIR-V walker and patches, shader tree and recipe -> common
 #   common/    errors, jobs on all cores, progress line
 add_library(specaa_gpu STATIC
+  common/command.cpp
   common/progress.cpp
   gpu/device.cpp
   gpu/compiler.cpp
@@ -34,7 +35,8 @@ add_library(specaa_conform STATIC
   conform/report.cpp
   conform/eval.cpp
   conform/eval_input.cpp
-  conform/study.cpp)
+  conform/study.cpp
+  conform/commands.cpp)
 target_compile_options(specaa_conform PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(specaa_conform PUBLIC specaa_gpu specaa_model nlohmann_json::nlohmann_json)
 

@@ -201,9 +201,9 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
     const std::uint32_t stride = kResults + kModelValues;
 
     // Both stages by the recipe the compute wrappers take, so --compiler and --precise reach this pass.
-    ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert"};
+    ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert", {}};
     ShaderSource fragment{language, Stage::Fragment, withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment),
-                          std::string("fragment-forms.") + languageName(language)};
+                          std::string("fragment-forms.") + languageName(language), {}};
     FragmentPass pass;
     pass.fragmentModule = recipe.compile(fragment);
     vk::raii::ShaderModule vertexModule = context.createShaderModule(recipe.compile(vertex));

@@ -1,5 +1,7 @@
 #include "cost/cost.hpp"
 
+#include "gpu/options.hpp"
+
 #include "common/error.hpp"
 #include "conform/functions.hpp"
 #include "common/parallel.hpp"
@@ -7,11 +9,14 @@
 #include "gpu/spirv.hpp"
 #include "conform/wrapper.hpp"
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
+#include <memory>
 
 namespace specaa {
 
@@ -130,6 +135,25 @@ void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& o
         json << report.dump(2) << "\n";
         if (!json.flush()) throw Error("cannot write " + quoteBounded(options.jsonPath));
     }
+}
+
+Command addCostCommand(CLI::App& app)
+{
+    struct State {
+        CostOptions cost;
+        std::filesystem::path shaderRoot;
+    };
+    auto state = std::make_shared<State>();
+    CLI::App* command =
+        app.add_subcommand("cost", "count each function's fp16 and fp32 operations and conversions in SPIR-V after spirv-opt -O (no device)");
+    addShaderRootOption(*command, state->shaderRoot, "glsl/ and hlsl/");
+    command->add_option("--function", state->cost.functions, "only these functions (repeatable; default all)");
+    command->add_option("--json", state->cost.jsonPath, "also write the counts to this file")->check(nonEmpty());
+    return {command, [state] {
+                if (!state->cost.jsonPath.empty()) checkReportPath("--json", state->cost.jsonPath);
+                runCost(state->cost, ShaderTree(state->shaderRoot, {Language::Glsl, Language::Hlsl}), std::cout);
+                return kExitPassed;
+            }};
 }
 
 } // namespace specaa

@@ -3,11 +3,16 @@
 // between fp16 and fp32. No device is needed.
 #pragma once
 
+#include "common/command.hpp"
 #include "gpu/recipe.hpp"
 
 #include <ostream>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+}
 
 namespace specaa {
 
@@ -18,5 +23,8 @@ struct CostOptions {
 
 // Counts through `tree`, checked for both languages.
 void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& out);
+
+// specaa cost (common/command.hpp): --shader-root, --function, --json.
+[[nodiscard]] Command addCostCommand(CLI::App& app);
 
 } // namespace specaa

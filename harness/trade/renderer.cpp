@@ -59,7 +59,7 @@ struct Renderer::Target2D {
 Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe) : context_(context)
 {
     const vk::raii::Device& device = context_.device();
-    vertexModule_ = context_.createShaderModule(recipe.compile({Language::Glsl, Stage::Vertex, kVertexShader, "trade-fullscreen.vert"}));
+    vertexModule_ = context_.createShaderModule(recipe.compile({Language::Glsl, Stage::Vertex, kVertexShader, "trade-fullscreen.vert", {}}));
     vk::PushConstantRange pushConstants(vk::ShaderStageFlagBits::eFragment, 0, sizeof(FrameConstants));
     layout_ = vk::raii::PipelineLayout(device, vk::PipelineLayoutCreateInfo({}, {}, pushConstants));
     for (Target target : {Target::Readback, Target::Timing}) {

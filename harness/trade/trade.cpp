@@ -26,6 +26,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -580,6 +581,14 @@ int runTrade(const TradeOptions& options, const CompileRecipe& recipe, std::ostr
         return 1;
     }
     return 0;
+}
+
+Command addTradeCommand(CLI::App& app)
+{
+    auto options = std::make_shared<TradeOptions>();
+    CLI::App* command = app.add_subcommand("trade", "render analytic scenes with every filter against a supersampled reference; time each");
+    addTradeOptions(*command, *options);
+    return {command, [options] { return runTrade(*options, ShaderOptions{options->shaderRoot}.resolve({Language::Glsl}), std::cout) == 0 ? kExitPassed : kExitFailed; }};
 }
 
 } // namespace specaa::trade

@@ -3,6 +3,8 @@
 // reports RMSE, flicker and bias against that reference, and SPIR-V and timestamp cost.
 #pragma once
 
+#include "common/command.hpp"
+
 #include "gpu/recipe.hpp"
 
 #include <cstdint>
@@ -40,6 +42,8 @@ struct TradeOptions {
 
 // Adds the trade command's options to `command` (used by main.cpp).
 void addTradeOptions(CLI::App& command, TradeOptions& options);
+// specaa trade (common/command.hpp), with the options above.
+[[nodiscard]] Command addTradeCommand(CLI::App& app);
 
 // Runs the study; prints a table per scene to `out`. Returns 0, or 1 when a validation message was
 // recorded. Throws specaa::Error (one line) for bad options or scene files.

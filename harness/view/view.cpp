@@ -23,6 +23,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 namespace specaa::view {
@@ -379,6 +380,14 @@ int runView(const ViewOptions& options, const CompileRecipe& recipe)
         return 1;
     }
     return 0;
+}
+
+Command addViewCommand(CLI::App& app)
+{
+    auto options = std::make_shared<ViewOptions>();
+    CLI::App* command = app.add_subcommand("view", "a live window over the trade scenes: switch variants, see the reference and the error");
+    addViewOptions(*command, *options);
+    return {command, [options] { return runView(*options, ShaderOptions{options->shaderRoot}.resolve({Language::Glsl})) == 0 ? kExitPassed : kExitFailed; }};
 }
 
 } // namespace specaa::view

@@ -3,6 +3,8 @@
 // difference as a heat map, keys to switch variant, scene and parameters.
 #pragma once
 
+#include "common/command.hpp"
+
 #include "gpu/recipe.hpp"
 
 #include <cstdint>
@@ -34,6 +36,8 @@ struct ViewOptions {
 [[nodiscard]] const char* keyList();
 
 void addViewOptions(CLI::App& command, ViewOptions& options);
+// specaa view (common/command.hpp), with the options above.
+[[nodiscard]] Command addViewCommand(CLI::App& app);
 
 // Opens the window and runs until it is closed, Escape, Ctrl+C or --frames. Returns 0, or 1 when
 // a validation message was recorded. Throws specaa::Error (one line) for bad options, no window

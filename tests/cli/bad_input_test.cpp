@@ -24,7 +24,7 @@ constexpr int kConformanceFailure = 1;
 
 std::string evalCommand(const std::string& function, const std::filesystem::path& input, const std::string& extra = "")
 {
-    return "eval --function " + function + " --lang glsl " + extra + " --input " + input.string();
+    return "eval --function " + function + " --language glsl " + extra + " --input " + input.string();
 }
 
 std::filesystem::path writeFile(const std::filesystem::path& path, const std::string& text)

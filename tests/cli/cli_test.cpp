@@ -37,7 +37,7 @@ TEST(Cli, UnknownFunction)
     expectOneLineError(runSpecaa("conform --function specaaNoSuchFilter"), "unknown function 'specaaNoSuchFilter'");
     const auto dir = scratchDirectory("unknown-function");
     std::ofstream(dir / "in.json") << "[]";
-    expectOneLineError(runSpecaa("eval --function specaaNoSuchFilter --lang glsl --input " + (dir / "in.json").string()),
+    expectOneLineError(runSpecaa("eval --function specaaNoSuchFilter --language glsl --input " + (dir / "in.json").string()),
                        "unknown function");
     expectOneLineError(runSpecaa("cost --function specaaNoSuchFilter"), "unknown function 'specaaNoSuchFilter'");
     expectOneLineError(runSpecaa("cost --function specaaFilterIsotropic --function specaaFilterIsotropic"), "given twice");
@@ -47,7 +47,7 @@ TEST(Cli, UnknownFunction)
 
 TEST(Cli, MissingInputFile)
 {
-    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --lang glsl --input /nonexistent/inputs.json"),
+    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --language glsl --input /nonexistent/inputs.json"),
                        "cannot open /nonexistent/inputs.json");
 }
 
@@ -55,10 +55,10 @@ TEST(Cli, MalformedInputs)
 {
     const auto dir = scratchDirectory("malformed-inputs");
     std::ofstream(dir / "bad.json") << "[[0.5, [1, 2], [0, 0, 0], 0.25, 0.18]]";
-    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --lang glsl --input " + (dir / "bad.json").string()),
+    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --language glsl --input " + (dir / "bad.json").string()),
                        "argument dndx: expected an array of 3 numbers");
     std::ofstream(dir / "broken.json") << "[[0.5,";
-    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --lang glsl --input " + (dir / "broken.json").string()),
+    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --language glsl --input " + (dir / "broken.json").string()),
                        "invalid JSON");
 }
 
@@ -82,6 +82,17 @@ TEST(Cli, ShaderCompileErrorNamesFileAndLine)
     EXPECT_NE(result.err.find("specaa_body.h:20:"), std::string::npos) << result.err;
 }
 
+TEST(Cli, OneShaderTreeOptionInEveryCommandAndItsOldSpelling)
+{
+    // --shader-root names the tree in every command; trade and view's old --source-root still works.
+    for (const char* command : {"conform", "eval --function specaaFilterIsotropic --language glsl --input x.json", "study", "cost",
+                                "trade", "view"}) {
+        expectOneLineError(runSpecaa(std::string(command) + " --shader-root /nonexistent/specaa"), "shader header not found");
+    }
+    expectOneLineError(runSpecaa("trade --source-root /nonexistent/specaa"), "shader header not found");
+    expectOneLineError(runSpecaa("view --source-root /nonexistent/specaa"), "shader header not found");
+}
+
 TEST(Cli, NoVulkanDevice)
 {
     // The loader finds no driver at all: a clear error, not a crash or a silent pass.
@@ -98,6 +109,7 @@ TEST(Cli, EvalPrintsDeviceOutputsAsJson)
 {
     const auto dir = scratchDirectory("eval");
     std::ofstream(dir / "in.json") << R"([[0.25, [0.1, 0.2, 0.3], [0.05, -0.02, 0.01], 0.25, 0.18], [0.5, [0, 0, 0], [0, 0, 0], 0.25, 0.18]])";
+    // --lang: the old spelling of --language, kept for one release.
     const auto result = runSpecaa("eval --validation --function specaaFilterIsotropic --lang hlsl --input " + (dir / "in.json").string());
     ASSERT_EQ(result.exitCode, 0) << result.err;
     const auto report = nlohmann::json::parse(result.out);

@@ -91,7 +91,9 @@ TEST(Cost, MediumpDecoratesTheArithmeticRelaxed)
     for (const auto& [name, target] : targetsOf("glsl", "glslang", "relaxed")) {
         const int operations = target["fp32Operations"], relaxed = target["relaxedOperations"];
         EXPECT_LE(relaxed, operations) << name;
-        if (operations > 0) EXPECT_GT(relaxed, 0) << name;
+        if (operations > 0) {
+            EXPECT_GT(relaxed, 0) << name;
+        }
     }
 }
 

@@ -156,7 +156,7 @@ TEST_F(ModelProperties, RotatingScreenAxesChangesNothingForAnisotropicAndIsotrop
 TEST(ModelOrientation, AnisotropicKernelIsTheSumOfOuterProductsNotTheGramMatrix)
 {
     // Asymmetric derivatives: D D^T and D^T D differ, which is what GLSL's column-major mat2
-    // gets wrong when the seed's HLSL mul(transpose(delta), delta) is ported literally.
+    // gets wrong when the I3D 2019 slides' HLSL mul(transpose(delta), delta) is ported literally.
     const V2 deltaU(0.3, 0.1), deltaV(-0.05, 0.2);
     const V2 zero(0.0);
     const M2 model = filterAnisotropic(zero, deltaU, deltaV, kSigma2);

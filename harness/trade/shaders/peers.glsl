@@ -35,7 +35,7 @@ float peerGodot4(float alpha2, vec3 normalWS)
     return alpha * alpha;
 }
 
-// O3DE: the seed's isotropic kernel with 2 x 0.25 and kappa = 0.18 on alpha2.
+// O3DE: the I3D 2019 isotropic kernel with 2 x 0.25 and kappa = 0.18 on alpha2.
 float peerO3de(float alpha2, vec3 normalWS)
 {
     return clamp(alpha2 + min(2.0 * 0.25 * tradeNormalVariance(normalWS), 0.18), 0.0, 1.0);

@@ -1,9 +1,9 @@
 // specaa trade: one function per variant, each returning the slope-space roughness matrix A that
 // the pixel is shaded with. Selected by the harness's variant table (harness/trade/variants.cpp),
 // which names the function; adding a variant is one row there and one function here.
-// SIGMA2 and KAPPA are the scene's pixel filter (the reference's) and the clamp. The seed's four
-// isotropic kernels (average, max and sum of eigenvalues, Kaplanyan 2016 deferred) are compared
-// at the seed's sigma2 = 0.25, as the seed compared them; the average one also at 1/(2 pi).
+// SIGMA2 and KAPPA are the scene's pixel filter (the reference's) and the clamp. The four isotropic
+// kernels of the I3D 2019 slides (average, max and sum of eigenvalues, Kaplanyan 2016 deferred) are
+// compared at the slides' sigma2 = 0.25, as the slides compare them; the average one also at 1/(2 pi).
 #ifndef TRADE_VARIANTS_GLSL
 #define TRADE_VARIANTS_GLSL 1
 
@@ -71,7 +71,7 @@ mat2 variantAxisAlignedStable(SurfacePoint p, vec2 fragCoord)
 {
     return tradeDiagonal(specaaFilterAxisAlignedStableFragment(tradeMaterialAlpha2XY(), tradeHalfvectorTS(p), SIGMA2, KAPPA));
 }
-// The seed's comparison: the non-axis-aligned filter fed slope-space instead of projected
+// The I3D 2019 slides' comparison: the non-axis-aligned filter fed slope-space instead of projected
 // derivatives (the shipped core function; only its input differs).
 mat2 variantAnisotropicSlope(SurfacePoint p, vec2 fragCoord)
 {
