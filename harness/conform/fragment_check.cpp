@@ -16,12 +16,12 @@ constexpr std::uint32_t kImageSize = 64; // even, so every 2x2 quad is whole
 // Per pixel the shader writes its inputs, then each fragment form's result.
 constexpr int kNormal = 0, kTangent = 3, kBitangent = 6, kHalfvector = 9, kFragCoord = 12;
 constexpr int kResults = 14;
-constexpr int kModelValues = 18; // the forms' result floats, in kForms order
+constexpr int kModelValues = 23; // the forms' result floats, in kForms order
 struct FragmentForm {
     const char* name;
     int width;
 };
-constexpr std::array<FragmentForm, 9> kForms{{{"specaaFilterAnisotropicFragment", 4},
+constexpr std::array<FragmentForm, 11> kForms{{{"specaaFilterAnisotropicFragment", 4},
                                               {"specaaFilterAxisAlignedFragment", 2},
                                               {"specaaFilterAnisotropicStableFragment", 4},
                                               {"specaaFilterAxisAlignedStableFragment", 2},
@@ -29,13 +29,18 @@ constexpr std::array<FragmentForm, 9> kForms{{{"specaaFilterAnisotropicFragment"
                                               {"specaaFilterIsotropicFragment", 1},
                                               {"specaaFilterIsotropicMaxEigenvalueFragment", 1},
                                               {"specaaFilterIsotropicSumEigenvaluesFragment", 1},
-                                              {"specaaFilterKaplanyan2016DeferredFragment", 1}}};
+                                              {"specaaFilterKaplanyan2016DeferredFragment", 1},
+                                              {"specaaFilterIsotropicNormalMappedFragment", 1},
+                                              {"specaaFilterAnisotropicNormalMappedFragment", 4}}};
 
 // Constants shared by the shader text and the model: roughness, filter parameters.
 constexpr float kAlpha2 = 0.0004F;
 constexpr float kAlpha2X = 0.0001F, kAlpha2Y = 0.0025F;
 constexpr float kSigma2 = 0.25F;
 constexpr float kKappa = 0.18F;
+// A normal map's mip: the filtered normal's length, and a LEAN alpha2 matrix (xx, xy, yy).
+constexpr float kAverageNormalLength = 0.97F;
+constexpr float kMapXX = 0.01F, kMapXY = 0.002F, kMapYY = 0.004F;
 
 const char* kVertexShader = R"(#version 450
 // A triangle covering the whole viewport.
@@ -72,12 +77,15 @@ void main()
     float maxEigenvalue = specaaFilterIsotropicMaxEigenvalueFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
     float sumEigenvalues = specaaFilterIsotropicSumEigenvaluesFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
     float deferred = specaaFilterKaplanyan2016DeferredFragment(ALPHA2, normalWS, tangentWS, bitangentWS, normalWS, fragCoord, SIGMA2, KAPPA);
+    float normalMapped = specaaFilterIsotropicNormalMappedFragment(ALPHA2, normalWS, AVERAGE_NORMAL_LENGTH);
+    mat2 anisotropicNormalMapped = specaaFilterAnisotropicNormalMappedFragment(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, mat2(MAP_XX, MAP_XY, MAP_XY, MAP_YY), SIGMA2);
     float values[STRIDE] = float[STRIDE](normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
         bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, fragCoord.x, fragCoord.y,
         anisotropic[0][0], anisotropic[1][0], anisotropic[0][1], anisotropic[1][1], axisAligned.x, axisAligned.y,
         anisotropicStable[0][0], anisotropicStable[1][0], anisotropicStable[0][1], anisotropicStable[1][1],
         axisAlignedStable.x, axisAlignedStable.y,
-        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred);
+        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred, normalMapped,
+        anisotropicNormalMapped[0][0], anisotropicNormalMapped[1][0], anisotropicNormalMapped[0][1], anisotropicNormalMapped[1][1]);
     uint base = (uint(fragCoord.y) * SIZE + uint(fragCoord.x)) * uint(STRIDE);
     for (int i = 0; i < STRIDE; ++i) specaaPixels[base + uint(i)] = values[i];
 }
@@ -105,12 +113,15 @@ void main(float4 position : SV_Position)
     float maxEigenvalue = specaaFilterIsotropicMaxEigenvalueFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
     float sumEigenvalues = specaaFilterIsotropicSumEigenvaluesFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
     float deferred = specaaFilterKaplanyan2016DeferredFragment(ALPHA2, normalWS, tangentWS, bitangentWS, normalWS, fragCoord, SIGMA2, KAPPA);
+    float normalMapped = specaaFilterIsotropicNormalMappedFragment(ALPHA2, normalWS, AVERAGE_NORMAL_LENGTH);
+    float2x2 anisotropicNormalMapped = specaaFilterAnisotropicNormalMappedFragment(float2(ALPHA2X, ALPHA2Y), halfvectorTS, float2x2(MAP_XX, MAP_XY, MAP_XY, MAP_YY), SIGMA2);
     float values[STRIDE] = {normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
         bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, fragCoord.x, fragCoord.y,
         anisotropic[0][0], anisotropic[0][1], anisotropic[1][0], anisotropic[1][1], axisAligned.x, axisAligned.y,
         anisotropicStable[0][0], anisotropicStable[0][1], anisotropicStable[1][0], anisotropicStable[1][1],
         axisAlignedStable.x, axisAlignedStable.y,
-        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred};
+        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred, normalMapped,
+        anisotropicNormalMapped[0][0], anisotropicNormalMapped[0][1], anisotropicNormalMapped[1][0], anisotropicNormalMapped[1][1]};
     uint base = (uint(fragCoord.y) * SIZE + uint(fragCoord.x)) * uint(STRIDE);
     for (int i = 0; i < STRIDE; ++i) specaaPixels[base + uint(i)] = values[i];
 }
@@ -121,9 +132,12 @@ std::string withConstants(const char* text)
     char defines[512];
     std::snprintf(defines, sizeof defines,
                   "#define ALPHA2 %.9g\n#define ALPHA2X %.9g\n#define ALPHA2Y %.9g\n#define SIGMA2 %.9g\n#define KAPPA %.9g\n"
+                  "#define AVERAGE_NORMAL_LENGTH %.9g\n#define MAP_XX %.9g\n#define MAP_XY %.9g\n#define MAP_YY %.9g\n"
                   "#define SIZE %uu\n#define STRIDE %d\n",
                   static_cast<double>(kAlpha2), static_cast<double>(kAlpha2X), static_cast<double>(kAlpha2Y),
-                  static_cast<double>(kSigma2), static_cast<double>(kKappa), kImageSize, kResults + kModelValues);
+                  static_cast<double>(kSigma2), static_cast<double>(kKappa), static_cast<double>(kAverageNormalLength),
+                  static_cast<double>(kMapXX), static_cast<double>(kMapXY), static_cast<double>(kMapYY), kImageSize,
+                  kResults + kModelValues);
     std::string source(text);
     // After #version (GLSL requires it first); HLSL has none.
     std::size_t insertAt = source.rfind("#version", 0) == 0 ? source.find('\n') + 1 : 0;
@@ -166,6 +180,8 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     model::Mat2<T> anisotropicStable = model::filterAnisotropicStableFragment(alpha2XY, halfvector, pixel, sigma2);
     Vec2<T> axisAlignedStable = model::filterAxisAlignedStableFragment(alpha2XY, halfvector, pixel, defaultSigma2, defaultKappa);
     Vec2<T> kaplanyan = model::filterKaplanyan2016Fragment(alpha2XY, halfvector, pixel, defaultSigma2, defaultKappa);
+    const model::Mat2<T> mapMatrix{Vec2<T>{T(kMapXX), T(kMapXY)}, Vec2<T>{T(kMapXY), T(kMapYY)}};
+    model::Mat2<T> anisotropicNormalMapped = model::filterAnisotropicNormalMappedFragment(alpha2XY, halfvector, mapMatrix, pixel, sigma2);
     T values[kModelValues] = {anisotropic[0][0],
                     anisotropic[1][0],
                     anisotropic[0][1],
@@ -184,7 +200,12 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
                     model::filterIsotropicMaxEigenvalueFragment(alpha2, normal, pixel, sigma2, kappa),
                     model::filterIsotropicSumEigenvaluesFragment(alpha2, normal, pixel, sigma2, kappa),
                     model::filterKaplanyan2016DeferredFragment(alpha2, normal, tangent, bitangent, normal, fragCoord, pixel, sigma2,
-                                                               kappa)};
+                                                               kappa),
+                    model::filterIsotropicNormalMappedFragment(alpha2, normal, T(kAverageNormalLength), pixel, defaultSigma2, defaultKappa),
+                    anisotropicNormalMapped[0][0],
+                    anisotropicNormalMapped[1][0],
+                    anisotropicNormalMapped[0][1],
+                    anisotropicNormalMapped[1][1]};
     for (int i = 0; i < kModelValues; ++i) out[i] = values[i];
 }
 

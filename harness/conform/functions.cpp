@@ -151,6 +151,16 @@ std::vector<FunctionSpec> buildRegistry()
                                             {alpha2, dndx, dndy, sigma2, kappa}, 1));
     r.push_back(makeFunction<1, 2, 2, 1, 1>("specaaFilterKaplanyan2016Deferred", SPECAA_MODEL(filterKaplanyan2016Deferred),
                                             {alpha2, deltaU, deltaV, sigma2, kappa}, 1));
+    const ArgSpec averageNormalLength{"averageNormalLength", 1, D::NormalLength};
+    r.push_back(makeFunction<1>("specaaNormalMapVarianceAlpha2", SPECAA_MODEL(normalMapVarianceAlpha2), {averageNormalLength}, 1));
+    // Moments multiply in pairs (variance x variance under the root): quartic, as the stable filter.
+    r.push_back(makeFunction<2, 3>("specaaNormalMapCovarianceAlpha2", SPECAA_MODEL(normalMapCovarianceAlpha2),
+                                   {{"meanSlope", 2, D::Derivative}, {"secondMoments", 3, D::Derivative}}, 4, true));
+    r.back().quarticDerivatives = true;
+    r.push_back(makeFunction<1, 3, 3, 1, 1, 1>("specaaFilterIsotropicNormalMapped", SPECAA_MODEL(filterIsotropicNormalMapped),
+                                               {alpha2, dndx, dndy, averageNormalLength, sigma2, kappa}, 1));
+    r.push_back(makeFunction<2, 2, 2, M, 1>("specaaFilterAnisotropicNormalMapped", SPECAA_MODEL(filterAnisotropicNormalMapped),
+                                            {alpha2XY, deltaU, deltaV, {"mapAlpha2Matrix", 3, D::Alpha2Matrix}, sigma2}, 4, true));
     r.push_back(makeFunction<2, 2, 2, 1>("specaaFilterAnisotropicStable", SPECAA_MODEL(filterAnisotropicStable),
                                          {alpha2XY, deltaU, deltaV, sigma2}, 4, true));
     r.back().quarticDerivatives = true;
@@ -283,6 +293,7 @@ bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat&
         case Domain::CosSin:
             if (std::fabs(double(v[0]) * v[0] + double(v[1]) * v[1] - 1.0) > 1e-2) return false;
             break;
+        case Domain::NormalLength: break; // every finite length: the function clamps it to [1/2, 1]
         }
     }
     if (spec.needsHalfvector && view && light) {

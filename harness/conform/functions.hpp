@@ -21,6 +21,7 @@ enum class Domain {
     Kappa,        // clamp on the kernel: [0, 1]
     Alpha2Matrix, // a symmetric 2x2 alpha2 matrix, passed as 3 floats (xx, xy, yy): SPD, eigenvalues in (0, 1]
     CosSin,       // a rotation (cos theta, sin theta): a unit 2-vector
+    NormalLength, // length of a filtered, unnormalised normal-map normal: any finite value (1 is a flat map)
 };
 
 // The arithmetic the shader runs in: float32; binary16 (float16_t, half) where the device has it;

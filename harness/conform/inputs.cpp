@@ -62,6 +62,22 @@ std::vector<Value> scalarExtremes(Domain domain)
                 {1.0F, nullptr},     {0.0F, "out of contract"}, {kNaN, nullptr}};
     case Domain::Kappa:
         return {{0.18F, "default"}, {0.04F, "Unity/Filament t^2"}, {0.0F, nullptr}, {1.0F, nullptr}, {kNaN, nullptr}};
+    case Domain::NormalLength:
+        return {{1.0F, "flat map"},
+                {1.0F - 0x1p-24F, "just below 1"},
+                {1.0F - 0x1p-11F, "fp16's step below 1"},
+                {0.999F, nullptr},
+                {0.9F, nullptr},
+                {1.0F + 1.0F / 255.0F, "8-bit rounding above 1"},
+                {1.0F + 2.0F / 127.0F, "block-compression rounding above 1"},
+                {0.5F, "clamp edge"},
+                {0.25F, nullptr},
+                {1e-8F, "r->0"},
+                {0.0F, nullptr},
+                {-0.0F, nullptr},
+                {-0.5F, "negative"},
+                {kInf, nullptr},
+                {kNaN, nullptr}};
     default:
         return {};
     }
@@ -164,6 +180,7 @@ void nominal(const ArgSpec& arg, int argIndex, float* out)
         break;
     }
     case Domain::Sigma2: out[0] = static_cast<float>(model::kSigma2JCGT2021); break;
+    case Domain::NormalLength: out[0] = 0.98F; break;
     case Domain::Kappa: out[0] = 0.18F; break;
     case Domain::Alpha2Matrix: {
         const VectorValue m = rotatedMatrix(0.04, 0.25, std::numbers::pi / 6.0, "");
@@ -294,6 +311,12 @@ void randomArgument(const ArgSpec& arg, Rng& rng, float* out)
         const double theta = 2.0 * std::numbers::pi * static_cast<double>(unit(rng));
         out[0] = static_cast<float>(std::cos(theta));
         out[1] = static_cast<float>(std::sin(theta));
+        break;
+    }
+    case Domain::NormalLength: {
+        // Mostly what mips give, 1 - r log-uniform from 2^-24 to 1/2 (where the term changes most);
+        // one in eight anywhere in [0, 1.05), quantisation above 1 included.
+        out[0] = (rng() % 8 == 0) ? 1.05F * unit(rng) : 1.0F - std::ldexp(unit(rng) * 0.5F + 0.5F, -static_cast<int>(rng() % 24));
         break;
     }
     }

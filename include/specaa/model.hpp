@@ -160,6 +160,44 @@ template <class T> T filterKaplanyan2016Deferred(T alpha2, Vec2<T> deltaU, Vec2<
     return addClampedKernel(alpha2, T(2) * variance, kappa);
 }
 
+// ---- normal maps (vMF length term, LEAN covariance) ----------------------------------------------
+template <class T> T normalMapVarianceAlpha2(T averageNormalLength)
+{
+    T clampedLength = min(max(averageNormalLength, T(0.5)), T(1));
+    T oneMinusLength2 = (T(1) - clampedLength) * (T(1) + clampedLength);
+    return (T(2) * oneMinusLength2) / (clampedLength * (T(3) - square(clampedLength)));
+}
+
+template <class T> Mat2<T> normalMapCovarianceAlpha2(Vec2<T> meanSlope, Vec3<T> secondMoments)
+{
+    T varianceX = max(secondMoments.x - square(meanSlope.x), T(0));
+    T varianceY = max(secondMoments.z - square(meanSlope.y), T(0));
+    T covariance = secondMoments.y - meanSlope.x * meanSlope.y;
+    T bound = sqrt(varianceX * varianceY);
+    T covarianceClamped = min(max(covariance, -bound), bound);
+    T alpha2XX = T(2) * varianceX;
+    T alpha2XYOff = T(2) * covarianceClamped;
+    T alpha2YY = T(2) * varianceY;
+    return Mat2<T>(Vec2<T>(alpha2XX, alpha2XYOff), Vec2<T>(alpha2XYOff, alpha2YY));
+}
+
+template <class T> T filterIsotropicNormalMapped(T alpha2, Vec3<T> dndx, Vec3<T> dndy, T averageNormalLength, T sigma2, T kappa)
+{
+    T mapAlpha2 = normalMapVarianceAlpha2(averageNormalLength);
+    T variance = sigma2 * (dotSelf(dndx) + dotSelf(dndy));
+    return addClampedKernel(alpha2 + mapAlpha2, variance, kappa);
+}
+
+template <class T>
+Mat2<T> filterAnisotropicNormalMapped(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, Mat2<T> mapAlpha2Matrix, T sigma2)
+{
+    Mat2<T> filtered = filterAnisotropic(alpha2XY, deltaU, deltaV, sigma2);
+    T alpha2XX = filtered[0][0] + mapAlpha2Matrix[0][0];
+    T alpha2XYOff = filtered[0][1] + mapAlpha2Matrix[0][1];
+    T alpha2YY = filtered[1][1] + mapAlpha2Matrix[1][1];
+    return Mat2<T>(Vec2<T>(alpha2XX, alpha2XYOff), Vec2<T>(alpha2XYOff, alpha2YY));
+}
+
 // ---- stable forward filters (JCGT 2021: projected-space round trip) ------------------------------
 template <class T> Mat2<T> filterAnisotropicStable(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, T sigma2)
 {

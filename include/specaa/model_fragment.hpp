@@ -80,6 +80,20 @@ T filterIsotropicSumEigenvaluesFragment(T alpha2, const Quad<Vec3<T>>& normalWS,
     return filterIsotropicSumEigenvalues(alpha2, ddxFine(normalWS, pixel), ddyFine(normalWS, pixel), sigma2, kappa);
 }
 
+template <class T>
+T filterIsotropicNormalMappedFragment(T alpha2, const Quad<Vec3<T>>& normalWS, T averageNormalLength, QuadPixel pixel, T sigma2, T kappa)
+{
+    return filterIsotropicNormalMapped(alpha2, ddxFine(normalWS, pixel), ddyFine(normalWS, pixel), averageNormalLength, sigma2, kappa);
+}
+
+template <class T>
+Mat2<T> filterAnisotropicNormalMappedFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, Mat2<T> mapAlpha2Matrix, QuadPixel pixel,
+                                              T sigma2)
+{
+    auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
+    return filterAnisotropicNormalMapped(alpha2XY, ddxFine(halfvector2D, pixel), ddyFine(halfvector2D, pixel), mapAlpha2Matrix, sigma2);
+}
+
 // fragCoord holds each quad pixel's gl_FragCoord.xy / SV_Position.xy.
 template <class T>
 T filterKaplanyan2016DeferredFragment(T alpha2, const Quad<Vec3<T>>& normalWS, const Quad<Vec3<T>>& tangentWS,

@@ -219,6 +219,7 @@ SPECAA_T3 specaaImplNormalize(SPECAA_T3 v)
 #define SPECAA_T_ONE_HALF SPECAA_T(0.5)
 #define SPECAA_T_ONE SPECAA_T(1.0)
 #define SPECAA_T_TWO SPECAA_T(2.0)
+#define SPECAA_T_THREE SPECAA_T(3.0)
 #define SPECAA_T_INV_PI SPECAA_T(SPECAA_INV_PI)
 #define SPECAA_T_TINY SPECAA_T(SPECAA_TINY)
 #define SPECAA_T_MIN_COS_INCIDENCE SPECAA_T(SPECAA_MIN_COS_INCIDENCE)
@@ -465,6 +466,102 @@ SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SP
 SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SPECAA_T2 deltaV)
 {
     return specaaFilterKaplanyan2016Deferred(alpha2, deltaU, deltaV, SPECAA_T(SPECAA_DEFAULT_SIGMA2), SPECAA_T(SPECAA_DEFAULT_KAPPA));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Normal maps: the spread of the normals inside a texel footprint, as alpha2. A mipmapped normal
+// map averages unit normals; the average is shorter than 1 by as much as they spread (Toksvig 2005).
+// Fitting a von Mises-Fisher lobe to the average (concentration kappaVmf ~ (3r - r^3) / (1 - r^2),
+// Banerjee et al. 2005, as Han et al. 2007 do) gives a normal spread whose slopes have variance
+// 1 / kappaVmf per axis; a Beckmann-like lobe of alpha2 has slope variance alpha2 / 2 per axis, and
+// slope variances add, so the map adds 2 / kappaVmf to alpha2. To first order in 1 - r this is
+// Toksvig's 2 (1 - r) / r. LEAN mapping (Olano and Baker 2010) keeps the full 2x2 slope covariance
+// from first and second slope moments instead. Geometric kernel and map term add as variances;
+// kappa clamps only the geometric kernel, which is an estimate from screen-space differences, not
+// the map term, which the prefiltered mips measure.
+// ---------------------------------------------------------------------------------------------
+
+// The alpha2 a normal map's spread adds: 2 (1 - r^2) / (r (3 - r^2)), r the length of the
+// filtered, unnormalised normal fetched from the mipmapped map (decoded to [-1, 1] per channel;
+// from a two-channel map, a separate length or variance texture: a reconstructed z makes r 1).
+// In:  averageNormalLength r, any value. r >= 1 (a flat map, or 8-bit or block-compression
+//      rounding above 1) adds exactly 0. r is taken at least 1/2, where the term is 1.09 and any
+//      alpha2 saturates anyway, so r -> 0 and r < 0 give 1.09, never a division by 0.
+// Out: the term in [0, 1.0909]; add it to alpha2 and saturate (or use the NormalMapped filters).
+//      NaN gives NaN or a value in that range (min and max may return either operand for NaN).
+SPECAA_T specaaNormalMapVarianceAlpha2(SPECAA_T averageNormalLength)
+{
+    SPECAA_T clampedLength = SPECAA_MIN(SPECAA_MAX(averageNormalLength, SPECAA_T_ONE_HALF), SPECAA_T_ONE);
+    // (1 - r)(1 + r) rather than 1 - r^2: 1 - r is exact for r in [1/2, 1], so r near 1 keeps its digits.
+    SPECAA_T oneMinusLength2 = (SPECAA_T_ONE - clampedLength) * (SPECAA_T_ONE + clampedLength);
+    return (SPECAA_T_TWO * oneMinusLength2) / (clampedLength * (SPECAA_T_THREE - clampedLength * clampedLength));
+}
+
+// The alpha2 matrix of a LEAN map: 2 (E[b b^T] - E[b] E[b]^T), b = n.xy / n.z the slope of the
+// map's normals in the tangent frame the shading uses, E[.] the mip's average.
+// In:  meanSlope (E[bx], E[by]) and secondMoments (E[bx^2], E[bx by], E[by^2]) as fetched from
+//      the moment textures (specaa prefilter writes them), finite, |components| within the
+//      contract limit. Rounding of the stored moments can make a variance negative or the
+//      covariance larger than the variances allow: variances are clamped at 0, and the covariance
+//      to +-sqrt(varianceX varianceY), so the result is always positive semidefinite.
+// Out: the symmetric 2x2 map term, to add to the anisotropic filter's matrix
+//      (specaaFilterAnisotropicNormalMapped); a flat map (b constant) gives the zero matrix.
+SPECAA_T2X2 specaaNormalMapCovarianceAlpha2(SPECAA_T2 meanSlope, SPECAA_T3 secondMoments)
+{
+    SPECAA_T varianceX = SPECAA_MAX(secondMoments.x - meanSlope.x * meanSlope.x, SPECAA_T_ZERO);
+    SPECAA_T varianceY = SPECAA_MAX(secondMoments.z - meanSlope.y * meanSlope.y, SPECAA_T_ZERO);
+    SPECAA_T covariance = secondMoments.y - meanSlope.x * meanSlope.y;
+    SPECAA_T varianceProduct = varianceX * varianceY;
+    SPECAA_T bound = SPECAA_SQRT(varianceProduct);
+    SPECAA_T negativeBound = -bound;
+    SPECAA_T covarianceClamped = SPECAA_MIN(SPECAA_MAX(covariance, negativeBound), bound);
+    SPECAA_T alpha2XX = SPECAA_T_TWO * varianceX;
+    SPECAA_T alpha2XYOff = SPECAA_T_TWO * covarianceClamped;
+    SPECAA_T alpha2YY = SPECAA_T_TWO * varianceY;
+    return SPECAA_T2X2(alpha2XX, alpha2XYOff, alpha2XYOff, alpha2YY);
+}
+
+// specaaFilterIsotropic with a normal map: alpha2' = saturate(alpha2 + mapTerm + min(k, kappa)),
+// k the average-eigenvalue kernel of dndx, dndy and mapTerm = specaaNormalMapVarianceAlpha2(r).
+// In:  as specaaFilterIsotropic, plus averageNormalLength as specaaNormalMapVarianceAlpha2 takes
+//      it. dndx, dndy: ddx/ddy of the shading normal (the normal-mapped one also carries the map's
+//      change from pixel to pixel when the map is magnified; the interpolated vertex normal, which
+//      Unity HDRP, Filament and Unreal 5 differentiate, only the geometry's).
+// Out: alpha2' in [alpha2, 1]; a flat map (r >= 1) gives exactly specaaFilterIsotropic's result.
+SPECAA_T specaaFilterIsotropicNormalMapped(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T averageNormalLength,
+                                           SPECAA_T sigma2, SPECAA_T kappa)
+{
+    SPECAA_T mapAlpha2 = specaaNormalMapVarianceAlpha2(averageNormalLength);
+    SPECAA_T variance = sigma2 * (SPECAA_DOT(dndx, dndx) + SPECAA_DOT(dndy, dndy));
+    return specaaAddClampedKernel(alpha2 + mapAlpha2, variance, kappa);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
+SPECAA_T specaaFilterIsotropicNormalMapped(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T averageNormalLength)
+{
+    return specaaFilterIsotropicNormalMapped(alpha2, dndx, dndy, averageNormalLength, SPECAA_T(SPECAA_DEFAULT_SIGMA2),
+                                             SPECAA_T(SPECAA_DEFAULT_KAPPA));
+}
+
+// specaaFilterAnisotropic with a LEAN map: A' = diag(alpha2XY) + 2 sigma2 (dU dU^T + dV dV^T) + M,
+// M = specaaNormalMapCovarianceAlpha2(...) in the same tangent frame as the half vector.
+// In:  as specaaFilterAnisotropic, plus mapAlpha2Matrix symmetric positive semidefinite.
+// Out: the symmetric 2x2 matrix A' for the matrix GGX (no clamp, as specaaFilterAnisotropic; keep
+//      its eigenvalues within the matrix GGX's contract).
+SPECAA_T2X2 specaaFilterAnisotropicNormalMapped(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T2X2 mapAlpha2Matrix,
+                                                SPECAA_T sigma2)
+{
+    SPECAA_T2X2 filtered = specaaFilterAnisotropic(alpha2XY, deltaU, deltaV, sigma2);
+    SPECAA_T alpha2XX = filtered[0][0] + mapAlpha2Matrix[0][0];
+    SPECAA_T alpha2XYOff = filtered[0][1] + mapAlpha2Matrix[0][1];
+    SPECAA_T alpha2YY = filtered[1][1] + mapAlpha2Matrix[1][1];
+    return SPECAA_T2X2(alpha2XX, alpha2XYOff, alpha2XYOff, alpha2YY);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2.
+SPECAA_T2X2 specaaFilterAnisotropicNormalMapped(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T2X2 mapAlpha2Matrix)
+{
+    return specaaFilterAnisotropicNormalMapped(alpha2XY, deltaU, deltaV, mapAlpha2Matrix, SPECAA_T(SPECAA_DEFAULT_SIGMA2));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -782,6 +879,7 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
 #undef SPECAA_T_ONE_HALF
 #undef SPECAA_T_ONE
 #undef SPECAA_T_TWO
+#undef SPECAA_T_THREE
 #undef SPECAA_T_INV_PI
 #undef SPECAA_T_TINY
 #undef SPECAA_T_MIN_COS_INCIDENCE
@@ -805,6 +903,7 @@ void SPECAA_ERROR_SPECAA_ENABLE_FLOAT16_needs_16bit_types_compile_with_enable_16
 #define SPECAA_T_ONE_HALF 0.5h
 #define SPECAA_T_ONE 1.0h
 #define SPECAA_T_TWO 2.0h
+#define SPECAA_T_THREE 3.0h
 #define SPECAA_T_INV_PI 0.318309886183790672h
 #define SPECAA_T_TINY 6.103515625e-05h
 #define SPECAA_T_MIN_COS_INCIDENCE 0.015625h
@@ -947,6 +1046,7 @@ SPECAA_T3 specaaImplNormalize(SPECAA_T3 v)
 #define SPECAA_T_ONE_HALF SPECAA_T(0.5)
 #define SPECAA_T_ONE SPECAA_T(1.0)
 #define SPECAA_T_TWO SPECAA_T(2.0)
+#define SPECAA_T_THREE SPECAA_T(3.0)
 #define SPECAA_T_INV_PI SPECAA_T(SPECAA_INV_PI)
 #define SPECAA_T_TINY SPECAA_T(SPECAA_TINY)
 #define SPECAA_T_MIN_COS_INCIDENCE SPECAA_T(SPECAA_MIN_COS_INCIDENCE)
@@ -1193,6 +1293,102 @@ SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SP
 SPECAA_T specaaFilterKaplanyan2016Deferred(SPECAA_T alpha2, SPECAA_T2 deltaU, SPECAA_T2 deltaV)
 {
     return specaaFilterKaplanyan2016Deferred(alpha2, deltaU, deltaV, SPECAA_T(SPECAA_DEFAULT_SIGMA2), SPECAA_T(SPECAA_DEFAULT_KAPPA));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Normal maps: the spread of the normals inside a texel footprint, as alpha2. A mipmapped normal
+// map averages unit normals; the average is shorter than 1 by as much as they spread (Toksvig 2005).
+// Fitting a von Mises-Fisher lobe to the average (concentration kappaVmf ~ (3r - r^3) / (1 - r^2),
+// Banerjee et al. 2005, as Han et al. 2007 do) gives a normal spread whose slopes have variance
+// 1 / kappaVmf per axis; a Beckmann-like lobe of alpha2 has slope variance alpha2 / 2 per axis, and
+// slope variances add, so the map adds 2 / kappaVmf to alpha2. To first order in 1 - r this is
+// Toksvig's 2 (1 - r) / r. LEAN mapping (Olano and Baker 2010) keeps the full 2x2 slope covariance
+// from first and second slope moments instead. Geometric kernel and map term add as variances;
+// kappa clamps only the geometric kernel, which is an estimate from screen-space differences, not
+// the map term, which the prefiltered mips measure.
+// ---------------------------------------------------------------------------------------------
+
+// The alpha2 a normal map's spread adds: 2 (1 - r^2) / (r (3 - r^2)), r the length of the
+// filtered, unnormalised normal fetched from the mipmapped map (decoded to [-1, 1] per channel;
+// from a two-channel map, a separate length or variance texture: a reconstructed z makes r 1).
+// In:  averageNormalLength r, any value. r >= 1 (a flat map, or 8-bit or block-compression
+//      rounding above 1) adds exactly 0. r is taken at least 1/2, where the term is 1.09 and any
+//      alpha2 saturates anyway, so r -> 0 and r < 0 give 1.09, never a division by 0.
+// Out: the term in [0, 1.0909]; add it to alpha2 and saturate (or use the NormalMapped filters).
+//      NaN gives NaN or a value in that range (min and max may return either operand for NaN).
+SPECAA_T specaaNormalMapVarianceAlpha2(SPECAA_T averageNormalLength)
+{
+    SPECAA_T clampedLength = SPECAA_MIN(SPECAA_MAX(averageNormalLength, SPECAA_T_ONE_HALF), SPECAA_T_ONE);
+    // (1 - r)(1 + r) rather than 1 - r^2: 1 - r is exact for r in [1/2, 1], so r near 1 keeps its digits.
+    SPECAA_T oneMinusLength2 = (SPECAA_T_ONE - clampedLength) * (SPECAA_T_ONE + clampedLength);
+    return (SPECAA_T_TWO * oneMinusLength2) / (clampedLength * (SPECAA_T_THREE - clampedLength * clampedLength));
+}
+
+// The alpha2 matrix of a LEAN map: 2 (E[b b^T] - E[b] E[b]^T), b = n.xy / n.z the slope of the
+// map's normals in the tangent frame the shading uses, E[.] the mip's average.
+// In:  meanSlope (E[bx], E[by]) and secondMoments (E[bx^2], E[bx by], E[by^2]) as fetched from
+//      the moment textures (specaa prefilter writes them), finite, |components| within the
+//      contract limit. Rounding of the stored moments can make a variance negative or the
+//      covariance larger than the variances allow: variances are clamped at 0, and the covariance
+//      to +-sqrt(varianceX varianceY), so the result is always positive semidefinite.
+// Out: the symmetric 2x2 map term, to add to the anisotropic filter's matrix
+//      (specaaFilterAnisotropicNormalMapped); a flat map (b constant) gives the zero matrix.
+SPECAA_T2X2 specaaNormalMapCovarianceAlpha2(SPECAA_T2 meanSlope, SPECAA_T3 secondMoments)
+{
+    SPECAA_T varianceX = SPECAA_MAX(secondMoments.x - meanSlope.x * meanSlope.x, SPECAA_T_ZERO);
+    SPECAA_T varianceY = SPECAA_MAX(secondMoments.z - meanSlope.y * meanSlope.y, SPECAA_T_ZERO);
+    SPECAA_T covariance = secondMoments.y - meanSlope.x * meanSlope.y;
+    SPECAA_T varianceProduct = varianceX * varianceY;
+    SPECAA_T bound = SPECAA_SQRT(varianceProduct);
+    SPECAA_T negativeBound = -bound;
+    SPECAA_T covarianceClamped = SPECAA_MIN(SPECAA_MAX(covariance, negativeBound), bound);
+    SPECAA_T alpha2XX = SPECAA_T_TWO * varianceX;
+    SPECAA_T alpha2XYOff = SPECAA_T_TWO * covarianceClamped;
+    SPECAA_T alpha2YY = SPECAA_T_TWO * varianceY;
+    return SPECAA_T2X2(alpha2XX, alpha2XYOff, alpha2XYOff, alpha2YY);
+}
+
+// specaaFilterIsotropic with a normal map: alpha2' = saturate(alpha2 + mapTerm + min(k, kappa)),
+// k the average-eigenvalue kernel of dndx, dndy and mapTerm = specaaNormalMapVarianceAlpha2(r).
+// In:  as specaaFilterIsotropic, plus averageNormalLength as specaaNormalMapVarianceAlpha2 takes
+//      it. dndx, dndy: ddx/ddy of the shading normal (the normal-mapped one also carries the map's
+//      change from pixel to pixel when the map is magnified; the interpolated vertex normal, which
+//      Unity HDRP, Filament and Unreal 5 differentiate, only the geometry's).
+// Out: alpha2' in [alpha2, 1]; a flat map (r >= 1) gives exactly specaaFilterIsotropic's result.
+SPECAA_T specaaFilterIsotropicNormalMapped(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T averageNormalLength,
+                                           SPECAA_T sigma2, SPECAA_T kappa)
+{
+    SPECAA_T mapAlpha2 = specaaNormalMapVarianceAlpha2(averageNormalLength);
+    SPECAA_T variance = sigma2 * (SPECAA_DOT(dndx, dndx) + SPECAA_DOT(dndy, dndy));
+    return specaaAddClampedKernel(alpha2 + mapAlpha2, variance, kappa);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
+SPECAA_T specaaFilterIsotropicNormalMapped(SPECAA_T alpha2, SPECAA_T3 dndx, SPECAA_T3 dndy, SPECAA_T averageNormalLength)
+{
+    return specaaFilterIsotropicNormalMapped(alpha2, dndx, dndy, averageNormalLength, SPECAA_T(SPECAA_DEFAULT_SIGMA2),
+                                             SPECAA_T(SPECAA_DEFAULT_KAPPA));
+}
+
+// specaaFilterAnisotropic with a LEAN map: A' = diag(alpha2XY) + 2 sigma2 (dU dU^T + dV dV^T) + M,
+// M = specaaNormalMapCovarianceAlpha2(...) in the same tangent frame as the half vector.
+// In:  as specaaFilterAnisotropic, plus mapAlpha2Matrix symmetric positive semidefinite.
+// Out: the symmetric 2x2 matrix A' for the matrix GGX (no clamp, as specaaFilterAnisotropic; keep
+//      its eigenvalues within the matrix GGX's contract).
+SPECAA_T2X2 specaaFilterAnisotropicNormalMapped(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T2X2 mapAlpha2Matrix,
+                                                SPECAA_T sigma2)
+{
+    SPECAA_T2X2 filtered = specaaFilterAnisotropic(alpha2XY, deltaU, deltaV, sigma2);
+    SPECAA_T alpha2XX = filtered[0][0] + mapAlpha2Matrix[0][0];
+    SPECAA_T alpha2XYOff = filtered[0][1] + mapAlpha2Matrix[0][1];
+    SPECAA_T alpha2YY = filtered[1][1] + mapAlpha2Matrix[1][1];
+    return SPECAA_T2X2(alpha2XX, alpha2XYOff, alpha2XYOff, alpha2YY);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2.
+SPECAA_T2X2 specaaFilterAnisotropicNormalMapped(SPECAA_T2 alpha2XY, SPECAA_T2 deltaU, SPECAA_T2 deltaV, SPECAA_T2X2 mapAlpha2Matrix)
+{
+    return specaaFilterAnisotropicNormalMapped(alpha2XY, deltaU, deltaV, mapAlpha2Matrix, SPECAA_T(SPECAA_DEFAULT_SIGMA2));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1510,6 +1706,7 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
 #undef SPECAA_T_ONE_HALF
 #undef SPECAA_T_ONE
 #undef SPECAA_T_TWO
+#undef SPECAA_T_THREE
 #undef SPECAA_T_INV_PI
 #undef SPECAA_T_TINY
 #undef SPECAA_T_MIN_COS_INCIDENCE

@@ -1,6 +1,7 @@
 // specaa conform end to end on the default device (lavapipe in CI), validation layers on: it
 // passes on the shipped headers and fails on headers with the bugs found in the wild.
 #include "common/process.hpp"
+#include "conform/fragment_check.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -69,7 +70,7 @@ TEST(Conform, DefaultRunPassesOnBothLanguagesWithValidation)
     ASSERT_EQ(casesPerVariant.size(), 12U); // 2 languages x 3 precisions x with and without preserve
     for (const auto& [variant, count] : casesPerVariant) EXPECT_EQ(count, casesPerVariant.begin()->second) << variant;
     EXPECT_GE(casesPerVariant.begin()->second, 28);
-    EXPECT_EQ(fragment, 18);
+    EXPECT_EQ(fragment, 2 * static_cast<int>(specaa::fragmentCaseCount())); // every form, in both languages
 }
 
 TEST(Conform, WritesJunitWithOneTestcasePerCase)

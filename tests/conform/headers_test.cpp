@@ -4,6 +4,7 @@
 #include "conform/conform.hpp"
 #include "gpu/float_controls.hpp"
 #include "common/error.hpp"
+#include "conform/fragment_check.hpp"
 #include "conform/functions.hpp"
 
 #include <gtest/gtest.h>
@@ -174,6 +175,13 @@ TEST(Headers, EveryCoreFunctionIsInTheConformanceRegistry)
         if (name == "specaaAlpha2QuadraticForm") continue;        // shared by Lambda, G1, G2 and the specular term, covered there
         EXPECT_TRUE(registered.count(name)) << name << " is public but not checked by specaa conform";
     }
+}
+
+TEST(Headers, EveryFragmentFormIsInTheFragmentPass)
+{
+    std::size_t fragmentForms = 0;
+    for (const std::string& name : publicFunctions(Language::Glsl)) fragmentForms += name.find("Fragment") != std::string::npos;
+    EXPECT_EQ(fragmentForms, specaa::fragmentCaseCount());
 }
 
 TEST(Headers, NoFunctionBranchesOnData)

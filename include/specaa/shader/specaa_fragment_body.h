@@ -114,6 +114,35 @@ SPECAA_T specaaFilterIsotropicSumEigenvaluesFragment(SPECAA_T alpha2, SPECAA_T3 
     return specaaFilterIsotropicSumEigenvaluesFragment(alpha2, normalWS, SPECAA_T(SPECAA_DEFAULT_SIGMA2), SPECAA_T(SPECAA_DEFAULT_KAPPA));
 }
 
+// specaaFilterIsotropicNormalMapped with derivatives of normalWS (as specaaFilterIsotropicFragment)
+// and averageNormalLength, the length of the filtered normal fetched from the mipmapped map.
+SPECAA_T specaaFilterIsotropicNormalMappedFragment(SPECAA_T alpha2, SPECAA_T3 normalWS, SPECAA_T averageNormalLength, SPECAA_T sigma2,
+                                                   SPECAA_T kappa)
+{
+    return specaaFilterIsotropicNormalMapped(alpha2, SPECAA_DDX(normalWS), SPECAA_DDY(normalWS), averageNormalLength, sigma2, kappa);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
+SPECAA_T specaaFilterIsotropicNormalMappedFragment(SPECAA_T alpha2, SPECAA_T3 normalWS, SPECAA_T averageNormalLength)
+{
+    return specaaFilterIsotropicNormalMappedFragment(alpha2, normalWS, averageNormalLength, SPECAA_T(SPECAA_DEFAULT_SIGMA2),
+                                                     SPECAA_T(SPECAA_DEFAULT_KAPPA));
+}
+
+// specaaFilterAnisotropicNormalMapped with projected-space derivatives of halfvectorTS (unit, per
+// pixel) and mapAlpha2Matrix from specaaNormalMapCovarianceAlpha2.
+SPECAA_T2X2 specaaFilterAnisotropicNormalMappedFragment(SPECAA_T2 alpha2XY, SPECAA_T3 halfvectorTS, SPECAA_T2X2 mapAlpha2Matrix, SPECAA_T sigma2)
+{
+    SPECAA_T2 halfvector2D = specaaProjectedHalfvector(halfvectorTS);
+    return specaaFilterAnisotropicNormalMapped(alpha2XY, SPECAA_DDX(halfvector2D), SPECAA_DDY(halfvector2D), mapAlpha2Matrix, sigma2);
+}
+
+// As above with sigma2 = SPECAA_DEFAULT_SIGMA2.
+SPECAA_T2X2 specaaFilterAnisotropicNormalMappedFragment(SPECAA_T2 alpha2XY, SPECAA_T3 halfvectorTS, SPECAA_T2X2 mapAlpha2Matrix)
+{
+    return specaaFilterAnisotropicNormalMappedFragment(alpha2XY, halfvectorTS, mapAlpha2Matrix, SPECAA_T(SPECAA_DEFAULT_SIGMA2));
+}
+
 // Kaplanyan 2016 deferred filter (the "12 lines" the I3D 2019 slides replace by 4), for comparison.
 // In:  normalWS the shading normal; tangentWS, bitangentWS, frameNormalWS the tangent frame
 //      (rows of the world-to-tangent matrix); fragCoord the window position (GLSL gl_FragCoord.xy,
