@@ -184,8 +184,7 @@ template <class T> Mat2<T> normalMapCovarianceAlpha2(Vec2<T> meanSlope, Vec3<T> 
 template <class T> T filterIsotropicNormalMapped(T alpha2, Vec3<T> dndx, Vec3<T> dndy, T averageNormalLength, T sigma2, T kappa)
 {
     T mapAlpha2 = normalMapVarianceAlpha2(averageNormalLength);
-    T variance = sigma2 * (dotSelf(dndx) + dotSelf(dndy));
-    return addClampedKernel(alpha2 + mapAlpha2, variance, kappa);
+    return filterIsotropic(alpha2 + mapAlpha2, dndx, dndy, sigma2, kappa);
 }
 
 template <class T>

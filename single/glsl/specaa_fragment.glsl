@@ -469,8 +469,7 @@ SPECAA_T specaaFilterIsotropicNormalMapped(SPECAA_T alpha2, SPECAA_T3 dndx, SPEC
                                            SPECAA_T sigma2, SPECAA_T kappa)
 {
     SPECAA_T mapAlpha2 = specaaNormalMapVarianceAlpha2(averageNormalLength);
-    SPECAA_T variance = sigma2 * (SPECAA_DOT(dndx, dndx) + SPECAA_DOT(dndy, dndy));
-    return specaaAddClampedKernel(alpha2 + mapAlpha2, variance, kappa);
+    return specaaFilterIsotropic(alpha2 + mapAlpha2, dndx, dndy, sigma2, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
@@ -1234,8 +1233,7 @@ SPECAA_T specaaFilterIsotropicNormalMapped(SPECAA_T alpha2, SPECAA_T3 dndx, SPEC
                                            SPECAA_T sigma2, SPECAA_T kappa)
 {
     SPECAA_T mapAlpha2 = specaaNormalMapVarianceAlpha2(averageNormalLength);
-    SPECAA_T variance = sigma2 * (SPECAA_DOT(dndx, dndx) + SPECAA_DOT(dndy, dndy));
-    return specaaAddClampedKernel(alpha2 + mapAlpha2, variance, kappa);
+    return specaaFilterIsotropic(alpha2 + mapAlpha2, dndx, dndy, sigma2, kappa);
 }
 
 // As above with sigma2 = SPECAA_DEFAULT_SIGMA2, kappa = SPECAA_DEFAULT_KAPPA.
