@@ -5,6 +5,7 @@
 //   specaa list      the functions under test
 //   specaa cost      each function's fp16/fp32 operations and conversions in SPIR-V (no device)
 //   specaa trade     speed against accuracy of every filter on analytic scenes (harness/trade/)
+//   specaa bench     the filters' cost in the trade's pass, fragment against compute, and the arithmetic bound
 //   specaa view      a live window over the trade scenes (harness/view/; builds with OpenImageIO)
 //   specaa prefilter a normal map's average mips, LEAN moments, baked roughness (harness/prefilter/; OpenImageIO)
 // Exit status: 0 pass, 1 conformance failure or validation message, 2 usage or setup error.
@@ -13,6 +14,7 @@
 #include "common/error.hpp"
 #include "conform/commands.hpp"
 #include "cost/cost.hpp"
+#include "trade/bench.hpp"
 #include "trade/trade.hpp"
 #if SPECAA_VIEW
 #include "view/view.hpp"
@@ -48,7 +50,7 @@ int main(int argc, char** argv)
     using Register = specaa::Command (*)(CLI::App&);
     const Register registered[] = {
         &specaa::addConformCommand, &specaa::addEvalCommand, &specaa::addStudyCommand,  &specaa::addListCommand,
-        &specaa::addCostCommand,    &specaa::trade::addTradeCommand,
+        &specaa::addCostCommand,    &specaa::trade::addTradeCommand, &specaa::trade::addBenchCommand,
 #if SPECAA_VIEW
         &specaa::view::addViewCommand,
 #endif

@@ -45,7 +45,7 @@ set_tests_properties(Cost PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # specaa trade, small (tests/trade/trade_test.cpp): runs the binary and reads its images back.
 if(SPECAA_TRADE_OPENIMAGEIO)
-add_executable(specaa_trade_tests trade/trade_test.cpp trade/advice_test.cpp trade/taa_test.cpp)
+add_executable(specaa_trade_tests trade/trade_test.cpp trade/advice_test.cpp trade/taa_test.cpp trade/bench_test.cpp)
 target_include_directories(specaa_trade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/harness)
 target_link_libraries(specaa_trade_tests PRIVATE specaa_trade GTest::gtest_main)
 target_compile_options(specaa_trade_tests PRIVATE -Wall -Wextra -Wpedantic)

@@ -12,7 +12,8 @@ add_library(specaa_trade STATIC
   maps.cpp
   advice.cpp
   taa.cpp
-  trade.cpp)
+  trade.cpp
+  bench.cpp)
 target_compile_options(specaa_trade PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(specaa_trade PUBLIC specaa_gpu nlohmann_json::nlohmann_json)
 if(SPECAA_TRADE_OPENIMAGEIO)

@@ -14,15 +14,26 @@ namespace {
 
 std::filesystem::path shaderDirectory(const std::filesystem::path& root) { return root / "harness" / "trade" / "shaders"; }
 
-// trade.frag with the scene's and the mode's #defines after its #version line.
-std::vector<std::uint32_t> compileTradeShader(const CompileRecipe& recipe, const std::string& shaderText, const Scene& scene,
+// trade.frag or trade.comp with the scene's and the mode's #defines after its #version line.
+std::vector<std::uint32_t> compileTradeShader(const CompileRecipe& recipe, const std::string& shaderText, Stage stage, const Scene& scene,
                                               const std::string& modeDefines, const std::string& name)
 {
     std::string text = shaderText;
     const std::size_t afterVersion = text.find('\n') + 1;
     text.insert(afterVersion, sceneDefines(scene) + modeDefines);
-    return recipe.compile({Language::Glsl, Stage::Fragment, text, "trade:" + scene.name + ":" + name, {shaderDirectory(recipe.tree.root())}});
+    return recipe.compile({Language::Glsl, stage, text, "trade:" + scene.name + ":" + name, {shaderDirectory(recipe.tree.root())}});
 }
+
+std::string readShaderFile(const std::filesystem::path& sourceRoot, const char* name)
+{
+    const std::filesystem::path path = shaderDirectory(sourceRoot) / name;
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw Error("cannot read " + path.string() + " (point --shader-root at the specaa source tree)");
+    std::ostringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
 
 // Offsets (pixels) of k samples along an axis: the midpoints in probability of k equal-weight
 // strata of the Gaussian pixel filter N(0, sigma2), sigma sqrt 2 erfinv(2 (i + 1/2) / k - 1), as a
@@ -46,15 +57,8 @@ std::string supersampleOffsets(int k, double sigma2)
 
 } // namespace
 
-std::string readTradeShader(const std::filesystem::path& sourceRoot)
-{
-    const std::filesystem::path path = shaderDirectory(sourceRoot) / "trade.frag";
-    std::ifstream file(path, std::ios::binary);
-    if (!file) throw Error("cannot read " + path.string() + " (point --shader-root at the specaa source tree)");
-    std::ostringstream text;
-    text << file.rdbuf();
-    return text.str();
-}
+std::string readTradeShader(const std::filesystem::path& sourceRoot) { return readShaderFile(sourceRoot, "trade.frag"); }
+std::string readTradeComputeShader(const std::filesystem::path& sourceRoot) { return readShaderFile(sourceRoot, "trade.comp"); }
 
 Scene loadSceneEntry(const std::filesystem::path& sourceRoot, const std::string& entry)
 {
@@ -69,22 +73,37 @@ Scene loadSceneEntry(const std::filesystem::path& sourceRoot, const std::string&
     return loadScene(builtin ? builtinScenePath(sourceRoot, entry) : std::filesystem::path(entry));
 }
 
-std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText,
-                                                const Scene& scene, const Variant& variant)
+namespace {
+
+std::string variantModeDefines(const Scene& scene, const Variant& variant)
 {
-    const std::string mode = variant.family == Family::Supersampling
-                                 ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(variant.supersample) +
-                                       "\n#define TRADE_SS_OFFSETS " + supersampleOffsets(variant.supersample, scene.sigma2) + "\n"
-                                 : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + variant.glslFunction + "\n#define TRADE_SHADE " +
-                                       variant.glslShade + "\n";
-    return compileTradeShader(recipe, shaderText, scene, mode, variant.id);
+    return variant.family == Family::Supersampling
+               ? "#define TRADE_MODE 1\n#define TRADE_SUPERSAMPLE " + std::to_string(variant.supersample) + "\n#define TRADE_SS_OFFSETS " +
+                     supersampleOffsets(variant.supersample, scene.sigma2) + "\n"
+               : "#define TRADE_MODE 0\n#define TRADE_VARIANT " + variant.glslFunction + "\n#define TRADE_SHADE " + variant.glslShade + "\n";
+}
+
+} // namespace
+
+std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText,
+                                                const Scene& scene, const Variant& variant, const std::string& extraDefines)
+{
+    return compileTradeShader(recipe, shaderText, Stage::Fragment, scene, variantModeDefines(scene, variant) + extraDefines, variant.id);
+}
+
+std::vector<std::uint32_t> compileVariantComputeShader(const CompileRecipe& recipe, const std::string& computeText, const Scene& scene,
+                                                       const Variant& variant, Renderer::Target target, const std::string& extraDefines)
+{
+    const std::string format = std::string("#define TRADE_TARGET_FORMAT ") + (target == Renderer::Target::Readback ? "rgba32f" : "rgba16f") + "\n";
+    return compileTradeShader(recipe, computeText, Stage::Compute, scene, variantModeDefines(scene, variant) + format + extraDefines,
+                              variant.id + ":compute");
 }
 
 std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText,
                                                   const Scene& scene, std::uint32_t strata)
 {
     const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n";
-    return compileTradeShader(recipe, shaderText, scene, mode, "reference");
+    return compileTradeShader(recipe, shaderText, Stage::Fragment, scene, mode, "reference");
 }
 
 FrameConstants cameraFrame(std::uint32_t frame, std::uint32_t frames)

@@ -14,16 +14,23 @@
 
 namespace specaa::trade {
 
-// harness/trade/shaders/trade.frag under `sourceRoot`. Throws specaa::Error when unreadable.
+// harness/trade/shaders/trade.frag (trade.comp) under `sourceRoot`. Throws specaa::Error when unreadable.
 [[nodiscard]] std::string readTradeShader(const std::filesystem::path& sourceRoot);
+[[nodiscard]] std::string readTradeComputeShader(const std::filesystem::path& sourceRoot);
 
 // A built-in scene name or a scene file path (with / or .json). Throws specaa::Error (one line).
 [[nodiscard]] Scene loadSceneEntry(const std::filesystem::path& sourceRoot, const std::string& entry);
 
 // Fragment SPIR-V of one variant (mode 0 or, for supersampling, 1) of one scene, by `recipe`
-// (whose tree holds harness/trade/shaders too).
+// (whose tree holds harness/trade/shaders too). extraDefines follow the scene's and the mode's
+// (the benchmark's lights and fp16, bench.hpp).
 [[nodiscard]] std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText,
-                                                              const Scene& scene, const Variant& variant);
+                                                              const Scene& scene, const Variant& variant,
+                                                              const std::string& extraDefines = {});
+// The same variant as compute SPIR-V (trade.comp's text) writing the target's format.
+[[nodiscard]] std::vector<std::uint32_t> compileVariantComputeShader(const CompileRecipe& recipe, const std::string& computeText,
+                                                                     const Scene& scene, const Variant& variant, Renderer::Target target,
+                                                                     const std::string& extraDefines = {});
 // Fragment SPIR-V of the reference (mode 2) with strata x strata samples per pixel (strata even).
 [[nodiscard]] std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText,
                                                                 const Scene& scene, std::uint32_t strata);

@@ -39,12 +39,37 @@ std::uint32_t deviceLocalType(const VulkanContext& context, std::uint32_t typeBi
     throw Error("device " + context.info().name + " has no memory type for a render target");
 }
 
+// The statistics of the pipeline's executable for `stage`, where the device reports them.
+std::vector<PipelineStatistic> executableStatistics(const VulkanContext& context, const vk::raii::Pipeline& pipeline, vk::ShaderStageFlagBits stage)
+{
+    std::vector<PipelineStatistic> statistics;
+    if (!context.info().pipelineExecutableInfo) return statistics;
+    const vk::raii::Device& device = context.device();
+    auto executables = device.getPipelineExecutablePropertiesKHR(vk::PipelineInfoKHR(*pipeline));
+    for (std::uint32_t i = 0; i < executables.size(); ++i) {
+        if (!(executables[i].stages & stage)) continue;
+        for (const auto& statistic : device.getPipelineExecutableStatisticsKHR(vk::PipelineExecutableInfoKHR(*pipeline, i))) {
+            PipelineStatistic entry;
+            entry.name = statistic.name.data();
+            switch (statistic.format) {
+            case vk::PipelineExecutableStatisticFormatKHR::eBool32: entry.value = statistic.value.b32; break;
+            case vk::PipelineExecutableStatisticFormatKHR::eInt64: entry.value = static_cast<double>(statistic.value.i64); break;
+            case vk::PipelineExecutableStatisticFormatKHR::eUint64: entry.value = static_cast<double>(statistic.value.u64); break;
+            case vk::PipelineExecutableStatisticFormatKHR::eFloat64: entry.value = statistic.value.f64; break;
+            }
+            statistics.push_back(entry);
+        }
+    }
+    return statistics;
+}
+
 } // namespace
 
 struct Renderer::Pipeline {
     vk::raii::ShaderModule module = nullptr;
     vk::raii::Pipeline pipeline = nullptr;
     Target target = Target::Readback;
+    bool compute = false;
     std::vector<PipelineStatistic> statistics;
 };
 
@@ -56,11 +81,13 @@ struct Renderer::Texture {
 
 struct Renderer::Target2D {
     Target kind = Target::Readback;
+    bool storage = false; // a compute pass's storage image (descriptorSet), else a colour attachment (framebuffer)
     std::uint32_t width = 0, height = 0;
     vk::raii::Image image = nullptr;
     vk::raii::DeviceMemory memory = nullptr;
     vk::raii::ImageView view = nullptr;
     vk::raii::Framebuffer framebuffer = nullptr;
+    vk::raii::DescriptorSet descriptorSet = nullptr;
 };
 
 Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, float maxAnisotropy)
@@ -69,7 +96,8 @@ Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, fl
     const vk::raii::Device& device = context_.device();
     vertexModule_ = context_.createShaderModule(recipe.compile({Language::Glsl, Stage::Vertex, kVertexShader, "trade-fullscreen.vert", {}}));
     vk::PushConstantRange pushConstants(vk::ShaderStageFlagBits::eFragment, 0, sizeof(FrameConstants));
-    vk::DescriptorSetLayoutBinding textures(0, vk::DescriptorType::eCombinedImageSampler, kMaxTextures, vk::ShaderStageFlagBits::eFragment);
+    vk::DescriptorSetLayoutBinding textures(0, vk::DescriptorType::eCombinedImageSampler, kMaxTextures,
+                                            vk::ShaderStageFlagBits::eFragment | vk::ShaderStageFlagBits::eCompute);
     textureSetLayout_ = vk::raii::DescriptorSetLayout(device, vk::DescriptorSetLayoutCreateInfo({}, textures));
     vk::DescriptorPoolSize poolSize(vk::DescriptorType::eCombinedImageSampler, kMaxTextures);
     texturePool_ = vk::raii::DescriptorPool(device, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
@@ -88,6 +116,15 @@ Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, fl
                                                                maxAnisotropy_, false, vk::CompareOp::eNever, 0.0F,
                                                                VK_LOD_CLAMP_NONE));
     layout_ = vk::raii::PipelineLayout(device, vk::PipelineLayoutCreateInfo({}, setLayout, pushConstants));
+    // The compute pass: the same textures, and its target as a storage image (one set per target:
+    // at most one per kind is alive).
+    vk::DescriptorSetLayoutBinding storageImage(0, vk::DescriptorType::eStorageImage, 1, vk::ShaderStageFlagBits::eCompute);
+    storageSetLayout_ = vk::raii::DescriptorSetLayout(device, vk::DescriptorSetLayoutCreateInfo({}, storageImage));
+    vk::DescriptorPoolSize storagePoolSize(vk::DescriptorType::eStorageImage, 2);
+    storagePool_ = vk::raii::DescriptorPool(device, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 2, storagePoolSize));
+    std::array<vk::DescriptorSetLayout, 2> computeSets{setLayout, *storageSetLayout_};
+    vk::PushConstantRange computePushConstants(vk::ShaderStageFlagBits::eCompute, 0, sizeof(FrameConstants));
+    computeLayout_ = vk::raii::PipelineLayout(device, vk::PipelineLayoutCreateInfo({}, computeSets, computePushConstants));
     setTextures({});
     for (Target target : {Target::Readback, Target::Timing}) {
         // Contents are discarded on load (the triangle covers every pixel) and left ready for a copy.
@@ -168,7 +205,8 @@ void Renderer::setTextures(const std::vector<TextureLevels>& requested)
         vk::ImageMemoryBarrier toShader(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eShaderRead, vk::ImageLayout::eTransferDstOptimal,
                                         vk::ImageLayout::eShaderReadOnlyOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED,
                                         *texture->image, range);
-        commands.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eFragmentShader, {}, {}, {}, toShader);
+        commands.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer,
+                                 vk::PipelineStageFlagBits::eFragmentShader | vk::PipelineStageFlagBits::eComputeShader, {}, {}, {}, toShader);
         texture->view = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *texture->image, vk::ImageViewType::e2D, kFormat, {}, range));
         infos.emplace_back(*sampler_, *texture->view, vk::ImageLayout::eShaderReadOnlyOptimal);
         textures_.push_back(std::move(texture));
@@ -205,38 +243,46 @@ const Renderer::Pipeline& Renderer::createPipeline(const std::vector<std::uint32
                                         &multisample, nullptr, &colorBlend, &dynamic, *layout_, *renderPasses_.at(target), 0);
     result->pipeline = vk::raii::Pipeline(context_.device(), nullptr, info);
 
-    if (context_.info().pipelineExecutableInfo) {
-        const vk::raii::Device& device = context_.device();
-        auto executables = device.getPipelineExecutablePropertiesKHR(vk::PipelineInfoKHR(*result->pipeline));
-        for (std::uint32_t i = 0; i < executables.size(); ++i) {
-            if (!(executables[i].stages & vk::ShaderStageFlagBits::eFragment)) continue;
-            for (const auto& statistic : device.getPipelineExecutableStatisticsKHR(vk::PipelineExecutableInfoKHR(*result->pipeline, i))) {
-                PipelineStatistic entry;
-                entry.name = statistic.name.data();
-                switch (statistic.format) {
-                case vk::PipelineExecutableStatisticFormatKHR::eBool32: entry.value = statistic.value.b32; break;
-                case vk::PipelineExecutableStatisticFormatKHR::eInt64: entry.value = static_cast<double>(statistic.value.i64); break;
-                case vk::PipelineExecutableStatisticFormatKHR::eUint64: entry.value = static_cast<double>(statistic.value.u64); break;
-                case vk::PipelineExecutableStatisticFormatKHR::eFloat64: entry.value = statistic.value.f64; break;
-                }
-                result->statistics.push_back(entry);
-            }
-        }
-    }
+    result->statistics = executableStatistics(context_, result->pipeline, vk::ShaderStageFlagBits::eFragment);
     pipelines_.push_back(std::move(result));
     return *pipelines_.back();
 }
 
 const std::vector<PipelineStatistic>& Renderer::fragmentStatistics(const Pipeline& pipeline) { return pipeline.statistics; }
 
+bool Renderer::isCompute(const Pipeline& pipeline) { return pipeline.compute; }
+
+const Renderer::Pipeline& Renderer::createComputePipeline(const std::vector<std::uint32_t>& computeSpirv, Target target)
+{
+    auto properties = context_.physicalDevice().getProperties2<vk::PhysicalDeviceProperties2, vk::PhysicalDeviceSubgroupProperties>();
+    const auto& subgroup = properties.get<vk::PhysicalDeviceSubgroupProperties>();
+    if (!(subgroup.supportedStages & vk::ShaderStageFlagBits::eCompute) || !(subgroup.supportedOperations & vk::SubgroupFeatureFlagBits::eQuad) ||
+        subgroup.subgroupSize < 4) {
+        throw Error("device " + context_.info().name + " has no subgroup quad operations in compute shaders: the compute pass needs them");
+    }
+    auto result = std::make_unique<Pipeline>();
+    result->target = target;
+    result->compute = true;
+    result->module = context_.createShaderModule(computeSpirv);
+    vk::PipelineCreateFlags flags;
+    if (context_.info().pipelineExecutableInfo) flags |= vk::PipelineCreateFlagBits::eCaptureStatisticsKHR;
+    vk::ComputePipelineCreateInfo info(flags, vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eCompute, *result->module, "main"),
+                                       *computeLayout_);
+    result->pipeline = vk::raii::Pipeline(context_.device(), nullptr, info);
+    result->statistics = executableStatistics(context_, result->pipeline, vk::ShaderStageFlagBits::eCompute);
+    pipelines_.push_back(std::move(result));
+    return *pipelines_.back();
+}
+
 Renderer::Target2D& Renderer::targetFor(Target kind, std::uint32_t width, std::uint32_t height)
 {
     if (width < 2 || height < 2 || width > kMaxSize || height > kMaxSize) throw Error("internal: render size out of range");
     for (auto& target : targets_) {
-        if (target->kind == kind && target->width == width && target->height == height) return *target;
+        if (!target->storage && target->kind == kind && target->width == width && target->height == height) return *target;
     }
-    // One target per kind: a new size replaces the old one (8K RGBA32F would be 530 MB).
-    targets_.erase(std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return t->kind == kind; }), targets_.end());
+    // One target per kind and pass: a new size replaces the old one (8K RGBA32F would be 530 MB).
+    targets_.erase(std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return !t->storage && t->kind == kind; }),
+                   targets_.end());
     const vk::raii::Device& device = context_.device();
     auto target = std::make_unique<Target2D>();
     target->kind = kind;
@@ -257,10 +303,63 @@ Renderer::Target2D& Renderer::targetFor(Target kind, std::uint32_t width, std::u
     return *targets_.back();
 }
 
-void Renderer::recordDraw(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const
+Renderer::Target2D& Renderer::storageTargetFor(Target kind, std::uint32_t width, std::uint32_t height)
+{
+    if (width < 2 || height < 2 || width > kMaxSize || height > kMaxSize) throw Error("internal: render size out of range");
+    for (auto& target : targets_) {
+        if (target->storage && target->kind == kind && target->width == width && target->height == height) return *target;
+    }
+    targets_.erase(std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return t->storage && t->kind == kind; }), targets_.end());
+    const vk::raii::Device& device = context_.device();
+    auto target = std::make_unique<Target2D>();
+    target->kind = kind;
+    target->storage = true;
+    target->width = width;
+    target->height = height;
+    vk::ImageCreateInfo imageInfo({}, vk::ImageType::e2D, formatOf(kind), vk::Extent3D(width, height, 1), 1, 1, vk::SampleCountFlagBits::e1,
+                                  vk::ImageTiling::eOptimal, vk::ImageUsageFlagBits::eStorage | vk::ImageUsageFlagBits::eTransferSrc);
+    target->image = vk::raii::Image(device, imageInfo);
+    auto requirements = target->image.getMemoryRequirements();
+    target->memory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(requirements.size, deviceLocalType(context_, requirements.memoryTypeBits)));
+    target->image.bindMemory(*target->memory, 0);
+    target->view = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *target->image, vk::ImageViewType::e2D, formatOf(kind), {},
+                                                                       vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1)));
+    vk::DescriptorSetLayout setLayout = *storageSetLayout_;
+    target->descriptorSet = std::move(vk::raii::DescriptorSets(device, vk::DescriptorSetAllocateInfo(*storagePool_, setLayout)).front());
+    vk::DescriptorImageInfo imageDescriptor({}, *target->view, vk::ImageLayout::eGeneral);
+    device.updateDescriptorSets(vk::WriteDescriptorSet(*target->descriptorSet, 0, 0, vk::DescriptorType::eStorageImage, imageDescriptor), {});
+    targets_.push_back(std::move(target));
+    return *targets_.back();
+}
+
+Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height)
+{
+    return pipeline.compute ? storageTargetFor(pipeline.target, width, height) : targetFor(pipeline.target, width, height);
+}
+
+void Renderer::recordPass(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const
 {
     frame.resolution[0] = static_cast<float>(target.width);
     frame.resolution[1] = static_cast<float>(target.height);
+    if (pipeline.compute) {
+        // Every pixel is overwritten: the old contents are discarded (undefined to general), after
+        // the earlier dispatch's writes and copy's reads; then it is left ready for a copy.
+        vk::ImageMemoryBarrier toWrite(vk::AccessFlagBits::eShaderWrite | vk::AccessFlagBits::eTransferRead, vk::AccessFlagBits::eShaderWrite,
+                                       vk::ImageLayout::eUndefined, vk::ImageLayout::eGeneral, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED,
+                                       *target.image, vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1));
+        commands.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader | vk::PipelineStageFlagBits::eTransfer,
+                                 vk::PipelineStageFlagBits::eComputeShader, {}, {}, {}, toWrite);
+        commands.bindPipeline(vk::PipelineBindPoint::eCompute, *pipeline.pipeline);
+        std::array<vk::DescriptorSet, 2> sets{*textureSet_, *target.descriptorSet};
+        commands.bindDescriptorSets(vk::PipelineBindPoint::eCompute, *computeLayout_, 0, sets, {});
+        commands.pushConstants<FrameConstants>(*computeLayout_, vk::ShaderStageFlagBits::eCompute, 0, frame);
+        commands.dispatch((target.width + 7) / 8, (target.height + 7) / 8, 1);
+        vk::ImageMemoryBarrier toCopy(vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eTransferRead, vk::ImageLayout::eGeneral,
+                                      vk::ImageLayout::eTransferSrcOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *target.image,
+                                      vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1));
+        commands.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eTransfer, {}, {}, {}, toCopy);
+        return;
+    }
     vk::Rect2D area({0, 0}, {target.width, target.height});
     commands.beginRenderPass(vk::RenderPassBeginInfo(*renderPasses_.at(target.kind), *target.framebuffer, area), vk::SubpassContents::eInline);
     commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline.pipeline);
@@ -275,12 +374,12 @@ void Renderer::recordDraw(const vk::raii::CommandBuffer& commands, const Pipelin
 std::vector<float> Renderer::render(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height, FrameConstants frame)
 {
     if (pipeline.target != Target::Readback) throw Error("internal: render() needs a readback pipeline");
-    Target2D& target = targetFor(Target::Readback, width, height);
+    Target2D& target = targetOf(pipeline, width, height);
     const std::size_t floats = std::size_t{width} * height * 4;
     HostBuffer readback = context_.createHostBuffer(floats * sizeof(float), vk::BufferUsageFlagBits::eTransferDst);
     VulkanContext::Submission submission(context_);
     const vk::raii::CommandBuffer& commands = submission.commands();
-    recordDraw(commands, pipeline, target, frame);
+    recordPass(commands, pipeline, target, frame);
     vk::BufferImageCopy region(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0},
                                vk::Extent3D(width, height, 1));
     commands.copyImageToBuffer(*target.image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer, region);
@@ -297,7 +396,6 @@ std::vector<std::vector<double>> Renderer::time(const std::vector<const Pipeline
                                                 std::uint32_t rounds)
 {
     if (context_.info().timestampValidBits == 0) throw Error("device " + context_.info().name + " has no timestamps on its graphics queue");
-    Target2D& target = targetFor(Target::Timing, width, height);
     const auto count = static_cast<std::uint32_t>(pipelines.size());
     vk::raii::QueryPool queries(context_.device(), vk::QueryPoolCreateInfo({}, vk::QueryType::eTimestamp, 2 * count));
     std::vector<std::vector<double>> nanoseconds(count);
@@ -308,8 +406,14 @@ std::vector<std::vector<double>> Renderer::time(const std::vector<const Pipeline
         commands.resetQueryPool(*queries, 0, 2 * count);
         for (std::uint32_t i = 0; i < count; ++i) {
             if (pipelines[i]->target != Target::Timing) throw Error("internal: time() needs timing pipelines");
+            Target2D& target = targetOf(*pipelines[i], width, height);
+            // Each pass starts after the previous one ends (a fragment pass and a compute pass have no
+            // stage in common to order them otherwise), so that no two timed passes overlap.
+            commands.pipelineBarrier(vk::PipelineStageFlagBits::eAllCommands, vk::PipelineStageFlagBits::eAllCommands, {},
+                                     vk::MemoryBarrier(vk::AccessFlagBits::eMemoryWrite, vk::AccessFlagBits::eMemoryRead | vk::AccessFlagBits::eMemoryWrite),
+                                     {}, {});
             commands.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 2 * i);
-            recordDraw(commands, *pipelines[i], target, FrameConstants{});
+            recordPass(commands, *pipelines[i], target, FrameConstants{});
             commands.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 2 * i + 1);
         }
         submission.submit();

@@ -1,5 +1,6 @@
-// specaa trade: draws one full-screen fragment pass offscreen, reads it back, and times passes
-// with timestamp queries. Knows nothing of scenes or variants: it takes compiled SPIR-V.
+// specaa trade: draws one full-screen fragment pass, or dispatches its compute twin, offscreen,
+// reads it back, and times passes with timestamp queries. Knows nothing of scenes or variants: it
+// takes compiled SPIR-V.
 #pragma once
 
 #include "gpu/device.hpp"
@@ -60,6 +61,14 @@ public:
     [[nodiscard]] std::string textureFilter() const;
 
     [[nodiscard]] const Pipeline& createPipeline(const std::vector<std::uint32_t>& fragmentSpirv, Target target);
+    // A compute pipeline for harness/trade/shaders/trade.comp SPIR-V (entry main, local size 64,
+    // 8x8 pixels per workgroup, push constants FrameConstants, the textures at set 0 and the target
+    // as a storage image at set 1, binding 0: rgba32f for Readback, rgba16f for Timing). render()
+    // and time() take it as they take a fragment pipeline. Throws when the device has no subgroup
+    // quad operations in compute shaders.
+    [[nodiscard]] const Pipeline& createComputePipeline(const std::vector<std::uint32_t>& computeSpirv, Target target);
+    [[nodiscard]] static bool isCompute(const Pipeline& pipeline);
+    // The fragment (compute) executable's statistics, where the device reports them.
     [[nodiscard]] static const std::vector<PipelineStatistic>& fragmentStatistics(const Pipeline& pipeline);
 
     // Renders width x height (each in [2, 8192]) and returns RGBA32F pixels, row 0 at the top.
@@ -74,7 +83,11 @@ public:
 private:
     struct Target2D;
     Target2D& targetFor(Target target, std::uint32_t width, std::uint32_t height);
-    void recordDraw(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const;
+    Target2D& storageTargetFor(Target target, std::uint32_t width, std::uint32_t height);
+    Target2D& targetOf(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height);
+    // Records the pipeline's pass: a draw in its render pass, or a dispatch after a barrier that
+    // orders it after the target's earlier writes and reads (it overwrites every pixel).
+    void recordPass(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const;
 
     struct Texture;
 
@@ -87,6 +100,9 @@ private:
     vk::raii::Sampler sampler_ = nullptr;
     std::vector<std::unique_ptr<Texture>> textures_;
     vk::raii::PipelineLayout layout_ = nullptr;
+    vk::raii::DescriptorSetLayout storageSetLayout_ = nullptr;
+    vk::raii::DescriptorPool storagePool_ = nullptr;
+    vk::raii::PipelineLayout computeLayout_ = nullptr;
     std::map<Target, vk::raii::RenderPass> renderPasses_;
     std::vector<std::unique_ptr<Pipeline>> pipelines_;
     std::vector<std::unique_ptr<Target2D>> targets_;

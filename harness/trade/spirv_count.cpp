@@ -21,6 +21,7 @@ InstructionCounts countOptimizedInstructions(const std::vector<std::uint32_t>& m
             ++counts.arithmetic;
         }
         if (within(opcode, spv::OpDPdx, spv::OpFwidthCoarse)) ++counts.derivatives;
+        if (opcode == spv::OpGroupNonUniformQuadBroadcast || opcode == spv::OpGroupNonUniformQuadSwap) ++counts.quad;
     });
     return counts;
 }

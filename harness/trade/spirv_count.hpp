@@ -9,6 +9,7 @@ namespace specaa::trade {
 struct InstructionCounts {
     int arithmetic = 0;  // float/int arithmetic, GLSL.std.450 calls, comparisons and selects, conversions and bitcasts
     int derivatives = 0; // OpDPdx ... OpFwidthCoarse
+    int quad = 0;        // OpGroupNonUniformQuadBroadcast, OpGroupNonUniformQuadSwap (the compute pass's differences)
     int total = 0;       // every instruction of the optimised module
 };
 

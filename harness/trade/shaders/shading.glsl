@@ -4,11 +4,15 @@
 #ifndef TRADE_SHADING_GLSL
 #define TRADE_SHADING_GLSL 1
 
+// The light being shaded (towards the light, unit): the scene's one light, or in the
+// forward-shading benchmark each of its lights in turn (pixel.glsl, tradeShadeVariant).
+vec3 tradeLightDirectionWS = normalize(LIGHT_DIRECTION);
+
 // Outgoing radiance towards the eye for roughness matrix A; 0 on the background and where the
 // shading normal faces away from the eye or the light.
 vec3 tradeShade(SurfacePoint p, mat2 A)
 {
-    vec3 lightWS = normalize(LIGHT_DIRECTION);
+    vec3 lightWS = tradeLightDirectionWS;
     mat3 toTangent = transpose(mat3(p.tangentWS, p.bitangentWS, p.normalWS));
     vec3 viewTS = toTangent * p.viewWS;
     vec3 lightTS = toTangent * lightWS;

@@ -10,7 +10,7 @@
 mat2 tradeDiagonal(vec2 alpha2XY) { return mat2(alpha2XY.x, 0.0, 0.0, alpha2XY.y); }
 vec3 tradeHalfvectorTS(SurfacePoint p)
 {
-    return specaaHalfvectorTS(p.tangentWS, p.bitangentWS, p.normalWS, p.viewWS, normalize(LIGHT_DIRECTION));
+    return specaaHalfvectorTS(p.tangentWS, p.bitangentWS, p.normalWS, p.viewWS, tradeLightDirectionWS);
 }
 
 mat2 variantNone(SurfacePoint p, vec2 fragCoord) { return tradeMaterialA(p); }
@@ -152,5 +152,24 @@ mat2 variantPeerFilament(SurfacePoint p, vec2 fragCoord)
 mat2 variantPeerGodot4(SurfacePoint p, vec2 fragCoord) { return tradeEngineSplit(p, peerGodot4(tradeEngineAlpha2(p), p.normalWS)); }
 mat2 variantPeerO3de(SurfacePoint p, vec2 fragCoord) { return tradeEngineSplit(p, peerO3de(tradeEngineAlpha2(p), p.normalWS)); }
 mat2 variantPeerUnreal(SurfacePoint p, vec2 fragCoord) { return tradeEngineSplit(p, peerUnreal(tradeEngineAlpha2(p), p.vertexNormalWS)); }
+
+// The benchmark's fp16 twins (specaa bench, with SPECAA_ENABLE_FLOAT16): the core filters in
+// float16_t fed fp32 derivatives converted, as the header's fragment notes advise; the widened
+// alpha2 returns to fp32 for shading.
+#ifdef SPECAA_ENABLE_FLOAT16
+mat2 variantIsotropicJcgtHalf(SurfacePoint p, vec2 fragCoord)
+{
+    f16vec2 a2 = f16vec2(tradeMaterialAlpha2XY(p));
+    f16vec3 dndx = f16vec3(dFdxFine(p.normalWS)), dndy = f16vec3(dFdyFine(p.normalWS));
+    const float16_t sigma2 = float16_t(SPECAA_SIGMA2_JCGT2021), kappa = float16_t(KAPPA);
+    return tradeDiagonal(vec2(specaaFilterIsotropic(a2.x, dndx, dndy, sigma2, kappa), specaaFilterIsotropic(a2.y, dndx, dndy, sigma2, kappa)));
+}
+mat2 variantAnisotropicPracticalHalf(SurfacePoint p, vec2 fragCoord)
+{
+    vec2 halfvector2D = specaaProjectedHalfvector(tradeHalfvectorTS(p));
+    return mat2(specaaFilterAnisotropic(f16vec2(tradeMaterialAlpha2XY(p)), f16vec2(dFdxFine(halfvector2D)), f16vec2(dFdyFine(halfvector2D)),
+                                        float16_t(SIGMA2)));
+}
+#endif
 
 #endif // TRADE_VARIANTS_GLSL
