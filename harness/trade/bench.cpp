@@ -58,34 +58,31 @@ std::pair<std::uint32_t, std::uint32_t> parseBenchSize(const std::string& text)
     return {width, height};
 }
 
-// GLSL array of `count` unit light directions on the cone around `axis`.
-std::string lightArray(const Vec3& axis, std::uint32_t count)
+// The defines of pixel.glsl's light loop: the cone's axis (the scene's light) and two vectors
+// perpendicular to it scaled by tan of the cone's half-angle (one light: the axis alone), and the
+// rotation between neighbouring azimuths.
+std::string lightDefines(const Scene& scene, std::uint32_t count, bool perLight)
 {
+    const Vec3& axis = scene.lightDirection;
     const double length = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
     const double a[3] = {axis[0] / length, axis[1] / length, axis[2] / length};
-    // Two unit vectors perpendicular to the axis.
     double u[3] = {-a[1], a[0], 0.0};
     double uLength = std::hypot(u[0], u[1]);
     if (uLength < 1e-6) u[0] = 1, u[1] = 0, uLength = 1;
     for (double& c : u) c /= uLength;
-    const double v[3] = {a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2], a[0] * u[1] - a[1] * u[0]};
-    std::string text = "vec3[" + std::to_string(count) + "](";
-    for (std::uint32_t i = 0; i < count; ++i) {
-        const double spread = count == 1 ? 0.0 : std::sin(kLightConeRadians), along = count == 1 ? 1.0 : std::cos(kLightConeRadians);
-        const double phi = 2.0 * kPi * i / count;
-        double d[3];
-        for (int c = 0; c < 3; ++c) d[c] = along * a[c] + spread * (std::cos(phi) * u[c] + std::sin(phi) * v[c]);
-        char entry[96];
-        std::snprintf(entry, sizeof entry, "%svec3(%.9g, %.9g, %.9g)", i ? ", " : "", d[0], d[1], d[2]);
-        text += entry;
-    }
-    return text + ")";
-}
-
-std::string lightDefines(const Scene& scene, std::uint32_t count, bool perLight)
-{
-    return "#define TRADE_LIGHT_COUNT " + std::to_string(count) + "\n#define TRADE_LIGHTS_WS " + lightArray(scene.lightDirection, count) +
-           "\n#define TRADE_PER_LIGHT_VARIANT " + (perLight ? "1" : "0") + "\n";
+    double v[3] = {a[1] * u[2] - a[2] * u[1], a[2] * u[0] - a[0] * u[2], a[0] * u[1] - a[1] * u[0]};
+    const double spread = count == 1 ? 0.0 : std::tan(kLightConeRadians);
+    for (int c = 0; c < 3; ++c) u[c] *= spread, v[c] *= spread;
+    auto vec3Text = [](const double* d) {
+        char text[96];
+        std::snprintf(text, sizeof text, "vec3(%.9g, %.9g, %.9g)", d[0], d[1], d[2]);
+        return std::string(text);
+    };
+    char step[64];
+    std::snprintf(step, sizeof step, "vec2(%.9g, %.9g)", std::cos(2.0 * kPi / count), std::sin(2.0 * kPi / count));
+    return "#define TRADE_LIGHT_COUNT " + std::to_string(count) + "\n#define TRADE_LIGHT_AXIS_WS " + vec3Text(a) + "\n#define TRADE_LIGHT_U_WS " +
+           vec3Text(u) + "\n#define TRADE_LIGHT_V_WS " + vec3Text(v) + "\n#define TRADE_LIGHT_STEP " + step + "\n#define TRADE_PER_LIGHT_VARIANT " +
+           (perLight ? "1" : "0") + "\n";
 }
 
 const Variant& variantById(const std::string& id)

@@ -39,21 +39,25 @@ MapSample tradeSyntheticMap(SurfacePoint p)
 
 #if TRADE_MODE == 0
 // Mode 0's radiance at p with roughness TRADE_VARIANT. With TRADE_LIGHT_COUNT lights (the
-// forward-shading benchmark, TRADE_LIGHTS_WS their directions, equal irradiance summing to the
-// scene's), the variant runs once per pixel, or once per light where TRADE_PER_LIGHT_VARIANT is 1
-// (a half-vector filter: its derivatives are of each light's half vector).
+// forward-shading benchmark, specaa bench) the light is replaced by that many on a cone around
+// TRADE_LIGHT_AXIS_WS (unit, TRADE_LIGHT_U_WS and TRADE_LIGHT_V_WS completing its frame), at
+// azimuths stepped by a rotation of TRADE_LIGHT_STEP (cos, sin) so that no array is indexed, each
+// with an equal share of the scene's irradiance. The variant runs once per pixel, or once per
+// light where TRADE_PER_LIGHT_VARIANT is 1 (a half-vector filter: its derivatives are of each
+// light's half vector).
 vec3 tradeShadeVariant(SurfacePoint p, vec2 fragCoord)
 {
 #ifndef TRADE_LIGHT_COUNT
     return TRADE_SHADE(p, TRADE_VARIANT(p, fragCoord));
 #else
-    const vec3 lightsWS[TRADE_LIGHT_COUNT] = TRADE_LIGHTS_WS;
     vec3 sum = vec3(0.0);
 #if !TRADE_PER_LIGHT_VARIANT
     mat2 A = TRADE_VARIANT(p, fragCoord);
 #endif
+    vec2 azimuth = vec2(1.0, 0.0);
     for (int light = 0; light < TRADE_LIGHT_COUNT; ++light) {
-        tradeLightDirectionWS = lightsWS[light];
+        tradeLightDirectionWS = normalize(TRADE_LIGHT_AXIS_WS + azimuth.x * TRADE_LIGHT_U_WS + azimuth.y * TRADE_LIGHT_V_WS);
+        azimuth = vec2(azimuth.x * TRADE_LIGHT_STEP.x - azimuth.y * TRADE_LIGHT_STEP.y, azimuth.x * TRADE_LIGHT_STEP.y + azimuth.y * TRADE_LIGHT_STEP.x);
 #if TRADE_PER_LIGHT_VARIANT
         mat2 A = TRADE_VARIANT(p, fragCoord);
 #endif
