@@ -39,7 +39,8 @@ add_library(specaa_conform STATIC
   conform/eval.cpp
   conform/eval_input.cpp
   conform/study.cpp
-  conform/commands.cpp)
+  conform/commands.cpp
+  conform/diagnose.cpp)
 target_compile_options(specaa_conform PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(specaa_conform PUBLIC specaa_gpu specaa_model nlohmann_json::nlohmann_json)
 

@@ -3,6 +3,7 @@
 //   specaa eval      one function on inputs from a JSON file, printed as JSON
 //   specaa study     the measured tables of docs/conformance.md
 //   specaa list      the functions under test
+//   specaa diagnose  a user's port of a filter beside the shipped one: how it deviates (docs/porting.md)
 //   specaa cost      each function's fp16/fp32 operations and conversions in SPIR-V (no device)
 //   specaa trade     speed against accuracy of every filter on analytic scenes (harness/trade/)
 //   specaa view      a live window over the trade scenes (harness/view/; builds with OpenImageIO)
@@ -12,6 +13,7 @@
 #include "common/command.hpp"
 #include "common/error.hpp"
 #include "conform/commands.hpp"
+#include "conform/diagnose.hpp"
 #include "cost/cost.hpp"
 #include "trade/trade.hpp"
 #if SPECAA_VIEW
@@ -48,6 +50,7 @@ int main(int argc, char** argv)
     using Register = specaa::Command (*)(CLI::App&);
     const Register registered[] = {
         &specaa::addConformCommand, &specaa::addEvalCommand, &specaa::addStudyCommand,  &specaa::addListCommand,
+        &specaa::addDiagnoseCommand,
         &specaa::addCostCommand,    &specaa::trade::addTradeCommand,
 #if SPECAA_VIEW
         &specaa::view::addViewCommand,

@@ -55,14 +55,19 @@ static_assert(kMaxEvalInputs == std::size_t{65535} * kWorkgroupSize);
 std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language, Precision precision,
                                     const CompileRecipe& recipe, const std::vector<float>& inputs)
 {
-    const auto stride = static_cast<std::size_t>(spec.inputStride());
+    return evaluateSpirvOnDevice(context, compileComputeWrapper(spec, language, precision, recipe),
+                                 static_cast<std::size_t>(spec.inputStride()), static_cast<std::size_t>(spec.resultWidth), inputs);
+}
+
+std::vector<float> evaluateSpirvOnDevice(const VulkanContext& context, const std::vector<std::uint32_t>& spirv, std::size_t stride,
+                                         std::size_t resultWidth, const std::vector<float>& inputs)
+{
     const std::size_t count = inputs.size() / stride;
     if (count > kMaxEvalInputs) throw Error("at most " + std::to_string(kMaxEvalInputs) + " inputs per evaluation (use specaa conform for more)");
-    ComputePipeline pipeline = context.createComputePipeline(compileComputeWrapper(spec, language, precision, recipe), 2);
+    ComputePipeline pipeline = context.createComputePipeline(spirv, 2);
     const std::size_t padded = std::max<std::size_t>(1, (count + kWorkgroupSize - 1) / kWorkgroupSize) * kWorkgroupSize;
     HostBuffer inputBuffer = context.createHostBuffer(padded * stride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
-    HostBuffer outputBuffer =
-        context.createHostBuffer(padded * static_cast<std::size_t>(spec.resultWidth) * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+    HostBuffer outputBuffer = context.createHostBuffer(padded * resultWidth * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
     std::memset(inputBuffer.mapped, 0, inputBuffer.size);
     if (!inputs.empty()) std::memcpy(inputBuffer.mapped, inputs.data(), inputs.size() * sizeof(float));
     if (count > 0) {
@@ -72,7 +77,7 @@ std::vector<float> evaluateOnDevice(const VulkanContext& context, const Function
         submission.wait();
     }
     const auto* outputs = static_cast<const float*>(outputBuffer.mapped);
-    return {outputs, outputs + count * static_cast<std::size_t>(spec.resultWidth)};
+    return {outputs, outputs + count * resultWidth};
 }
 
 int runEval(const EvalOptions& options, const CompileRecipe& recipe, std::ostream& out)

@@ -1,0 +1,768 @@
+#include "conform/diagnose.hpp"
+
+#include "common/error.hpp"
+#include "conform/eval.hpp"
+#include "conform/functions.hpp"
+#include "gpu/device.hpp"
+#include "gpu/options.hpp"
+#include "specaa/half.hpp"
+#include "specaa/model.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <regex>
+#include <sstream>
+
+namespace specaa {
+
+namespace {
+
+// ---- roughness domains ---------------------------------------------------------------------------
+
+const char* domainName(RoughnessDomain domain)
+{
+    switch (domain) {
+    case RoughnessDomain::Alpha2: return "alpha2";
+    case RoughnessDomain::Alpha: return "alpha";
+    case RoughnessDomain::PerceptualRoughness: return "perceptual roughness";
+    }
+    return "?";
+}
+
+double toAlpha2(RoughnessDomain domain, double x)
+{
+    switch (domain) {
+    case RoughnessDomain::Alpha2: return x;
+    case RoughnessDomain::Alpha: return x * x;
+    case RoughnessDomain::PerceptualRoughness: return (x * x) * (x * x);
+    }
+    return x;
+}
+
+double fromAlpha2(RoughnessDomain domain, double alpha2)
+{
+    const double a = std::max(alpha2, 0.0);
+    switch (domain) {
+    case RoughnessDomain::Alpha2: return alpha2;
+    case RoughnessDomain::Alpha: return std::sqrt(a);
+    case RoughnessDomain::PerceptualRoughness: return std::sqrt(std::sqrt(a));
+    }
+    return alpha2;
+}
+
+double roundTo(Precision precision, double x)
+{
+    return precision == Precision::Fp16 ? static_cast<double>(Half(x)) : static_cast<double>(static_cast<float>(x));
+}
+
+// ---- the sweep ------------------------------------------------------------------------------------
+
+struct Sample {
+    std::vector<float> portInputs;    // what the port reads, in its roughness domain
+    std::vector<float> shippedInputs; // the shipped function's arguments (alpha2 domain)
+    std::array<double, 2> alpha2{};   // the alpha2 the port's (rounded) roughness stands for, per axis
+    std::array<double, 3> du{}, dv{}; // derivatives: dndx, dndy (isotropic) or deltaU, deltaV (xy)
+};
+
+// alpha2 from smooth to fully rough; 0 shows a kernel alone, which tells the domains apart.
+const std::vector<double> kAlpha2Sweep{0, 1e-6, 1e-4, 1e-3, 0.01, 0.04, 0.1, 0.2, 0.3, 0.5, 0.8, 1};
+// Derivative magnitudes per pixel: below, around and beyond where the clamp sets in (k ~ kappa at
+// |d| ~ 1), then large ones where only the clamp and the saturate act. fp16's contract stops at 64.
+const std::vector<double> kMagnitudes{0, 1e-3, 3e-3, 0.01, 0.03, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2, 4, 16, 64, 1024, 1e6};
+// The second derivative's length relative to the first.
+const std::vector<double> kRatios{0, 0.5, 1, 2};
+
+std::vector<Sample> makeSweep(const DiagnoseOptions& o, double sigma2, double kappa)
+{
+    const double limit = o.precision == Precision::Fp16 ? 64.0 : 4.0e18; // the contract's |d| (specaa_body.h banner)
+    std::vector<Sample> samples;
+    auto finish = [&](Sample& s, int axes) {
+        // Port inputs: roughness in its domain, rounded to the precision; the alpha2 it stands for.
+        s.portInputs.clear();
+        s.shippedInputs.clear();
+        for (int a = 0; a < axes; ++a) {
+            const double in = roundTo(o.precision, fromAlpha2(o.domainIn, s.alpha2[a]));
+            s.portInputs.push_back(static_cast<float>(in));
+            s.alpha2[a] = toAlpha2(o.domainIn, in);
+            s.shippedInputs.push_back(static_cast<float>(roundTo(o.precision, s.alpha2[a])));
+        }
+        const int width = o.kind == PortKind::Isotropic ? 3 : 2;
+        for (const auto* d : {&s.du, &s.dv}) {
+            for (int c = 0; c < width; ++c) {
+                s.portInputs.push_back(static_cast<float>((*d)[c]));
+                s.shippedInputs.push_back(static_cast<float>((*d)[c]));
+            }
+        }
+        if (o.takesParameters) {
+            s.portInputs.push_back(static_cast<float>(roundTo(o.precision, sigma2)));
+            if (o.kind != PortKind::Anisotropic) s.portInputs.push_back(static_cast<float>(roundTo(o.precision, kappa)));
+        }
+        s.shippedInputs.push_back(static_cast<float>(roundTo(o.precision, sigma2)));
+        if (o.kind != PortKind::Anisotropic) s.shippedInputs.push_back(static_cast<float>(roundTo(o.precision, kappa)));
+        samples.push_back(s);
+    };
+    if (o.kind == PortKind::Isotropic) {
+        // Unit directions away from the axes (3-4-5 and 12-16-20 triangles: exact in binary).
+        const std::array<std::array<double, 3>, 6> directions{{{0.6, 0.8, 0},
+                                                               {0, 0.6, -0.8},
+                                                               {0.48, -0.6, 0.64},
+                                                               {-0.36, 0.48, 0.8},
+                                                               {1, 0, 0},
+                                                               {0, 0, 1}}};
+        for (double alpha2 : kAlpha2Sweep) {
+            for (double m : kMagnitudes) {
+                for (std::size_t i = 0; i < directions.size(); ++i) {
+                    for (double ratio : kRatios) {
+                        if (m * std::max(ratio, 1.0) > limit || (m == 0 && ratio != 0) || (ratio == 0 && i % 2)) continue;
+                        Sample s;
+                        s.alpha2 = {alpha2, alpha2};
+                        for (int c = 0; c < 3; ++c) {
+                            s.du[c] = roundTo(o.precision, m * directions[i][c]);
+                            s.dv[c] = roundTo(o.precision, m * ratio * directions[(i + 2) % directions.size()][c]);
+                        }
+                        finish(s, 1);
+                    }
+                }
+            }
+        }
+        return samples;
+    }
+    const double pi = 3.14159265358979323846;
+    for (std::size_t r = 0; r < kAlpha2Sweep.size(); ++r) {
+        for (double m : kMagnitudes) {
+            for (int k = 0; k < 8; ++k) {
+                for (double spread : {pi / 2, pi / 3}) {
+                    for (double ratio : kRatios) {
+                        if (m * std::max(ratio, 1.0) > limit || (m == 0 && (ratio != 0 || k)) || (ratio == 0 && spread != pi / 2)) continue;
+                        Sample s;
+                        // Unequal axes (x from the sweep, y five steps on) show swapped axes.
+                        s.alpha2 = {kAlpha2Sweep[r], kAlpha2Sweep[(r + 5) % kAlpha2Sweep.size()]};
+                        const double theta = k * pi / 8 + 0.1;
+                        s.du = {roundTo(o.precision, m * std::cos(theta)), roundTo(o.precision, m * std::sin(theta)), 0};
+                        s.dv = {roundTo(o.precision, m * ratio * std::cos(theta + spread)),
+                                roundTo(o.precision, m * ratio * std::sin(theta + spread)), 0};
+                        finish(s, 2);
+                    }
+                }
+            }
+        }
+    }
+    return samples;
+}
+
+// ---- hypotheses: the shipped filter and the known ways ports get it wrong, in double -------------
+
+enum class Shape { Correct, FirstTwice, SecondTwice, SwappedAxes, Transposed };
+
+struct Hypothesis {
+    RoughnessDomain domain = RoughnessDomain::Alpha2; // where the kernel is added
+    double coefficient = 0;                           // the kernel's factor on |d|^2
+    std::string coefficientWords;                     // empty: the shipped one
+    std::optional<double> clamp;                      // on the kernel (or on the sum)
+    std::string clampWords;                           // empty: the shipped one
+    bool clampOnSum = false;
+    bool saturate = true;
+    Shape shape = Shape::Correct;
+
+    [[nodiscard]] int deviations() const
+    {
+        return (domain != RoughnessDomain::Alpha2) + !coefficientWords.empty() + !clampWords.empty() + clampOnSum + (shape != Shape::Correct);
+    }
+};
+
+double addKernel(const Hypothesis& h, double alpha2, double kernel, bool saturate)
+{
+    const double x = fromAlpha2(h.domain, alpha2);
+    if (h.clamp && !h.clampOnSum) kernel = std::min(kernel, *h.clamp);
+    double sum = x + kernel;
+    if (h.clamp && h.clampOnSum) sum = std::min(sum, *h.clamp);
+    if (saturate) sum = std::clamp(sum, 0.0, 1.0);
+    return toAlpha2(h.domain, sum);
+}
+
+double dot3(const std::array<double, 3>& a, const std::array<double, 3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// The prediction in alpha2: 1 value (isotropic), 2 (axis-aligned) or 3 (xx, xy, yy).
+std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& s)
+{
+    const auto& du = s.du;
+    const auto& dv = s.dv;
+    if (kind == PortKind::Isotropic) {
+        const double q = h.shape == Shape::FirstTwice ? 2 * dot3(du, du) : h.shape == Shape::SecondTwice ? 2 * dot3(dv, dv) : dot3(du, du) + dot3(dv, dv);
+        return {addKernel(h, s.alpha2[0], h.coefficient * q, h.saturate), 0, 0};
+    }
+    if (kind == PortKind::AxisAligned) {
+        std::array<double, 2> r{std::abs(du[0]) + std::abs(dv[0]), std::abs(du[1]) + std::abs(dv[1])};
+        if (h.shape == Shape::SwappedAxes) std::swap(r[0], r[1]);
+        if (h.shape == Shape::Transposed) r = {std::abs(du[0]) + std::abs(du[1]), std::abs(dv[0]) + std::abs(dv[1])};
+        return {addKernel(h, s.alpha2[0], h.coefficient * r[0] * r[0], h.saturate),
+                addKernel(h, s.alpha2[1], h.coefficient * r[1] * r[1], h.saturate), 0};
+    }
+    std::array<double, 3> m{du[0] * du[0] + dv[0] * dv[0], du[0] * du[1] + dv[0] * dv[1], du[1] * du[1] + dv[1] * dv[1]};
+    if (h.shape == Shape::Transposed) m = {du[0] * du[0] + du[1] * du[1], du[0] * dv[0] + du[1] * dv[1], dv[0] * dv[0] + dv[1] * dv[1]};
+    if (h.shape == Shape::SwappedAxes) std::swap(m[0], m[2]);
+    return {s.alpha2[0] + h.coefficient * m[0], h.coefficient * m[1], s.alpha2[1] + h.coefficient * m[2]};
+}
+
+// How close a port's output must come to a hypothesis to be explained by it, relative to the value
+// (plus a floor for values near 0). fp32: 2^-12, 4096 ulp: a port of these filters is a handful of
+// operations, each within 3 ulp by the Vulkan precision table except pow and exp2/log2-based domain
+// conversions (exp2: 3 + 2|x| ulp, |x| <= 4 |log2 alpha| ~ 80 for the smallest alpha2 here), so a
+// faithful port stays below ~300 ulp; every bug class moves the output by a factor (2, 1/2, a
+// square, a square root) wherever it shows, far beyond 2^-12. fp16: 2^-5, 32 fp16 ulp for the same
+// handful of operations at 2^-11 each, and a floor of 2^-12 (four flushed or subnormal intermediates
+// of at most 2^-14, the smallest normal binary16, each).
+struct Tolerance {
+    double relative;
+    double floor;
+};
+Tolerance toleranceOf(Precision precision)
+{
+    return precision == Precision::Fp16 ? Tolerance{0x1p-5, 0x1p-12} : Tolerance{0x1p-12, 0x1p-100};
+}
+
+struct PortOutput {
+    std::array<double, 3> alpha2{}; // the port's output in alpha2 (xx, xy, yy for a matrix)
+    bool finite = true;
+    bool negative = false;
+};
+
+bool explains(PortKind kind, const std::array<double, 3>& predicted, const PortOutput& y, const Tolerance& t)
+{
+    if (kind == PortKind::Anisotropic) {
+        const double scale = std::max(std::abs(predicted[0]), std::abs(predicted[2]));
+        for (int e = 0; e < 3; ++e) {
+            if (std::abs(y.alpha2[e] - predicted[e]) > t.relative * scale + t.floor) return false;
+        }
+        return true;
+    }
+    const int n = kind == PortKind::Isotropic ? 1 : 2;
+    for (int e = 0; e < n; ++e) {
+        if (std::abs(y.alpha2[e] - predicted[e]) > t.relative * std::abs(predicted[e]) + t.floor) return false;
+    }
+    return true;
+}
+
+std::string number(double x)
+{
+    std::ostringstream s;
+    s << std::setprecision(4) << x;
+    return s.str();
+}
+
+struct Candidates {
+    std::vector<Hypothesis> all;
+    Hypothesis shipped;
+};
+
+Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa, const std::vector<Sample>& samples,
+                          const std::vector<PortOutput>& outputs)
+{
+    const bool iso = o.kind == PortKind::Isotropic;
+    const bool aniso = o.kind == PortKind::Anisotropic;
+    const double shippedCoefficient = iso ? sigma2 : 2 * sigma2;
+    const std::string kernelName = iso ? "the average kernel (sigma2 (|dndx|^2 + |dndy|^2))" : "the shipped kernel (2 sigma2 |d|^2)";
+    struct Tagged {
+        double value;
+        std::string words;
+    };
+    std::vector<Tagged> coefficients{{shippedCoefficient, ""},
+                                     {2 * shippedCoefficient, "2x " + kernelName + (iso ? ": 2 sigma2, the sum-of-eigenvalues kernel (the factor 2 of 2 * variance kept on top of sigma2)" : "")},
+                                     {0.5 * shippedCoefficient, "1/2 " + kernelName},
+                                     {4 * shippedCoefficient, "4x " + kernelName},
+                                     {0.25 * shippedCoefficient, "1/4 " + kernelName}};
+    std::vector<std::optional<double>> clampValues;
+    std::vector<std::string> clampWords;
+    if (!aniso) {
+        clampValues = {kappa, kappa * kappa, std::sqrt(kappa), 2 * kappa, 0.5 * kappa, std::nullopt};
+        clampWords = {"",
+                      "threshold squared: the kernel is clamped at kappa^2 = " + number(kappa * kappa) + ", not at kappa = " + number(kappa) +
+                          " (a threshold on alpha is squared once; kappa is already the clamp on alpha2)",
+                      "threshold not squared: the kernel is clamped at sqrt(kappa) = " + number(std::sqrt(kappa)) + ", not at kappa = " +
+                          number(kappa) + " (a threshold on alpha used as the clamp on alpha2 without squaring it)",
+                      "misplaced clamp: the kernel is clamped at 2 kappa = " + number(2 * kappa) + " (the clamp applied before the factor 2)",
+                      "misplaced clamp: the kernel is clamped at kappa/2 = " + number(0.5 * kappa),
+                      "missing clamp: no clamp on the kernel, which grows with the derivatives until alpha2 saturates at 1"};
+    } else {
+        clampValues = {std::nullopt};
+        clampWords = {""};
+    }
+    // Coefficient and clamp as fitted from the smooth (alpha2 = 0) samples, per domain, for ports
+    // whose constants are none of the above.
+    std::vector<Tagged> fittedCoefficients;
+    std::vector<Tagged> fittedClamps;
+    for (RoughnessDomain domain : {RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness}) {
+        if (aniso && domain != RoughnessDomain::Alpha2) continue;
+        std::vector<std::pair<double, double>> kernelByQuantity; // (|d|^2 quantity, added kernel)
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            const Sample& s = samples[i];
+            if (!outputs[i].finite || s.alpha2[0] != 0 || (!iso && s.alpha2[1] != 0 && !aniso)) continue;
+            const double q = iso ? dot3(s.du, s.dv) * 0 + dot3(s.du, s.du) + dot3(s.dv, s.dv)
+                                 : aniso ? (s.du[0] * s.du[0] + s.dv[0] * s.dv[0] + s.du[1] * s.du[1] + s.dv[1] * s.dv[1])
+                                         : std::pow(std::abs(s.du[0]) + std::abs(s.dv[0]), 2);
+            const double added = aniso ? outputs[i].alpha2[0] + outputs[i].alpha2[2] - s.alpha2[0] - s.alpha2[1]
+                                       : fromAlpha2(domain, outputs[i].alpha2[0]);
+            if (q > 0) kernelByQuantity.emplace_back(q, added);
+        }
+        if (kernelByQuantity.size() < 3) continue;
+        std::sort(kernelByQuantity.begin(), kernelByQuantity.end());
+        std::vector<double> ratios;
+        for (std::size_t i = 0; i < std::max<std::size_t>(3, kernelByQuantity.size() / 5); ++i) {
+            ratios.push_back(kernelByQuantity[i].second / kernelByQuantity[i].first);
+        }
+        std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+        const double fitted = ratios[ratios.size() / 2];
+        if (std::isfinite(fitted) && fitted > 0) fittedCoefficients.push_back({fitted, "coefficient " + number(fitted) + " on |d|^2 where the shipped filter has " + number(shippedCoefficient)});
+        const double plateau = kernelByQuantity.back().second;
+        if (!aniso && std::isfinite(plateau) && plateau > 0 && plateau < 0.999) {
+            fittedClamps.push_back({plateau, "clamp: the kernel is clamped at " + number(plateau) + ", not at kappa = " + number(kappa)});
+        }
+    }
+    for (const Tagged& t : fittedCoefficients) {
+        if (std::none_of(coefficients.begin(), coefficients.end(), [&](const Tagged& c) { return std::abs(c.value - t.value) <= 1e-3 * c.value; })) {
+            coefficients.push_back(t);
+        }
+    }
+    for (const Tagged& t : fittedClamps) {
+        if (std::none_of(clampValues.begin(), clampValues.end(), [&](const std::optional<double>& c) { return c && std::abs(*c - t.value) <= 1e-3 * *c; })) {
+            clampValues.push_back(t.value);
+            clampWords.push_back(t.words);
+        }
+    }
+
+    Candidates result;
+    result.shipped.coefficient = shippedCoefficient;
+    result.shipped.clamp = aniso ? std::nullopt : std::optional<double>(kappa);
+    result.shipped.saturate = !aniso;
+    const std::vector<RoughnessDomain> domains =
+        aniso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2}
+              : std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness};
+    const std::vector<Shape> shapes = iso ? std::vector<Shape>{Shape::Correct, Shape::FirstTwice, Shape::SecondTwice}
+                                          : std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed};
+    for (RoughnessDomain domain : domains) {
+        for (const Tagged& c : coefficients) {
+            for (std::size_t k = 0; k < clampValues.size(); ++k) {
+                for (bool onSum : {false, true}) {
+                    if (onSum && (!clampValues[k] || !clampWords[k].empty())) continue; // a sum clamp at kappa only
+                    for (bool saturate : {true, false}) {
+                        if (aniso && saturate) continue;
+                        for (Shape shape : shapes) {
+                            Hypothesis h;
+                            h.domain = domain;
+                            h.coefficient = c.value;
+                            h.coefficientWords = c.words;
+                            h.clamp = clampValues[k];
+                            h.clampWords = clampWords[k];
+                            h.clampOnSum = onSum;
+                            h.saturate = saturate;
+                            h.shape = shape;
+                            result.all.push_back(std::move(h));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return result;
+}
+
+std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool shippedSaturates)
+{
+    std::vector<std::string> words;
+    if (h.domain == RoughnessDomain::Alpha) {
+        words.push_back("[domain] kernel added to alpha (GGX roughness), not to alpha2: alpha' = alpha + k, so alpha2' = (sqrt(alpha2) + k)^2");
+    }
+    if (h.domain == RoughnessDomain::PerceptualRoughness) {
+        words.push_back("[domain] kernel added to perceptual roughness, not to alpha2: r' = r + k, so alpha2' = (alpha2^(1/4) + k)^4");
+    }
+    if (!h.coefficientWords.empty()) words.push_back("[coefficient] " + h.coefficientWords);
+    if (!h.clampWords.empty()) words.push_back("[clamp] " + h.clampWords);
+    if (h.clampOnSum) {
+        words.push_back("[clamp] misplaced clamp: kappa clamps alpha2 + kernel instead of the kernel alone, so rough materials lose "
+                        "roughness (alpha2 above kappa comes out as kappa)");
+    }
+    if (shippedSaturates && !h.saturate) words.push_back("[clamp] missing saturate: the result is not clamped to 1 and exceeds it");
+    if (h.shape == Shape::FirstTwice) words.push_back("[derivatives] only dndx is used (|dndx|^2 twice); dndy is ignored");
+    if (h.shape == Shape::SecondTwice) words.push_back("[derivatives] only dndy is used (|dndy|^2 twice); dndx is ignored");
+    if (h.shape == Shape::SwappedAxes) {
+        words.push_back("[derivatives] swapped axes: x is widened by the y components of deltaU and deltaV and y by the x components");
+    }
+    if (h.shape == Shape::Transposed) {
+        words.push_back(kind == PortKind::Anisotropic
+                            ? "[derivatives] transposed delta matrix: the kernel is D D^T (dot products of deltaU and deltaV) instead of "
+                              "D^T D = dU dU^T + dV dV^T (HLSL's mul(transpose(delta), delta) with delta = {deltaU, deltaV}, "
+                              "ported to GLSL's column-major mat2)"
+                            : "[derivatives] transposed delta matrix: x is widened by |deltaU.x| + |deltaU.y| and y by deltaV, "
+                              "instead of x by |deltaU.x| + |deltaV.x|");
+    }
+    return words;
+}
+
+// ---- the port's wrapper ---------------------------------------------------------------------------
+
+std::string readPortFile(const std::filesystem::path& path)
+{
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error)) throw Error("cannot read " + quoteBounded(path.string(), 200) + ": no such file");
+    if (std::filesystem::file_size(path, error) > (std::uintmax_t{1} << 20)) throw Error(quoteBounded(path.string(), 200) + " is over 1 MiB: not a shader function");
+    std::ifstream file(path, std::ios::binary);
+    std::ostringstream text;
+    text << file.rdbuf();
+    if (!file && !file.eof()) throw Error("cannot read " + quoteBounded(path.string(), 200));
+    return text.str();
+}
+
+// The FunctionSpec of the port's signature: what the wrapper generator needs (name, arguments,
+// result). It has no model: diagnose compares it with the shipped function instead.
+FunctionSpec portSpec(const DiagnoseOptions& o)
+{
+    FunctionSpec spec;
+    spec.name = o.entry;
+    if (o.kind == PortKind::Isotropic) {
+        spec.args = {{"roughness", 1, Domain::UnitInterval}, {"dndx", 3, Domain::Derivative}, {"dndy", 3, Domain::Derivative}};
+        spec.resultWidth = 1;
+    } else {
+        spec.args = {{"roughnessXY", 2, Domain::UnitInterval}, {"deltaU", 2, Domain::Derivative}, {"deltaV", 2, Domain::Derivative}};
+        spec.resultWidth = o.kind == PortKind::AxisAligned ? 2 : 4;
+        spec.resultIsMatrix = o.kind == PortKind::Anisotropic;
+    }
+    if (o.takesParameters) {
+        spec.args.push_back({"sigma2", 1, Domain::Sigma2});
+        if (o.kind != PortKind::Anisotropic) spec.args.push_back({"kappa", 1, Domain::Kappa});
+    }
+    return spec;
+}
+
+std::string signatureText(const DiagnoseOptions& o)
+{
+    const FunctionSpec spec = portSpec(o);
+    std::string text = shaderTypeName(o.language, o.precision, spec.resultWidth, spec.resultIsMatrix) + " " + o.entry + "(";
+    for (std::size_t i = 0; i < spec.args.size(); ++i) {
+        text += (i ? ", " : "") + shaderTypeName(o.language, o.precision, spec.args[i].width) + " " + spec.args[i].name;
+    }
+    return text + ")";
+}
+
+// The wrapper the conformance run generates for the port's signature, with the port's file pasted
+// after the shipped header's include (so the port may call specaa* helpers).
+std::string withPort(const std::string& wrapper, const std::string& portText, Language language)
+{
+    const std::string include = language == Language::Glsl ? "#include \"specaa.glsl\"\n" : "#include \"specaa.hlsl\"\n";
+    const std::size_t at = wrapper.find(include);
+    if (at == std::string::npos) throw Error("internal: the wrapper has no header include");
+    const std::size_t after = at + include.size();
+    return wrapper.substr(0, after) + "#line 1\n" + portText + "\n#line 100000\n" + wrapper.substr(after);
+}
+
+// Throws one line for a file that does not compile, lacks the entry, or has another signature.
+std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::string& portText)
+{
+    const FunctionSpec spec = portSpec(o);
+    const std::string wrapper = computeWrapperSource(spec, o.language, o.precision);
+    ShaderSource source;
+    source.language = o.language;
+    source.stage = Stage::Compute;
+    source.name = o.file.filename().string();
+    source.includeDirs = {o.file.parent_path().empty() ? std::filesystem::path(".") : o.file.parent_path()};
+    source.enable16BitTypes = o.precision == Precision::Fp16;
+    // First the file on its own (an empty entry point after it): its own errors come first.
+    const std::string mainMarker = o.language == Language::Glsl ? "layout(local_size_x" : "[[vk::binding(0, 0)]]";
+    const std::size_t mainAt = wrapper.find(mainMarker);
+    if (mainAt == std::string::npos) throw Error("internal: the wrapper has no entry point");
+    source.text = withPort(wrapper.substr(0, mainAt), portText, o.language) +
+                  (o.language == Language::Glsl ? "layout(local_size_x = 1) in;\nvoid main() {}\n" : "[numthreads(1, 1, 1)]\nvoid main() {}\n");
+    try {
+        (void)recipe.compile(source);
+    } catch (const Error& e) {
+        throw Error(quoteBounded(o.file.string(), 200) + " does not compile: " + boundedLine(e.what(), 400));
+    }
+    const std::regex named("\\b" + std::regex_replace(o.entry, std::regex("[^A-Za-z0-9_]"), "") + "\\s*\\(");
+    if (o.entry.empty() || !std::all_of(o.entry.begin(), o.entry.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }) ||
+        !std::regex_search(portText, named)) {
+        throw Error("no function " + quoteBounded(o.entry) + " in " + quoteBounded(o.file.string(), 200));
+    }
+    source.text = withPort(wrapper, portText, o.language);
+    try {
+        return recipe.compile(source);
+    } catch (const Error& e) {
+        throw Error(quoteBounded(o.entry) + " does not have the signature a " +
+                    std::string(o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic") +
+                    " port needs, " + signatureText(o) + " (" + boundedLine(e.what(), 300) + ")");
+    }
+}
+
+const char* shippedName(PortKind kind)
+{
+    return kind == PortKind::Isotropic ? "specaaFilterIsotropic" : kind == PortKind::AxisAligned ? "specaaFilterAxisAligned" : "specaaFilterAnisotropic";
+}
+
+// One input as a user reads it: the roughness in the port's domain and the derivatives.
+std::string describeInput(const DiagnoseOptions& o, const Sample& s)
+{
+    std::ostringstream t;
+    const char* in = domainName(o.domainIn);
+    if (o.kind == PortKind::Isotropic) {
+        t << in << " " << number(s.portInputs[0]) << ", |dndx| " << number(std::sqrt(dot3(s.du, s.du))) << ", |dndy| "
+          << number(std::sqrt(dot3(s.dv, s.dv)));
+    } else {
+        t << in << " (" << number(s.portInputs[0]) << ", " << number(s.portInputs[1]) << "), deltaU (" << number(s.du[0]) << ", "
+          << number(s.du[1]) << "), deltaV (" << number(s.dv[0]) << ", " << number(s.dv[1]) << ")";
+    }
+    return t.str();
+}
+
+std::string describeValues(const DiagnoseOptions& o, const float* values)
+{
+    if (o.kind == PortKind::Isotropic) return number(values[0]);
+    if (o.kind == PortKind::AxisAligned) return "(" + number(values[0]) + ", " + number(values[1]) + ")";
+    return "[" + number(values[0]) + " " + number(values[1]) + "; " + number(values[2]) + " " + number(values[3]) + "]";
+}
+
+} // namespace
+
+int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostream& out)
+{
+    const double sigma2 = o.sigma2.value_or(model::kDefaultSigma2);
+    const double kappa = o.kappa.value_or(model::kDefaultKappa);
+    if (!(sigma2 >= 1.0 / 256 && sigma2 <= 1)) throw Error("--sigma2 must lie in [1/256, 1] (the filters' contract), not " + number(sigma2));
+    if (!(kappa > 0 && kappa <= 1)) throw Error("--kappa must lie in (0, 1], not " + number(kappa));
+    if (o.kind == PortKind::Anisotropic && (o.domainIn != RoughnessDomain::Alpha2 || o.domainOut != RoughnessDomain::Alpha2)) {
+        throw Error("an anisotropic port takes and returns alpha2 (its result is a matrix in alpha2): --roughness-in and --roughness-out alpha2");
+    }
+    const std::string portText = readPortFile(o.file);
+    const std::vector<std::uint32_t> portSpirv = compilePort(o, recipe, portText);
+    const FunctionSpec* shipped = findFunction(shippedName(o.kind));
+    if (!shipped) throw Error("internal: no shipped function for the kind");
+
+    VulkanContext context({o.run.device, o.run.validation});
+    if (o.precision == Precision::Fp16 && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
+    const std::vector<Sample> samples = makeSweep(o, sigma2, kappa);
+    const FunctionSpec port = portSpec(o);
+    const std::size_t width = static_cast<std::size_t>(port.resultWidth);
+    std::vector<float> portInputs, shippedInputs;
+    for (const Sample& s : samples) {
+        portInputs.insert(portInputs.end(), s.portInputs.begin(), s.portInputs.end());
+        shippedInputs.insert(shippedInputs.end(), s.shippedInputs.begin(), s.shippedInputs.end());
+    }
+    const std::vector<float> portOutputs = evaluateSpirvOnDevice(context, portSpirv, static_cast<std::size_t>(port.inputStride()), width, portInputs);
+    const std::vector<float> shippedOutputs = evaluateOnDevice(context, *shipped, o.language, o.precision, recipe, shippedInputs);
+    context.device().waitIdle();
+    const std::vector<std::string> messages = context.validationMessages();
+
+    // The port's outputs in alpha2, and the shipped model (double) at the port's inputs.
+    const FloatFormat& format = formatOf(o.precision);
+    std::vector<PortOutput> outputs(samples.size());
+    std::vector<std::array<double, 4>> model(samples.size());
+    double portUlp = 0, shippedUlp = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const Sample& s = samples[i];
+        const float* y = portOutputs.data() + i * width;
+        PortOutput& p = outputs[i];
+        for (std::size_t e = 0; e < width; ++e) p.finite = p.finite && std::isfinite(y[e]);
+        if (o.kind == PortKind::Anisotropic) {
+            p.alpha2 = {y[0], y[1], y[3]};
+            p.finite = p.finite && y[1] == y[2]; // a symmetric matrix, as the shipped one is exactly
+        } else {
+            for (std::size_t e = 0; e < width; ++e) {
+                p.alpha2[e] = toAlpha2(o.domainOut, y[e]);
+                p.negative = p.negative || y[e] < 0;
+            }
+        }
+        // The shipped model at the port's own roughness (in alpha2, unrounded) and derivatives.
+        std::vector<double> in(s.shippedInputs.begin(), s.shippedInputs.end());
+        for (std::size_t a = 0; a < (o.kind == PortKind::Isotropic ? 1u : 2u); ++a) in[a] = s.alpha2[a];
+        std::array<double, 4> ideal{};
+        shipped->evaluateDouble(in.data(), ideal.data());
+        model[i] = ideal;
+        // ulp of the port's output against the model in the port's output domain (a matrix: in
+        // ulp of its largest diagonal entry); the shipped function's against the model at its inputs.
+        std::vector<double> shippedIn(s.shippedInputs.begin(), s.shippedInputs.end());
+        std::array<double, 4> shippedIdeal{};
+        shipped->evaluateDouble(shippedIn.data(), shippedIdeal.data());
+        const float* z = shippedOutputs.data() + i * width;
+        for (std::size_t e = 0; e < width; ++e) {
+            const bool matrix = o.kind == PortKind::Anisotropic;
+            const double expected = matrix ? ideal[e] : fromAlpha2(o.domainOut, ideal[e]);
+            const double scale = matrix ? std::max(std::abs(ideal[0]), std::abs(ideal[3])) : std::abs(expected);
+            if (p.finite) portUlp = std::max(portUlp, std::abs(y[e] - expected) / format.ulp(scale));
+            const double shippedScale = matrix ? std::max(std::abs(shippedIdeal[0]), std::abs(shippedIdeal[3])) : std::abs(shippedIdeal[e]);
+            if (std::isfinite(z[e])) shippedUlp = std::max(shippedUlp, std::abs(z[e] - shippedIdeal[e]) / format.ulp(shippedScale));
+        }
+    }
+
+    out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " ("
+        << (o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic") << ", "
+        << domainName(o.domainIn) << " -> " << domainName(o.domainOut) << ", " << languageName(o.language) << " " << precisionName(o.precision)
+        << ") against " << shipped->name << " (sigma2 " << number(sigma2) << (o.kind == PortKind::Anisotropic ? "" : ", kappa " + number(kappa))
+        << ") on " << context.info().name << ", " << samples.size() << " inputs\n";
+
+    const Tolerance tolerance = toleranceOf(o.precision);
+    const Candidates candidates = makeCandidates(o, sigma2, kappa, samples, outputs);
+    std::size_t finiteCount = 0;
+    std::vector<std::size_t> nonFinite, negative;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        if (!outputs[i].finite) nonFinite.push_back(i);
+        else ++finiteCount;
+        if (outputs[i].negative) negative.push_back(i);
+    }
+    // The hypothesis with the fewest deviations that explains every finite output; failing that,
+    // the one that explains the most.
+    const Hypothesis* best = nullptr;
+    std::size_t bestExplained = 0;
+    int bestDeviations = 0;
+    for (const Hypothesis& h : candidates.all) {
+        std::size_t explained = 0;
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            if (outputs[i].finite && explains(o.kind, predict(o.kind, h, samples[i]), outputs[i], tolerance)) ++explained;
+        }
+        const int deviations = h.deviations() + (h.saturate != candidates.shipped.saturate);
+        if (!best || explained > bestExplained || (explained == bestExplained && deviations < bestDeviations)) {
+            best = &h;
+            bestExplained = explained;
+            bestDeviations = deviations;
+        }
+    }
+    std::vector<std::string> words;
+    if (!nonFinite.empty()) {
+        words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite.size()) + " of " + std::to_string(samples.size()) +
+                        " inputs inside the contract (the shipped filter is finite on all of them)");
+    }
+    if (!negative.empty()) words.push_back("[range] negative outputs on " + std::to_string(negative.size()) + " inputs");
+    const bool explainedAll = best && bestExplained == finiteCount;
+    std::vector<std::size_t> unexplained;
+    if (best) {
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            if (outputs[i].finite && !explains(o.kind, predict(o.kind, *best, samples[i]), outputs[i], tolerance)) unexplained.push_back(i);
+        }
+        const std::vector<std::string> bugs = deviationWords(o.kind, *best, candidates.shipped.saturate);
+        if (!explainedAll && bestExplained * 10 >= finiteCount * 9) {
+            const std::string follows = bugs.empty() ? "the shipped filter" : "the deviations below";
+            words.push_back(std::string(o.precision == Precision::Fp16 ? "[fp16] fp16 failure: " : "[unexplained] ") + "it follows " + follows +
+                            " except on " + std::to_string(unexplained.size()) + " of " + std::to_string(finiteCount) +
+                            " inputs, where its output is off by more than " + (o.precision == Precision::Fp16 ? "2^-5" : "2^-12") +
+                            " relative");
+            words.insert(words.end(), bugs.begin(), bugs.end());
+        } else if (!explainedAll) {
+            words.push_back("[unexplained] none of the known deviations explains it (the closest explains " + std::to_string(bestExplained) +
+                            " of " + std::to_string(finiteCount) + " inputs)");
+        } else {
+            words.insert(words.end(), bugs.begin(), bugs.end());
+        }
+        if (o.precision == Precision::Fp16 && !nonFinite.empty() && bugs.empty() && explainedAll) {
+            words.insert(words.begin(), "[fp16] fp16 failure: NaN or Inf where fp32 arithmetic would be finite");
+        }
+    }
+    if (!messages.empty()) words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
+
+    if (words.empty()) {
+        out << "matches within " << static_cast<long long>(std::ceil(portUlp)) << " ulp of the double-precision model of " << shipped->name
+            << " (the shipped function on this device: " << static_cast<long long>(std::ceil(shippedUlp)) << " ulp)\n";
+        return kExitPassed;
+    }
+    out << "deviates from " << shipped->name << ":\n";
+    for (const std::string& w : words) out << "  " << w << "\n";
+    // The inputs that show it: non-finite outputs first, then the largest departures from the
+    // shipped model, at most one per roughness, then per derivative magnitude.
+    std::vector<std::size_t> order(samples.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto departure = [&](std::size_t i) {
+        if (!outputs[i].finite) return HUGE_VAL;
+        const std::array<double, 4>& m = model[i];
+        const std::array<double, 3> shippedAlpha2 = o.kind == PortKind::Anisotropic ? std::array<double, 3>{m[0], m[1], m[3]}
+                                                                                      : std::array<double, 3>{m[0], m[1], 0};
+        double worst = 0;
+        const double scale = o.kind == PortKind::Anisotropic ? std::max(std::abs(m[0]), std::abs(m[3])) : 0;
+        for (int e = 0; e < 3; ++e) {
+            const double denominator = (o.kind == PortKind::Anisotropic ? scale : std::abs(shippedAlpha2[e])) + tolerance.floor;
+            worst = std::max(worst, std::abs(outputs[i].alpha2[e] - shippedAlpha2[e]) / denominator);
+        }
+        // Unexplained inputs (the fp16 failures) come before those every deviation explains.
+        if (std::find(unexplained.begin(), unexplained.end(), i) != unexplained.end()) worst += 1e6;
+        return worst;
+    };
+    std::vector<double> departures(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) departures[i] = departure(i);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return departures[a] > departures[b]; });
+    out << "shown by:\n";
+    int shown = 0;
+    std::vector<float> roughnessShown;
+    for (std::size_t i : order) {
+        if (shown == 4 || departures[i] <= tolerance.relative) break;
+        if (std::find(roughnessShown.begin(), roughnessShown.end(), samples[i].portInputs[0]) != roughnessShown.end()) continue;
+        roughnessShown.push_back(samples[i].portInputs[0]);
+        std::array<float, 4> shippedValues{};
+        for (std::size_t e = 0; e < width; ++e) {
+            shippedValues[e] = static_cast<float>(o.kind == PortKind::Anisotropic ? model[i][e] : fromAlpha2(o.domainOut, model[i][e]));
+        }
+        out << "  " << describeInput(o, samples[i]) << ": shipped " << describeValues(o, shippedValues.data()) << ", yours "
+            << describeValues(o, portOutputs.data() + i * width) << "\n";
+        ++shown;
+    }
+    return kExitFailed;
+}
+
+Command addDiagnoseCommand(CLI::App& app)
+{
+    struct State {
+        DiagnoseOptions diagnose;
+        ShaderOptions shaders;
+        std::string language, kind, domainIn = "alpha2", domainOut = "alpha2", precision = "fp32";
+        double sigma2 = 0, kappa = 0;
+    };
+    auto state = std::make_shared<State>();
+    CLI::App* command = app.add_subcommand(
+        "diagnose",
+        "run your port of a specaa filter beside the shipped one and name how it deviates (docs/porting.md). Signatures (GLSL; HLSL "
+        "float3/float2/float2x2, fp16 f16vec/half types): isotropic float NAME(float roughness, vec3 dndx, vec3 dndy); axis-aligned "
+        "vec2 NAME(vec2 roughnessXY, vec2 deltaU, vec2 deltaV); anisotropic mat2 NAME(vec2 alpha2XY, vec2 deltaU, vec2 deltaV) "
+        "returning the alpha2 matrix; with --parameters each ends in (float sigma2, float kappa) (anisotropic: sigma2 only)");
+    command->add_option("--device", state->diagnose.run.device, "Vulkan device: index or part of its name (default: the first)")->check(nonEmpty());
+    command->add_flag("--validation", state->diagnose.run.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
+    addShaderOptions(*command, state->shaders);
+    command->add_option("file", state->diagnose.file, "the GLSL (.glsl) or HLSL (.hlsl) file holding the function (no #version, no main)")
+        ->required()
+        ->check(nonEmpty());
+    command->add_option("--entry", state->diagnose.entry, "the function's name")->required()->check(nonEmpty());
+    command->add_option("--kind", state->kind, "isotropic, axis-aligned or anisotropic")
+        ->required()
+        ->check(CLI::IsMember({"isotropic", "axis-aligned", "anisotropic"}));
+    const auto domains = CLI::IsMember({"alpha2", "alpha", "perceptual-roughness"});
+    command->add_option("--roughness-in", state->domainIn, "the roughness it takes: alpha2 (default), alpha or perceptual-roughness")->check(domains);
+    command->add_option("--roughness-out", state->domainOut, "the roughness it returns: alpha2 (default), alpha or perceptual-roughness")->check(domains);
+    command->add_option("--sigma2", state->sigma2, "the pixel-filter variance the port means, in [1/256, 1] (default 1/(2 pi), SPECAA_DEFAULT_SIGMA2)");
+    command->add_option("--kappa", state->kappa, "the clamp on the kernel's alpha2 the port means, in (0, 1] (default 0.18)");
+    command->add_flag("--parameters", state->diagnose.takesParameters, "the function takes sigma2 and kappa as its last arguments");
+    command->add_option("--language", state->language, "glsl or hlsl (default: from the file's extension)")->check(CLI::IsMember({"glsl", "hlsl"}));
+    command->add_option("--precision", state->precision, "fp32 (default) or fp16 (the function takes and returns float16_t / half types)")
+        ->check(CLI::IsMember({"fp32", "fp16"}));
+    return {command, [state, command] {
+                DiagnoseOptions& o = state->diagnose;
+                if (command->count("--sigma2")) o.sigma2 = state->sigma2;
+                if (command->count("--kappa")) o.kappa = state->kappa;
+                o.kind = state->kind == "isotropic" ? PortKind::Isotropic : state->kind == "axis-aligned" ? PortKind::AxisAligned : PortKind::Anisotropic;
+                auto domain = [](const std::string& d) {
+                    return d == "alpha" ? RoughnessDomain::Alpha : d == "perceptual-roughness" ? RoughnessDomain::PerceptualRoughness : RoughnessDomain::Alpha2;
+                };
+                o.domainIn = domain(state->domainIn);
+                o.domainOut = domain(state->domainOut);
+                o.precision = state->precision == "fp16" ? Precision::Fp16 : Precision::Fp32;
+                if (!state->language.empty()) {
+                    o.language = state->language == "hlsl" ? Language::Hlsl : Language::Glsl;
+                } else {
+                    const std::string extension = o.file.extension().string();
+                    if (extension != ".glsl" && extension != ".hlsl") {
+                        throw Error("cannot tell the language of " + quoteBounded(o.file.string(), 200) + " (not .glsl or .hlsl): pass --language");
+                    }
+                    o.language = extension == ".hlsl" ? Language::Hlsl : Language::Glsl;
+                }
+                return runDiagnose(o, state->shaders.resolve({o.language}), std::cout);
+            }};
+}
+
+} // namespace specaa
