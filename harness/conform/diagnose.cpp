@@ -31,6 +31,7 @@ const char* domainName(RoughnessDomain domain)
     case RoughnessDomain::Alpha2: return "alpha2";
     case RoughnessDomain::Alpha: return "alpha";
     case RoughnessDomain::PerceptualRoughness: return "perceptual roughness";
+    case RoughnessDomain::Smoothness: return "smoothness";
     }
     return "?";
 }
@@ -41,6 +42,7 @@ double toAlpha2(RoughnessDomain domain, double x)
     case RoughnessDomain::Alpha2: return x;
     case RoughnessDomain::Alpha: return x * x;
     case RoughnessDomain::PerceptualRoughness: return (x * x) * (x * x);
+    case RoughnessDomain::Smoothness: return ((1 - x) * (1 - x)) * ((1 - x) * (1 - x));
     }
     return x;
 }
@@ -52,6 +54,7 @@ double fromAlpha2(RoughnessDomain domain, double alpha2)
     case RoughnessDomain::Alpha2: return alpha2;
     case RoughnessDomain::Alpha: return std::sqrt(a);
     case RoughnessDomain::PerceptualRoughness: return std::sqrt(std::sqrt(a));
+    case RoughnessDomain::Smoothness: return 1 - std::sqrt(std::sqrt(a));
     }
     return alpha2;
 }
@@ -119,7 +122,7 @@ std::vector<Sample> makeSweep(const DiagnoseOptions& o, double sigma2, double ka
             for (double m : kMagnitudes) {
                 for (std::size_t i = 0; i < directions.size(); ++i) {
                     for (double ratio : kRatios) {
-                        if (m * std::max(ratio, 1.0) > limit || (m == 0 && ratio != 0) || (ratio == 0 && i % 2)) continue;
+                        if (m * std::max(ratio, 1.0) > limit || (m == 0 && (ratio != 0 || i != 0)) || (ratio == 0 && i % 2)) continue;
                         Sample s;
                         s.alpha2 = {alpha2, alpha2};
                         for (int c = 0; c < 3; ++c) {
@@ -251,6 +254,8 @@ bool explains(PortKind kind, const std::array<double, 3>& predicted, const PortO
 
 std::string number(double x)
 {
+    if (std::isnan(x)) return "NaN";
+    if (std::isinf(x)) return x > 0 ? "Inf" : "-Inf";
     std::ostringstream s;
     s << std::setprecision(4) << x;
     return s.str();
@@ -641,7 +646,8 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
             if (outputs[i].finite && !explains(o.kind, predict(o.kind, *best, samples[i]), outputs[i], tolerance)) unexplained.push_back(i);
         }
         const std::vector<std::string> bugs = deviationWords(o.kind, *best, candidates.shipped.saturate);
-        if (!explainedAll && bestExplained * 10 >= finiteCount * 9) {
+        // A majority explained: the rest are failures of that formula (in fp16, of the precision).
+        if (!explainedAll && bestExplained * 2 > finiteCount) {
             const std::string follows = bugs.empty() ? "the shipped filter" : "the deviations below";
             words.push_back(std::string(o.precision == Precision::Fp16 ? "[fp16] fp16 failure: " : "[unexplained] ") + "it follows " + follows +
                             " except on " + std::to_string(unexplained.size()) + " of " + std::to_string(finiteCount) +
@@ -732,9 +738,9 @@ Command addDiagnoseCommand(CLI::App& app)
     command->add_option("--kind", state->kind, "isotropic, axis-aligned or anisotropic")
         ->required()
         ->check(CLI::IsMember({"isotropic", "axis-aligned", "anisotropic"}));
-    const auto domains = CLI::IsMember({"alpha2", "alpha", "perceptual-roughness"});
-    command->add_option("--roughness-in", state->domainIn, "the roughness it takes: alpha2 (default), alpha or perceptual-roughness")->check(domains);
-    command->add_option("--roughness-out", state->domainOut, "the roughness it returns: alpha2 (default), alpha or perceptual-roughness")->check(domains);
+    const auto domains = CLI::IsMember({"alpha2", "alpha", "perceptual-roughness", "smoothness"});
+    command->add_option("--roughness-in", state->domainIn, "the roughness it takes: alpha2 (default), alpha, perceptual-roughness or smoothness (1 - perceptual roughness)")->check(domains);
+    command->add_option("--roughness-out", state->domainOut, "the roughness it returns: alpha2 (default), alpha, perceptual-roughness or smoothness")->check(domains);
     command->add_option("--sigma2", state->sigma2, "the pixel-filter variance the port means, in [1/256, 1] (default 1/(2 pi), SPECAA_DEFAULT_SIGMA2)");
     command->add_option("--kappa", state->kappa, "the clamp on the kernel's alpha2 the port means, in (0, 1] (default 0.18)");
     command->add_flag("--parameters", state->diagnose.takesParameters, "the function takes sigma2 and kappa as its last arguments");
@@ -747,7 +753,10 @@ Command addDiagnoseCommand(CLI::App& app)
                 if (command->count("--kappa")) o.kappa = state->kappa;
                 o.kind = state->kind == "isotropic" ? PortKind::Isotropic : state->kind == "axis-aligned" ? PortKind::AxisAligned : PortKind::Anisotropic;
                 auto domain = [](const std::string& d) {
-                    return d == "alpha" ? RoughnessDomain::Alpha : d == "perceptual-roughness" ? RoughnessDomain::PerceptualRoughness : RoughnessDomain::Alpha2;
+                    return d == "alpha"                  ? RoughnessDomain::Alpha
+                           : d == "perceptual-roughness" ? RoughnessDomain::PerceptualRoughness
+                           : d == "smoothness"           ? RoughnessDomain::Smoothness
+                                                         : RoughnessDomain::Alpha2;
                 };
                 o.domainIn = domain(state->domainIn);
                 o.domainOut = domain(state->domainOut);

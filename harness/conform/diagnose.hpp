@@ -18,9 +18,9 @@ namespace specaa {
 //   Anisotropic  T2X2 NAME(T2 alpha2XY, T2 deltaU, T2 deltaV)      -> specaaFilterAnisotropic
 // each optionally followed by (T sigma2, T kappa) (the anisotropic filter: sigma2 only).
 enum class PortKind { Isotropic, AxisAligned, Anisotropic };
-// The roughness a port takes and returns: alpha2 (GGX alpha squared), alpha, or perceptual
-// roughness (alpha = perceptualRoughness^2).
-enum class RoughnessDomain { Alpha2, Alpha, PerceptualRoughness };
+// The roughness a port takes and returns: alpha2 (GGX alpha squared), alpha, perceptual roughness
+// (alpha = perceptualRoughness^2) or smoothness (Unity: 1 - perceptual roughness).
+enum class RoughnessDomain { Alpha2, Alpha, PerceptualRoughness, Smoothness };
 
 struct DiagnoseOptions {
     RunOptions run;
