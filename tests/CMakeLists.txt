@@ -34,6 +34,18 @@ target_compile_definitions(specaa_harness_tests PRIVATE
 add_dependencies(specaa_harness_tests specaa)
 gtest_discover_tests(specaa_harness_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
 
+# specaa diagnose on the fixtures of tests/diagnose/fixtures (a Vulkan device and the validation layers).
+add_executable(specaa_diagnose_tests diagnose/diagnose_test.cpp)
+target_include_directories(specaa_diagnose_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(specaa_diagnose_tests PRIVATE GTest::gtest_main)
+target_compile_options(specaa_diagnose_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(specaa_diagnose_tests PRIVATE
+  SPECAA_BINARY="$<TARGET_FILE:specaa>"
+  SPECAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+add_dependencies(specaa_diagnose_tests specaa)
+gtest_discover_tests(specaa_diagnose_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
+
 # specaa cost: one process for all Cost tests, so the measurement (every function on every target)
 # runs once; gtest prints which test failed.
 add_executable(specaa_cost_tests cost/cost_test.cpp)

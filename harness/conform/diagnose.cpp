@@ -281,7 +281,8 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
                                      {2 * shippedCoefficient, "2x " + kernelName + (iso ? ": 2 sigma2, the sum-of-eigenvalues kernel (the factor 2 of 2 * variance kept on top of sigma2)" : "")},
                                      {0.5 * shippedCoefficient, "1/2 " + kernelName},
                                      {4 * shippedCoefficient, "4x " + kernelName},
-                                     {0.25 * shippedCoefficient, "1/4 " + kernelName}};
+                                     {0.25 * shippedCoefficient, "1/4 " + kernelName},
+                                     {0, "no kernel: the roughness comes back unchanged, whatever the derivatives"}};
     std::vector<std::optional<double>> clampValues;
     std::vector<std::string> clampWords;
     if (!aniso) {
@@ -330,7 +331,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         }
     }
     for (const Tagged& t : fittedCoefficients) {
-        if (std::none_of(coefficients.begin(), coefficients.end(), [&](const Tagged& c) { return std::abs(c.value - t.value) <= 1e-3 * c.value; })) {
+        if (std::none_of(coefficients.begin(), coefficients.end(), [&](const Tagged& c) { return std::abs(c.value - t.value) <= 1e-3 * t.value; })) {
             coefficients.push_back(t);
         }
     }
@@ -414,7 +415,8 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
 std::string readPortFile(const std::filesystem::path& path)
 {
     std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error)) throw Error("cannot read " + quoteBounded(path.string(), 200) + ": no such file");
+    if (!std::filesystem::exists(path, error)) throw Error("cannot read " + quoteBounded(path.string(), 200) + ": no such file");
+    if (!std::filesystem::is_regular_file(path, error)) throw Error("cannot read " + quoteBounded(path.string(), 200) + ": not a file");
     if (std::filesystem::file_size(path, error) > (std::uintmax_t{1} << 20)) throw Error(quoteBounded(path.string(), 200) + " is over 1 MiB: not a shader function");
     std::ifstream file(path, std::ios::binary);
     std::ostringstream text;
@@ -462,7 +464,10 @@ std::string withPort(const std::string& wrapper, const std::string& portText, La
     const std::size_t at = wrapper.find(include);
     if (at == std::string::npos) throw Error("internal: the wrapper has no header include");
     const std::size_t after = at + include.size();
-    return wrapper.substr(0, after) + "#line 1\n" + portText + "\n#line 100000\n" + wrapper.substr(after);
+    // A GLSL file's own #version line is the wrapper's to set: it becomes a comment (same line count).
+    std::string text = portText;
+    if (language == Language::Glsl) text = std::regex_replace(text, std::regex("(^|\n)[ \t]*#[ \t]*version"), "$1// #version");
+    return wrapper.substr(0, after) + "#line 1\n" + text + "\n#line 100000\n" + wrapper.substr(after);
 }
 
 // Throws one line for a file that does not compile, lacks the entry, or has another signature.
@@ -496,9 +501,11 @@ std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRe
     try {
         return recipe.compile(source);
     } catch (const Error& e) {
-        throw Error(quoteBounded(o.entry) + " does not have the signature a " +
+        // The wrapper's own line numbers mean nothing to the user: keep the compiler's words only.
+        const std::string reason = std::regex_replace(std::string(e.what()), std::regex("^shader compile error: [^:]*:[0-9]+: "), "");
+        throw Error(quoteBounded(o.entry) + " does not have the signature of an " +
                     std::string(o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic") +
-                    " port needs, " + signatureText(o) + " (" + boundedLine(e.what(), 300) + ")");
+                    " port, " + signatureText(o) + " (" + boundedLine(reason, 300) + ")");
     }
 }
 

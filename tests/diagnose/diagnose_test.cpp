@@ -1,0 +1,155 @@
+// specaa diagnose on lavapipe with the validation layers: every fixture (one per bug class, the
+// engines' formulas, faithful ports) gets exactly the deviations it has, named, and no others; bad
+// input gets one line and exit 2.
+#include "common/process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+
+namespace {
+
+using specaa::test::expectOneLineError;
+using specaa::test::runSpecaa;
+using specaa::test::scratchDirectory;
+
+constexpr int kMatches = 0;
+constexpr int kDeviates = 1;
+
+std::string fixture(const std::string& name) { return std::string(SPECAA_SOURCE_DIR) + "/tests/diagnose/fixtures/" + name; }
+
+// The bracketed tags of the deviation lines ("  [clamp] ..."), in order of appearance.
+std::multiset<std::string> tagsOf(const std::string& out)
+{
+    std::multiset<std::string> tags;
+    const std::regex tag("\n  \\[([a-z0-9-]+)\\] ");
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), tag); it != std::sregex_iterator(); ++it) tags.insert((*it)[1]);
+    return tags;
+}
+
+struct Case {
+    std::string file;
+    std::string arguments;
+    std::multiset<std::string> tags; // empty: it must match
+    std::vector<std::string> words;  // each must appear in the output
+};
+
+void expectDiagnosis(const Case& c)
+{
+    const auto result = runSpecaa("diagnose --validation " + fixture(c.file) + " " + c.arguments);
+    SCOPED_TRACE(c.file + "\n" + result.out + result.err);
+    EXPECT_TRUE(result.err.empty());
+    EXPECT_EQ(tagsOf(result.out), c.tags);
+    for (const std::string& word : c.words) EXPECT_NE(result.out.find(word), std::string::npos) << word;
+    if (c.tags.empty()) {
+        EXPECT_EQ(result.exitCode, kMatches);
+        // "matches within N ulp": N below the classification tolerance, 2^-12 relative, which is at
+        // most 2^12 ulp of fp32 (2^-11 relative is one ulp at the bottom of a binade of fp16).
+        std::smatch match;
+        ASSERT_TRUE(std::regex_search(result.out, match, std::regex("matches within ([0-9]+) ulp")));
+        EXPECT_LE(std::stoll(match[1]), c.arguments.find("fp16") == std::string::npos ? 4096 : 32);
+    } else {
+        EXPECT_EQ(result.exitCode, kDeviates);
+        EXPECT_NE(result.out.find("shown by:\n  "), std::string::npos); // at least one input that shows it
+        EXPECT_EQ(result.out.find("matches within"), std::string::npos);
+    }
+}
+
+const std::string kIsotropic = "--kind isotropic --entry portIsotropic --sigma2 0.25 --kappa 0.18";
+const std::string kPerceptual = " --roughness-in perceptual-roughness --roughness-out perceptual-roughness";
+
+TEST(Diagnose, FaithfulPortsMatchWithinMeasuredUlp)
+{
+    expectDiagnosis({"correct_alpha2.glsl", kIsotropic, {}, {"matches within", "specaaFilterIsotropic"}});
+    expectDiagnosis({"correct_perceptual.glsl", kIsotropic + kPerceptual, {}, {"matches within"}});
+    expectDiagnosis({"correct_parameters.hlsl", "--kind isotropic --entry portIsotropic --parameters --sigma2 0.3 --kappa 0.1", {}, {"hlsl"}});
+    expectDiagnosis({"correct_fp16.glsl", kIsotropic + " --precision fp16", {}, {"fp16", "matches within"}});
+    expectDiagnosis({"axis_correct.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {}, {"specaaFilterAxisAligned"}});
+    expectDiagnosis({"aniso_correct.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {}, {"specaaFilterAnisotropic"}});
+}
+
+TEST(Diagnose, EachBugClassIsNamed)
+{
+    expectDiagnosis({"alpha_domain.glsl", kIsotropic, {"domain"}, {"kernel added to alpha (GGX roughness)"}});
+    expectDiagnosis({"perceptual_domain.glsl", kIsotropic + kPerceptual, {"domain"}, {"kernel added to perceptual roughness"}});
+    expectDiagnosis({"double_kernel.glsl", kIsotropic, {"coefficient"}, {"2x the average kernel"}});
+    expectDiagnosis({"half_kernel.glsl", kIsotropic, {"coefficient"}, {"1/2 the average kernel"}});
+    expectDiagnosis({"missing_clamp.glsl", kIsotropic, {"clamp"}, {"missing clamp"}});
+    expectDiagnosis({"misplaced_clamp.glsl", kIsotropic, {"clamp"}, {"misplaced clamp", "alpha2 + kernel"}});
+    expectDiagnosis({"threshold_not_squared.glsl", "--kind isotropic --entry portIsotropic --sigma2 0.25 --kappa 0.04", {"clamp"},
+                     {"threshold not squared", "sqrt(kappa) = 0.2"}});
+    expectDiagnosis({"dndx_twice.glsl", kIsotropic, {"derivatives"}, {"only dndx is used"}});
+    expectDiagnosis({"nan_at_zero.glsl", kIsotropic + " --roughness-out alpha", {"nan-inf"}, {"NaN or Inf outputs", "yours NaN"}});
+    expectDiagnosis({"fp16_relative.glsl", kIsotropic + " --precision fp16", {"fp16"}, {"fp16 failure", "follows the shipped filter"}});
+    expectDiagnosis({"axis_swapped.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"derivatives"}, {"swapped axes"}});
+    expectDiagnosis({"aniso_transposed.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {"derivatives"},
+                     {"transposed delta matrix"}});
+}
+
+// The engines' formulas with the constants their code names (docs/porting.md, docs/trade.md).
+TEST(Diagnose, EngineFormulas)
+{
+    expectDiagnosis({"engine_unity_hdrp.hlsl",
+                     "--kind isotropic --entry engineUnityHdrp --roughness-in smoothness --roughness-out smoothness --sigma2 0.1 --kappa 0.2",
+                     {"coefficient", "clamp"},
+                     {"2x the average kernel", "threshold squared"}});
+    expectDiagnosis({"engine_filament.glsl", "--kind isotropic --entry engineFilament --sigma2 0.15 --kappa 0.2" + kPerceptual,
+                     {"coefficient", "clamp"},
+                     {"2x the average kernel", "threshold squared"}});
+    expectDiagnosis({"engine_godot.glsl", "--kind isotropic --entry engineGodot --sigma2 0.25 --kappa 0.18" + kPerceptual,
+                     {"domain", "coefficient"},
+                     {"kernel added to alpha (GGX roughness)", "2x the average kernel"}});
+    expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de --sigma2 0.25 --kappa 0.18", {"coefficient"}, {"2x the average kernel"}});
+    expectDiagnosis({"engine_bevy_24427.glsl", "--kind isotropic --entry engineBevy --sigma2 0.25 --kappa 0.18", {}, {"matches within"}});
+}
+
+// Constants the port does not name: the fitted ones are reported, and naming the right ones matches.
+TEST(Diagnose, UnnamedConstantsAreFittedAndReported)
+{
+    expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de", {"coefficient"}, {"coefficient 0.5 on |d|^2"}});
+    expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de --sigma2 0.5 --kappa 0.18", {}, {"matches within"}});
+}
+
+std::filesystem::path writeFile(const std::filesystem::path& path, const std::string& text)
+{
+    std::ofstream(path) << text;
+    return path;
+}
+
+TEST(Diagnose, BadInputIsOneLineAndExitTwo)
+{
+    const auto dir = scratchDirectory("diagnose-bad-input");
+    const std::string correct = fixture("correct_alpha2.glsl");
+    expectOneLineError(runSpecaa("diagnose " + (dir / "missing.glsl").string() + " --entry f --kind isotropic"), "no such file");
+    expectOneLineError(runSpecaa("diagnose " + dir.string() + "/ --entry f --kind isotropic --language glsl"), "not a file");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry notThere --kind isotropic"), "no function 'notThere'");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind anisotropic"),
+                       "does not have the signature of an anisotropic port, mat2 portIsotropic(vec2 roughnessXY, vec2 deltaU, vec2 deltaV)");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --parameters"),
+                       "float portIsotropic(float roughness, vec3 dndx, vec3 dndy, float sigma2, float kappa)");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --precision fp16"),
+                       "f16vec3 dndx");
+    const auto broken = writeFile(dir / "broken.glsl", "float broken(float a { return a; }\n");
+    expectOneLineError(runSpecaa("diagnose " + broken.string() + " --entry broken --kind isotropic"), "broken.glsl' does not compile: ");
+    const auto text = writeFile(dir / "port.txt", "float f(float a, vec3 b, vec3 c) { return a; }\n");
+    expectOneLineError(runSpecaa("diagnose " + text.string() + " --entry f --kind isotropic"), "pass --language");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --sigma2 5"), "--sigma2 must lie in");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --kappa 0"), "--kappa must lie in");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind sideways"), "--kind");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind anisotropic --roughness-in alpha"),
+                       "an anisotropic port takes and returns alpha2");
+}
+
+// A file with its own #version (a whole engine shader's habit) is taken, the line commented out.
+TEST(Diagnose, VersionLineOfTheFileIsIgnored)
+{
+    const auto dir = scratchDirectory("diagnose-version");
+    const auto port = writeFile(dir / "port.glsl", "#version 450\nfloat f(float a, vec3 b, vec3 c) { return a; }\n");
+    const auto result = runSpecaa("diagnose --validation " + port.string() + " --entry f --kind isotropic");
+    EXPECT_EQ(result.exitCode, kDeviates) << result.err;
+    EXPECT_NE(result.out.find("[coefficient] no kernel"), std::string::npos) << result.out;
+}
+
+} // namespace
