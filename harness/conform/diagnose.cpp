@@ -278,7 +278,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         std::string words;
     };
     std::vector<Tagged> coefficients{{shippedCoefficient, ""},
-                                     {2 * shippedCoefficient, "2x " + kernelName + (iso ? ": 2 sigma2, the sum-of-eigenvalues kernel (the factor 2 of 2 * variance kept on top of sigma2)" : "")},
+                                     {2 * shippedCoefficient, "2x " + kernelName + (iso ? ": the sum-of-eigenvalues kernel, a factor 2 (min(2 * variance, ...)) on top of sigma2" : "")},
                                      {0.5 * shippedCoefficient, "1/2 " + kernelName},
                                      {4 * shippedCoefficient, "4x " + kernelName},
                                      {0.25 * shippedCoefficient, "1/4 " + kernelName},
@@ -738,7 +738,7 @@ Command addDiagnoseCommand(CLI::App& app)
     command->add_option("--device", state->diagnose.run.device, "Vulkan device: index or part of its name (default: the first)")->check(nonEmpty());
     command->add_flag("--validation", state->diagnose.run.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
     addShaderOptions(*command, state->shaders);
-    command->add_option("file", state->diagnose.file, "the GLSL (.glsl) or HLSL (.hlsl) file holding the function (no #version, no main)")
+    command->add_option("file", state->diagnose.file, "the GLSL (.glsl) or HLSL (.hlsl) file holding the function (and what it calls; no main; a #version line is ignored)")
         ->required()
         ->check(nonEmpty());
     command->add_option("--entry", state->diagnose.entry, "the function's name")->required()->check(nonEmpty());
