@@ -308,8 +308,8 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         std::vector<std::pair<double, double>> kernelByQuantity; // (|d|^2 quantity, added kernel)
         for (std::size_t i = 0; i < samples.size(); ++i) {
             const Sample& s = samples[i];
-            if (!outputs[i].finite || s.alpha2[0] != 0 || (!iso && s.alpha2[1] != 0 && !aniso)) continue;
-            const double q = iso ? dot3(s.du, s.dv) * 0 + dot3(s.du, s.du) + dot3(s.dv, s.dv)
+            if (!outputs[i].finite || (!aniso && s.alpha2[0] != 0)) continue; // the x axis alone for axis-aligned ports
+            const double q = iso ? dot3(s.du, s.du) + dot3(s.dv, s.dv)
                                  : aniso ? (s.du[0] * s.du[0] + s.dv[0] * s.dv[0] + s.du[1] * s.du[1] + s.dv[1] * s.dv[1])
                                          : std::pow(std::abs(s.du[0]) + std::abs(s.dv[0]), 2);
             const double added = aniso ? outputs[i].alpha2[0] + outputs[i].alpha2[2] - s.alpha2[0] - s.alpha2[1]

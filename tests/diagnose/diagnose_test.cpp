@@ -66,6 +66,7 @@ TEST(Diagnose, FaithfulPortsMatchWithinMeasuredUlp)
     expectDiagnosis({"correct_perceptual.glsl", kIsotropic + kPerceptual, {}, {"matches within"}});
     expectDiagnosis({"correct_parameters.hlsl", "--kind isotropic --entry portIsotropic --parameters --sigma2 0.3 --kappa 0.1", {}, {"hlsl"}});
     expectDiagnosis({"correct_fp16.glsl", kIsotropic + " --precision fp16", {}, {"fp16", "matches within"}});
+    expectDiagnosis({"correct_fp16.hlsl", kIsotropic + " --precision fp16 --compiler slang", {}, {"hlsl fp16", "matches within"}});
     expectDiagnosis({"axis_correct.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {}, {"specaaFilterAxisAligned"}});
     expectDiagnosis({"aniso_correct.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {}, {"specaaFilterAnisotropic"}});
 }
