@@ -134,6 +134,11 @@ TEST(Diagnose, BadInputIsOneLineAndExitTwo)
                        "f16vec3 dndx");
     const auto broken = writeFile(dir / "broken.glsl", "float broken(float a { return a; }\n");
     expectOneLineError(runSpecaa("diagnose " + broken.string() + " --entry broken --kind isotropic"), "broken.glsl' does not compile: ");
+    const auto binary = writeFile(dir / "binary.glsl", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 14));
+    expectOneLineError(runSpecaa("diagnose " + binary.string() + " --entry f --kind isotropic"), "binary.glsl' does not compile: ");
+    const auto large = writeFile(dir / "large.glsl", std::string((std::size_t{1} << 20) + 1, ' '));
+    expectOneLineError(runSpecaa("diagnose " + large.string() + " --entry f --kind isotropic"), "is over 1 MiB");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry 'port(Isotropic' --kind isotropic"), "no function 'port(Isotropic'");
     const auto text = writeFile(dir / "port.txt", "float f(float a, vec3 b, vec3 c) { return a; }\n");
     expectOneLineError(runSpecaa("diagnose " + text.string() + " --entry f --kind isotropic"), "pass --language");
     expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --sigma2 5"), "--sigma2 must lie in");
