@@ -50,7 +50,6 @@ int main(int argc, char** argv)
     using Register = specaa::Command (*)(CLI::App&);
     const Register registered[] = {
         &specaa::addConformCommand, &specaa::addEvalCommand, &specaa::addStudyCommand,  &specaa::addListCommand,
-        &specaa::addDiagnoseCommand,
         &specaa::addCostCommand,    &specaa::trade::addTradeCommand,
 #if SPECAA_VIEW
         &specaa::view::addViewCommand,
@@ -60,6 +59,7 @@ int main(int argc, char** argv)
 #else
         &addPrefilterNotBuilt,
 #endif
+        &specaa::addDiagnoseCommand,
     };
     std::vector<specaa::Command> commands;
     for (Register add : registered) commands.push_back(add(app));
