@@ -3,6 +3,7 @@
 //   specaa eval      one function on inputs from a JSON file, printed as JSON
 //   specaa study     the measured tables of docs/conformance.md
 //   specaa list      the functions under test
+//   specaa diagnose  a user's port of a filter beside the shipped one: how it deviates (docs/porting.md)
 //   specaa cost      each function's fp16/fp32 operations and conversions in SPIR-V (no device)
 //   specaa trade     speed against accuracy of every filter on analytic scenes (harness/trade/)
 //   specaa bench     the filters' cost in the trade's pass, fragment against compute, and the arithmetic bound
@@ -13,6 +14,7 @@
 #include "common/command.hpp"
 #include "common/error.hpp"
 #include "conform/commands.hpp"
+#include "conform/diagnose.hpp"
 #include "cost/cost.hpp"
 #include "trade/bench.hpp"
 #include "trade/trade.hpp"
@@ -59,6 +61,7 @@ int main(int argc, char** argv)
 #else
         &addPrefilterNotBuilt,
 #endif
+        &specaa::addDiagnoseCommand,
     };
     std::vector<specaa::Command> commands;
     for (Register add : registered) commands.push_back(add(app));
