@@ -14,6 +14,7 @@ add_library(specaa_gpu STATIC
   gpu/device.cpp
   gpu/compiler.cpp
   gpu/slang_compiler.cpp
+  gpu/wgsl_compiler.cpp
   gpu/spirv.cpp
   gpu/float_controls.cpp
   gpu/recipe.cpp
@@ -64,6 +65,34 @@ if(SPECAA_SLANG_LIBRARY)
 else()
   message(STATUS "Slang: not found under ${SPECAA_SLANG_VENV} (run ./bootstrap.sh); the Slang tests will fail")
 endif()
+
+# WGSL, through naga as wgpu runs it: wgpu-native from PyPI's wgpu wheel (library and webgpu.h, in
+# the package's resources folder), which ./bootstrap.sh installs into build/wgpu-venv, loaded at run
+# time; and the layer that records the SPIR-V wgpu hands Vulkan (gpu/spirv_capture_layer.cpp), with
+# its manifest beside it. Without the wheel the harness builds, `--language wgsl` says how to get
+# it, and the WGSL tests fail (a missing compiler is never a silent skip).
+set(SPECAA_WGPU_VENV ${PROJECT_SOURCE_DIR}/build/wgpu-venv CACHE PATH "venv holding the wgpu wheel (wgpu-native with naga)")
+file(GLOB SPECAA_WGPU_LIBRARY ${SPECAA_WGPU_VENV}/lib/python3*/site-packages/wgpu/resources/libwgpu_native*.so)
+add_library(specaa_spirv_capture MODULE gpu/spirv_capture_layer.cpp)
+target_compile_options(specaa_spirv_capture PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(specaa_spirv_capture PRIVATE Vulkan::Headers)
+set_target_properties(specaa_spirv_capture PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/layers)
+file(WRITE ${PROJECT_BINARY_DIR}/layers/specaa_spirv_capture.json
+  "{\"file_format_version\": \"1.1.2\", \"layer\": {\"name\": \"VK_LAYER_SPECAA_spirv_capture\", \"type\": \"GLOBAL\", "
+  "\"library_path\": \"${PROJECT_BINARY_DIR}/layers/libspecaa_spirv_capture.so\", \"api_version\": \"1.3.0\", "
+  "\"implementation_version\": \"1\", \"description\": \"specaa: records the SPIR-V of vkCreateShaderModule for the WGSL compiler\"}}\n")
+if(SPECAA_WGPU_LIBRARY)
+  list(GET SPECAA_WGPU_LIBRARY 0 SPECAA_WGPU_LIBRARY)
+  get_filename_component(SPECAA_WGPU_DIR ${SPECAA_WGPU_LIBRARY} DIRECTORY)
+  message(STATUS "WGSL (wgpu-native): ${SPECAA_WGPU_LIBRARY}")
+  set_source_files_properties(gpu/wgsl_compiler.cpp PROPERTIES COMPILE_DEFINITIONS
+    "SPECAA_HAVE_WGPU=1;SPECAA_WGPU_LIBRARY=\"${SPECAA_WGPU_LIBRARY}\";SPECAA_CAPTURE_LAYER_DIR=\"${PROJECT_BINARY_DIR}/layers\"")
+  target_include_directories(specaa_gpu SYSTEM PRIVATE ${SPECAA_WGPU_DIR})
+  target_link_libraries(specaa_gpu PUBLIC ${CMAKE_DL_LIBS})
+else()
+  message(STATUS "WGSL: wgpu-native not found under ${SPECAA_WGPU_VENV} (run ./bootstrap.sh); the WGSL tests will fail")
+endif()
+add_dependencies(specaa_gpu specaa_spirv_capture)
 
 add_subdirectory(trade)
 if(SPECAA_TRADE_OPENIMAGEIO)

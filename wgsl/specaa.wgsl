@@ -73,8 +73,6 @@ const SPECAA_TINY = 6.103515625e-05;
 // grazing rays give a footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at
 // kappa long before) and no input in the contract overflows f16.
 const SPECAA_MIN_COS_INCIDENCE = 0.015625;
-// Veltkamp's splitter for f32's 24-bit significand, 2^12 + 1 (specaaDifferenceOfProducts).
-const SPECAA_EXACT_SPLITTER = 4097.0;
 
 // ---------------------------------------------------------------------------------------------
 // Roughness domains. alpha (GGX/Beckmann roughness) = perceptualRoughness^2; alpha2 = alpha^2;
@@ -485,37 +483,26 @@ fn specaaFilterAxisAlignedStableDefault(alpha2XY: vec2f, deltaU: vec2f, deltaV: 
 // below the contract (under about 2^-60) underflow in the squares sooner than the direct forms.
 // ---------------------------------------------------------------------------------------------
 
-// x1 y1 - x2 y2 to a few ulp, without the cancellation of the direct form: Dekker's error-free
-// products (T. J. Dekker 1971, "A floating-point technique for extending the available
-// precision", Numer. Math. 18: mul12 with Veltkamp's split by 2^12 + 1), always in f32 (the f16
-// forms call this one: the split would be wrong in f16).
+// x1 y1 - x2 y2 to a few ulp, without the cancellation of the direct form: error-free products
+// (T. J. Dekker 1971, "A floating-point technique for extending the available precision", Numer.
+// Math. 18), each product's rounding error taken exactly with a fused multiply-add,
+// e = fma(x, y, -round(x y)), always in f32 (the f16 forms call this one).
+// Why fma and not Veltkamp's split as in GLSL and HLSL: WGSL has no `precise` (NoContraction) and
+// naga's SPIR-V carries none, so a driver may fuse the split's steps (lavapipe does), which breaks
+// it; fma is one operation that nothing can fuse further. The two results are the same numbers.
 // In:  finite values with |x1 y1| and |x2 y2| below 2^100; the error terms are exact while the
 //      products stay above 2^-100 (smaller ones add at most 2^-123 absolute).
-// Out: the exact value within (2 u + 16 u^2) |x1 y1 - x2 y2| + 2 u^2 (|x1 y1| + |x2 y2|) + 2^-122,
-//      u = 2^-24, where f32 add, sub and mul round to nearest and each step below is evaluated as
-//      written. WGSL has no `precise` (GLSL's and HLSL's NoContraction) and naga's SPIR-V carries
-//      none: a compiler that fuses a multiply into the next add or reassociates a step makes the
-//      result less exact (between this bound and the direct form's u (|x1 y1| + |x2 y2|)).
-//      `specaa conform --language wgsl` gates the error-free bound on the device it runs on.
+// Out: where fma is fused (Vulkan drivers' GLSL.std.450 Fma on hardware with FMA, lavapipe on
+//      x86-64: `specaa conform --language wgsl` measures it) the exact value within
+//      (2 u + 16 u^2) |x1 y1 - x2 y2| + 2 u^2 (|x1 y1| + |x2 y2|) + 2^-122, u = 2^-24, as the GLSL
+//      and HLSL forms. WGSL and Vulkan allow an unfused fma (a rounded product, then the add):
+//      there each error term is exactly 0 and this is the direct x1 y1 - x2 y2, whose error is
+//      u (|x1 y1| + |x2 y2|) and more; conform gates either.
 fn specaaDifferenceOfProducts(x1: f32, y1: f32, x2: f32, y2: f32) -> f32 {
-    // Veltkamp's split: high = the top 12 bits of the 24, low = the rest, high + low == value.
-    let x1Scaled = SPECAA_EXACT_SPLITTER * x1;
-    let x1High = x1Scaled - (x1Scaled - x1);
-    let x1Low = x1 - x1High;
-    let y1Scaled = SPECAA_EXACT_SPLITTER * y1;
-    let y1High = y1Scaled - (y1Scaled - y1);
-    let y1Low = y1 - y1High;
-    let x2Scaled = SPECAA_EXACT_SPLITTER * x2;
-    let x2High = x2Scaled - (x2Scaled - x2);
-    let x2Low = x2 - x2High;
-    let y2Scaled = SPECAA_EXACT_SPLITTER * y2;
-    let y2High = y2Scaled - (y2Scaled - y2);
-    let y2Low = y2 - y2High;
-    // product + error == x y exactly.
     let product1 = x1 * y1;
-    let error1 = (((x1High * y1High - product1) + x1High * y1Low) + x1Low * y1High) + x1Low * y1Low;
+    let error1 = fma(x1, y1, -product1);
     let product2 = x2 * y2;
-    let error2 = (((x2High * y2High - product2) + x2High * y2Low) + x2Low * y2High) + x2Low * y2Low;
+    let error2 = fma(x2, y2, -product2);
     return (product1 - product2) + (error1 - error2);
 }
 

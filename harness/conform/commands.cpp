@@ -20,7 +20,10 @@ namespace {
 
 const std::vector<Language> kBothLanguages{Language::Glsl, Language::Hlsl};
 
-Language parseLanguage(const std::string& text) { return text == "hlsl" ? Language::Hlsl : Language::Glsl; }
+Language parseLanguage(const std::string& text)
+{
+    return text == "hlsl" ? Language::Hlsl : (text == "wgsl" ? Language::Wgsl : Language::Glsl);
+}
 
 // --device, --validation and the shader options (--shader-root, --compiler, --precise).
 void addRunOptions(CLI::App& command, RunOptions& run, ShaderOptions& shaders)
@@ -50,7 +53,8 @@ Command addConformCommand(CLI::App& app)
     command->add_option("--seed", state->seed, "seed of the random inputs, 0 to 2^64 - 1 (default 1)");
     command->add_option("--json", state->json, "write the machine-readable report to this file")->check(nonEmpty());
     command->add_option("--function", state->conform.functions, "only these functions (repeatable; default all)");
-    command->add_option("--language", state->language, "glsl, hlsl or both (default)")->check(CLI::IsMember({"glsl", "hlsl", "both"}));
+    command->add_option("--language", state->language, "glsl, hlsl, wgsl, both (glsl and hlsl, the default) or all three")
+        ->check(CLI::IsMember({"glsl", "hlsl", "wgsl", "both", "all"}));
     command->add_flag("!--no-fragment", state->conform.fragment, "skip the fragment-form and compute-form passes");
     command->add_flag("!--no-preserve", state->conform.preserveNanInf, "skip the SignedZeroInfNanPreserve runs");
     command->add_option("--precision", state->precision, "fp32, fp16, relaxed (mediump/min16float) or all (default)")
@@ -66,7 +70,11 @@ Command addConformCommand(CLI::App& app)
                 }
                 if (!state->json.empty()) checkReportPath("--json", state->json);
                 if (!state->junit.empty()) checkReportPath("--junit", state->junit);
-                if (state->language != "both") conform.languages = {parseLanguage(state->language)};
+                if (state->language == "all") conform.languages = {Language::Glsl, Language::Hlsl, Language::Wgsl};
+                else if (state->language != "both") conform.languages = {parseLanguage(state->language)};
+                if (state->precision == "relaxed" && conform.languages == std::vector<Language>{Language::Wgsl}) {
+                    throw Error("--precision relaxed: WGSL has no relaxed precision (fp32 or fp16)");
+                }
                 if (state->precision == "fp32") conform.precisions = {Precision::Fp32};
                 if (state->precision == "fp16") conform.precisions = {Precision::Fp16};
                 if (state->precision == "relaxed") conform.precisions = {Precision::Relaxed};

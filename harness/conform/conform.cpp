@@ -318,7 +318,11 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
         const bool slang = recipe.hlslCompiler == Compiler::Slang &&
                            std::find(options.languages.begin(), options.languages.end(), Language::Hlsl) != options.languages.end();
         const bool glsl = std::find(options.languages.begin(), options.languages.end(), Language::Glsl) != options.languages.end();
-        model::gProductsForm = !slang ? model::ProductsForm::ErrorFree : (glsl ? model::ProductsForm::Either : model::ProductsForm::Direct);
+        // WGSL takes the products' errors with fma, which Vulkan need not fuse: error-free where it
+        // is, direct where not (wgsl/specaa.wgsl), so its runs gate either form.
+        const bool wgsl = std::find(options.languages.begin(), options.languages.end(), Language::Wgsl) != options.languages.end();
+        model::gProductsForm = wgsl ? model::ProductsForm::Either
+                                    : (!slang ? model::ProductsForm::ErrorFree : (glsl ? model::ProductsForm::Either : model::ProductsForm::Direct));
     }
     VulkanContext context({options.run.device, options.run.validation});
     const bool wantsHalf = std::find(options.precisions.begin(), options.precisions.end(), Precision::Fp16) != options.precisions.end();
@@ -344,7 +348,11 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
         for (bool preserve : {false, true}) {
             if (preserve && !options.preserveNanInf) continue;
             for (Language language : options.languages) {
-                if (preserve && !preserveSupported(precision)) {
+                // WGSL has no relaxed precision; its f16 forms need the WGSL compiler's adapter to
+                // have shader-f16 (reported as unsupported where not).
+                if (language == Language::Wgsl && precision == Precision::Relaxed) continue;
+                const bool wgslWithoutF16 = language == Language::Wgsl && precision == Precision::Fp16 && !wgslHasShaderF16();
+                if ((preserve && !preserveSupported(precision)) || wgslWithoutF16) {
                     for (const FunctionSpec* spec : selected) {
                         CaseResult r;
                         r.function = spec->name;
@@ -400,7 +408,9 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
         for (const auto& [precision, preserve] : runs) plannedInputs += extremes + randomInputsOf(options.randomCount, precision, preserve);
     }
     const bool fragmentPass = options.fragment && options.functions.empty();
-    const std::uint64_t plannedCases = compiled.size() * variants.size() + (fragmentPass ? options.languages.size() * (fragmentCaseCount() + quadCaseCount()) : 0);
+    std::uint64_t plannedFormCases = 0;
+    for (Language language : options.languages) plannedFormCases += fragmentCaseCount() + (language == Language::Wgsl ? 0 : quadCaseCount());
+    const std::uint64_t plannedCases = compiled.size() * variants.size() + (fragmentPass ? plannedFormCases : 0);
     Progress progress("conform", "inputs", plannedInputs, "cases", plannedCases);
 
     std::vector<CaseResult> computeResults;
@@ -438,7 +448,9 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
             }
         }
         // The compute forms go with the fragment forms: both are the filters fed by quad differences.
+        // WGSL has none (its compute stage has no derivatives and no quad operations in core WGSL).
         for (Language language : options.languages) {
+            if (language == Language::Wgsl) continue;
             QuadPass pass = runQuadCheck(context, recipe, language);
             recordModule(report.compiledModules, "quad", language, pass.computeModule);
             for (CaseResult& r : pass.cases) {

@@ -6,6 +6,7 @@
 #include "specaa/model_fragment.hpp"
 
 #include <array>
+#include <cstdio>
 #include <cstring>
 
 namespace specaa {
@@ -115,6 +116,61 @@ void main(float4 position : SV_Position)
 }
 )";
 
+// WGSL: the same surface and calls (the Default forms where the others take the short overloads);
+// the constants come as `const` declarations in front (wgslConstants), the files as the paste.
+const char* kWgslFragment = R"(#include "specaa.wgsl"
+#include "specaa_fragment.wgsl"
+@group(0) @binding(0) var<storage, read_write> specaaPixels: array<f32>;
+@fragment
+fn main(@builtin(position) position: vec4f) {
+    let fragCoord = position.xy;
+    let frequency = vec2f(0.29, 0.19);
+    let amplitude = 2.5;
+    let phase = fragCoord * frequency;
+    let slope = amplitude * frequency * vec2f(cos(phase.x) * sin(phase.y), sin(phase.x) * cos(phase.y));
+    let normalWS = normalize(vec3f(-slope, 1.0));
+    let tangentWS = normalize(vec3f(1.0, 0.0, slope.x));
+    let bitangentWS = cross(normalWS, tangentWS);
+    let halfvectorTS = specaaHalfvectorTS(tangentWS, bitangentWS, normalWS, vec3f(0.0, 0.0, 1.0), normalize(vec3f(0.3, 0.2, 1.0)));
+    let anisotropic = specaaFilterAnisotropicFragment(vec2f(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
+    let axisAligned = specaaFilterAxisAlignedFragment(vec2f(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2, KAPPA);
+    let anisotropicStable = specaaFilterAnisotropicStableFragment(vec2f(ALPHA2X, ALPHA2Y), halfvectorTS, SIGMA2);
+    let axisAlignedStable = specaaFilterAxisAlignedStableFragmentDefault(vec2f(ALPHA2X, ALPHA2Y), halfvectorTS);
+    let kaplanyan = specaaFilterKaplanyan2016FragmentDefault(vec2f(ALPHA2X, ALPHA2Y), halfvectorTS);
+    let isotropic = specaaFilterIsotropicFragmentDefault(ALPHA2, normalWS);
+    let maxEigenvalue = specaaFilterIsotropicMaxEigenvalueFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
+    let sumEigenvalues = specaaFilterIsotropicSumEigenvaluesFragment(ALPHA2, normalWS, SIGMA2, KAPPA);
+    let deferred = specaaFilterKaplanyan2016DeferredFragment(ALPHA2, normalWS, tangentWS, bitangentWS, normalWS, fragCoord, SIGMA2, KAPPA);
+    let normalMapped = specaaFilterIsotropicNormalMappedFragmentDefault(ALPHA2, normalWS, AVERAGE_NORMAL_LENGTH);
+    let anisotropicNormalMapped = specaaFilterAnisotropicNormalMappedFragment(vec2f(ALPHA2X, ALPHA2Y), halfvectorTS, mat2x2f(MAP_XX, MAP_XY, MAP_XY, MAP_YY), SIGMA2);
+    var values = array<f32, STRIDE>(normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
+        bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, fragCoord.x, fragCoord.y,
+        anisotropic[0][0], anisotropic[1][0], anisotropic[0][1], anisotropic[1][1], axisAligned.x, axisAligned.y,
+        anisotropicStable[0][0], anisotropicStable[1][0], anisotropicStable[0][1], anisotropicStable[1][1],
+        axisAlignedStable.x, axisAlignedStable.y,
+        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred, normalMapped,
+        anisotropicNormalMapped[0][0], anisotropicNormalMapped[1][0], anisotropicNormalMapped[0][1], anisotropicNormalMapped[1][1]);
+    let base = (u32(fragCoord.y) * SIZE + u32(fragCoord.x)) * u32(STRIDE);
+    for (var i = 0u; i < u32(STRIDE); i++) {
+        specaaPixels[base + i] = values[i];
+    }
+}
+)";
+
+// withConstants for WGSL, which has no #define: the same names as `const` declarations.
+std::string wgslConstants(const char* text, int stride)
+{
+    char constants[512];
+    std::snprintf(constants, sizeof constants,
+                  "const ALPHA2 = %.9g;\nconst ALPHA2X = %.9g;\nconst ALPHA2Y = %.9g;\nconst SIGMA2 = %.9g;\nconst KAPPA = %.9g;\n"
+                  "const AVERAGE_NORMAL_LENGTH = %.9g;\nconst MAP_XX = %.9g;\nconst MAP_XY = %.9g;\nconst MAP_YY = %.9g;\n"
+                  "const SIZE = %uu;\nconst STRIDE = %d;\n",
+                  static_cast<double>(kAlpha2), static_cast<double>(kAlpha2X), static_cast<double>(kAlpha2Y),
+                  static_cast<double>(kSigma2), static_cast<double>(kKappa), static_cast<double>(kAverageNormalLength),
+                  static_cast<double>(kMapXX), static_cast<double>(kMapXY), static_cast<double>(kMapYY), kImageSize, stride);
+    return constants + std::string(text);
+}
+
 // Evaluates every fragment form's model at one pixel from its quad's shader inputs.
 template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std::uint32_t y, T* out)
 {
@@ -193,7 +249,10 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
 
     // Both stages by the recipe the compute wrappers take, so --compiler and --precise reach this pass.
     ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert", {}};
-    ShaderSource fragment{language, Stage::Fragment, withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment, kResults + kModelValues),
+    const int stride32 = kResults + kModelValues;
+    ShaderSource fragment{language, Stage::Fragment,
+                          language == Language::Wgsl ? wgslConstants(kWgslFragment, stride32)
+                                                     : withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment, stride32),
                           std::string("fragment-forms.") + languageName(language), {}};
     FragmentPass pass;
     pass.fragmentModule = recipe.compile(fragment);

@@ -1,5 +1,6 @@
 #include "conform/wrapper.hpp"
 
+#include "common/error.hpp"
 #include "gpu/float_controls.hpp"
 
 #include <sstream>
@@ -9,6 +10,13 @@ namespace specaa {
 
 std::string shaderTypeName(Language language, Precision precision, int width, bool matrix)
 {
+    if (language == Language::Wgsl) {
+        // WGSL has f32 and f16 (under `enable f16;`) and no relaxed precision.
+        const bool half = precision == Precision::Fp16;
+        if (matrix) return half ? "mat2x2h" : "mat2x2f";
+        if (width == 1) return half ? "f16" : "f32";
+        return "vec" + std::to_string(width) + (half ? "h" : "f");
+    }
     const bool glsl = language == Language::Glsl;
     // GLSL relaxed precision is plain float under `precision mediump float;`.
     const std::string scalar = glsl ? (precision == Precision::Fp16 ? "float16_t" : "float")
@@ -19,8 +27,65 @@ std::string shaderTypeName(Language language, Precision precision, int width, bo
     return vector + std::to_string(width);
 }
 
+// The WGSL wrapper: the files pasted (WGSL has no include; the WGSL compiler replaces each
+// `#include` line by the file), storage arrays at the same bindings, one invocation per input.
+std::string wgslWrapperSource(const FunctionSpec& spec, Precision precision, WrapperStorage storage)
+{
+    if (precision == Precision::Relaxed) throw Error("WGSL has no relaxed precision (" + spec.name + "): use fp32 or fp16");
+    const bool half = precision == Precision::Fp16;
+    const bool native = storage == WrapperStorage::Native;
+    const std::string scalar = shaderTypeName(Language::Wgsl, precision, 1);
+    const std::string storageType = native ? scalar : "f32";
+    const bool convert = half && !native;
+    std::ostringstream s;
+    if (half) s << "enable f16;\n";
+    s << "#include \"specaa.wgsl\"\n";
+    if (half) s << "#include \"specaa_f16.wgsl\"\n";
+    s << "@group(0) @binding(0) var<storage, read> specaaInputs: array<" << storageType << ">;\n"
+      << "@group(0) @binding(1) var<storage, read_write> specaaOutputs: array<" << storageType << ">;\n"
+      << "@compute @workgroup_size(" << kWorkgroupSize << ")\n"
+      << "fn main(@builtin(global_invocation_id) globalId: vec3u) {\n"
+      << "    let invocation = globalId.x;\n"
+      << "    let inputBase = invocation * " << spec.inputStride() << "u;\n";
+    int offset = 0;
+    std::ostringstream call;
+    call << spec.name << (half ? "F16" : "") << "(";
+    for (std::size_t i = 0; i < spec.args.size(); ++i) {
+        const ArgSpec& arg = spec.args[i];
+        const bool matrix = arg.domain == Domain::Alpha2Matrix;
+        const std::string type = shaderTypeName(Language::Wgsl, precision, arg.width, matrix);
+        // A matrix comes as (xx, xy, yy) and is built symmetric; the host rounds f16 inputs first.
+        const std::vector<int> components = matrix ? std::vector<int>{0, 1, 1, 2} : [&] {
+            std::vector<int> all;
+            for (int c = 0; c < arg.width; ++c) all.push_back(c);
+            return all;
+        }();
+        s << "    let " << arg.name << " = " << (components.size() > 1 ? type + "(" : std::string(convert ? scalar + "(" : "("));
+        for (std::size_t c = 0; c < components.size(); ++c) {
+            s << (c ? ", " : "") << (convert && components.size() > 1 ? scalar + "(" : "") << "specaaInputs[inputBase + " << offset + components[c]
+              << "u]" << (convert && components.size() > 1 ? ")" : "");
+        }
+        s << ");\n";
+        offset += arg.width;
+        call << (i ? ", " : "") << arg.name;
+    }
+    call << ")";
+    s << "    let result = " << call.str() << ";\n"
+      << "    let outputBase = invocation * " << spec.resultWidth << "u;\n";
+    std::vector<std::string> entries;
+    if (spec.resultIsMatrix) entries = {"result[0][0]", "result[1][0]", "result[0][1]", "result[1][1]"}; // row-major, as GLSL
+    else if (spec.resultWidth == 1) entries = {"result"};
+    else for (int i = 0; i < spec.resultWidth; ++i) entries.push_back(std::string("result.") + "xyzw"[i]);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        s << "    specaaOutputs[outputBase + " << i << "u] = " << storageType << "(" << entries[i] << ");\n";
+    }
+    s << "}\n";
+    return s.str();
+}
+
 std::string computeWrapperSource(const FunctionSpec& spec, Language language, Precision precision, WrapperStorage storage)
 {
+    if (language == Language::Wgsl) return wgslWrapperSource(spec, precision, storage);
     const bool glsl = language == Language::Glsl;
     const bool native = storage == WrapperStorage::Native;
     const bool half = precision != Precision::Fp32 && !native; // inputs converted to the argument type

@@ -14,7 +14,10 @@
 
 namespace specaa {
 
-const char* languageName(Language language) { return language == Language::Glsl ? "glsl" : "hlsl"; }
+const char* languageName(Language language)
+{
+    return language == Language::Glsl ? "glsl" : (language == Language::Hlsl ? "hlsl" : "wgsl");
+}
 const char* compilerName(Compiler compiler) { return compiler == Compiler::Glslang ? "glslang" : "slang"; }
 
 namespace {
@@ -145,6 +148,7 @@ std::string firstDiagnostic(const std::string& log, int& errorCount)
 std::vector<std::uint32_t> compileToSpirv(const ShaderSource& source)
 {
     if (source.language == Language::Hlsl && source.compiler == Compiler::Slang) return compileHlslWithSlang(source);
+    if (source.language == Language::Wgsl) return compileWgslWithNaga(source);
     initializeGlslangOnce();
     const EShLanguage stage = toGlslang(source.stage);
     glslang::TShader shader(stage);

@@ -8,7 +8,7 @@
 
 namespace specaa {
 
-enum class Language { Glsl, Hlsl };
+enum class Language { Glsl, Hlsl, Wgsl }; // Wgsl: through naga (wgpu-native), harness/gpu/wgsl_compiler.cpp
 enum class Stage { Compute, Vertex, Fragment, ClosestHit }; // ClosestHit: GL_EXT_ray_tracing, Vulkan 1.2 / SPIR-V 1.4
 
 [[nodiscard]] const char* languageName(Language language);
@@ -40,5 +40,13 @@ void checkGlslForOpenGl(const ShaderSource& source);
 // HLSL through Slang (harness/slang_compiler.cpp); throws specaa::Error with Slang's first
 // diagnostic, or, in a build without Slang, one saying how to get it.
 [[nodiscard]] std::vector<std::uint32_t> compileHlslWithSlang(const ShaderSource& source);
+
+// WGSL through naga as wgpu runs it: the SPIR-V module wgpu-native's Vulkan backend hands the driver
+// (harness/gpu/wgsl_compiler.cpp). Compute and fragment stages; `#include "name"` lines of the
+// source are replaced by the file (the paste). Throws specaa::Error with naga's first message as
+// "file:line: message", or, in a build without the wgpu wheel, one saying how to get it.
+[[nodiscard]] std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source);
+// Whether the WGSL compiler's adapter has shader-f16 (the f16 forms need it).
+[[nodiscard]] bool wgslHasShaderF16();
 
 } // namespace specaa

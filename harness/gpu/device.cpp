@@ -192,6 +192,9 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     enabled.samplerAnisotropy = info_.samplerAnisotropy;
     vk::PhysicalDeviceVulkan11Features enabled11;
     enabled11.storageBuffer16BitAccess = info_.storageBuffer16BitAccess;
+    // naga declares UniformAndStorageBuffer16BitAccess in every module under `enable f16;` (wgpu's
+    // shader-f16 requires the feature), so the WGSL f16 wrappers need it enabled.
+    enabled11.uniformAndStorageBuffer16BitAccess = features.get<vk::PhysicalDeviceVulkan11Features>().uniformAndStorageBuffer16BitAccess;
     vk::PhysicalDeviceVulkan12Features enabled12;
     enabled12.shaderFloat16 = info_.shaderFloat16;
     enabled12.pNext = &enabled11;
