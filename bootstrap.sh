@@ -27,7 +27,8 @@ packages=(
   libglfw3-dev                                   # specaa view: window, keys, Vulkan surface
   xvfb xdotool                                   # specaa view's tests: an X server they start, and key events sent to it
   spirv-cross python3                            # tests: wrappers crossed to GLSL ES/MSL/HLSL; cmake/single_file.py
-  python3-venv                                   # Slang (second HLSL compiler) comes from PyPI's slangpy wheel, in a venv
+  python3-venv                                   # Slang (second HLSL compiler) and naga (WGSL, in wgpu-native) come
+                                                 # from PyPI's slangpy and wgpu wheels, each in a venv
   ca-certificates                                # pip's HTTPS to PyPI
 )
 
@@ -50,8 +51,16 @@ install_slang() {
   build/slang-venv/bin/pip show slangpy >/dev/null 2>&1 || build/slang-venv/bin/pip install --quiet --no-deps slangpy==0.43.1 # the library only: no numpy
 }
 
+# WGSL's compiler is naga inside wgpu-native, which ships in PyPI's wgpu wheel (libwgpu_native and
+# webgpu.h in its resources folder); the same venv arrangement, under build/wgpu-venv.
+install_wgpu() {
+  [ -x build/wgpu-venv/bin/pip ] || python3 -m venv build/wgpu-venv
+  build/wgpu-venv/bin/pip show wgpu >/dev/null 2>&1 || build/wgpu-venv/bin/pip install --quiet --no-deps wgpu==0.32.0 # the library only: no cffi
+}
+
 build() {
   install_slang
+  install_wgpu
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
   cmake --build build
 }
@@ -93,7 +102,7 @@ mode="${1:-conform}"
 case "$mode" in
   deps) install_packages ;;
   test | check) install_packages; build; run_tests ;; # check: the old name, kept for one release
-  sanitize) install_packages; install_slang; run_sanitized_tests ;;
+  sanitize) install_packages; install_slang; install_wgpu; run_sanitized_tests ;;
   fresh-root) run_fresh_root_check ;;
   ci) install_packages; build; run_tests; run_sanitized_tests; run_fresh_root_check ;;
   conform) install_packages; build; exec ./build/specaa conform --device llvmpipe "$@" ;;

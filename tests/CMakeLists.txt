@@ -97,3 +97,20 @@ set_tests_properties(SingleFiles.Conform PROPERTIES ENVIRONMENT "${SPECAA_TEST_E
 add_test(NAME SlangConform
   COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --compiler slang --language hlsl --count 16384 --validation)
 set_tests_properties(SlangConform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
+
+# WGSL (tests/wgsl): the hand-written files against the GLSL/HLSL body (names, arguments, contracts),
+# naga's messages for bad WGSL, the adoption examples through naga; and the conformance run through
+# naga (wgpu-native from the wgpu wheel) on lavapipe: fp32, f16, the preserve runs and the fragment
+# pass, with the validation layers. A build without the wheel fails these (never a skip).
+add_executable(specaa_wgsl_tests wgsl/wgsl_test.cpp)
+target_include_directories(specaa_wgsl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(specaa_wgsl_tests PRIVATE specaa_conform GTest::gtest_main)
+target_compile_options(specaa_wgsl_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(specaa_wgsl_tests PRIVATE
+  SPECAA_BINARY="$<TARGET_FILE:specaa>"
+  SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+add_dependencies(specaa_wgsl_tests specaa)
+gtest_discover_tests(specaa_wgsl_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
+add_test(NAME WgslConform
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --language wgsl --count 65536 --validation)
+set_tests_properties(WgslConform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")

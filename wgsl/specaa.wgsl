@@ -498,11 +498,11 @@ fn specaaFilterAxisAlignedStableDefault(alpha2XY: vec2f, deltaU: vec2f, deltaV: 
 //      and HLSL forms. WGSL and Vulkan allow an unfused fma (a rounded product, then the add):
 //      there each error term is exactly 0 and this is the direct x1 y1 - x2 y2, whose error is
 //      u (|x1 y1| + |x2 y2|) and more; conform gates either.
-fn specaaDifferenceOfProducts(x1: f32, y1: f32, x2: f32, y2: f32) -> f32 {
-    let product1 = x1 * y1;
-    let error1 = fma(x1, y1, -product1);
-    let product2 = x2 * y2;
-    let error2 = fma(x2, y2, -product2);
+fn specaaDifferenceOfProducts(x1Value: f32, y1Value: f32, x2Value: f32, y2Value: f32) -> f32 {
+    let product1 = x1Value * y1Value;
+    let error1 = fma(x1Value, y1Value, -product1);
+    let product2 = x2Value * y2Value;
+    let error2 = fma(x2Value, y2Value, -product2);
     return (product1 - product2) + (error1 - error2);
 }
 

@@ -14,10 +14,11 @@
 // flow, and so must every function here, from its fragment entry point down: not inside an `if`,
 // a loop or a `switch` whose condition varies per fragment (a per-light loop over a uniform light
 // count is fine; one whose bound comes from a texture or a varying is not), nor after a
-// `discard`-dependent branch. naga and Tint reject a call they cannot prove uniform ("must only be
-// called from uniform control flow", as MaterialX's WGSL backend meets for derivatives inside its
-// light loop): take the filter before the loop, or pass the derivatives into the loop and call the
-// core forms there.
+// `discard`-dependent branch. Tint (Chrome's WebGPU) rejects a call it cannot prove uniform
+// ("must only be called from uniform control flow", as MaterialX's WGSL backend meets for
+// derivatives inside its light loop); naga (wgpu, Bevy, Firefox) accepts it today (wgpu-native
+// 29.0.1.1, measured) and the derivatives there are undefined. Take the filter
+// before the loop, or pass the derivatives into the loop and call the core forms there.
 
 // specaaFilterAnisotropic with projected-space derivatives of halfvectorTS (unit, per pixel).
 fn specaaFilterAnisotropicFragment(alpha2XY: vec2f, halfvectorTS: vec3f, sigma2: f32) -> mat2x2f {

@@ -46,6 +46,9 @@ void checkGlslForOpenGl(const ShaderSource& source);
 // source are replaced by the file (the paste). Throws specaa::Error with naga's first message as
 // "file:line: message", or, in a build without the wgpu wheel, one saying how to get it.
 [[nodiscard]] std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source);
+// Parses and validates a WGSL module with naga (wgpu's shader-module creation), any entry points,
+// no pipeline: how the adoption examples are checked. Throws specaa::Error like compileWgslWithNaga.
+void checkWgslWithNaga(const ShaderSource& source);
 // Whether the WGSL compiler's adapter has shader-f16 (the f16 forms need it).
 [[nodiscard]] bool wgslHasShaderF16();
 

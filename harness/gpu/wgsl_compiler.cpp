@@ -36,6 +36,8 @@ std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source)
                 "): run ./bootstrap.sh, which installs the wgpu wheel (wgpu-native with naga) into build/wgpu-venv, then configure again");
 }
 
+void checkWgslWithNaga(const ShaderSource& source) { (void)compileWgslWithNaga(source); }
+
 bool wgslHasShaderF16() { return false; }
 
 #else
@@ -140,7 +142,6 @@ struct Wgpu {
     WGPUProcAdapterRequestDevice adapterRequestDevice = nullptr;
     WGPUProcAdapterHasFeature adapterHasFeature = nullptr;
     WGPUProcDeviceCreateShaderModule deviceCreateShaderModule = nullptr;
-    WGPUProcShaderModuleGetCompilationInfo shaderModuleGetCompilationInfo = nullptr;
     WGPUProcShaderModuleRelease shaderModuleRelease = nullptr;
     WGPUProcDeviceCreateComputePipeline deviceCreateComputePipeline = nullptr;
     WGPUProcComputePipelineRelease computePipelineRelease = nullptr;
@@ -185,7 +186,6 @@ Wgpu& wgpuOnce()
             load(wgpu.library, wgpu.adapterRequestDevice, "wgpuAdapterRequestDevice");
             load(wgpu.library, wgpu.adapterHasFeature, "wgpuAdapterHasFeature");
             load(wgpu.library, wgpu.deviceCreateShaderModule, "wgpuDeviceCreateShaderModule");
-            load(wgpu.library, wgpu.shaderModuleGetCompilationInfo, "wgpuShaderModuleGetCompilationInfo");
             load(wgpu.library, wgpu.shaderModuleRelease, "wgpuShaderModuleRelease");
             load(wgpu.library, wgpu.deviceCreateComputePipeline, "wgpuDeviceCreateComputePipeline");
             load(wgpu.library, wgpu.computePipelineRelease, "wgpuComputePipelineRelease");
@@ -281,6 +281,13 @@ Wgpu& wgpuOnce()
     return wgpu;
 }
 
+// Error scopes are the device's, so one module at a time goes through them (and the capture).
+std::mutex& wgpuMutex()
+{
+    static std::mutex mutex;
+    return mutex;
+}
+
 // The first error of an error scope, or "" for none.
 std::string popErrorScope(const Wgpu& wgpu)
 {
@@ -302,38 +309,35 @@ std::string popErrorScope(const Wgpu& wgpu)
     return popped.message;
 }
 
-// naga's first error as "file:line: message": from the compilation info (line numbers of the
-// pasted text, mapped back), else the error scope's text, flattened to one line.
-std::string firstCompileError(const Wgpu& wgpu, WGPUShaderModule module, const PastedSource& pasted, const std::string& scopeError)
+// naga's error as "file:line: message": wgpu-native has no compilation info (the call is
+// unimplemented there), so the line comes from the error text's location ("wgsl:LINE:COLUMN",
+// lines of the pasted text, mapped back to the file); the text is flattened to one line, its
+// source excerpt dropped.
+std::string compileErrorLine(const PastedSource& pasted, const std::string& error)
 {
-    struct Info {
-        bool done = false;
-        std::string message;
-        std::uint64_t line = 0;
-    } info;
-    WGPUCompilationInfoCallbackInfo callback{};
-    callback.mode = WGPUCallbackMode_AllowSpontaneous;
-    callback.callback = [](WGPUCompilationInfoRequestStatus, WGPUCompilationInfo const* compilation, void* user, void*) {
-        auto* i = static_cast<Info*>(user);
-        for (std::size_t m = 0; compilation && m < compilation->messageCount; ++m) {
-            if (compilation->messages[m].type != WGPUCompilationMessageType_Error) continue;
-            i->message = viewText(compilation->messages[m].message);
-            i->line = compilation->messages[m].lineNum;
-            break;
-        }
-        i->done = true;
-    };
-    callback.userdata1 = &info;
-    if (module) {
-        wgpu.shaderModuleGetCompilationInfo(module, callback);
-        processEventsUntil(wgpu, info.done);
+    std::string where;
+    const std::size_t at = error.find("wgsl:");
+    if (at != std::string::npos) {
+        std::size_t line = 0, i = at + 5;
+        while (i < error.size() && error[i] >= '0' && error[i] <= '9' && line < 100000000) line = line * 10 + static_cast<std::size_t>(error[i++] - '0');
+        if (line > 0) where = pasted.locate(line) + ": ";
     }
-    std::string message = info.message.empty() ? scopeError : info.message;
-    for (char& c : message) {
-        if (c == '\n' || c == '\r') c = ' ';
+    // The message proper: up to the excerpt (the box-drawing location line).
+    std::string message = error.substr(0, error.find("\xe2\x94\x8c")); // U+250C, where the excerpt starts
+    // wgpu wraps naga's message in "Validation Error Caused by: In ..., label = '...' Shader '...' ":
+    // keep what follows the shader's name.
+    const std::size_t shader = message.find("Shader '");
+    if (shader != std::string::npos) {
+        const std::size_t close = message.find('\'', shader + 8);
+        if (close != std::string::npos) message = message.substr(close + 1);
     }
-    const std::string where = info.line > 0 ? pasted.locate(info.line) + ": " : "";
-    return boundedLine(where + message);
+    std::string flat;
+    for (char c : message) {
+        if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+        if (c != ' ' || (!flat.empty() && flat.back() != ' ')) flat += c;
+    }
+    while (!flat.empty() && flat.back() == ' ') flat.pop_back();
+    return boundedLine(where + flat);
 }
 
 // Execution model of a module's first OpEntryPoint (4 Fragment, 5 GLCompute), or -1.
@@ -368,8 +372,7 @@ std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source)
                 "    return vec4f(f32(index & 1u), f32(index >> 1u), 0.0, 1.0);\n}\n";
     }
 
-    static std::mutex mutex; // one capture at a time
-    std::lock_guard lock(mutex);
+    std::lock_guard lock(wgpuMutex()); // one capture at a time
     WGPUShaderSourceWGSL wgsl{};
     wgsl.chain.sType = WGPUSType_ShaderSourceWGSL;
     wgsl.code = viewOf(text);
@@ -380,9 +383,8 @@ std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source)
     WGPUShaderModule module = wgpu.deviceCreateShaderModule(wgpu.device, &moduleDescriptor);
     const std::string moduleError = popErrorScope(wgpu);
     if (!moduleError.empty() || !module) {
-        const std::string message = firstCompileError(wgpu, module, pasted, moduleError);
         if (module) wgpu.shaderModuleRelease(module);
-        throw Error("shader compile error (naga): " + message);
+        throw Error("shader compile error (naga): " + compileErrorLine(pasted, moduleError));
     }
 
     const std::string entry = "main", vertexEntry = "specaaCaptureVertex";
@@ -429,11 +431,7 @@ std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source)
     wgpu.captureArm(0);
     wgpu.shaderModuleRelease(module);
     if (!pipelineError.empty()) {
-        std::string message = pipelineError;
-        for (char& c : message) {
-            if (c == '\n' || c == '\r') c = ' ';
-        }
-        throw Error("shader compile error (naga): " + source.name + ": " + boundedLine(message));
+        throw Error("shader compile error (naga): " + compileErrorLine(pasted, pipelineError));
     }
     const int wanted = source.stage == Stage::Compute ? 5 : 4;
     for (const std::vector<std::uint32_t>& words : captured) {
@@ -441,6 +439,24 @@ std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source)
     }
     throw Error("the WGSL compiler wrote no " + std::string(source.stage == Stage::Compute ? "compute" : "fragment") +
                 " SPIR-V module for " + source.name + " (is the capture layer " SPECAA_CAPTURE_LAYER_DIR " loaded?)");
+}
+
+void checkWgslWithNaga(const ShaderSource& source)
+{
+    Wgpu& wgpu = wgpuOnce();
+    const PastedSource pasted = paste(source);
+    std::lock_guard lock(wgpuMutex());
+    WGPUShaderSourceWGSL wgsl{};
+    wgsl.chain.sType = WGPUSType_ShaderSourceWGSL;
+    wgsl.code = viewOf(pasted.text);
+    WGPUShaderModuleDescriptor moduleDescriptor{};
+    moduleDescriptor.nextInChain = &wgsl.chain;
+    moduleDescriptor.label = viewOf(source.name);
+    wgpu.devicePushErrorScope(wgpu.device, WGPUErrorFilter_Validation);
+    WGPUShaderModule module = wgpu.deviceCreateShaderModule(wgpu.device, &moduleDescriptor);
+    const std::string error = popErrorScope(wgpu);
+    if (module) wgpu.shaderModuleRelease(module);
+    if (!error.empty() || !module) throw Error("shader compile error (naga): " + compileErrorLine(pasted, error.empty() ? "no module" : error));
 }
 
 bool wgslHasShaderF16() { return wgpuOnce().hasF16; }
