@@ -63,15 +63,28 @@ foreach(file glsl/specaa.glsl glsl/specaa_fragment.glsl glsl/specaa_compute.glsl
              hlsl/specaa_compute.hlsl)
   list(APPEND SPECAA_SINGLE_FILES ${PROJECT_BINARY_DIR}/single/${file})
 endforeach()
+set(SPECAA_HEADER_SINGLE_FILES ${SPECAA_SINGLE_FILES})
+# WGSL is single-file already (it has no include); its naga_oil forms for Bevy are generated here.
+set(SPECAA_WGSL_IMPORT_MODULES)
+foreach(file specaa.wgsl specaa_fragment.wgsl specaa_f16.wgsl)
+  list(APPEND SPECAA_WGSL_IMPORT_MODULES ${PROJECT_BINARY_DIR}/single/wgsl/naga_oil/${file})
+endforeach()
+add_custom_command(OUTPUT ${SPECAA_WGSL_IMPORT_MODULES}
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/wgsl_import_modules.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/single
+  DEPENDS ${PROJECT_SOURCE_DIR}/cmake/wgsl_import_modules.py ${PROJECT_SOURCE_DIR}/wgsl/specaa.wgsl
+          ${PROJECT_SOURCE_DIR}/wgsl/specaa_fragment.wgsl ${PROJECT_SOURCE_DIR}/wgsl/specaa_f16.wgsl
+  COMMENT "naga_oil forms of the WGSL files")
+list(APPEND SPECAA_SINGLE_FILES ${SPECAA_WGSL_IMPORT_MODULES})
 file(GLOB SPECAA_SHADER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/glsl/* ${PROJECT_SOURCE_DIR}/hlsl/*
   ${PROJECT_SOURCE_DIR}/include/specaa/shader/*)
-add_custom_command(OUTPUT ${SPECAA_SINGLE_FILES}
+add_custom_command(OUTPUT ${SPECAA_HEADER_SINGLE_FILES}
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/single
   DEPENDS ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${SPECAA_SHADER_HEADERS}
   COMMENT "single-file copies of the shader headers")
 add_custom_target(specaa_single_files ALL DEPENDS ${SPECAA_SINGLE_FILES})
 add_custom_target(specaa_update_single_files
-  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/single)
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/single
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/wgsl_import_modules.py ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/single)
 endif()
 
 if(SPECAA_BUILD_HARNESS AND SPECAA_BUILD_TESTS)

@@ -232,6 +232,52 @@ TEST(WgslParity, TheGlslAndHlslHeadersDeclareNoFunctionOfTheirOwn)
     }
 }
 
+// ---- naga: the adoption examples and the documented stage rule ------------------------------
+
+specaa::ShaderSource pastedAfterTheFiles(const std::string& name, const std::string& text)
+{
+    specaa::ShaderSource source;
+    source.language = specaa::Language::Wgsl;
+    source.stage = specaa::Stage::Fragment;
+    source.name = name;
+    source.text = "#include \"specaa.wgsl\"\n#include \"specaa_fragment.wgsl\"\n" + text;
+    source.includeDirs = {kSource / "wgsl"};
+    return source;
+}
+
+std::string nagaError(const specaa::ShaderSource& source)
+{
+    try {
+        specaa::checkWgslWithNaga(source);
+    } catch (const std::exception& error) {
+        return error.what();
+    }
+    return "";
+}
+
+TEST(WgslAdoption, DocumentedSnippetsPassNaga)
+{
+    const std::string text = readFile(kSource / "docs" / "adoption.md");
+    const std::regex snippet(R"(<!-- snippet: (wgsl [\w -]+) -->\s*```wgsl\n([\s\S]*?)```)");
+    int count = 0;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), snippet); it != std::sregex_iterator(); ++it, ++count) {
+        EXPECT_EQ(nagaError(pastedAfterTheFiles((*it)[1], (*it)[2])), "") << (*it)[1];
+    }
+    EXPECT_GE(count, 2) << "the WGSL snippets of docs/adoption.md";
+}
+
+TEST(WgslAdoption, NagaRejectsAFragmentFormInCompute)
+{
+    // The fragment file's contract: derivatives in the fragment stage only, and naga says so.
+    const std::string compute = "@group(0) @binding(0) var<storage, read_write> values: array<f32>;\n"
+                                "@compute @workgroup_size(1) fn main() {\n"
+                                "    values[0] = specaaFilterIsotropicFragmentDefault(0.1, vec3f(values[1], 0.0, 1.0));\n}\n";
+    EXPECT_NE(nagaError(pastedAfterTheFiles("compute.wgsl", compute)).find("forbidden at this stage"), std::string::npos);
+    const std::string fragment = "@fragment fn main(@location(0) normalWS: vec3f) -> @location(0) vec4f {\n"
+                                 "    return vec4f(specaaFilterIsotropicFragmentDefault(0.1, normalWS));\n}\n";
+    EXPECT_EQ(nagaError(pastedAfterTheFiles("fragment.wgsl", fragment)), "");
+}
+
 // ---- bad input ------------------------------------------------------------------------------
 
 std::filesystem::path copyOfWgsl(const std::string& name)
