@@ -44,6 +44,11 @@ std::vector<Target> costTargets()
     targets.push_back({Language::Hlsl, Compiler::Slang, Precision::Fp32, "HLSL fp32 Slang"});
     targets.push_back({Language::Hlsl, Compiler::Slang, Precision::Fp16, "HLSL fp16 Slang"});
 #endif
+#ifdef SPECAA_HAVE_WGPU
+    // WGSL through naga (wgpu-native's SPIR-V; it opens a Vulkan adapter to build the pipeline).
+    targets.push_back({Language::Wgsl, Compiler::Glslang, Precision::Fp32, "WGSL fp32 naga"});
+    targets.push_back({Language::Wgsl, Compiler::Glslang, Precision::Fp16, "WGSL fp16 naga"});
+#endif
     return targets;
 }
 
@@ -105,6 +110,9 @@ void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& o
 #ifndef SPECAA_HAVE_SLANG
     out << "This build has no Slang (run ./bootstrap.sh and configure again): its columns are left out.\n";
 #endif
+#ifndef SPECAA_HAVE_WGPU
+    out << "This build has no WGSL compiler (run ./bootstrap.sh and configure again): its columns are left out.\n";
+#endif
     std::size_t nameWidth = 8;
     for (const FunctionSpec* spec : selected) nameWidth = std::max(nameWidth, spec->name.size());
     char line[512];
@@ -124,7 +132,7 @@ void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& o
             row += line;
             nlohmann::json target = toJson(c);
             target["language"] = languageName(targets[t].language);
-            target["compiler"] = compilerName(targets[t].compiler);
+            target["compiler"] = targets[t].language == Language::Wgsl ? "naga" : compilerName(targets[t].compiler);
             target["precision"] = precisionName(targets[t].precision);
             entry["targets"].push_back(std::move(target));
         }

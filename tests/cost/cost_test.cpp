@@ -79,6 +79,9 @@ TEST(Cost, EveryFunctionAndTargetIsMeasuredSlangIncluded)
     EXPECT_EQ(targetsOf("hlsl", "slang", "fp16").size(), functions);
     EXPECT_EQ(targetsOf("glsl", "glslang", "fp16").size(), functions);
     EXPECT_EQ(targetsOf("hlsl", "glslang", "relaxed").size(), functions);
+    // WGSL through naga (wgpu-native): likewise a failure where the wheel is missing.
+    EXPECT_EQ(targetsOf("wgsl", "naga", "fp32").size(), functions);
+    EXPECT_EQ(targetsOf("wgsl", "naga", "fp16").size(), functions);
 }
 
 TEST(Cost, MediumpDecoratesTheArithmeticRelaxed)
@@ -99,8 +102,9 @@ TEST(Cost, MediumpDecoratesTheArithmeticRelaxed)
 
 TEST(Cost, Fp32BuildsHaveNoHalfAndNoConversions)
 {
-    for (const char* compiler : {"glslang", "slang"}) {
-        for (const char* language : {"glsl", "hlsl"}) {
+    for (const char* compiler : {"glslang", "slang", "naga"}) {
+        for (const char* language : {"glsl", "hlsl", "wgsl"}) {
+            if ((std::string(language) == "wgsl") != (std::string(compiler) == "naga")) continue;
             if (std::string(language) == "glsl" && std::string(compiler) == "slang") continue;
             for (const auto& [name, target] : targetsOf(language, compiler, "fp32")) {
                 EXPECT_EQ(target["fp16Operations"], 0) << name << " " << language << " " << compiler;
@@ -113,11 +117,12 @@ TEST(Cost, Fp32BuildsHaveNoHalfAndNoConversions)
 
 TEST(Cost, GlslAndSlangRunTheHalfPathEntirelyInHalf)
 {
-    for (const auto& [language, compiler] : {std::pair{"glsl", "glslang"}, std::pair{"hlsl", "slang"}}) {
+    for (const auto& [language, compiler] : {std::pair{"glsl", "glslang"}, std::pair{"hlsl", "slang"}, std::pair{"wgsl", "naga"}}) {
         for (const auto& [name, target] : targetsOf(language, compiler, "fp16")) {
-            // The matrix GGX's error-free products run in fp32 on purpose (glslang; Slang takes
-            // the direct form, in half): fp32 operations and their conversions there.
-            if (name.rfind("specaaGgxMatrix", 0) == 0 && std::string(compiler) == "glslang") {
+            // The matrix GGX's error-free products run in fp32 on purpose (glslang; WGSL's
+            // specaaDifferenceOfProductsF16 calls the f32 form; Slang takes the direct form, in
+            // half): fp32 operations and their conversions there.
+            if (name.rfind("specaaGgxMatrix", 0) == 0 && std::string(compiler) != "slang") {
                 EXPECT_GT(target["fp32Operations"].get<int>(), 0) << name;
                 continue;
             }
