@@ -10,7 +10,7 @@
 //
 // The same functions, contracts and formulas as glsl/specaa.glsl and hlsl/specaa.hlsl (whose one
 // source is include/specaa/shader/specaa_body.h), written out by hand, since WGSL has no
-// preprocessor: tests/wgsl/wgsl_parity_test.cpp checks that every GLSL function has its twin here
+// preprocessor: tests/wgsl/wgsl_test.cpp checks that every GLSL function has its twin here
 // with the same arguments in the same order, and `specaa conform --language wgsl` runs each one on
 // the device against the same interval model as the GLSL and HLSL forms.
 //
@@ -488,16 +488,16 @@ fn specaaFilterAxisAlignedStableDefault(alpha2XY: vec2f, deltaU: vec2f, deltaV: 
 // Math. 18), each product's rounding error taken exactly with a fused multiply-add,
 // e = fma(x, y, -round(x y)), always in f32 (the f16 forms call this one).
 // Why fma and not Veltkamp's split as in GLSL and HLSL: WGSL has no `precise` (NoContraction) and
-// naga's SPIR-V carries none, so a driver may fuse the split's steps (lavapipe does), which breaks
-// it; fma is one operation that nothing can fuse further. The two results are the same numbers.
+// naga's SPIR-V carries none, so a driver may fuse or fold the split's steps (lavapipe does), which
+// breaks it; fma is one operation that nothing can fuse further. Fused, both give the same numbers.
 // In:  finite values with |x1 y1| and |x2 y2| below 2^100; the error terms are exact while the
 //      products stay above 2^-100 (smaller ones add at most 2^-123 absolute).
-// Out: where fma is fused (Vulkan drivers' GLSL.std.450 Fma on hardware with FMA, lavapipe on
-//      x86-64: `specaa conform --language wgsl` measures it) the exact value within
-//      (2 u + 16 u^2) |x1 y1 - x2 y2| + 2 u^2 (|x1 y1| + |x2 y2|) + 2^-122, u = 2^-24, as the GLSL
-//      and HLSL forms. WGSL and Vulkan allow an unfused fma (a rounded product, then the add):
-//      there each error term is exactly 0 and this is the direct x1 y1 - x2 y2, whose error is
-//      u (|x1 y1| + |x2 y2|) and more; conform gates either.
+// Out: where fma is fused, the exact value within (2 u + 16 u^2) |x1 y1 - x2 y2| +
+//      2 u^2 (|x1 y1| + |x2 y2|) + 2^-122, u = 2^-24, as the GLSL and HLSL forms. WGSL and Vulkan
+//      allow an unfused fma (a rounded product, then the add): there each error term is exactly 0
+//      and this is the direct x1 y1 - x2 y2, whose error is u (|x1 y1| + |x2 y2|) and more.
+//      `specaa conform --language wgsl` gates either; on lavapipe (Mesa 22.3.6) the results are
+//      the direct form's (docs/adoption.md gives the figures).
 fn specaaDifferenceOfProducts(x1Value: f32, y1Value: f32, x2Value: f32, y2Value: f32) -> f32 {
     let product1 = x1Value * y1Value;
     let error1 = fma(x1Value, y1Value, -product1);
