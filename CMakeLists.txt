@@ -66,13 +66,13 @@ endforeach()
 set(SPECAA_HEADER_SINGLE_FILES ${SPECAA_SINGLE_FILES})
 # WGSL is single-file already (it has no include); its naga_oil forms for Bevy are generated here.
 set(SPECAA_WGSL_IMPORT_MODULES)
-foreach(file specaa.wgsl specaa_fragment.wgsl specaa_f16.wgsl)
+foreach(file specaa.wgsl specaa_fragment.wgsl)
   list(APPEND SPECAA_WGSL_IMPORT_MODULES ${PROJECT_BINARY_DIR}/single/wgsl/naga_oil/${file})
 endforeach()
 add_custom_command(OUTPUT ${SPECAA_WGSL_IMPORT_MODULES}
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/wgsl_import_modules.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/single
   DEPENDS ${PROJECT_SOURCE_DIR}/cmake/wgsl_import_modules.py ${PROJECT_SOURCE_DIR}/wgsl/specaa.wgsl
-          ${PROJECT_SOURCE_DIR}/wgsl/specaa_fragment.wgsl ${PROJECT_SOURCE_DIR}/wgsl/specaa_f16.wgsl
+          ${PROJECT_SOURCE_DIR}/wgsl/specaa_fragment.wgsl
   COMMENT "naga_oil forms of the WGSL files")
 list(APPEND SPECAA_SINGLE_FILES ${SPECAA_WGSL_IMPORT_MODULES})
 file(GLOB SPECAA_SHADER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/glsl/* ${PROJECT_SOURCE_DIR}/hlsl/*

@@ -17,8 +17,8 @@
 // USE (WGSL has no #include: this file is the paste)
 //   Paste this file into your module (or concatenate it in front of your shader source), then
 //   specaa_fragment.wgsl after it for the derivative forms, and specaa_f16.wgsl for the f16 forms.
-//   Bevy (naga_oil): the same files with #define_import_path specaa::core / specaa::fragment /
-//   specaa::f16 lines, generated into single/wgsl/naga_oil/ (docs/adoption.md).
+//   Bevy (naga_oil): this file and the fragment forms with #define_import_path specaa::core /
+//   specaa::fragment lines, generated into single/wgsl/naga_oil/ (docs/adoption.md).
 //
 // NAMES (WGSL has no overloads)
 //   specaaX(..., sigma2, kappa)   the full form: the GLSL/HLSL overload with every argument, same name
@@ -56,23 +56,24 @@
 //   does not promise IEEE NaN/Inf rules). Nothing here loops or branches on data, so no input can
 //   hang a shader.
 
-// sigma^2 of the Gaussian pixel filter, pixels^2 (abstract floats: they convert to f32 and f16).
-const SPECAA_SIGMA2_I3D2019 = 0.25;                  // sigma = 1/2 pixel (I3D 2019 slides)
-const SPECAA_SIGMA2_JCGT2021 = 0.159154943091895336; // 1/(2 pi): unit peak, like a 1-pixel box (JCGT 2021)
+// sigma^2 of the Gaussian pixel filter, pixels^2. Typed f32 (naga_oil exports no abstract
+// constant); the f16 forms convert them, as GLSL's float16_t(...) does.
+const SPECAA_SIGMA2_I3D2019: f32 = 0.25;                  // sigma = 1/2 pixel (I3D 2019 slides)
+const SPECAA_SIGMA2_JCGT2021: f32 = 0.159154943091895336; // 1/(2 pi): unit peak, like a 1-pixel box (JCGT 2021)
 // Clamp on the kernel's contribution to alpha^2 (I3D 2019 and JCGT 2021).
-const SPECAA_KAPPA_DEFAULT = 0.18;
+const SPECAA_KAPPA_DEFAULT: f32 = 0.18;
 // What the Default forms pass (GLSL/HLSL: #define SPECAA_DEFAULT_SIGMA2 / SPECAA_DEFAULT_KAPPA).
-const SPECAA_DEFAULT_SIGMA2 = SPECAA_SIGMA2_JCGT2021;
-const SPECAA_DEFAULT_KAPPA = SPECAA_KAPPA_DEFAULT;
+const SPECAA_DEFAULT_SIGMA2: f32 = SPECAA_SIGMA2_JCGT2021;
+const SPECAA_DEFAULT_KAPPA: f32 = SPECAA_KAPPA_DEFAULT;
 // 1/pi, for the GGX normal distribution.
-const SPECAA_INV_PI = 0.318309886183790672;
+const SPECAA_INV_PI: f32 = 0.318309886183790672;
 // 2^-14, the smallest normal binary16 value: the guard against 0/0 in the eigen split and G2, one
 // constant that is a normal number in f32 and f16.
-const SPECAA_TINY = 6.103515625e-05;
+const SPECAA_TINY: f32 = 6.103515625e-05;
 // 1/64: the smallest |cos| of the incidence angle the ray-differential transfer divides by, so
 // grazing rays give a footprint at most 64 cone widths long (89.1 degrees; the kernel saturates at
 // kappa long before) and no input in the contract overflows f16.
-const SPECAA_MIN_COS_INCIDENCE = 0.015625;
+const SPECAA_MIN_COS_INCIDENCE: f32 = 0.015625;
 
 // ---------------------------------------------------------------------------------------------
 // Roughness domains. alpha (GGX/Beckmann roughness) = perceptualRoughness^2; alpha2 = alpha^2;

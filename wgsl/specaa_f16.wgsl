@@ -462,7 +462,7 @@ fn specaaGgxMatrixDF16(alpha2Matrix: mat2x2h, microNormalTS: vec3h) -> f16 {
     let cross = specaaDifferenceOfProductsF16(alpha2Matrix[0][0], m.y, alpha2Matrix[0][1], m.x);
     let adjugateForm = (cross * cross + determinant * (m.x * m.x)) / alpha2Matrix[0][0];
     let lobe = 1.0 / (microNormalTS.z * microNormalTS.z + adjugateForm * (1.0 / determinant));
-    let distribution = (inverseSqrt(determinant) * lobe) * (lobe * SPECAA_INV_PI);
+    let distribution = (inverseSqrt(determinant) * lobe) * (lobe * f16(SPECAA_INV_PI));
     return select(0.0, distribution, microNormalTS.z >= 0.0);
 }
 
@@ -504,7 +504,7 @@ fn specaaGgxMatrixG2F16(alpha2Matrix: mat2x2h, viewTS: vec3h, lightTS: vec3h) ->
     let lightAlpha2 = specaaAlpha2QuadraticFormWithDeterminantF16(alpha2Matrix, determinant, lightTS.xy);
     let viewRatio = viewCosine / sqrt(viewTS.z * viewTS.z + viewAlpha2);
     let lightRatio = lightCosine / sqrt(lightTS.z * lightTS.z + lightAlpha2);
-    return (2.0 * (viewRatio * lightRatio)) / max(viewRatio + lightRatio, SPECAA_TINY);
+    return (2.0 * (viewRatio * lightRatio)) / max(viewRatio + lightRatio, f16(SPECAA_TINY));
 }
 
 // Specular microfacet term D(h) G2(v, l) / (4 |n.v| |n.l|) with h = normalize(v + l), written as
@@ -558,7 +558,7 @@ fn specaaEigenSplitAlpha2F16(alpha2Matrix: mat2x2h) -> vec4h {
     // tan(2 theta) = 2b / (a - d). Both scaled into [-1, 1] by |a| + |d| (the trace, for a
     // positive semidefinite A), so that the guard below is relative; no 1 / scale, which would
     // overflow relaxed precision's range for a tiny matrix.
-    let scale = max(max(abs(a) + abs(d), abs(b + b)), SPECAA_TINY);
+    let scale = max(max(abs(a) + abs(d), abs(b + b)), f16(SPECAA_TINY));
     let difference = (a - d) / scale;
     let offDiagonal = (b + b) / scale;
     // tan(theta) = sign(a - d) 2b / (|a - d| + hypot(a - d, 2b)), through the ratio of the smaller
@@ -567,7 +567,7 @@ fn specaaEigenSplitAlpha2F16(alpha2Matrix: mat2x2h) -> vec4h {
     // value; it tells the interval model what the division cannot know.
     let differenceSize = abs(difference);
     let offDiagonalSize = abs(offDiagonal);
-    let ratio = min(min(differenceSize, offDiagonalSize) / max(max(differenceSize, offDiagonalSize), SPECAA_TINY), 1.0);
+    let ratio = min(min(differenceSize, offDiagonalSize) / max(max(differenceSize, offDiagonalSize), f16(SPECAA_TINY)), 1.0);
     let root = sqrt(1.0 + ratio * ratio);
     // Both sides are computed and one is selected (no branch on data).
     let tanWhenDifferenceLarger = ratio / (1.0 + root);
@@ -624,7 +624,7 @@ fn specaaRayDifferentialSurfaceDeltaF16(offsetWS: vec3h, rayDirectionWS: vec3h, 
     let cosIncidence = dot(normalWS, rayDirectionWS);
     // Divide by a magnitude kept away from 0 and apply the sign after: the quotient stays bounded
     // however rounding places cosIncidence around 0 (select: both sides computed, no branch).
-    let safeCosMagnitude = max(abs(cosIncidence), SPECAA_MIN_COS_INCIDENCE);
+    let safeCosMagnitude = max(abs(cosIncidence), f16(SPECAA_MIN_COS_INCIDENCE));
     let alongRayFront = dot(normalWS, offsetWS) / safeCosMagnitude;
     let alongRayBack = -alongRayFront;
     let alongRay = select(alongRayBack, alongRayFront, cosIncidence >= 0.0);

@@ -1,5 +1,14 @@
 #define_import_path specaa::fragment
-#import specaa::core::{SPECAA_DEFAULT_KAPPA, SPECAA_DEFAULT_SIGMA2, specaaFilterAnisotropic, specaaFilterAnisotropicNormalMapped, specaaFilterAnisotropicStable, specaaFilterAxisAligned, specaaFilterAxisAlignedStable, specaaFilterIsotropic, specaaFilterIsotropicMaxEigenvalue, specaaFilterIsotropicNormalMapped, specaaFilterIsotropicSumEigenvalues, specaaFilterKaplanyan2016, specaaFilterKaplanyan2016Deferred, specaaProjectedHalfvector, specaaSlopeHalfvector}
+#import specaa::core::{specaaFilterAnisotropic, specaaFilterAnisotropicNormalMapped, specaaFilterAnisotropicStable, specaaFilterAxisAligned, specaaFilterAxisAlignedStable, specaaFilterIsotropic, specaaFilterIsotropicMaxEigenvalue, specaaFilterIsotropicNormalMapped, specaaFilterIsotropicSumEigenvalues, specaaFilterKaplanyan2016, specaaFilterKaplanyan2016Deferred, specaaProjectedHalfvector, specaaSlopeHalfvector}
+// The constants of specaa.wgsl, copied (naga_oil exports none):
+const SPECAA_SIGMA2_I3D2019: f32 = 0.25;                  // sigma = 1/2 pixel (I3D 2019 slides)
+const SPECAA_SIGMA2_JCGT2021: f32 = 0.159154943091895336; // 1/(2 pi): unit peak, like a 1-pixel box (JCGT 2021)
+const SPECAA_KAPPA_DEFAULT: f32 = 0.18;
+const SPECAA_DEFAULT_SIGMA2: f32 = SPECAA_SIGMA2_JCGT2021;
+const SPECAA_DEFAULT_KAPPA: f32 = SPECAA_KAPPA_DEFAULT;
+const SPECAA_INV_PI: f32 = 0.318309886183790672;
+const SPECAA_TINY: f32 = 6.103515625e-05;
+const SPECAA_MIN_COS_INCIDENCE: f32 = 0.015625;
 // naga_oil form of wgsl/specaa_fragment.wgsl (Bevy: #import specaa::fragment::{...}), written by cmake/wgsl_import_modules.py; edit wgsl/, not this file.
 // specaa fragment forms: the filters of specaa.wgsl fed by hardware screen-space derivatives.
 // SPDX-License-Identifier: MIT
