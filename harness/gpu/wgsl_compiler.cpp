@@ -155,9 +155,23 @@ struct Wgpu {
     std::size_t (*captureCount)() = nullptr;
     std::size_t (*captureModule)(std::size_t, std::uint32_t*, std::size_t) = nullptr;
 
+    WGPUProcDeviceRelease deviceRelease = nullptr;
+    WGPUProcAdapterRelease adapterRelease = nullptr;
+    WGPUProcInstanceRelease instanceRelease = nullptr;
+
     WGPUInstance instance = nullptr;
+    WGPUAdapter adapter = nullptr;
     WGPUDevice device = nullptr;
     bool hasF16 = false;
+
+    // Released at exit, so that wgpu destroys its Vulkan device and the driver frees what it holds
+    // (LeakSanitizer would report the driver's objects otherwise).
+    ~Wgpu()
+    {
+        if (device) deviceRelease(device);
+        if (adapter) adapterRelease(adapter);
+        if (instance) instanceRelease(instance);
+    }
 };
 
 template <class T> void load(void* library, T& function, const char* name)
@@ -193,6 +207,9 @@ Wgpu& wgpuOnce()
             load(wgpu.library, wgpu.renderPipelineRelease, "wgpuRenderPipelineRelease");
             load(wgpu.library, wgpu.devicePushErrorScope, "wgpuDevicePushErrorScope");
             load(wgpu.library, wgpu.devicePopErrorScope, "wgpuDevicePopErrorScope");
+            load(wgpu.library, wgpu.deviceRelease, "wgpuDeviceRelease");
+            load(wgpu.library, wgpu.adapterRelease, "wgpuAdapterRelease");
+            load(wgpu.library, wgpu.instanceRelease, "wgpuInstanceRelease");
 
             // The capture layer, enabled for wgpu's instance only: the loader reads these
             // variables when an instance is created, and the harness's own instance predates or
@@ -249,6 +266,7 @@ Wgpu& wgpuOnce()
             if (oldLayers) setenv("VK_INSTANCE_LAYERS", savedLayers.c_str(), 1);
             else unsetenv("VK_INSTANCE_LAYERS");
             if (!request.adapter) throw Error("the WGSL compiler (wgpu-native) found no Vulkan adapter" + (request.message.empty() ? "" : ": " + request.message));
+            wgpu.adapter = request.adapter;
 
             // shader-f16 where the adapter has it (lavapipe does): the f16 forms need it to compile.
             wgpu.hasF16 = wgpu.adapterHasFeature(request.adapter, WGPUFeatureName_ShaderF16);
