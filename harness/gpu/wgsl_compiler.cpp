@@ -18,6 +18,7 @@
 #include <wgpu.h>
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -180,6 +181,21 @@ template <class T> void load(void* library, T& function, const char* name)
     if (!function) throw Error(std::string("the WGSL compiler's library ") + SPECAA_WGPU_LIBRARY + " lacks " + name);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// As pinLoadedLibraries in device.cpp: keep the drivers wgpu's instance loaded mapped to exit, so
+// that their globals stay LeakSanitizer roots after wgpu's instance is released (a command without
+// a harness device, such as specaa cost, loads them only here).
+void pinLibrariesLoadedByWgpu()
+{
+    dl_iterate_phdr(
+        [](dl_phdr_info* library, std::size_t, void*) {
+            if (library->dlpi_name && *library->dlpi_name) (void)dlopen(library->dlpi_name, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+            return 0;
+        },
+        nullptr);
+}
+#endif
+
 void processEventsUntil(const Wgpu& wgpu, const bool& done)
 {
     for (int i = 0; i < 100000 && !done; ++i) wgpu.instanceProcessEvents(wgpu.instance);
@@ -267,6 +283,9 @@ Wgpu& wgpuOnce()
             else unsetenv("VK_INSTANCE_LAYERS");
             if (!request.adapter) throw Error("the WGSL compiler (wgpu-native) found no Vulkan adapter" + (request.message.empty() ? "" : ": " + request.message));
             wgpu.adapter = request.adapter;
+#if defined(__SANITIZE_ADDRESS__)
+            pinLibrariesLoadedByWgpu();
+#endif
 
             // shader-f16 where the adapter has it (lavapipe does): the f16 forms need it to compile.
             wgpu.hasF16 = wgpu.adapterHasFeature(request.adapter, WGPUFeatureName_ShaderF16);
