@@ -13,7 +13,8 @@
 //   desktop GLSL before 4.50           with GL_ARB_derivative_control enabled: define
 //                                      SPECAA_DDX(v) as dFdxFine(v) yourself)
 //   SPECAA_PLAIN_DERIVATIVES defined   dFdx / dFdy: for SPIR-V that SPIRV-Cross will turn into GLSL
-//                                      ES or MSL, which refuse the fine derivative instructions
+//                                      ES, which refuses the fine derivative instructions (MSL
+//                                      takes them)
 // Define both SPECAA_DDX and SPECAA_DDY before including this file to override. The functions and
 // their contracts are in ../include/specaa/shader/specaa_fragment_body.h, written once for GLSL and
 // HLSL; every one calls both macros in uniform control flow and must be called in uniform control

@@ -8,8 +8,10 @@
 // that an engine can substitute its own (coarse derivatives, ray differentials,
 // dynamic-resolution scale). Defaults, the finest each target has:
 //   shader model 5.0 and later         ddx_fine / ddy_fine
-//   SPECAA_PLAIN_DERIVATIVES defined   ddx / ddy: for targets without fine derivatives (Slang or
-//   or a shader model below 5.0        SPIRV-Cross to Metal or GLSL ES)
+//   Slang, per target                  ddx_fine for SPIR-V, HLSL and GLSL, dpdxFine for WGSL, ddx
+//                                      (dfdx) for Metal: one source builds them all, no define
+//   SPECAA_PLAIN_DERIVATIVES defined   ddx / ddy: for SPIR-V that SPIRV-Cross will turn into GLSL
+//   or a shader model below 5.0        ES, which refuses the fine derivative instructions
 // Define both SPECAA_DDX and SPECAA_DDY before including this file to override. The functions and
 // their contracts are in ../include/specaa/shader/specaa_fragment_body.h, written once for GLSL and
 // HLSL; every one calls both macros in uniform control flow and must be called in uniform control
@@ -42,6 +44,48 @@
 #if defined(SPECAA_PLAIN_DERIVATIVES)
 #define SPECAA_DDX(value) ddx(value)
 #define SPECAA_DDY(value) ddy(value)
+#elif defined(__SLANG__)
+// Slang compiles one source for many targets, and refuses ddx_fine for Metal and WGSL: pick per
+// target. Metal has one derivative kind (dfdx); WGSL has dpdxFine, which Slang's ddx_fine does not
+// reach, so it is named directly; every other target (SPIR-V, HLSL, GLSL) takes ddx_fine.
+float specaaSlangDdx(float value)
+{
+    __target_switch
+    {
+    case metal: return ddx(value);
+    case wgsl: __intrinsic_asm "dpdxFine($0)";
+    default: return ddx_fine(value);
+    }
+}
+__generic<let N : int> vector<float, N> specaaSlangDdx(vector<float, N> value)
+{
+    __target_switch
+    {
+    case metal: return ddx(value);
+    case wgsl: __intrinsic_asm "dpdxFine($0)";
+    default: return ddx_fine(value);
+    }
+}
+float specaaSlangDdy(float value)
+{
+    __target_switch
+    {
+    case metal: return ddy(value);
+    case wgsl: __intrinsic_asm "dpdyFine($0)";
+    default: return ddy_fine(value);
+    }
+}
+__generic<let N : int> vector<float, N> specaaSlangDdy(vector<float, N> value)
+{
+    __target_switch
+    {
+    case metal: return ddy(value);
+    case wgsl: __intrinsic_asm "dpdyFine($0)";
+    default: return ddy_fine(value);
+    }
+}
+#define SPECAA_DDX(value) specaaSlangDdx(value)
+#define SPECAA_DDY(value) specaaSlangDdy(value)
 #else
 #define SPECAA_DDX(value) ddx_fine(value)
 #define SPECAA_DDY(value) ddy_fine(value)

@@ -41,4 +41,10 @@ void checkGlslForOpenGl(const ShaderSource& source);
 // diagnostic, or, in a build without Slang, one saying how to get it.
 [[nodiscard]] std::vector<std::uint32_t> compileHlslWithSlang(const ShaderSource& source);
 
+// HLSL through Slang to one of its source targets (Metal Shading Language, WGSL): the generated
+// text; throws specaa::Error like compileHlslWithSlang. Used to check that one source builds every
+// target the headers name.
+enum class SlangTextTarget { Metal, Wgsl };
+[[nodiscard]] std::string compileHlslWithSlangToText(const ShaderSource& source, SlangTextTarget target);
+
 } // namespace specaa

@@ -23,6 +23,12 @@ std::vector<std::uint32_t> compileHlslWithSlang(const ShaderSource& source)
                 "): run ./bootstrap.sh, which installs the slangpy wheel into build/slang-venv, then configure again");
 }
 
+std::string compileHlslWithSlangToText(const ShaderSource& source, SlangTextTarget)
+{
+    (void)compileHlslWithSlang(source);
+    return "";
+}
+
 #else
 
 namespace {
@@ -89,17 +95,16 @@ SlangStage toSlang(Stage stage)
     return SLANG_STAGE_COMPUTE;
 }
 
-} // namespace
-
-std::vector<std::uint32_t> compileHlslWithSlang(const ShaderSource& source)
+// The entry point's code for one target: SPIR-V words or generated source text.
+std::string compileWithSlang(const ShaderSource& source, SlangCompileTarget format)
 {
     // One global session, used from one thread at a time (Slang's sessions are not thread safe).
     static std::mutex mutex;
     const std::lock_guard lock(mutex);
     slang::IGlobalSession* global = globalSession();
     slang::TargetDesc target;
-    target.format = SLANG_SPIRV;
-    target.profile = global->findProfile("spirv_1_3");
+    target.format = format;
+    if (format == SLANG_SPIRV) target.profile = global->findProfile("spirv_1_3");
     std::vector<std::string> paths;
     for (const auto& dir : source.includeDirs) paths.push_back(dir.string());
     std::vector<const char*> pathPointers;
@@ -136,12 +141,25 @@ std::vector<std::uint32_t> compileHlslWithSlang(const ShaderSource& source)
     SlangRef<slang::IBlob> code;
     SlangRef<slang::IBlob> codeDiagnostics;
     if (SLANG_FAILED(linked->getEntryPointCode(0, 0, code.write(), codeDiagnostics.write())) || !code.object) {
-        throw Error("SPIR-V generation failed (Slang) for " + source.name + ": " + firstError(blobText(codeDiagnostics.object)));
+        throw Error(std::string(format == SLANG_SPIRV ? "SPIR-V" : "code") + " generation failed (Slang) for " + source.name + ": " + firstError(blobText(codeDiagnostics.object)));
     }
-    std::vector<std::uint32_t> spirv(code->getBufferSize() / sizeof(std::uint32_t));
-    std::memcpy(spirv.data(), code->getBufferPointer(), spirv.size() * sizeof(std::uint32_t));
+    return std::string(static_cast<const char*>(code->getBufferPointer()), code->getBufferSize());
+}
+
+} // namespace
+
+std::vector<std::uint32_t> compileHlslWithSlang(const ShaderSource& source)
+{
+    const std::string code = compileWithSlang(source, SLANG_SPIRV);
+    std::vector<std::uint32_t> spirv(code.size() / sizeof(std::uint32_t));
+    std::memcpy(spirv.data(), code.data(), spirv.size() * sizeof(std::uint32_t));
     clearSourceLanguage(spirv);
     return spirv;
+}
+
+std::string compileHlslWithSlangToText(const ShaderSource& source, SlangTextTarget target)
+{
+    return compileWithSlang(source, target == SlangTextTarget::Metal ? SLANG_METAL : SLANG_WGSL);
 }
 
 #endif

@@ -1,6 +1,6 @@
 // SPIRV-Cross (Debian's spirv-cross) turns every compiled conformance wrapper into GLSL ES 3.1, MSL
-// and HLSL without error, and the fragment forms cross to GLSL ES and MSL once
-// SPECAA_PLAIN_DERIVATIVES picks derivatives those targets have. A missing spirv-cross fails.
+// and HLSL without error; the fragment forms cross to MSL and HLSL as they are, and to GLSL ES once
+// SPECAA_PLAIN_DERIVATIVES picks the derivatives ES has. A missing spirv-cross fails.
 #include "gpu/compiler.hpp"
 #include "conform/conform.hpp"
 #include "conform/functions.hpp"
@@ -96,6 +96,9 @@ TEST(CrossCompile, FragmentFormsCrossToGlslEsWithPlainDerivatives)
     // The reason for the option: with the desktop default (fine derivatives) SPIRV-Cross refuses ES.
     const std::string refused = crossCompile(fragmentShader(false), "fragment-fine", kTargets[0]);
     EXPECT_NE(refused.find("GL_ARB_derivative_control is unavailable in OpenGL ES"), std::string::npos) << refused;
+    // MSL and HLSL take the fine derivatives (MSL writes dfdx, Metal's only kind): only ES needs the option.
+    EXPECT_EQ(crossCompile(fragmentShader(false), "fragment-fine", kTargets[1]), "");
+    EXPECT_EQ(crossCompile(fragmentShader(false), "fragment-fine", kTargets[2]), "");
 }
 
 } // namespace

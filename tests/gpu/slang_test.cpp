@@ -6,9 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace {
 
@@ -98,6 +102,81 @@ TEST(Slang, ComputeDerivativePathCompiles)
     EXPECT_EQ(linearGroups, 1);
     EXPECT_GT(fineX, 0);
     EXPECT_GT(fineY, 0);
+}
+
+specaa::ShaderSource slangSource(Stage stage, const std::string& text)
+{
+    specaa::ShaderSource source;
+    source.language = Language::Hlsl;
+    source.stage = stage;
+    source.text = text;
+    source.name = "slang-test";
+    source.includeDirs = {kRoot / "hlsl"};
+    source.compiler = specaa::Compiler::Slang;
+    return source;
+}
+
+int countOpcode(const std::vector<std::uint32_t>& spirv, std::uint32_t opcode)
+{
+    int count = 0;
+    for (std::size_t at = 5; at < spirv.size() && (spirv[at] >> 16) != 0; at += spirv[at] >> 16) count += (spirv[at] & 0xffffU) == opcode;
+    return count;
+}
+
+int countText(const std::string& text, const std::string& word)
+{
+    int count = 0;
+    for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + word.size())) ++count;
+    return count;
+}
+
+// Every fragment form that differentiates a 2D and a 3D value, in one pixel shader.
+const std::string kFragmentForms = "#include \"specaa_fragment.hlsl\"\n"
+                                   "float4 main(float3 normalWS : NORMAL) : SV_Target {\n"
+                                   "float2 a = specaaFilterAxisAlignedFragment(float2(0.1, 0.2), normalize(normalWS));\n"
+                                   "return float4(specaaFilterIsotropicFragment(0.25, normalWS), a, "
+                                   "specaaFilterAnisotropicStableFragment(float2(0.1, 0.2), normalize(normalWS))[0][1]); }\n";
+
+TEST(Slang, OneSourceBuildsSpirvMetalAndWgslWithoutADefine)
+{
+    // Slang refuses ddx_fine for Metal and WGSL ("uses features that are not available in
+    // 'fragment' stage for 'metal' compilation target"); the header picks per target: fine
+    // derivatives in SPIR-V, Metal's only kind (dfdx), WGSL's dpdxFine.
+    const auto spirv = specaa::compileToSpirv(slangSource(Stage::Fragment, kFragmentForms));
+    EXPECT_GT(countOpcode(spirv, 210), 0); // OpDPdxFine
+    EXPECT_GT(countOpcode(spirv, 211), 0); // OpDPdyFine
+    EXPECT_EQ(countOpcode(spirv, 207) + countOpcode(spirv, 208), 0); // OpDPdx, OpDPdy
+
+    const std::string metal = specaa::compileHlslWithSlangToText(slangSource(Stage::Fragment, kFragmentForms), specaa::SlangTextTarget::Metal);
+    EXPECT_GT(countText(metal, "dfdx("), 0) << metal;
+    EXPECT_GT(countText(metal, "dfdy("), 0) << metal;
+    EXPECT_NE(metal.find("fragment"), std::string::npos) << metal; // a Metal fragment function
+
+    const std::string wgsl = specaa::compileHlslWithSlangToText(slangSource(Stage::Fragment, kFragmentForms), specaa::SlangTextTarget::Wgsl);
+    EXPECT_GT(countText(wgsl, "dpdxFine("), 0) << wgsl;
+    EXPECT_GT(countText(wgsl, "dpdyFine("), 0) << wgsl;
+    EXPECT_EQ(countText(wgsl, "dpdx(") + countText(wgsl, "dpdy("), 0) << wgsl;
+    // The WGSL parses and validates where naga (the WGSL front end of wgpu) is installed; without it
+    // only the text is checked (Debian 12 packages no WGSL validator).
+    if (std::system("command -v naga > /dev/null 2>&1") == 0) {
+        const auto dir = std::filesystem::path(SPECAA_TEST_TMP) / ("slang-wgsl-" + std::to_string(getpid()));
+        std::filesystem::create_directories(dir);
+        std::ofstream(dir / "fragment.wgsl") << wgsl;
+        const std::string command = "naga '" + (dir / "fragment.wgsl").string() + "' > '" + (dir / "naga.log").string() + "' 2>&1";
+        EXPECT_EQ(std::system(command.c_str()), 0) << "naga rejected the WGSL: see " << (dir / "naga.log");
+    }
+}
+
+TEST(Slang, PlainDerivativesOptionStillWinsOnEveryTarget)
+{
+    // For SPIR-V that SPIRV-Cross will turn into GLSL ES, the define still takes ddx everywhere.
+    const std::string text = "#define SPECAA_PLAIN_DERIVATIVES 1\n" + kFragmentForms;
+    const auto spirv = specaa::compileToSpirv(slangSource(Stage::Fragment, text));
+    EXPECT_EQ(countOpcode(spirv, 210) + countOpcode(spirv, 211), 0);
+    EXPECT_GT(countOpcode(spirv, 207), 0);
+    const std::string wgsl = specaa::compileHlslWithSlangToText(slangSource(Stage::Fragment, text), specaa::SlangTextTarget::Wgsl);
+    EXPECT_EQ(countText(wgsl, "Fine("), 0) << wgsl;
+    EXPECT_GT(countText(wgsl, "dpdx("), 0) << wgsl;
 }
 
 } // namespace
