@@ -54,14 +54,15 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 add_subdirectory(harness)
 
-# The single-file copies (single/ in the source tree, committed for users who paste): the build
+# The single-file copies (single/ in the source tree, committed for users who paste; single/web/ the
+# fp32-only ones with comments cut to the contracts): the build
 # writes them to build/single from the headers; a test requires the committed ones to be equal,
 # and `cmake --build build --target specaa_update_single_files` refreshes them.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(SPECAA_SINGLE_FILES)
 foreach(file glsl/specaa.glsl glsl/specaa_fragment.glsl glsl/specaa_compute.glsl hlsl/specaa.hlsl hlsl/specaa_fragment.hlsl
              hlsl/specaa_compute.hlsl)
-  list(APPEND SPECAA_SINGLE_FILES ${PROJECT_BINARY_DIR}/single/${file})
+  list(APPEND SPECAA_SINGLE_FILES ${PROJECT_BINARY_DIR}/single/${file} ${PROJECT_BINARY_DIR}/single/web/${file})
 endforeach()
 file(GLOB SPECAA_SHADER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/glsl/* ${PROJECT_SOURCE_DIR}/hlsl/*
   ${PROJECT_SOURCE_DIR}/include/specaa/shader/*)

@@ -91,6 +91,13 @@ add_test(NAME SingleFiles.MatchTheBuild COMMAND diff -r ${PROJECT_SOURCE_DIR}/si
 add_test(NAME SingleFiles.Conform
   COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --shader-root ${PROJECT_BINARY_DIR}/single)
 set_tests_properties(SingleFiles.Conform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
+# The web-size copies (single/web/, fp32 forms only) through the same run: fp32 in both languages,
+# and GLSL's relaxed precision (mediump over the same fp32 forms); fp16 they refuse with an #error.
+add_test(NAME SingleFiles.WebConform
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --precision fp32 --shader-root ${PROJECT_BINARY_DIR}/single/web)
+add_test(NAME SingleFiles.WebConformRelaxed
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --precision relaxed --language glsl --shader-root ${PROJECT_BINARY_DIR}/single/web)
+set_tests_properties(SingleFiles.WebConform SingleFiles.WebConformRelaxed PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # Slang's SPIR-V through the same conformance run as glslang's (HLSL only; every precision, the
 # preserve runs and the fragment pass, with the validation layers; fewer random inputs).

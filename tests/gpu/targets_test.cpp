@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -281,6 +283,89 @@ TEST(Targets, ComputeDerivativePathCompilesAndValidates)
                                              prefix + "#define SPECAA_COMPUTE_DERIVATIVES 1\n#include \"specaa_compute.glsl\"\n"
                                                           "layout(local_size_x = 64) in;\n" + kComputeDerivativeMain);
     EXPECT_NE(message.find("compute_shader_derivatives"), std::string::npos) << message;
+}
+
+} // namespace
+
+namespace {
+
+std::string readText(const std::filesystem::path& path)
+{
+    std::ifstream file(path, std::ios::binary);
+    std::stringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
+const std::string kWebMain = "in vec3 normalWS;\nout vec4 colour;\n"
+                             "void main() { colour = vec4(specaaFilterIsotropicFragment(0.25, normalWS), "
+                             "specaaFilterAnisotropicStableFragment(vec2(0.1, 0.2), normalize(normalWS))[0], 1.0); }\n";
+
+TEST(Targets, WebPasteCompilesAsGlslEs300AfterThePrecisionLine)
+{
+    // The web-size copy pasted as its first lines say: after `#version 300 es` and the precision
+    // line, in highp and in mediump (WebGL 2 as a driver parses it; no include directive).
+    const std::string paste = readText(kRoot / "single" / "web" / "glsl" / "specaa_fragment.glsl");
+    ASSERT_FALSE(paste.empty());
+    for (const std::string precision : {"highp", "mediump"}) {
+        const std::string text = "#version 300 es\nprecision " + precision + " float;\n" + paste + kWebMain;
+        EXPECT_NO_THROW(specaa::checkGlslForOpenGl(makeSource(Language::Glsl, Stage::Fragment, text))) << precision;
+    }
+    // Pasted before the precision line, ES stops at the paste's first float: the error its first
+    // lines quote.
+    const std::string early = "#version 300 es\n" + paste + "precision highp float;\n" + kWebMain;
+    try {
+        specaa::checkGlslForOpenGl(makeSource(Language::Glsl, Stage::Fragment, early));
+        ADD_FAILURE() << "the paste before the precision line compiled";
+    } catch (const specaa::Error& error) {
+        EXPECT_NE(std::string(error.what()).find("type requires declaration of default precision qualifier"), std::string::npos) << error.what();
+    }
+    const std::string firstLines = paste.substr(0, paste.find("#if"));
+    EXPECT_NE(firstLines.find("PASTE after `#version 300 es` and `precision highp float;`"), std::string::npos) << firstLines;
+    EXPECT_NE(firstLines.find("type requires"), std::string::npos) << firstLines;
+}
+
+TEST(Targets, WebPasteHoldsTheFp32FormsOnly)
+{
+    for (const std::string language : {"glsl", "hlsl"}) {
+        for (const std::string header : {"specaa", "specaa_fragment", "specaa_compute"}) {
+            const auto name = header + "." + language;
+            const std::string web = readText(kRoot / "single" / "web" / language / name);
+            const std::string full = readText(kRoot / "single" / language / name);
+            ASSERT_FALSE(web.empty()) << name;
+            // The banner names the options it refuses; the code below it has no fp16 type and none
+            // of HLSL's per-precision building blocks (it calls the intrinsics).
+            std::string code;
+            std::istringstream lines(web.substr(web.find("#endif")));
+            for (std::string line; std::getline(lines, line);) code += line.substr(0, line.find("//")) + "\n";
+            std::smatch found;
+            EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\b(float16_t|f16vec[234]|f16mat2|half[234]?(x2)?|min16float[234]?)\b)")))
+                << name << ": " << found.str();
+            EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\bspecaaImpl(Min|Max|Abs|Saturate|Dot|Normalize)\b)"))) << name << ": " << found.str();
+            // Every function of the full copy is in the web-size copy, building blocks aside.
+            const std::regex declaration(R"(\n[A-Za-z0-9_]+ (specaa[A-Za-z0-9]*)\()");
+            std::set<std::string> fullNames, webNames;
+            for (auto it = std::sregex_iterator(full.begin(), full.end(), declaration); it != std::sregex_iterator(); ++it) fullNames.insert((*it)[1]);
+            for (auto it = std::sregex_iterator(web.begin(), web.end(), declaration); it != std::sregex_iterator(); ++it) webNames.insert((*it)[1]);
+            for (const char* impl : {"specaaImplMin", "specaaImplMax", "specaaImplAbs", "specaaImplSaturate", "specaaImplDot", "specaaImplNormalize"}) {
+                fullNames.erase(impl);
+            }
+            EXPECT_GT(webNames.size(), 30U) << name;
+            EXPECT_EQ(webNames, fullNames) << name;
+            EXPECT_LT(web.size() * 2, full.size()) << name; // one precision of two, and fewer comments
+        }
+    }
+}
+
+TEST(Targets, WebPasteSizeIsTheOneTheDocsState)
+{
+    // docs/adoption.md states the paste's size in bytes; it must be the committed file's.
+    const std::string docs = readText(kRoot / "docs" / "adoption.md");
+    std::smatch match;
+    ASSERT_TRUE(std::regex_search(docs, match, std::regex(R"(`single/web/glsl/specaa_fragment\.glsl` \(([0-9,]+) bytes)")));
+    std::string digits = match[1].str();
+    digits.erase(std::remove(digits.begin(), digits.end(), ','), digits.end());
+    EXPECT_EQ(std::stoul(digits), std::filesystem::file_size(kRoot / "single" / "web" / "glsl" / "specaa_fragment.glsl"));
 }
 
 } // namespace
