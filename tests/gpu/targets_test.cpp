@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -366,6 +369,44 @@ TEST(Targets, WebPasteSizeIsTheOneTheDocsState)
     std::string digits = match[1].str();
     digits.erase(std::remove(digits.begin(), digits.end(), ','), digits.end());
     EXPECT_EQ(std::stoul(digits), std::filesystem::file_size(kRoot / "single" / "web" / "glsl" / "specaa_fragment.glsl"));
+}
+
+TEST(Targets, DocumentedForwardRendererShadersCompile)
+{
+    // docs/adoption.md's forward renderer (N lights, image-based lighting, alpha test) and clear
+    // coat: GLSL through glslang, HLSL through glslang, and through Slang to SPIR-V, Metal and WGSL.
+    for (const std::string example : {"forward", "clear-coat"}) {
+        const std::string glsl = adoptionSnippet("glsl " + example, "glsl");
+        const std::string hlsl = adoptionSnippet("hlsl " + example, "hlsl");
+        EXPECT_EQ(compileError(Language::Glsl, Stage::Fragment, glsl), "") << example;
+        EXPECT_EQ(compileError(Language::Hlsl, Stage::Fragment, hlsl), "") << example;
+        ShaderSource slang = makeSource(Language::Hlsl, Stage::Fragment, hlsl);
+        slang.compiler = specaa::Compiler::Slang;
+        EXPECT_FALSE(specaa::compileToSpirv(slang).empty()) << example;
+        EXPECT_FALSE(specaa::compileHlslWithSlangToText(slang, specaa::SlangTextTarget::Metal).empty()) << example;
+        const std::string wgsl = specaa::compileHlslWithSlangToText(slang, specaa::SlangTextTarget::Wgsl);
+        EXPECT_FALSE(wgsl.empty()) << example;
+        // naga (wgpu's WGSL front end) validates it where installed; Debian 12 packages none.
+        if (std::system("command -v naga > /dev/null 2>&1") == 0) {
+            const auto dir = std::filesystem::path(SPECAA_TEST_TMP) / ("forward-wgsl-" + std::to_string(getpid()));
+            std::filesystem::create_directories(dir);
+            std::ofstream(dir / (example + ".wgsl")) << wgsl;
+            const std::string command = "naga '" + (dir / (example + ".wgsl")).string() + "' > '" + (dir / (example + ".log")).string() + "' 2>&1";
+            EXPECT_EQ(std::system(command.c_str()), 0) << example << ": naga rejected the WGSL, see " << (dir / (example + ".log"));
+        }
+        // The rule the text gives: every filter and every implicit-derivative fetch comes before
+        // the data-dependent exit.
+        for (const std::string* text : {&glsl, &hlsl}) {
+            const std::size_t exit = text->find("discard;");
+            if (exit == std::string::npos) continue;
+            for (const std::string call : {"Fragment(", "texture(", ".Sample("}) {
+                const std::size_t last = text->rfind(call);
+                if (last != std::string::npos) EXPECT_LT(last, exit) << example << ": " << call;
+            }
+        }
+    }
+    // The forward example has one, and it is where the rule matters.
+    EXPECT_NE(adoptionSnippet("glsl forward", "glsl").find("discard;"), std::string::npos);
 }
 
 } // namespace
