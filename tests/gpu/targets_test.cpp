@@ -2,12 +2,14 @@
 // misuse test checks the words of the message, not only that compilation fails.
 #include "gpu/compiler.hpp"
 #include "common/error.hpp"
+#include "specaa/model.hpp"
 
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -407,6 +409,37 @@ TEST(Targets, DocumentedForwardRendererShadersCompile)
     }
     // The forward example has one, and it is where the rule matters.
     EXPECT_NE(adoptionSnippet("glsl forward", "glsl").find("discard;"), std::string::npos);
+}
+
+TEST(Targets, ConventionsPageNamesRealHelpersAndItsNumbersHold)
+{
+    const std::string page = readText(kRoot / "docs" / "conventions.md");
+    const std::string header = readText(kRoot / "single" / "glsl" / "specaa_fragment.glsl");
+    ASSERT_FALSE(page.empty());
+    // Every helper the page tells you to call exists.
+    const std::regex helper(R"(\bspecaa[A-Z][A-Za-z0-9]*(?![A-Za-z0-9*]))"); // not a family such as specaaGgxMatrix*
+    int helpers = 0;
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), helper); it != std::sregex_iterator(); ++it, ++helpers) {
+        EXPECT_NE(header.find(" " + it->str() + "("), std::string::npos) << it->str();
+    }
+    EXPECT_GE(helpers, 8);
+    // The alpha-domain table: each row recomputed, the right-hand column through the model's tail of
+    // the isotropic filter (kappa = 0.18, so no clamp below it). Printed to at least 3 significant
+    // digits, r' to 3 decimals: a relative 5e-3 plus 5e-4 absolute covers the rounding and no more.
+    const std::regex row(R"(\n\| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \|)");
+    int rows = 0;
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), row); it != std::sregex_iterator(); ++it, ++rows) {
+        std::vector<double> v;
+        for (int i = 1; i <= 8; ++i) v.push_back(std::stod((*it)[i].str()));
+        const double r = v[0], k = v[2];
+        const double onAlpha = std::pow(std::min(1.0, r * r + k), 2.0);
+        const double onAlpha2 = specaa::model::addClampedKernel(specaa::model::alpha2FromPerceptualRoughness(r), k, 0.18);
+        const double computed[] = {r, std::pow(r, 4.0), k, onAlpha, onAlpha2, onAlpha / onAlpha2, std::pow(onAlpha, 0.25), std::pow(onAlpha2, 0.25)};
+        for (int i = 0; i < 8; ++i) EXPECT_NEAR(v[i], computed[i], 5e-3 * computed[i] + 5e-4) << (*it)[0].str() << " column " << i + 1;
+        // The crossover the text states: the alpha-domain kernel filters less exactly below alpha = (1 - k) / 2.
+        EXPECT_EQ(onAlpha < onAlpha2, r * r < (1.0 - k) / 2.0) << (*it)[0].str();
+    }
+    EXPECT_EQ(rows, 15);
 }
 
 } // namespace
