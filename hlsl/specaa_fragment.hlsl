@@ -47,8 +47,9 @@
 #elif defined(__SLANG__)
 // Slang compiles one source for many targets, and refuses ddx_fine for Metal and WGSL: pick per
 // target. Metal has one derivative kind (dfdx); WGSL has dpdxFine, which Slang's ddx_fine does not
-// reach, so it is named directly; every other target (SPIR-V, HLSL, GLSL) takes ddx_fine.
-float specaaSlangDdx(float value)
+// reach, so it is named directly; every other target (SPIR-V, HLSL, GLSL) takes ddx_fine. Not API
+// (specaaImpl*, like specaa_intrinsics.hlsl's building blocks).
+float specaaImplSlangDdx(float value)
 {
     __target_switch
     {
@@ -57,7 +58,7 @@ float specaaSlangDdx(float value)
     default: return ddx_fine(value);
     }
 }
-__generic<let N : int> vector<float, N> specaaSlangDdx(vector<float, N> value)
+__generic<let N : int> vector<float, N> specaaImplSlangDdx(vector<float, N> value)
 {
     __target_switch
     {
@@ -66,7 +67,7 @@ __generic<let N : int> vector<float, N> specaaSlangDdx(vector<float, N> value)
     default: return ddx_fine(value);
     }
 }
-float specaaSlangDdy(float value)
+float specaaImplSlangDdy(float value)
 {
     __target_switch
     {
@@ -75,7 +76,7 @@ float specaaSlangDdy(float value)
     default: return ddy_fine(value);
     }
 }
-__generic<let N : int> vector<float, N> specaaSlangDdy(vector<float, N> value)
+__generic<let N : int> vector<float, N> specaaImplSlangDdy(vector<float, N> value)
 {
     __target_switch
     {
@@ -84,8 +85,8 @@ __generic<let N : int> vector<float, N> specaaSlangDdy(vector<float, N> value)
     default: return ddy_fine(value);
     }
 }
-#define SPECAA_DDX(value) specaaSlangDdx(value)
-#define SPECAA_DDY(value) specaaSlangDdy(value)
+#define SPECAA_DDX(value) specaaImplSlangDdx(value)
+#define SPECAA_DDY(value) specaaImplSlangDdy(value)
 #else
 #define SPECAA_DDX(value) ddx_fine(value)
 #define SPECAA_DDY(value) ddy_fine(value)

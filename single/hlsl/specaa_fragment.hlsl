@@ -1976,8 +1976,9 @@ SPECAA_T3 specaaRayNormalDelta(SPECAA_T3 positionDeltaWS, SPECAA_T3 normalWS, SP
 #elif defined(__SLANG__)
 // Slang compiles one source for many targets, and refuses ddx_fine for Metal and WGSL: pick per
 // target. Metal has one derivative kind (dfdx); WGSL has dpdxFine, which Slang's ddx_fine does not
-// reach, so it is named directly; every other target (SPIR-V, HLSL, GLSL) takes ddx_fine.
-float specaaSlangDdx(float value)
+// reach, so it is named directly; every other target (SPIR-V, HLSL, GLSL) takes ddx_fine. Not API
+// (specaaImpl*, like specaa_intrinsics.hlsl's building blocks).
+float specaaImplSlangDdx(float value)
 {
     __target_switch
     {
@@ -1986,7 +1987,7 @@ float specaaSlangDdx(float value)
     default: return ddx_fine(value);
     }
 }
-__generic<let N : int> vector<float, N> specaaSlangDdx(vector<float, N> value)
+__generic<let N : int> vector<float, N> specaaImplSlangDdx(vector<float, N> value)
 {
     __target_switch
     {
@@ -1995,7 +1996,7 @@ __generic<let N : int> vector<float, N> specaaSlangDdx(vector<float, N> value)
     default: return ddx_fine(value);
     }
 }
-float specaaSlangDdy(float value)
+float specaaImplSlangDdy(float value)
 {
     __target_switch
     {
@@ -2004,7 +2005,7 @@ float specaaSlangDdy(float value)
     default: return ddy_fine(value);
     }
 }
-__generic<let N : int> vector<float, N> specaaSlangDdy(vector<float, N> value)
+__generic<let N : int> vector<float, N> specaaImplSlangDdy(vector<float, N> value)
 {
     __target_switch
     {
@@ -2013,8 +2014,8 @@ __generic<let N : int> vector<float, N> specaaSlangDdy(vector<float, N> value)
     default: return ddy_fine(value);
     }
 }
-#define SPECAA_DDX(value) specaaSlangDdx(value)
-#define SPECAA_DDY(value) specaaSlangDdy(value)
+#define SPECAA_DDX(value) specaaImplSlangDdx(value)
+#define SPECAA_DDY(value) specaaImplSlangDdy(value)
 #else
 #define SPECAA_DDX(value) ddx_fine(value)
 #define SPECAA_DDY(value) ddy_fine(value)
