@@ -77,6 +77,25 @@ DROPPED_BLOCKS = ("#ifndef SPECAA_HLSL_HALF_INTRINSICS_NATIVE", "#ifndef SPECAA_
 DIRECTIVE = re.compile(r"^\s*#\s*(if|ifdef|ifndef|elif|else|endif)\b")
 FUNCTION_START = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(?: [A-Za-z_][A-Za-z0-9_<>, ]*)* specaa[A-Za-z0-9_]*\(|^__generic<")
 
+# The WebGL paste (web/*/specaa_fragment.*) holds what a forward renderer's fragment shader uses.
+# Left out: the ray-tracing helpers (WebGL has no ray tracing; the compute forms are in
+# specaa_compute, not in this file), the comparison baselines that reproduce older results
+# (Kaplanyan 2016 forward and deferred, the max- and sum-of-eigenvalue kernels, the slope-space
+# half vector only they take), the matrix GGX's separate Lambda, G1 and G2 (specaaGgxMatrixSpecular
+# is D G2 / (4 n.v n.l) in one; D stays), Unity's smoothness conversions (the web engines and glTF
+# store perceptual roughness), and the core filters' default-argument overloads (the fragment
+# forms keep theirs; a core call passes SPECAA_DEFAULT_SIGMA2, SPECAA_DEFAULT_KAPPA). The other two
+# web copies keep every function. docs/adoption.md lists the same names; a test compares them.
+PASTE_LEFT_OUT = ("specaaRayDifferentialSurfaceDelta", "specaaRayConeSurfaceDelta", "specaaRayNormalDelta",
+                  "specaaSlopeHalfvector", "specaaFilterKaplanyan2016", "specaaFilterKaplanyan2016Fragment",
+                  "specaaFilterKaplanyan2016Deferred", "specaaFilterKaplanyan2016DeferredFragment",
+                  "specaaFilterIsotropicMaxEigenvalue", "specaaFilterIsotropicMaxEigenvalueFragment",
+                  "specaaFilterIsotropicSumEigenvalues", "specaaFilterIsotropicSumEigenvaluesFragment",
+                  "specaaGgxMatrixLambda", "specaaGgxMatrixG1", "specaaGgxMatrixG2",
+                  "specaaAlpha2FromSmoothness", "specaaSmoothnessFromAlpha2")
+# Defines only the left-out functions use.
+PASTE_LEFT_OUT_DEFINES = ("SPECAA_MIN_COS_INCIDENCE",)
+
 
 def parse_block(lines: list[str], at: int) -> tuple[list, int]:
     """Lines up to the #elif/#else/#endif closing this level: strings, and (branches) for nested chains."""
@@ -135,8 +154,14 @@ def substitute(line: str, names: dict[str, str], renames: dict[str, str]) -> str
     return re.sub(r"\bfloat\((\d+\.\d+)\)", r"\1", line)
 
 
-def web_copy(language: str, lines: list[str]) -> list[str]:
+def web_copy(language: str, lines: list[str], paste: bool) -> list[str]:
     names = FP32_NAMES[language]
+
+    def left_out(name: str, comment: list[str]) -> bool:
+        if not paste:
+            return False
+        default_overload = bool(comment) and comment[0].strip().startswith("// As above with") and not name.endswith("Fragment")
+        return name in PASTE_LEFT_OUT or default_overload
     lines = resolve(parse_block(lines, 0)[0])
     # Function-like macros whose expansion is another function of the same arguments are renamed
     # to it (SPECAA_MIN -> min); the others stay macros.
@@ -168,8 +193,17 @@ def web_copy(language: str, lines: list[str]) -> list[str]:
     renames = {name: impl.get(target, target) for name, target in renames.items()}
     out = []
     pending = []  # a comment block, kept if a function follows it
+    skipping, depth, opened = False, 0, False  # inside a left-out function; its brace depth
     for line in kept:
         stripped = line.strip()
+        function = FUNCTION_START.match(line) and re.search(r" (specaa[A-Za-z0-9_]*)\(", line)
+        if function and left_out(function.group(1), pending):
+            skipping, depth, opened, pending = True, 0, False, []
+        if skipping:
+            depth += line.count("{") - line.count("}")
+            opened = opened or "{" in line
+            skipping = not (opened and depth == 0)
+            continue
         if stripped.startswith("//"):
             if stripped.startswith("// ----"):
                 pending = []
@@ -180,45 +214,87 @@ def web_copy(language: str, lines: list[str]) -> list[str]:
         if intrinsic and intrinsic.group(1) in impl:  # specaa_intrinsics.hlsl's fp32 set, one line each
             pending = []
             continue
-        if FUNCTION_START.match(line) and pending:
-            out.extend(contract(pending))
+        if FUNCTION_START.match(line) and pending and not (paste and pending[0].strip().startswith("// As above with")):
+            out.extend(contract(pending, paste))
         pending = []
-        if '"' not in line and not stripped.startswith("#define"):
+        if '"' not in line:
             line = re.sub(r"\s*//.*$", "", line)
-        out.append(substitute(line, names, renames))
-    # Blank lines: none in runs, none at a block's start.
-    text = "\n".join(out)
-    text = re.sub(r"\n\s*\n+", "\n\n", text)
-    text = re.sub(r"\{\n\n", "{\n", text)
-    return text.strip("\n").split("\n")
-
-
-def contract(block: list[str]) -> list[str]:
-    """A function's comment, cut after its Out: paragraph (what follows explains the how)."""
-    out = []
-    in_out = False
-    for line in block:
-        body = line.strip()[2:]
-        if in_out and not body.startswith("      "):
-            break
-        if body.startswith(" Out:"):
-            in_out = True
-        out.append(line)
+        if paste and re.match(r"^#define (" + "|".join(PASTE_LEFT_OUT_DEFINES) + r") ", line):
+            continue
+        if not line.strip():
+            continue  # no blank lines
+        line = substitute(line, names, renames)
+        indent = len(line) - len(line.lstrip(" "))
+        if line.strip() == "{" and out and FUNCTION_START.match(out[-1]):
+            out[-1] += " {"  # the body's brace on the signature's line
+        elif out and not out[-1].startswith(("//", "#")) and out[-1].endswith(","):
+            out[-1] += " " + line.strip()  # a signature or call continued: one line
+        else:
+            out.append(" " * (indent // 2) + line[indent:])  # two-space indentation
     return out
 
 
+def contract(block: list[str], paste: bool) -> list[str]:
+    """A function's contract, cut to its essentials: the first sentence of its In: and Out:
+    paragraphs (all of both in the copies that are not the paste), or, without them, of its comment."""
+    paragraphs = []  # [kind, text]: kind "In:", "Out:" or "" (the lead, before In:)
+    for line in block:
+        body = line.strip()[2:]
+        word = body.strip().split(" ", 1)[0]
+        if word in ("In:", "Out:"):
+            paragraphs.append([word, body.strip()[len(word):].strip()])
+        elif paragraphs and paragraphs[-1][0] and body.startswith("      "):
+            paragraphs[-1][1] += " " + body.strip()
+        elif paragraphs and not paragraphs[-1][0]:
+            paragraphs[-1][1] += " " + body.strip()
+        elif paragraphs and paragraphs[-1][0] == "Out:":
+            break  # what follows the Out: paragraph explains the how
+        else:
+            paragraphs.append(["", body.strip()])
+    if any(kind for kind, _ in paragraphs):
+        paragraphs = [p for p in paragraphs if p[0]]
+    else:
+        paragraphs = paragraphs[:1]
+    out = []
+    for kind, text in paragraphs:
+        if paste:
+            sentence = re.match(r"^(.*?[.;])(\s|$)", text)
+            text = sentence.group(1) if sentence else text
+        out.extend(wrap((kind + " " if kind else "") + text))
+    return out
+
+
+def wrap(text: str, width: int = 110) -> list[str]:
+    lines, line = [], "//"
+    for word in text.split(" "):
+        if len(line) + 1 + len(word) > width and line != "//":
+            lines.append(line)
+            line = "//   "[:4] + word if False else "//  " + word
+        else:
+            line += " " + word
+    return lines + [line]
+
+
 def web_banner(language: str, name: str) -> list[str]:
-    lines = [f"// specaa {name}, web-size copy: fp32 forms only, comments cut to the contracts. Generated by",
-             f"// cmake/single_file.py from {language}/{name}: edit the headers, never this file. Full copy: single/{language}/{name}."]
+    full = f"single/{language}/{name}"
     if language == "glsl":
-        lines += ["// PASTE after `#version 300 es` and `precision highp float;` (WebGL 2, GLSL ES): pasted before",
+        lines = ["// PASTE after `#version 300 es` and `precision highp float;` (WebGL 2, GLSL ES): pasted before",
                   "// the precision line ES compilers stop at the first float here (glslang: \"'float' : type requires",
                   "// declaration of default precision qualifier\"). `precision mediump float;` gives relaxed precision."]
     else:
-        lines += ["// PASTE after your #defines of the options (SPECAA_DDX/SPECAA_DDY, SPECAA_PLAIN_DERIVATIVES, ...)."]
+        lines = ["// PASTE after your #defines of the options (SPECAA_DDX/SPECAA_DDY, SPECAA_PLAIN_DERIVATIVES, ...)."]
+    if name.startswith("specaa_fragment"):
+        lines += ["// specaa web paste (fp32), made by cmake/single_file.py: edit the headers. Left out (they and the full",
+                  f"// contracts are in {full}): ray helpers, Kaplanyan 2016, max/sum-eigenvalue",
+                  "// kernels, specaaSlopeHalfvector, specaaGgxMatrixLambda/G1/G2, smoothness conversions, core filters'",
+                  "// default overloads. Contracts: In:/Out: to the first clause (';' ends a cut one). Forms without sigma2",
+                  "// (kappa) take SPECAA_DEFAULT_SIGMA2 (SPECAA_DEFAULT_KAPPA)."]
+    else:
+        lines += [f"// specaa {name}, web-size copy: fp32 forms only, comments cut to the contracts. Generated by",
+                  f"// cmake/single_file.py from {language}/{name}: edit the headers, never this file. Full copy: {full}."]
     option = "SPECAA_ENABLE_FLOAT16" if language == "glsl" else "SPECAA_ENABLE_FLOAT16) || defined(SPECAA_HLSL_MIN16FLOAT"
     lines += [f"#if defined({option})",
-              f'#error "specaa: this web-size copy has the fp32 forms only: paste single/{language}/{name} for fp16"',
+              f'#error "specaa: this web-size copy has the fp32 forms only: paste {full} for fp16"',
               "#endif"]
     return lines
 
@@ -234,7 +310,7 @@ def main() -> None:
             text = "\n".join([banner] + inline(source_dir / language / name)) + "\n"
             (out_dir / language / name).write_text(text, encoding="utf-8")
             (out_dir / "web" / language).mkdir(parents=True, exist_ok=True)
-            web = web_copy(language, inline(source_dir / language / name))
+            web = web_copy(language, inline(source_dir / language / name), paste=header == "specaa_fragment")
             (out_dir / "web" / language / name).write_text("\n".join(web_banner(language, name) + web) + "\n", encoding="utf-8")
 
 

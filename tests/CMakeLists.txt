@@ -20,6 +20,17 @@ target_link_libraries(specaa_model_tests PRIVATE specaa_model GTest::gtest_main)
 target_compile_options(specaa_model_tests PRIVATE -Wall -Wextra -Wpedantic)
 gtest_discover_tests(specaa_model_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
+# The fragment forms the web paste (single/web/*/specaa_fragment.*) leaves out: SingleFiles.WebConform
+# skips these in its fragment pass, and Targets.WebPasteHoldsTheDocumentedFunctions checks that
+# they are exactly the fragment forms missing from the paste.
+set(SPECAA_WEB_PASTE_SKIPPED_FORMS specaaFilterKaplanyan2016Fragment specaaFilterIsotropicMaxEigenvalueFragment
+    specaaFilterIsotropicSumEigenvaluesFragment specaaFilterKaplanyan2016DeferredFragment)
+set(SPECAA_WEB_PASTE_SKIP_OPTIONS)
+foreach(form IN LISTS SPECAA_WEB_PASTE_SKIPPED_FORMS)
+  list(APPEND SPECAA_WEB_PASTE_SKIP_OPTIONS --skip-fragment-form ${form})
+endforeach()
+string(REPLACE ";" "," SPECAA_WEB_PASTE_SKIPPED_TEXT "${SPECAA_WEB_PASTE_SKIPPED_FORMS}")
+
 # These need a Vulkan device (lavapipe in CI) and the validation layers; a missing one fails them.
 add_executable(specaa_harness_tests
   gpu/targets_test.cpp gpu/cross_compile_test.cpp gpu/slang_test.cpp
@@ -30,7 +41,8 @@ target_link_libraries(specaa_harness_tests PRIVATE specaa_conform GTest::gtest_m
 target_compile_options(specaa_harness_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_harness_tests PRIVATE
   SPECAA_BINARY="$<TARGET_FILE:specaa>"
-  SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+  SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp"
+  SPECAA_WEB_PASTE_SKIPPED_FORMS="${SPECAA_WEB_PASTE_SKIPPED_TEXT}")
 add_dependencies(specaa_harness_tests specaa)
 gtest_discover_tests(specaa_harness_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
 
@@ -93,10 +105,13 @@ add_test(NAME SingleFiles.Conform
 set_tests_properties(SingleFiles.Conform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 # The web-size copies (single/web/, fp32 forms only) through the same run: fp32 in both languages,
 # and GLSL's relaxed precision (mediump over the same fp32 forms); fp16 they refuse with an #error.
+# The fragment pass checks every fragment form the paste holds: the skipped ones must be absent.
 add_test(NAME SingleFiles.WebConform
-  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --precision fp32 --shader-root ${PROJECT_BINARY_DIR}/single/web)
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --precision fp32 --shader-root ${PROJECT_BINARY_DIR}/single/web
+          ${SPECAA_WEB_PASTE_SKIP_OPTIONS})
 add_test(NAME SingleFiles.WebConformRelaxed
-  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --precision relaxed --language glsl --shader-root ${PROJECT_BINARY_DIR}/single/web)
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --precision relaxed --language glsl --shader-root ${PROJECT_BINARY_DIR}/single/web
+          ${SPECAA_WEB_PASTE_SKIP_OPTIONS})
 set_tests_properties(SingleFiles.WebConform SingleFiles.WebConformRelaxed PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
 # Slang's SPIR-V through the same conformance run as glslang's (HLSL only; every precision, the

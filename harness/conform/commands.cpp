@@ -3,6 +3,7 @@
 #include "common/error.hpp"
 #include "conform/conform.hpp"
 #include "conform/eval.hpp"
+#include "conform/fragment_check.hpp"
 #include "conform/functions.hpp"
 #include "conform/report.hpp"
 #include "conform/study.hpp"
@@ -52,6 +53,9 @@ Command addConformCommand(CLI::App& app)
     command->add_option("--function", state->conform.functions, "only these functions (repeatable; default all)");
     command->add_option("--language", state->language, "glsl, hlsl or both (default)")->check(CLI::IsMember({"glsl", "hlsl", "both"}));
     command->add_flag("!--no-fragment", state->conform.fragment, "skip the fragment-form and compute-form passes");
+    command->add_option("--skip-fragment-form", state->conform.skippedFragmentForms,
+                        "a fragment form the header under test leaves out, e.g. the web paste's (repeatable; the pass fails "
+                        "if the header declares it)");
     command->add_flag("!--no-preserve", state->conform.preserveNanInf, "skip the SignedZeroInfNanPreserve runs");
     command->add_option("--precision", state->precision, "fp32, fp16, relaxed (mediump/min16float) or all (default)")
         ->check(CLI::IsMember({"fp32", "fp16", "relaxed", "all"}));
@@ -63,6 +67,11 @@ Command addConformCommand(CLI::App& app)
                 std::set<std::string> named;
                 for (const std::string& name : conform.functions) {
                     if (!named.insert(name).second) throw Error("--function " + quoteBounded(name) + " is given twice");
+                }
+                std::set<std::string> skipped;
+                for (const std::string& name : conform.skippedFragmentForms) {
+                    if (!skipped.insert(name).second) throw Error("--skip-fragment-form " + quoteBounded(name) + " is given twice");
+                    if (!isFragmentForm(name)) throw Error("--skip-fragment-form " + quoteBounded(name) + " is not a fragment form");
                 }
                 if (!state->json.empty()) checkReportPath("--json", state->json);
                 if (!state->junit.empty()) checkReportPath("--junit", state->junit);

@@ -400,7 +400,7 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
         for (const auto& [precision, preserve] : runs) plannedInputs += extremes + randomInputsOf(options.randomCount, precision, preserve);
     }
     const bool fragmentPass = options.fragment && options.functions.empty();
-    const std::uint64_t plannedCases = compiled.size() * variants.size() + (fragmentPass ? options.languages.size() * (fragmentCaseCount() + quadCaseCount()) : 0);
+    const std::uint64_t plannedCases = compiled.size() * variants.size() + (fragmentPass ? options.languages.size() * (fragmentCaseCount(options.skippedFragmentForms) + quadCaseCount()) : 0);
     Progress progress("conform", "inputs", plannedInputs, "cases", plannedCases);
 
     std::vector<CaseResult> computeResults;
@@ -430,7 +430,7 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
 
     if (fragmentPass) {
         for (Language language : options.languages) {
-            FragmentPass pass = runFragmentCheck(context, recipe, language);
+            FragmentPass pass = runFragmentCheck(context, recipe, language, options.skippedFragmentForms);
             recordModule(report.compiledModules, "fragment", language, pass.fragmentModule);
             for (CaseResult& r : pass.cases) {
                 report.results.push_back(std::move(r));

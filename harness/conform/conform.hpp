@@ -24,6 +24,10 @@ struct ConformOptions {
     // (on the extreme cases plus randomCount / 16 random inputs).
     bool preserveNanInf = true;
     bool fragment = true;                    // also run the fragment-form pass
+    // Fragment forms the header under test leaves out (the web paste): the pass's shader defines
+    // each as a macro of zeros, so one the header still declares fails to compile, and one it
+    // lacks but that is not named here fails as undeclared; either way no form is skipped unseen.
+    std::vector<std::string> skippedFragmentForms;
 };
 
 // Random inputs one run takes: randomCount in fp32, a quarter in fp16, a sixteenth in relaxed

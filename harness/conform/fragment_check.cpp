@@ -5,6 +5,7 @@
 #include "conform/inputs.hpp"
 #include "specaa/model_fragment.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 
@@ -179,12 +180,48 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     for (int i = 0; i < kModelValues; ++i) out[i] = values[i];
 }
 
+// The arguments each form takes where the shaders above call it, in kForms order: a skipped form
+// becomes a macro of that many parameters.
+constexpr std::array<int, 11> kCallArguments{3, 4, 3, 2, 2, 2, 4, 4, 8, 3, 4};
+
+bool isSkipped(const std::vector<std::string>& skipped, const char* name)
+{
+    return std::find(skipped.begin(), skipped.end(), name) != skipped.end();
+}
+
+// A macro per skipped form that stands for its call with zeros of the result's type. Defined
+// before the header, it also rewrites a declaration of that name there (a compile error), so a
+// form the header still has cannot be skipped.
+std::string skipDefines(const std::vector<std::string>& skipped, Language language)
+{
+    std::string defines;
+    for (std::size_t f = 0; f < kForms.size(); ++f) {
+        if (!isSkipped(skipped, kForms[f].name)) continue;
+        std::string parameters;
+        for (int a = 0; a < kCallArguments[f]; ++a) parameters += (a ? ", p" : "p") + std::to_string(a);
+        const bool glsl = language == Language::Glsl;
+        const int width = kForms[f].width;
+        const std::string zero = width == 1 ? "0.0" : width == 2 ? (glsl ? "vec2(0.0)" : "float2(0.0, 0.0)") : (glsl ? "mat2(0.0)" : "float2x2(0.0, 0.0, 0.0, 0.0)");
+        defines += std::string("#define ") + kForms[f].name + "(" + parameters + ") " + zero + "\n";
+    }
+    return defines;
+}
+
 } // namespace
 
-std::size_t fragmentCaseCount() { return kForms.size(); }
-
-FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe& recipe, Language language)
+bool isFragmentForm(const std::string& name)
 {
+    return std::any_of(kForms.begin(), kForms.end(), [&](const FormCase& form) { return name == form.name; });
+}
+
+std::size_t fragmentCaseCount(const std::vector<std::string>& skipped)
+{
+    return static_cast<std::size_t>(std::count_if(kForms.begin(), kForms.end(), [&](const FormCase& form) { return !isSkipped(skipped, form.name); }));
+}
+
+FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe& recipe, Language language, const std::vector<std::string>& skipped)
+{
+    if (kForms.size() != kCallArguments.size()) throw Error("internal: a fragment form without its argument count");
     if (!context.info().fragmentStoresAndAtomics) {
         throw Error("device " + context.info().name + " lacks fragmentStoresAndAtomics, needed by the fragment-form pass");
     }
@@ -193,7 +230,7 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
 
     // Both stages by the recipe the compute wrappers take, so --compiler and --precise reach this pass.
     ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert", {}};
-    ShaderSource fragment{language, Stage::Fragment, withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment, kResults + kModelValues),
+    ShaderSource fragment{language, Stage::Fragment, withConstants(language == Language::Glsl ? kGlslFragment : kHlslFragment, kResults + kModelValues, skipDefines(skipped, language)),
                           std::string("fragment-forms.") + languageName(language), {}};
     FragmentPass pass;
     pass.fragmentModule = recipe.compile(fragment);
@@ -256,6 +293,12 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
         static_cast<const float*>(pixels.mapped), stride, kResults, kForms, language, "fragment",
         [](const float* data, std::uint32_t x, std::uint32_t y, auto* out) { evaluateModel(data, x, y, out); },
         [](const float* pixel, std::size_t) { return std::pair{true, allFinite(pixel, kResults)}; });
+    // A skipped form wrote zeros: its case is no result.
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < kForms.size(); ++f) {
+        if (!isSkipped(skipped, kForms[f].name)) pass.cases[kept++] = std::move(pass.cases[f]);
+    }
+    pass.cases.resize(kept);
     return pass;
 }
 

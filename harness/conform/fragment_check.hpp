@@ -7,18 +7,24 @@
 #include "conform/wrapper.hpp"
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace specaa {
 
-// The number of cases runFragmentCheck returns for one language (one per fragment form).
-[[nodiscard]] std::size_t fragmentCaseCount();
+// The number of cases runFragmentCheck returns for one language (one per fragment form not skipped).
+[[nodiscard]] std::size_t fragmentCaseCount(const std::vector<std::string>& skipped = {});
+
+// Whether `name` is one of the fragment forms the pass checks.
+[[nodiscard]] bool isFragmentForm(const std::string& name);
 
 struct FragmentPass {
     std::vector<CaseResult> cases;
     std::vector<std::uint32_t> fragmentModule; // the SPIR-V it drew with, for the report's record
 };
 
-[[nodiscard]] FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe& recipe, Language language);
+// `skipped`: fragment forms the header leaves out (ConformOptions::skippedFragmentForms).
+[[nodiscard]] FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe& recipe, Language language,
+                                            const std::vector<std::string>& skipped = {});
 
 } // namespace specaa

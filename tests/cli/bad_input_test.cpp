@@ -272,6 +272,17 @@ TEST(BadInput, NothingCheckedIsNotASuccess)
     expectOneLineError(runSpecaa("conform --function specaaFilterIsotropic --function specaaFilterIsotropic"), "given twice");
 }
 
+TEST(BadInput, SkippedFragmentFormMustBeOneTheHeaderLacks)
+{
+    // Names are checked before any device work; a form the headers declare cannot be skipped
+    // (its macro breaks the declaration), so the fragment pass never checks fewer forms unseen.
+    expectOneLineError(runSpecaa("conform --skip-fragment-form specaaFilterIsotropic"), "is not a fragment form");
+    expectOneLineError(runSpecaa("conform --skip-fragment-form specaaFilterIsotropicFragment --skip-fragment-form specaaFilterIsotropicFragment"),
+                       "given twice");
+    expectOneLineError(runSpecaa("conform --language glsl --precision fp32 --count 16 --no-preserve --skip-fragment-form specaaFilterIsotropicFragment"),
+                       "Too many args in macro specaaFilterIsotropicFragment");
+}
+
 // ---- 8. long runs -------------------------------------------------------------------------------
 
 TEST(BadInput, LongRunShowsProgressOnATerminalAndAnEstimate)

@@ -306,6 +306,75 @@ const std::string kWebMain = "in vec3 normalWS;\nout vec4 colour;\n"
                              "void main() { colour = vec4(specaaFilterIsotropicFragment(0.25, normalWS), "
                              "specaaFilterAnisotropicStableFragment(vec2(0.1, 0.2), normalize(normalWS))[0], 1.0); }\n";
 
+// The names of the specaa functions a shader file defines (a declaration at the start of a line).
+std::set<std::string> definedNames(const std::string& text)
+{
+    const std::regex declaration(R"(\n[A-Za-z0-9_]+ (specaa[A-Za-z0-9]*)\()");
+    std::set<std::string> names;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), declaration); it != std::sregex_iterator(); ++it) names.insert((*it)[1]);
+    return names;
+}
+
+// Each function definition of a web-size file, from its signature line to its closing brace.
+std::vector<std::string> definitions(const std::string& text)
+{
+    std::vector<std::string> out;
+    const std::regex start(R"(\n[A-Za-z0-9_]+ specaa[A-Za-z0-9]*\([^\n]*\{\n)");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), start); it != std::sregex_iterator(); ++it) {
+        const std::size_t begin = static_cast<std::size_t>(it->position()) + 1;
+        const std::size_t end = text.find("\n}\n", begin);
+        if (end != std::string::npos) out.push_back(text.substr(begin, end + 2 - begin));
+    }
+    return out;
+}
+
+// The functions docs/adoption.md says the paste leaves out: the backquoted names of its
+// "The paste leaves out" paragraph.
+std::set<std::string> documentedLeftOut()
+{
+    const std::string docs = readText(kRoot / "docs" / "adoption.md");
+    const std::size_t begin = docs.find("The paste leaves out");
+    if (begin == std::string::npos) return {};
+    const std::string paragraph = docs.substr(begin, docs.find("\n\n", begin) - begin);
+    std::set<std::string> names;
+    const std::regex name("`(specaa[A-Za-z0-9]*)`");
+    for (auto it = std::sregex_iterator(paragraph.begin(), paragraph.end(), name); it != std::sregex_iterator(); ++it) names.insert((*it)[1]);
+    return names;
+}
+
+TEST(Targets, WebPasteHoldsTheDocumentedFunctions)
+{
+    // What the paste leaves out is documented, and the conformance run's fragment pass skips
+    // exactly its missing fragment forms (tests/CMakeLists.txt: SPECAA_WEB_PASTE_SKIPPED_FORMS).
+    const std::set<std::string> leftOut = documentedLeftOut();
+    ASSERT_GT(leftOut.size(), 10U);
+    std::set<std::string> leftOutForms, skipped;
+    for (const std::string& name : leftOut) {
+        if (name.size() > 8 && name.compare(name.size() - 8, 8, "Fragment") == 0) leftOutForms.insert(name);
+    }
+    std::istringstream list(SPECAA_WEB_PASTE_SKIPPED_FORMS);
+    for (std::string name; std::getline(list, name, ',');) skipped.insert(name);
+    EXPECT_EQ(skipped, leftOutForms);
+    for (const std::string language : {"glsl", "hlsl"}) {
+        const std::string paste = readText(kRoot / "single" / "web" / language / ("specaa_fragment." + language));
+        const std::string core = readText(kRoot / "single" / "web" / language / ("specaa." + language));
+        ASSERT_FALSE(paste.empty() || core.empty()) << language;
+        for (const std::string& name : leftOut) EXPECT_EQ(definedNames(paste).count(name), 0U) << language << ": " << name;
+        // The conformance run checks the core functions through web/*/specaa.*: the paste's are
+        // the same text, definition for definition (it only leaves some out).
+        // The core part ends where the fragment part's derivative macros begin.
+        const std::size_t fragmentPart = paste.find("#if defined(SPECAA_DDX) != defined(SPECAA_DDY)");
+        ASSERT_NE(fragmentPart, std::string::npos) << language;
+        const std::vector<std::string> coreDefinitions = definitions(core);
+        const std::vector<std::string> pasteCore = definitions(paste.substr(0, fragmentPart));
+        for (const std::string& definition : pasteCore) {
+            EXPECT_TRUE(std::find(coreDefinitions.begin(), coreDefinitions.end(), definition) != coreDefinitions.end())
+                << language << ": " << definition.substr(0, definition.find('\n'));
+        }
+        EXPECT_GT(pasteCore.size(), 20U) << language;
+    }
+}
+
 TEST(Targets, WebPasteCompilesAsGlslEs300AfterThePrecisionLine)
 {
     // The web-size copy pasted as its first lines say: after `#version 300 es` and the precision
@@ -347,13 +416,14 @@ TEST(Targets, WebPasteHoldsTheFp32FormsOnly)
             EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\b(float16_t|f16vec[234]|f16mat2|half[234]?(x2)?|min16float[234]?)\b)")))
                 << name << ": " << found.str();
             EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\bspecaaImpl(Min|Max|Abs|Saturate|Dot|Normalize)\b)"))) << name << ": " << found.str();
-            // Every function of the full copy is in the web-size copy, building blocks aside.
-            const std::regex declaration(R"(\n[A-Za-z0-9_]+ (specaa[A-Za-z0-9]*)\()");
-            std::set<std::string> fullNames, webNames;
-            for (auto it = std::sregex_iterator(full.begin(), full.end(), declaration); it != std::sregex_iterator(); ++it) fullNames.insert((*it)[1]);
-            for (auto it = std::sregex_iterator(web.begin(), web.end(), declaration); it != std::sregex_iterator(); ++it) webNames.insert((*it)[1]);
+            // Every function of the full copy is in the web-size copy, building blocks aside, but for
+            // what the paste leaves out: exactly the functions docs/adoption.md lists.
+            std::set<std::string> fullNames = definedNames(full), webNames = definedNames(web);
             for (const char* impl : {"specaaImplMin", "specaaImplMax", "specaaImplAbs", "specaaImplSaturate", "specaaImplDot", "specaaImplNormalize"}) {
                 fullNames.erase(impl);
+            }
+            if (header == "specaa_fragment") {
+                for (const std::string& leftOut : documentedLeftOut()) EXPECT_EQ(fullNames.erase(leftOut), 1U) << name << ": " << leftOut;
             }
             EXPECT_GT(webNames.size(), 30U) << name;
             EXPECT_EQ(webNames, fullNames) << name;
@@ -364,13 +434,22 @@ TEST(Targets, WebPasteHoldsTheFp32FormsOnly)
 
 TEST(Targets, WebPasteSizeIsTheOneTheDocsState)
 {
-    // docs/adoption.md states the paste's size in bytes; it must be the committed file's.
+    // docs/adoption.md states the pastes' sizes in bytes; they must be the committed files'.
     const std::string docs = readText(kRoot / "docs" / "adoption.md");
-    std::smatch match;
-    ASSERT_TRUE(std::regex_search(docs, match, std::regex(R"(`single/web/glsl/specaa_fragment\.glsl` \(([0-9,]+) bytes)")));
-    std::string digits = match[1].str();
-    digits.erase(std::remove(digits.begin(), digits.end(), ','), digits.end());
-    EXPECT_EQ(std::stoul(digits), std::filesystem::file_size(kRoot / "single" / "web" / "glsl" / "specaa_fragment.glsl"));
+    for (const std::string language : {"glsl", "hlsl"}) {
+        std::smatch match;
+        ASSERT_TRUE(std::regex_search(docs, match, std::regex("`single/web/" + language + "/specaa_fragment\\." + language + "` \\(([0-9,]+) bytes")))
+            << language;
+        std::string digits = match[1].str();
+        digits.erase(std::remove(digits.begin(), digits.end(), ','), digits.end());
+        EXPECT_EQ(std::stoul(digits), std::filesystem::file_size(kRoot / "single" / "web" / language / ("specaa_fragment." + language))) << language;
+    }
+}
+
+TEST(Targets, WebPasteFitsTwentyKilobytes)
+{
+    // Issue 17's bound for the GLSL paste: at most 20 KB (20,480 bytes), contracts included.
+    EXPECT_LE(std::filesystem::file_size(kRoot / "single" / "web" / "glsl" / "specaa_fragment.glsl"), 20480U);
 }
 
 TEST(Targets, DocumentedForwardRendererShadersCompile)
