@@ -73,32 +73,35 @@ float specaaSmoothnessFromAlpha2(float alpha2) {
   float nonNegative = max(alpha2, 0.0);
   return 1.0 - SPECAA_FOURTH_ROOT(nonNegative);
 }
-// Projected space (I3D 2019): the orthographic projection hTS.xy of the unit tangent-space half vector onto
-//  the unit disk. Bounded (|result| <= 1) at every angle, so its differences stay bounded at grazing half
-//  vectors. Input: unit halfvectorTS; any z, including 0 and negative.
+// Projected space (I3D 2019): the orthographic projection hTS.xy of the unit tangent-space half
+// vector onto the unit disk. Bounded (|result| <= 1) at every angle, so its differences stay
+// bounded at grazing half vectors. Input: unit halfvectorTS; any z, including 0 and negative.
 float2 specaaProjectedHalfvector(float3 halfvectorTS) {
   return halfvectorTS.xy;
 }
-// Slope space (Kaplanyan 2016): hTS.xy / |hTS.z|. Kept for comparison: its differences grow like 1/cos^3 of
-//  the half-vector angle and blow up at grazing angles. Input: unit halfvectorTS with z != 0; z = +-0 returns
-//  +-Inf (or NaN for a zero xy component).
+// Slope space (Kaplanyan 2016): hTS.xy / |hTS.z|. Kept for comparison: its differences grow like
+// 1/cos^3 of the half-vector angle and blow up at grazing angles. Input: unit halfvectorTS with
+// z != 0; z = +-0 returns +-Inf (or NaN for a zero xy component).
 float2 specaaSlopeHalfvector(float3 halfvectorTS) {
   return halfvectorTS.xy / abs(halfvectorTS.z);
 }
-// In: tangentWS, bitangentWS, normalWS an orthonormal frame; viewWS, lightWS unit vectors from the shading
-//  point towards the eye and the light, with |viewWS + lightWS| >= 1/16 (at most ~176 degrees apart; nearer
-//  to opposite the half vector is undefined, and NaN at viewWS == -lightWS).
+// Tangent-space half vector from world-space vectors.
+// In:  tangentWS, bitangentWS, normalWS an orthonormal frame; viewWS, lightWS unit vectors from
+//      the shading point towards the eye and the light, with |viewWS + lightWS| >= 1/16 (at most
+//      ~176 degrees apart; nearer to opposite the half vector is undefined, and NaN at viewWS == -lightWS).
 // Out: unit half vector in tangent space.
 float3 specaaHalfvectorTS(float3 tangentWS, float3 bitangentWS, float3 normalWS, float3 viewWS, float3 lightWS) {
   float3 halfvectorWS = normalize(viewWS + lightWS);
   return float3(dot(tangentWS, halfvectorWS), dot(bitangentWS, halfvectorWS), dot(normalWS, halfvectorWS));
 }
-// In: alpha2XY  (alphaX^2, alphaY^2), each in [0, 1]; deltaU, deltaV  ddx and ddy of
-//  specaaProjectedHalfvector(hTS), finite, per pixel; sigma2  pixel-filter variance > 0 in pixels^2.
-//  Derivatives within the contract limit (see the header banner: |d| <= 4.6e18 in fp32, 64 in fp16) keep
-//  every entry finite; beyond it entries may be +Inf, and the off-diagonal NaN.
+// Non-axis-aligned (anisotropic) filter, I3D 2019: A' = diag(alpha2XY) + 2 sigma2 (dU dU^T + dV dV^T).
+// In:  alpha2XY  (alphaX^2, alphaY^2), each in [0, 1];
+//      deltaU, deltaV  ddx and ddy of specaaProjectedHalfvector(hTS), finite, per pixel;
+//      sigma2  pixel-filter variance > 0 in pixels^2.
+//      Derivatives within the contract limit (see the header banner: |d| <= 4.6e18 in fp32, 64 in
+//      fp16) keep every entry finite; beyond it entries may be +Inf, and the off-diagonal NaN.
 // Out: the symmetric 2x2 slope-space roughness matrix A' (A'[0][1] == A'[1][0] exactly), positive
-//  semidefinite up to rounding; no clamp, so entries may exceed 1.
+//      semidefinite up to rounding; no clamp, so entries may exceed 1.
 float2x2 specaaFilterAnisotropic(float2 alpha2XY, float2 deltaU, float2 deltaV, float sigma2) {
   float twoSigma2 = 2.0 * sigma2;
   float alpha2XX = alpha2XY.x + twoSigma2 * (deltaU.x * deltaU.x + deltaV.x * deltaV.x);
@@ -110,8 +113,10 @@ float2x2 specaaFilterAnisotropic(float2 alpha2XY, float2 deltaU, float2 deltaV, 
 float2x2 specaaFilterAnisotropic(float2 alpha2XY, float2 deltaU, float2 deltaV) {
   return specaaFilterAnisotropic(alpha2XY, deltaU, deltaV, float(SPECAA_DEFAULT_SIGMA2));
 }
-// In: alpha2XY in [0, 1]^2; deltaU, deltaV ddx/ddy of specaaProjectedHalfvector(hTS), finite (an overflowing
-//  r^2 saturates to kappa); sigma2 > 0; kappa in [0, 1].
+// Biased axis-aligned filter, I3D 2019: the footprint's bounding rectangle r = |dU| + |dV| gives
+// alpha2' = saturate(alpha2 + min(2 sigma2 r^2, kappa)) per axis. Over-filters rotated footprints.
+// In:  alpha2XY in [0, 1]^2; deltaU, deltaV ddx/ddy of specaaProjectedHalfvector(hTS), finite
+//      (an overflowing r^2 saturates to kappa); sigma2 > 0; kappa in [0, 1].
 // Out: (alphaX'^2, alphaY'^2) in [alpha2XY, 1]^2.
 float2 specaaFilterAxisAligned(float2 alpha2XY, float2 deltaU, float2 deltaV, float sigma2, float kappa) {
   float2 boundingRectangle = abs(deltaU) + abs(deltaV);
@@ -122,8 +127,10 @@ float2 specaaFilterAxisAligned(float2 alpha2XY, float2 deltaU, float2 deltaV, fl
 float2 specaaFilterAxisAligned(float2 alpha2XY, float2 deltaU, float2 deltaV) {
   return specaaFilterAxisAligned(alpha2XY, deltaU, deltaV, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// In: deltaUSlope, deltaVSlope ddx/ddy of specaaSlopeHalfvector(hTS); otherwise as specaaFilterAxisAligned.
-//  Out: as specaaFilterAxisAligned.
+// Kaplanyan 2016 forward filter, for comparison: the same bounding-rectangle kernel as
+// specaaFilterAxisAligned, but fed slope-space derivatives.
+// In:  deltaUSlope, deltaVSlope ddx/ddy of specaaSlopeHalfvector(hTS); otherwise as
+//      specaaFilterAxisAligned. Out: as specaaFilterAxisAligned.
 float2 specaaFilterKaplanyan2016(float2 alpha2XY, float2 deltaUSlope, float2 deltaVSlope, float sigma2, float kappa) {
   return specaaFilterAxisAligned(alpha2XY, deltaUSlope, deltaVSlope, sigma2, kappa);
 }
@@ -135,8 +142,9 @@ float2 specaaFilterKaplanyan2016(float2 alpha2XY, float2 deltaUSlope, float2 del
 float specaaAddClampedKernel(float alpha2, float kernelAlpha2, float kappa) {
   return saturate(alpha2 + min(kernelAlpha2, kappa));
 }
-// Average-eigenvalue kernel (I3D 2019, recommended): k = sigma2 (|dndx|^2 + |dndy|^2), the trace of the
-//  normal-difference covariance (the factor 2 of the convolution and the 1/2 of the average cancel).
+// Average-eigenvalue kernel (I3D 2019, recommended): k = sigma2 (|dndx|^2 + |dndy|^2), the trace
+// of the normal-difference covariance (the factor 2 of the convolution and the 1/2 of the average
+// cancel).
 float specaaFilterIsotropic(float alpha2, float3 dndx, float3 dndy, float sigma2, float kappa) {
   float variance = sigma2 * (dot(dndx, dndx) + dot(dndy, dndy));
   return specaaAddClampedKernel(alpha2, variance, kappa);
@@ -145,8 +153,8 @@ float specaaFilterIsotropic(float alpha2, float3 dndx, float3 dndy, float sigma2
 float specaaFilterIsotropic(float alpha2, float3 dndx, float3 dndy) {
   return specaaFilterIsotropic(alpha2, dndx, dndy, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// Max-eigenvalue kernel, for comparison: k = 2 sigma2 lambdaMax(G), G the 2x2 Gram matrix of dndx and dndy
-//  (its eigenvalues are the nonzero ones of dndx dndx^T + dndy dndy^T).
+// Max-eigenvalue kernel, for comparison: k = 2 sigma2 lambdaMax(G), G the 2x2 Gram matrix of
+// dndx and dndy (its eigenvalues are the nonzero ones of dndx dndx^T + dndy dndy^T).
 float specaaFilterIsotropicMaxEigenvalue(float alpha2, float3 dndx, float3 dndy, float sigma2, float kappa) {
   float gramXX = dot(dndx, dndx);
   float gramYY = dot(dndy, dndy);
@@ -171,8 +179,11 @@ float specaaFilterIsotropicSumEigenvalues(float alpha2, float3 dndx, float3 dndy
 float specaaFilterIsotropicSumEigenvalues(float alpha2, float3 dndx, float3 dndy) {
   return specaaFilterIsotropicSumEigenvalues(alpha2, dndx, dndy, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// In: alpha2 in [0, 1]; deltaU, deltaV ddx/ddy of avgNormalTS.xy / |avgNormalTS.z| (see
-//  specaaFilterKaplanyan2016DeferredFragment), finite; sigma2 > 0; kappa in [0, 1].
+// Previous deferred approximation (Kaplanyan 2016), for comparison: maxWidth of the bounding
+// rectangle of the slope-space derivatives of the quad-averaged tangent-space normal gives
+// k = 2 sigma2 maxWidth^2. Conservative (over-filters) and needs a tangent frame.
+// In:  alpha2 in [0, 1]; deltaU, deltaV ddx/ddy of avgNormalTS.xy / |avgNormalTS.z| (see
+//      specaaFilterKaplanyan2016DeferredFragment), finite; sigma2 > 0; kappa in [0, 1].
 // Out: alpha2' in [alpha2, 1].
 float specaaFilterKaplanyan2016Deferred(float alpha2, float2 deltaU, float2 deltaV, float sigma2, float kappa) {
   float2 boundingRectangle = abs(deltaU) + abs(deltaV);
@@ -184,23 +195,28 @@ float specaaFilterKaplanyan2016Deferred(float alpha2, float2 deltaU, float2 delt
 float specaaFilterKaplanyan2016Deferred(float alpha2, float2 deltaU, float2 deltaV) {
   return specaaFilterKaplanyan2016Deferred(alpha2, deltaU, deltaV, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// In: averageNormalLength r, any value. r >= 1 (a flat map, or 8-bit or block-compression rounding above 1)
-//  adds exactly 0. r is taken at least 1/2, where the term is 1.09 and any alpha2 saturates anyway, so r -> 0
-//  and r < 0 give 1.09, never a division by 0.
-// Out: the term in [0, 1.0909]; add it to alpha2 and saturate (or use the NormalMapped filters). NaN gives
-//  NaN or a value in that range (min and max may return either operand for NaN).
+// The alpha2 a normal map's spread adds: 2 (1 - r^2) / (r (3 - r^2)), r the length of the
+// filtered, unnormalised normal fetched from the mipmapped map (decoded to [-1, 1] per channel;
+// from a two-channel map, a separate length or variance texture: a reconstructed z makes r 1).
+// In:  averageNormalLength r, any value. r >= 1 (a flat map, or 8-bit or block-compression
+//      rounding above 1) adds exactly 0. r is taken at least 1/2, where the term is 1.09 and any
+//      alpha2 saturates anyway, so r -> 0 and r < 0 give 1.09, never a division by 0.
+// Out: the term in [0, 1.0909]; add it to alpha2 and saturate (or use the NormalMapped filters).
+//      NaN gives NaN or a value in that range (min and max may return either operand for NaN).
 float specaaNormalMapVarianceAlpha2(float averageNormalLength) {
   float clampedLength = min(max(averageNormalLength, 0.5), 1.0);
   float oneMinusLength2 = (1.0 - clampedLength) * (1.0 + clampedLength);
   return (2.0 * oneMinusLength2) / (clampedLength * (3.0 - clampedLength * clampedLength));
 }
-// In: meanSlope (E[bx], E[by]) and secondMoments (E[bx^2], E[bx by], E[by^2]) as fetched from the moment
-//  textures (specaa prefilter writes them), finite, |components| within the contract limit. Rounding of the
-//  stored moments can make a variance negative or the covariance larger than the variances allow: variances
-//  are clamped at 0, and the covariance to +-sqrt(varianceX varianceY), so the result is always positive
-//  semidefinite.
+// The alpha2 matrix of a LEAN map: 2 (E[b b^T] - E[b] E[b]^T), b = n.xy / n.z the slope of the
+// map's normals in the tangent frame the shading uses, E[.] the mip's average.
+// In:  meanSlope (E[bx], E[by]) and secondMoments (E[bx^2], E[bx by], E[by^2]) as fetched from
+//      the moment textures (specaa prefilter writes them), finite, |components| within the
+//      contract limit. Rounding of the stored moments can make a variance negative or the
+//      covariance larger than the variances allow: variances are clamped at 0, and the covariance
+//      to +-sqrt(varianceX varianceY), so the result is always positive semidefinite.
 // Out: the symmetric 2x2 map term, to add to the anisotropic filter's matrix
-//  (specaaFilterAnisotropicNormalMapped); a flat map (b constant) gives the zero matrix.
+//      (specaaFilterAnisotropicNormalMapped); a flat map (b constant) gives the zero matrix.
 float2x2 specaaNormalMapCovarianceAlpha2(float2 meanSlope, float3 secondMoments) {
   float varianceX = max(secondMoments.x - meanSlope.x * meanSlope.x, 0.0);
   float varianceY = max(secondMoments.z - meanSlope.y * meanSlope.y, 0.0);
@@ -214,10 +230,12 @@ float2x2 specaaNormalMapCovarianceAlpha2(float2 meanSlope, float3 secondMoments)
   float alpha2YY = 2.0 * varianceY;
   return float2x2(alpha2XX, alpha2XYOff, alpha2XYOff, alpha2YY);
 }
-// In: as specaaFilterIsotropic, plus averageNormalLength as specaaNormalMapVarianceAlpha2 takes it. dndx,
-//  dndy: ddx/ddy of the shading normal (the normal-mapped one also carries the map's change from pixel to
-//  pixel when the map is magnified; the interpolated vertex normal, which Unity HDRP, Filament and Unreal 5
-//  differentiate, only the geometry's).
+// specaaFilterIsotropic with a normal map: alpha2' = saturate(alpha2 + mapTerm + min(k, kappa)),
+// k the average-eigenvalue kernel of dndx, dndy and mapTerm = specaaNormalMapVarianceAlpha2(r).
+// In:  as specaaFilterIsotropic, plus averageNormalLength as specaaNormalMapVarianceAlpha2 takes
+//      it. dndx, dndy: ddx/ddy of the shading normal (the normal-mapped one also carries the map's
+//      change from pixel to pixel when the map is magnified; the interpolated vertex normal, which
+//      Unity HDRP, Filament and Unreal 5 differentiate, only the geometry's).
 // Out: alpha2' in [alpha2, 1]; a flat map (r >= 1) gives exactly specaaFilterIsotropic's result.
 float specaaFilterIsotropicNormalMapped(float alpha2, float3 dndx, float3 dndy, float averageNormalLength, float sigma2, float kappa) {
   float mapAlpha2 = specaaNormalMapVarianceAlpha2(averageNormalLength);
@@ -227,9 +245,11 @@ float specaaFilterIsotropicNormalMapped(float alpha2, float3 dndx, float3 dndy, 
 float specaaFilterIsotropicNormalMapped(float alpha2, float3 dndx, float3 dndy, float averageNormalLength) {
   return specaaFilterIsotropicNormalMapped(alpha2, dndx, dndy, averageNormalLength, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// In: as specaaFilterAnisotropic, plus mapAlpha2Matrix symmetric positive semidefinite.
-// Out: the symmetric 2x2 matrix A' for the matrix GGX (no clamp, as specaaFilterAnisotropic; keep its
-//  eigenvalues within the matrix GGX's contract).
+// specaaFilterAnisotropic with a LEAN map: A' = diag(alpha2XY) + 2 sigma2 (dU dU^T + dV dV^T) + M,
+// M = specaaNormalMapCovarianceAlpha2(...) in the same tangent frame as the half vector.
+// In:  as specaaFilterAnisotropic, plus mapAlpha2Matrix symmetric positive semidefinite.
+// Out: the symmetric 2x2 matrix A' for the matrix GGX (no clamp, as specaaFilterAnisotropic; keep
+//      its eigenvalues within the matrix GGX's contract).
 float2x2 specaaFilterAnisotropicNormalMapped(float2 alpha2XY, float2 deltaU, float2 deltaV, float2x2 mapAlpha2Matrix, float sigma2) {
   float2x2 filtered = specaaFilterAnisotropic(alpha2XY, deltaU, deltaV, sigma2);
   float alpha2XX = filtered[0][0] + mapAlpha2Matrix[0][0];
@@ -241,14 +261,17 @@ float2x2 specaaFilterAnisotropicNormalMapped(float2 alpha2XY, float2 deltaU, flo
 float2x2 specaaFilterAnisotropicNormalMapped(float2 alpha2XY, float2 deltaU, float2 deltaV, float2x2 mapAlpha2Matrix) {
   return specaaFilterAnisotropicNormalMapped(alpha2XY, deltaU, deltaV, mapAlpha2Matrix, float(SPECAA_DEFAULT_SIGMA2));
 }
-// In: alpha2XY in [0, 1]^2; deltaU, deltaV ddx/ddy of specaaProjectedHalfvector(hTS), finite with |d| <=
-//  (largest finite / 64)^(1/4) (1.5e9 in fp32, 5.6 in fp16, 4 relaxed: the determinant of K is quartic in
-//  them); sigma2 in [1/256, 1].
-// Out: the symmetric slope-space roughness matrix A' (A'[0][1] == A'[1][0] exactly), positive semidefinite
-//  with eigenvalues p_i / (1 + p_i) in [min alpha2, 1]: below 1 unless an alpha2 is 1, which gives exactly 1
-//  on that axis and 0 off the diagonal; the diagonal entries never exceed 1, rounding included. Zero
-//  derivatives return diag(alpha2XY). Monotone: a larger footprint never gives a smaller A'. alpha2 outside
-//  [0, 1] is outside the contract (the denominator may reach 0).
+// Stable non-axis-aligned filter: P = diag(alpha2 / (1 - alpha2)) + K with
+// K = 2 sigma2 (dU dU^T + dV dV^T), and A' = P (I + P)^-1 = I - (I + P)^-1.
+// In:  alpha2XY in [0, 1]^2; deltaU, deltaV ddx/ddy of specaaProjectedHalfvector(hTS), finite with
+//      |d| <= (largest finite / 64)^(1/4) (1.5e9 in fp32, 5.6 in fp16, 4 relaxed: the determinant of
+//      K is quartic in them); sigma2 in [1/256, 1].
+// Out: the symmetric slope-space roughness matrix A' (A'[0][1] == A'[1][0] exactly), positive
+//      semidefinite with eigenvalues p_i / (1 + p_i) in [min alpha2, 1]: below 1 unless an alpha2
+//      is 1, which gives exactly 1 on that axis and 0 off the diagonal; the diagonal entries never
+//      exceed 1, rounding included. Zero derivatives return diag(alpha2XY). Monotone: a larger
+//      footprint never gives a smaller A'.
+//      alpha2 outside [0, 1] is outside the contract (the denominator may reach 0).
 float2x2 specaaFilterAnisotropicStable(float2 alpha2XY, float2 deltaU, float2 deltaV, float sigma2) {
   float twoSigma2 = 2.0 * sigma2;
   float kernelXX = twoSigma2 * (deltaU.x * deltaU.x + deltaV.x * deltaV.x);
@@ -271,9 +294,16 @@ float2x2 specaaFilterAnisotropicStable(float2 alpha2XY, float2 deltaU, float2 de
 float2x2 specaaFilterAnisotropicStable(float2 alpha2XY, float2 deltaU, float2 deltaV) {
   return specaaFilterAnisotropicStable(alpha2XY, deltaU, deltaV, float(SPECAA_DEFAULT_SIGMA2));
 }
-// In: as specaaFilterAxisAligned (an overflowing r^2 saturates to kappa).
-// Out: (alphaX'^2, alphaY'^2) in [alpha2XY, 1]^2; 1 exactly where alpha2 is 1; alpha2XY exactly for zero
-//  derivatives or kappa = 0.
+// Stable axis-aligned filter: the bounding-rectangle kernel k = min(2 sigma2 r^2, kappa) of
+// specaaFilterAxisAligned, added in projected space per axis: p' = alpha2 / (1 - alpha2) + k,
+// alpha2' = p' / (1 + p') = (alpha2 + k (1 - alpha2)) / (1 + k (1 - alpha2)).
+// kappa clamps the kernel where it is added (projected space), not the result: alpha2' still
+// tends to 1, never past it, and a rough input never comes out smoother (Unity's variant clamps
+// p' instead, which caps alpha2' at 0.5). The contribution to alpha2 is k (1 - alpha2)^2 /
+// (1 + k (1 - alpha2)) <= k, so kappa bounds it as in the practical filter.
+// In:  as specaaFilterAxisAligned (an overflowing r^2 saturates to kappa).
+// Out: (alphaX'^2, alphaY'^2) in [alpha2XY, 1]^2; 1 exactly where alpha2 is 1; alpha2XY exactly
+//      for zero derivatives or kappa = 0.
 float2 specaaFilterAxisAlignedStable(float2 alpha2XY, float2 deltaU, float2 deltaV, float sigma2, float kappa) {
   float2 boundingRectangle = abs(deltaU) + abs(deltaV);
   float2 kernelProjected = min((2.0 * sigma2) * (boundingRectangle * boundingRectangle), float2(kappa, kappa));
@@ -284,13 +314,20 @@ float2 specaaFilterAxisAlignedStable(float2 alpha2XY, float2 deltaU, float2 delt
 float2 specaaFilterAxisAlignedStable(float2 alpha2XY, float2 deltaU, float2 deltaV) {
   return specaaFilterAxisAlignedStable(alpha2XY, deltaU, deltaV, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// In: finite values with |x1 y1| and |x2 y2| below 2^100; the error terms are exact while the products stay
-//  above 2^-100 (smaller ones add at most 2^-123 absolute).
-// Out: the exact value within (2 u + 16 u^2) |x1 y1 - x2 y2| + 2 u^2 (|x1 y1| + |x2 y2|) + 2^-122, u = 2^-24,
-//  where fp32 add, sub and mul round to nearest (Vulkan's correctly rounded operations without
-//  RoundingModeRTZ); then rounded once to SPECAA_T. Where the compiler drops `precise` (Slang 2026.12 in its
-//  default floating-point mode: shader-slang/slang issue 12198), the prelude sets SPECAA_ERROR_FREE_PRODUCTS
-//  to 0 and this is the direct x1 y1 - x2 y2, whose error is u (|x1 y1| + |x2 y2|) and more.
+// x1 y1 - x2 y2 to a few ulp, without the cancellation of the direct form: Dekker's error-free
+// products (T. J. Dekker 1971, "A floating-point technique for extending the available
+// precision", Numer. Math. 18: mul12 with Veltkamp's split by 2^12 + 1), always in fp32
+// (SPECAA_T_EXACT: highp float in GLSL, float in HLSL, also for the fp16 and relaxed forms, where
+// the split would be wrong in fp16). Every step is `precise` (NoContraction): a fused or
+// reassociated step would not be error-free.
+// In:  finite values with |x1 y1| and |x2 y2| below 2^100; the error terms are exact while the
+//      products stay above 2^-100 (smaller ones add at most 2^-123 absolute).
+// Out: the exact value within (2 u + 16 u^2) |x1 y1 - x2 y2| + 2 u^2 (|x1 y1| + |x2 y2|) + 2^-122,
+//      u = 2^-24, where fp32 add, sub and mul round to nearest (Vulkan's correctly rounded
+//      operations without RoundingModeRTZ); then rounded once to SPECAA_T.
+//      Where the compiler drops `precise` (Slang 2026.12 in its default floating-point mode:
+//      shader-slang/slang issue 12198), the prelude sets SPECAA_ERROR_FREE_PRODUCTS to 0 and this
+//      is the direct x1 y1 - x2 y2, whose error is u (|x1 y1| + |x2 y2|) and more.
 float specaaDifferenceOfProducts(float x1Value, float y1Value, float x2Value, float y2Value) {
 #if !SPECAA_ERROR_FREE_PRODUCTS
   return x1Value * y1Value - x2Value * y2Value;
@@ -323,7 +360,11 @@ float specaaDifferenceOfProducts(float x1Value, float y1Value, float x2Value, fl
 float specaaAlpha2Determinant(float2x2 alpha2Matrix) {
   return specaaDifferenceOfProducts(alpha2Matrix[0][0], alpha2Matrix[1][1], alpha2Matrix[0][1], alpha2Matrix[0][1]);
 }
-// In: alpha2Matrix as in the contract above, alpha2Determinant = specaaAlpha2Determinant of it.
+// w.xy^T A w.xy: the squared roughness along w's projection onto the tangent plane, scaled by
+// |w.xy|^2 (for A = alpha2 I it is alpha2 (1 - w.z^2)). Shared by the masking functions.
+// Written as ((a x + b y)^2 + det A y^2) / a, a sum of non-negative terms, with a x + b y from
+// specaaDifferenceOfProducts: a few ulp where a x^2 + 2 b x y + d y^2 would cancel.
+// In:  alpha2Matrix as in the contract above, alpha2Determinant = specaaAlpha2Determinant of it.
 float specaaAlpha2QuadraticForm(float2x2 alpha2Matrix, float alpha2Determinant, float2 directionXY) {
   float cross = specaaDifferenceOfProducts(alpha2Matrix[0][0], directionXY.x, -alpha2Matrix[0][1], directionXY.y);
   return (cross * cross + alpha2Determinant * (directionXY.y * directionXY.y)) / alpha2Matrix[0][0];
@@ -333,9 +374,13 @@ float specaaAlpha2QuadraticForm(float2x2 alpha2Matrix, float2 directionXY) {
   float determinant = specaaAlpha2Determinant(alpha2Matrix);
   return specaaAlpha2QuadraticForm(alpha2Matrix, determinant, directionXY);
 }
-// In: alpha2Matrix as in the contract above; microNormalTS a unit micro-normal (half vector).
-// Out: D >= 0 in 1/sr, at most 1 / (pi sqrt(det A)) (at the normal); 0 for m.z < 0 (-0 and 0 count as on the
-//  horizon, where D is small but not 0).
+// Normal distribution D(m) = chi+(m.z) / (pi sqrt(det A) (m.xy^T A^-1 m.xy + m.z^2)^2), normalised:
+// the integral of D(m) m.z over the hemisphere is 1. A^-1 = adj(A) / det(A), and
+// m.xy^T adj(A) m.xy = d x^2 - 2 b x y + a y^2 = ((a y - b x)^2 + det A x^2) / a: non-negative
+// terms, with det A and a y - b x from specaaDifferenceOfProducts.
+// In:  alpha2Matrix as in the contract above; microNormalTS a unit micro-normal (half vector).
+// Out: D >= 0 in 1/sr, at most 1 / (pi sqrt(det A)) (at the normal); 0 for m.z < 0 (-0 and 0
+//      count as on the horizon, where D is small but not 0).
 float specaaGgxMatrixD(float2x2 alpha2Matrix, float3 microNormalTS) {
   float determinant = specaaAlpha2Determinant(alpha2Matrix);
   float2 m = microNormalTS.xy;
@@ -345,29 +390,34 @@ float specaaGgxMatrixD(float2x2 alpha2Matrix, float3 microNormalTS) {
   float distribution = (SPECAA_RSQRT(determinant) * lobe) * (lobe * float(SPECAA_INV_PI));
   return microNormalTS.z >= 0.0 ? distribution : 0.0;
 }
-// In: alpha2Matrix as in the contract; directionTS a unit direction above the horizon with w.z >= 2^-60
-//  (fp32) or 2^-6 (fp16, relaxed), so that Lambda <= 1 / (4 w.z^2) stays finite.
-// Out: Lambda >= 0; 0 for w along the normal. At and below the horizon (w.z <= 0) Lambda is +Inf (NaN for w =
-//  (0, 0, -1)), the limit from above: use G1/G2 there, which return 0.
+// Smith Lambda(w) = (sqrt(1 + w.xy^T A w.xy / w.z^2) - 1) / 2, evaluated as
+// s / (2 w.z (w.z + sqrt(w.z^2 + s))) with s = w.xy^T A w.xy (no cancellation for smooth A).
+// In:  alpha2Matrix as in the contract; directionTS a unit direction above the horizon with
+//      w.z >= 2^-60 (fp32) or 2^-6 (fp16, relaxed), so that Lambda <= 1 / (4 w.z^2) stays finite.
+// Out: Lambda >= 0; 0 for w along the normal. At and below the horizon (w.z <= 0) Lambda is +Inf
+//      (NaN for w = (0, 0, -1)), the limit from above: use G1/G2 there, which return 0.
 float specaaGgxMatrixLambda(float2x2 alpha2Matrix, float3 directionTS) {
   float projectedAlpha2 = specaaAlpha2QuadraticForm(alpha2Matrix, directionTS.xy);
   float cosine = max(directionTS.z, 0.0);
   float root = SPECAA_SQRT(directionTS.z * directionTS.z + projectedAlpha2);
   return projectedAlpha2 / ((2.0 * cosine) * (cosine + root));
 }
-// In: alpha2Matrix as in the contract; directionTS any unit direction.
-// Out: G1 in [0, 1]; 1 along the normal, 0 on and below the horizon (chi+), with no division by w.z
-//  (sqrt(w.z^2 + s) >= sqrt(alpha2 min) for a unit w).
+// Smith masking G1(w) = 1 / (1 + Lambda(w)) = 2 w.z / (w.z + sqrt(w.z^2 + w.xy^T A w.xy)).
+// In:  alpha2Matrix as in the contract; directionTS any unit direction.
+// Out: G1 in [0, 1]; 1 along the normal, 0 on and below the horizon (chi+), with no division
+//      by w.z (sqrt(w.z^2 + s) >= sqrt(alpha2 min) for a unit w).
 float specaaGgxMatrixG1(float2x2 alpha2Matrix, float3 directionTS) {
   float projectedAlpha2 = specaaAlpha2QuadraticForm(alpha2Matrix, directionTS.xy);
   float cosine = max(directionTS.z, 0.0);
   return (2.0 * cosine) / (cosine + SPECAA_SQRT(directionTS.z * directionTS.z + projectedAlpha2));
 }
-// In: alpha2Matrix as in the contract; viewTS, lightTS any unit directions.
-// Out: G2 in [0, min(G1(v), G1(l))]; 0 when either direction is on or below the horizon. The sum g + h is
-//  floored at 2^-14, which keeps 0 / 0 out in every precision: below it (both directions within about 2^-14
-//  of the horizon) the result 2 g h / 2^-14 is continuous with the exact value and below it, and both are
-//  under 2^-13.
+// Height-correlated masking-shadowing G2(v, l) = 1 / (1 + Lambda(v) + Lambda(l)), evaluated as
+// 2 g h / (g + h) with g = v.z / sqrt(v.z^2 + s_v) and h likewise for l (each in [0, 1]).
+// In:  alpha2Matrix as in the contract; viewTS, lightTS any unit directions.
+// Out: G2 in [0, min(G1(v), G1(l))]; 0 when either direction is on or below the horizon. The sum
+//      g + h is floored at 2^-14, which keeps 0 / 0 out in every precision: below it (both
+//      directions within about 2^-14 of the horizon) the result 2 g h / 2^-14 is continuous with
+//      the exact value and below it, and both are under 2^-13.
 float specaaGgxMatrixG2(float2x2 alpha2Matrix, float3 viewTS, float3 lightTS) {
   float viewCosine = max(viewTS.z, 0.0);
   float lightCosine = max(lightTS.z, 0.0);
@@ -378,8 +428,11 @@ float specaaGgxMatrixG2(float2x2 alpha2Matrix, float3 viewTS, float3 lightTS) {
   float lightRatio = lightCosine / SPECAA_SQRT(lightTS.z * lightTS.z + lightAlpha2);
   return (2.0 * (viewRatio * lightRatio)) / max(viewRatio + lightRatio, float(SPECAA_TINY));
 }
-// In: alpha2Matrix as in the contract; viewTS, lightTS unit directions, both with z >= 2^-60 (fp32) or 2^-6
-//  (fp16, relaxed), and |viewTS + lightTS| >= 1/16.
+// Specular microfacet term D(h) G2(v, l) / (4 |n.v| |n.l|) with h = normalize(v + l), written as
+// D(h) / (2 (l.z sqrt(v.z^2 + s_v) + v.z sqrt(l.z^2 + s_l))) so that v.z l.z cancels. Multiply by
+// Fresnel, n.l and the light's radiance.
+// In:  alpha2Matrix as in the contract; viewTS, lightTS unit directions, both with z >= 2^-60
+//      (fp32) or 2^-6 (fp16, relaxed), and |viewTS + lightTS| >= 1/16.
 // Out: the BRDF value in 1/sr, >= 0; 0 when either direction is on or below the horizon.
 float specaaGgxMatrixSpecular(float2x2 alpha2Matrix, float3 viewTS, float3 lightTS) {
   float distribution = specaaGgxMatrixD(alpha2Matrix, normalize(viewTS + lightTS));
@@ -393,22 +446,25 @@ float specaaGgxMatrixSpecular(float2x2 alpha2Matrix, float3 viewTS, float3 light
   float specular = distribution / (2.0 * (lightCosine * viewRoot + viewCosine * lightRoot));
   return min(viewTS.z, lightTS.z) <= 0.0 ? 0.0 : specular;
 }
-// In: alpha2Matrix symmetric, positive semidefinite for a meaningful split; contract: entries 0 or normal
-//  numbers of at most largest finite / 4 in magnitude (denormal entries may be flushed). Any finite entries
-//  give finite results; an indefinite matrix gives Rayleigh quotients clamped at 0.
-// Out: (alpha2X', alpha2Y', cos theta, sin theta): the eigenvalues (>= 0) along the rotated tangent (cos,
-//  sin) and bitangent (-sin, cos). theta is the smaller turn, |theta| <= pi/4, so a diagonal matrix keeps its
-//  frame (cos 1, sin 0) and the eigenvalues come in the frame's order, not sorted: alpha2X' is the larger
-//  when a > d, the smaller when a < d. At a == d (|theta| = pi/4, where both quarter turns are eigenbases)
-//  theta takes the sign of b, so the larger eigenvalue a + |b| comes first, as for a > d, whatever the sign
-//  of b: the choice is deterministic. Equal eigenvalues give cos 1, sin 0. The eigenvalues are Rayleigh
-//  quotients along the returned axes, so they always lie between A's eigenvalues. Accuracy is relative to
-//  scale = max(|a| + |d|, 2|b|, 2^-14): when the anisotropy (|a - d|, 2|b|) is below 2^-14 of the scale the
-//  angle is not resolved and A is reproduced to 2^-14 of the scale; above, to a few ulp of the scale (so the
-//  smaller eigenvalue of a strongly anisotropic A is accurate to a few ulp of the larger one, not of itself).
-//  For a tiny matrix (|a| + |d| and 2|b| below 2^-14 = 6.1e-5) the scale is 2^-14 itself and the accuracy
-//  absolute: the angle is resolved above an anisotropy of 2^-28 and A reproduced to 2^-28 = 3.7e-9 below it,
-//  whatever the size of the entries.
+// In:  alpha2Matrix symmetric, positive semidefinite for a meaningful split; contract: entries 0
+//      or normal numbers of at most largest finite / 4 in magnitude (denormal entries may be
+//      flushed). Any finite entries give finite results; an indefinite matrix gives Rayleigh
+//      quotients clamped at 0.
+// Out: (alpha2X', alpha2Y', cos theta, sin theta): the eigenvalues (>= 0) along the rotated
+//      tangent (cos, sin) and bitangent (-sin, cos). theta is the smaller turn, |theta| <= pi/4,
+//      so a diagonal matrix keeps its frame (cos 1, sin 0) and the eigenvalues come in the frame's
+//      order, not sorted: alpha2X' is the larger when a > d, the smaller when a < d. At a == d
+//      (|theta| = pi/4, where both quarter turns are eigenbases) theta takes the sign of b, so
+//      the larger eigenvalue a + |b| comes first, as for a > d, whatever the sign of b: the
+//      choice is deterministic. Equal eigenvalues give cos 1, sin 0. The eigenvalues are Rayleigh
+//      quotients along the returned axes, so they always lie between A's eigenvalues.
+//      Accuracy is relative to scale = max(|a| + |d|, 2|b|, 2^-14): when the anisotropy
+//      (|a - d|, 2|b|) is below 2^-14 of the scale the angle is not resolved and A is reproduced
+//      to 2^-14 of the scale; above, to a few ulp of the scale (so the smaller eigenvalue of a
+//      strongly anisotropic A is accurate to a few ulp of the larger one, not of itself). For a
+//      tiny matrix (|a| + |d| and 2|b| below 2^-14 = 6.1e-5) the scale is 2^-14 itself and the
+//      accuracy absolute: the angle is resolved above an anisotropy of 2^-28 and A reproduced to
+//      2^-28 = 3.7e-9 below it, whatever the size of the entries.
 float4 specaaEigenSplitAlpha2(float2x2 alpha2Matrix) {
   float a = alpha2Matrix[0][0];
   float b = alpha2Matrix[0][1];
@@ -434,23 +490,27 @@ float4 specaaEigenSplitAlpha2(float2x2 alpha2Matrix) {
   float alpha2Y = (a * (sinTheta * sinTheta) + d * (cosTheta * cosTheta)) - crossTerm;
   return float4(max(alpha2X, 0.0), max(alpha2Y, 0.0), cosTheta, sinTheta);
 }
-// In: tangentWS, bitangentWS the frame's tangent and bitangent (any space, any lengths); cosSin =
-//  specaaEigenSplitAlpha2(A).zw (unit).
+// The tangent turned by theta within the tangent plane: cos t + sin b.
+// In:  tangentWS, bitangentWS the frame's tangent and bitangent (any space, any lengths);
+//      cosSin = specaaEigenSplitAlpha2(A).zw (unit).
 // Out: the tangent along which alpha2X' applies; unit if the inputs are orthonormal.
 float3 specaaRotatedTangent(float3 tangentWS, float3 bitangentWS, float2 cosSin) {
   return cosSin.x * tangentWS + cosSin.y * bitangentWS;
 }
 // The bitangent turned by theta: cos b - sin t, along which alpha2Y' applies. In, Out: as
-//  specaaRotatedTangent; the handedness of (t, b, n) is kept.
+// specaaRotatedTangent; the handedness of (t, b, n) is kept.
 float3 specaaRotatedBitangent(float3 tangentWS, float3 bitangentWS, float2 cosSin) {
   return cosSin.x * bitangentWS - cosSin.y * tangentWS;
 }
-// In: offsetWS the difference between the pixel's ray and its neighbour's at the hit distance (a ray
-//  differential, or a ray cone's width along an axis perpendicular to the ray), finite, |components| <=
-//  sqrt(largest finite) / 4; rayDirectionWS, normalWS unit (world space, any orientation of the normal).
+// Ray-differential transfer: the one-pixel offset of a ray, moved along the ray onto the tangent
+// plane of the hit point, offset - d (n . offset) / (n . d).
+// In:  offsetWS the difference between the pixel's ray and its neighbour's at the hit distance
+//      (a ray differential, or a ray cone's width along an axis perpendicular to the ray), finite,
+//      |components| <= sqrt(largest finite) / 4; rayDirectionWS, normalWS unit (world space, any
+//      orientation of the normal).
 // Out: the position difference on the surface, world units per pixel. |n . d| is taken at least
-//  SPECAA_MIN_COS_INCIDENCE with its sign, so at grazing incidence the result is bounded, and at exactly n .
-//  d = 0 it is that of n . d = +1/64.
+//      SPECAA_MIN_COS_INCIDENCE with its sign, so at grazing incidence the result is bounded, and
+//      at exactly n . d = 0 it is that of n . d = +1/64.
 float3 specaaRayDifferentialSurfaceDelta(float3 offsetWS, float3 rayDirectionWS, float3 normalWS) {
   float cosIncidence = dot(normalWS, rayDirectionWS);
   float safeCosMagnitude = max(abs(cosIncidence), float(SPECAA_MIN_COS_INCIDENCE));
@@ -459,18 +519,23 @@ float3 specaaRayDifferentialSurfaceDelta(float3 offsetWS, float3 rayDirectionWS,
   float alongRay = cosIncidence >= 0.0 ? alongRayFront : alongRayBack;
   return offsetWS - rayDirectionWS * alongRay;
 }
-// In: axisWS unit, perpendicular to the ray (call twice, with two orthonormal axes, for the two differences);
-//  rayDirectionWS, normalWS unit; spreadAngle in [0, 1] radians, the angle one pixel subtends (about 2
-//  tan(fovY / 2) / heightInPixels for primary rays; add the surface spread of earlier bounces); hitDistance
-//  finite, |hitDistance| <= sqrt(largest finite) / 4.
+// Ray cone (Akenine-Moeller et al. 2019): the cone's width at the hit, spreadAngle * hitDistance,
+// along axisWS, moved onto the surface as specaaRayDifferentialSurfaceDelta does.
+// In:  axisWS unit, perpendicular to the ray (call twice, with two orthonormal axes, for the two
+//      differences); rayDirectionWS, normalWS unit; spreadAngle in [0, 1] radians, the angle one
+//      pixel subtends (about 2 tan(fovY / 2) / heightInPixels for primary rays; add the surface
+//      spread of earlier bounces); hitDistance finite, |hitDistance| <= sqrt(largest finite) / 4.
 // Out: the position difference on the surface, world units per pixel.
 float3 specaaRayConeSurfaceDelta(float3 axisWS, float3 rayDirectionWS, float3 normalWS, float spreadAngle, float hitDistance) {
   float coneWidth = spreadAngle * hitDistance;
   return specaaRayDifferentialSurfaceDelta(axisWS * coneWidth, rayDirectionWS, normalWS);
 }
-// In: positionDeltaWS from specaaRayConeSurfaceDelta or specaaRayDifferentialSurfaceDelta, finite,
-//  |components| <= sqrt(largest finite) / 4; normalWS unit; curvature finite, |curvature| <= sqrt(largest
-//  finite) / 4, world units^-1 (its sign does not matter to the filters).
+// The change of the normal over a position difference on a surface of curvature `curvature`
+// (1 / radius; the same in every direction, as on a sphere): curvature * (delta - n (n . delta)).
+// Feed two of these to the isotropic filters (dndx, dndy) in place of screen-space derivatives.
+// In:  positionDeltaWS from specaaRayConeSurfaceDelta or specaaRayDifferentialSurfaceDelta,
+//      finite, |components| <= sqrt(largest finite) / 4; normalWS unit; curvature finite,
+//      |curvature| <= sqrt(largest finite) / 4, world units^-1 (its sign does not matter to the filters).
 // Out: the normal difference, per pixel.
 float3 specaaRayNormalDelta(float3 positionDeltaWS, float3 normalWS, float curvature) {
   float3 tangentialDelta = positionDeltaWS - normalWS * dot(normalWS, positionDeltaWS);
@@ -487,12 +552,14 @@ float3 specaaRayNormalDelta(float3 positionDeltaWS, float3 normalWS, float curva
 #define SPECAA_QUAD_SWAP_X(value) QuadReadAcrossX(value)
 #define SPECAA_QUAD_SWAP_Y(value) QuadReadAcrossY(value)
 #define SPECAA_QUAD_LANE WaveGetLaneIndex()
-// In: index, the lane's index within its tile of 64 consecutive lanes; bits above the sixth are ignored.
-//  GLSL: gl_SubgroupID * gl_SubgroupSize + gl_SubgroupInvocationID with local_size_x = 64 (full subgroups);
-//  HLSL: SV_GroupIndex with [numthreads(64, 1, 1)], whose quads are four consecutive indices (shader model
-//  6.6's rule for 1D groups, and what drivers do before it).
-// Out: the pixel (x, y) in [0, 7]^2, a bijection of [0, 63]; indices 4m + {0, 1, 2, 3} map to (2i, 2j) + {(0,
-//  0), (1, 0), (0, 1), (1, 1)}, so that index bit 0 is x & 1, bit 1 is y & 1.
+// The pixel of a 64-lane 8x8 tile in quad order (Morton order: index bits x0 y0 x1 y1 x2 y2).
+// In:  index, the lane's index within its tile of 64 consecutive lanes; bits above the sixth are
+//      ignored. GLSL: gl_SubgroupID * gl_SubgroupSize + gl_SubgroupInvocationID with
+//      local_size_x = 64 (full subgroups); HLSL: SV_GroupIndex with [numthreads(64, 1, 1)], whose
+//      quads are four consecutive indices (shader model 6.6's rule for 1D groups, and what
+//      drivers do before it).
+// Out: the pixel (x, y) in [0, 7]^2, a bijection of [0, 63]; indices 4m + {0, 1, 2, 3} map to
+//      (2i, 2j) + {(0, 0), (1, 0), (0, 1), (1, 1)}, so that index bit 0 is x & 1, bit 1 is y & 1.
 uint2 specaaQuadTilePixel(uint index) {
   uint x = (index & 1u) | ((index >> 1u) & 2u) | ((index >> 2u) & 4u);
   uint y = ((index >> 1u) & 1u) | ((index >> 2u) & 2u) | ((index >> 3u) & 4u);
@@ -536,9 +603,11 @@ float2 specaaImplQuadColumnDifference(float2 value) {
   return (across - value) * towardBottom;
 #endif
 }
-// In: value per lane (finite on lanes whose surfaceId matches; any value elsewhere); surfaceId.
-// Out: right minus left in the lane's row where both lanes hold surfaceId; else the other row's, where its
-//  vertical and diagonal neighbours hold it; else 0. Equal to ddx_fine on a quad of one surface.
+// The x difference of value across the lane's quad, one surface only (see the top of this file).
+// In:  value per lane (finite on lanes whose surfaceId matches; any value elsewhere); surfaceId.
+// Out: right minus left in the lane's row where both lanes hold surfaceId; else the other row's,
+//      where its vertical and diagonal neighbours hold it; else 0. Equal to ddx_fine on a quad of
+//      one surface.
 float3 specaaQuadDeltaX(float3 value, uint surfaceId) {
   uint horizontalId = SPECAA_QUAD_SWAP_X(surfaceId);
   uint verticalId = SPECAA_QUAD_SWAP_Y(surfaceId);
@@ -561,8 +630,8 @@ float2 specaaQuadDeltaX(float2 value, uint surfaceId) {
   float2 fallback = otherRowSame ? otherRowDelta : float2(0.0, 0.0);
   return rowSame ? rowDelta : fallback;
 }
-// The y difference of value across the lane's quad, one surface only: specaaQuadDeltaX with rows and columns
-//  exchanged (bottom minus top; equal to ddy_fine on a quad of one surface).
+// The y difference of value across the lane's quad, one surface only: specaaQuadDeltaX with rows
+// and columns exchanged (bottom minus top; equal to ddy_fine on a quad of one surface).
 float3 specaaQuadDeltaY(float3 value, uint surfaceId) {
   uint horizontalId = SPECAA_QUAD_SWAP_X(surfaceId);
   uint verticalId = SPECAA_QUAD_SWAP_Y(surfaceId);
@@ -630,8 +699,8 @@ float2 specaaFilterKaplanyan2016Compute(float2 alpha2XY, float3 halfvectorTS, ui
 float2 specaaFilterKaplanyan2016Compute(float2 alpha2XY, float3 halfvectorTS, uint surfaceId) {
   return specaaFilterKaplanyan2016Compute(alpha2XY, halfvectorTS, surfaceId, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// specaaFilterIsotropic with quad differences of normalWS (the shading normal, world space; the same normal
-//  the BRDF uses, normalised or not, as long as it is consistent across the quad).
+// specaaFilterIsotropic with quad differences of normalWS (the shading normal, world space; the same
+// normal the BRDF uses, normalised or not, as long as it is consistent across the quad).
 float specaaFilterIsotropicCompute(float alpha2, float3 normalWS, uint surfaceId, float sigma2, float kappa) {
   return specaaFilterIsotropic(alpha2, specaaQuadDeltaX(normalWS, surfaceId), specaaQuadDeltaY(normalWS, surfaceId), sigma2, kappa);
 }
@@ -655,8 +724,8 @@ float specaaFilterIsotropicSumEigenvaluesCompute(float alpha2, float3 normalWS, 
 float specaaFilterIsotropicSumEigenvaluesCompute(float alpha2, float3 normalWS, uint surfaceId) {
   return specaaFilterIsotropicSumEigenvaluesCompute(alpha2, normalWS, surfaceId, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// specaaFilterIsotropicNormalMapped with quad differences of normalWS (as specaaFilterIsotropicCompute) and
-//  averageNormalLength, the length of the filtered normal fetched from the mipmapped map.
+// specaaFilterIsotropicNormalMapped with quad differences of normalWS (as specaaFilterIsotropicCompute)
+// and averageNormalLength, the length of the filtered normal fetched from the mipmapped map.
 float specaaFilterIsotropicNormalMappedCompute(float alpha2, float3 normalWS, float averageNormalLength, uint surfaceId, float sigma2, float kappa) {
   return specaaFilterIsotropicNormalMapped(alpha2, specaaQuadDeltaX(normalWS, surfaceId), specaaQuadDeltaY(normalWS, surfaceId), averageNormalLength, sigma2, kappa);
 }
@@ -664,8 +733,8 @@ float specaaFilterIsotropicNormalMappedCompute(float alpha2, float3 normalWS, fl
 float specaaFilterIsotropicNormalMappedCompute(float alpha2, float3 normalWS, float averageNormalLength, uint surfaceId) {
   return specaaFilterIsotropicNormalMappedCompute(alpha2, normalWS, averageNormalLength, surfaceId, float(SPECAA_DEFAULT_SIGMA2), float(SPECAA_DEFAULT_KAPPA));
 }
-// specaaFilterAnisotropicNormalMapped with quad differences of the projected halfvectorTS (unit, per pixel)
-//  and mapAlpha2Matrix from specaaNormalMapCovarianceAlpha2.
+// specaaFilterAnisotropicNormalMapped with quad differences of the projected halfvectorTS (unit,
+// per pixel) and mapAlpha2Matrix from specaaNormalMapCovarianceAlpha2.
 float2x2 specaaFilterAnisotropicNormalMappedCompute(float2 alpha2XY, float3 halfvectorTS, float2x2 mapAlpha2Matrix, uint surfaceId, float sigma2) {
   float2 halfvector2D = specaaProjectedHalfvector(halfvectorTS);
   return specaaFilterAnisotropicNormalMapped(alpha2XY, specaaQuadDeltaX(halfvector2D, surfaceId), specaaQuadDeltaY(halfvector2D, surfaceId), mapAlpha2Matrix, sigma2);
@@ -674,11 +743,13 @@ float2x2 specaaFilterAnisotropicNormalMappedCompute(float2 alpha2XY, float3 half
 float2x2 specaaFilterAnisotropicNormalMappedCompute(float2 alpha2XY, float3 halfvectorTS, float2x2 mapAlpha2Matrix, uint surfaceId) {
   return specaaFilterAnisotropicNormalMappedCompute(alpha2XY, halfvectorTS, mapAlpha2Matrix, surfaceId, float(SPECAA_DEFAULT_SIGMA2));
 }
-// In: normalWS the shading normal; tangentWS, bitangentWS, frameNormalWS the tangent frame (rows of the
-//  world-to-tangent matrix); surfaceId as above. The pixel's parity in its quad is the lane's (bit 0 the
-//  column, bit 1 the row), so no pixel position is passed.
-// Out: alpha2' in [alpha2, 1]. The quad average is taken with the one-surface differences: where those are
-//  zero it is the lane's own normal. A quad-averaged normal with z = 0 in tangent space is out of contract.
+// Kaplanyan 2016 deferred filter (specaaFilterKaplanyan2016DeferredFragment) over a compute quad.
+// In:  normalWS the shading normal; tangentWS, bitangentWS, frameNormalWS the tangent frame (rows
+//      of the world-to-tangent matrix); surfaceId as above. The pixel's parity in its quad is the
+//      lane's (bit 0 the column, bit 1 the row), so no pixel position is passed.
+// Out: alpha2' in [alpha2, 1]. The quad average is taken with the one-surface differences: where
+//      those are zero it is the lane's own normal. A quad-averaged normal with z = 0 in tangent
+//      space is out of contract.
 float specaaFilterKaplanyan2016DeferredCompute(float alpha2, float3 normalWS, float3 tangentWS, float3 bitangentWS, float3 frameNormalWS, uint surfaceId, float sigma2, float kappa) {
   float2 towardQuadCentre = float2((SPECAA_QUAD_LANE & 1u) != 0u ? float(-0.5) : 0.5, (SPECAA_QUAD_LANE & 2u) != 0u ? float(-0.5) : 0.5);
   float3 quadAverageNormalWS = normalWS + specaaQuadDeltaX(normalWS, surfaceId) * towardQuadCentre.x +

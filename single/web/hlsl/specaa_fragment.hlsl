@@ -2,7 +2,7 @@
 // specaa web paste (fp32), made by cmake/single_file.py: edit the headers. Left out (they and the full
 // contracts are in single/hlsl/specaa_fragment.hlsl): ray helpers, Kaplanyan 2016, max/sum-eigenvalue
 // kernels, specaaSlopeHalfvector, specaaGgxMatrixLambda/G1/G2, smoothness conversions, core filters'
-// default overloads. Contracts: In:/Out: to the first clause (';' ends a cut one). Forms without sigma2
+// default overloads. Contracts: In:/Out: cut to their first sentence or clause. Forms without sigma2
 // (kappa) take SPECAA_DEFAULT_SIGMA2 (SPECAA_DEFAULT_KAPPA).
 #if defined(SPECAA_ENABLE_FLOAT16) || defined(SPECAA_HLSL_MIN16FLOAT)
 #error "specaa: this web-size copy has the fp32 forms only: paste single/hlsl/specaa_fragment.hlsl for fp16"
