@@ -294,11 +294,11 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
         [](const float* data, std::uint32_t x, std::uint32_t y, auto* out) { evaluateModel(data, x, y, out); },
         [](const float* pixel, std::size_t) { return std::pair{true, allFinite(pixel, kResults)}; });
     // A skipped form wrote zeros: its case is no result.
-    std::size_t kept = 0;
+    std::vector<CaseResult> checked;
     for (std::size_t f = 0; f < kForms.size(); ++f) {
-        if (!isSkipped(skipped, kForms[f].name)) pass.cases[kept++] = std::move(pass.cases[f]);
+        if (!isSkipped(skipped, kForms[f].name)) checked.push_back(std::move(pass.cases[f]));
     }
-    pass.cases.resize(kept);
+    pass.cases = std::move(checked);
     return pass;
 }
 
