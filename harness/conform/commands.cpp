@@ -3,6 +3,7 @@
 #include "common/error.hpp"
 #include "conform/conform.hpp"
 #include "conform/eval.hpp"
+#include "conform/fragment_check.hpp"
 #include "conform/functions.hpp"
 #include "conform/report.hpp"
 #include "conform/study.hpp"
@@ -10,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <set>
@@ -56,6 +58,9 @@ Command addConformCommand(CLI::App& app)
     command->add_option("--language", state->language, "glsl, hlsl, wgsl, both (glsl and hlsl, the default) or all three")
         ->check(CLI::IsMember({"glsl", "hlsl", "wgsl", "both", "all"}));
     command->add_flag("!--no-fragment", state->conform.fragment, "skip the fragment-form and compute-form passes");
+    command->add_option("--skip-fragment-form", state->conform.skippedFragmentForms,
+                        "a fragment form the header under test leaves out, e.g. the web paste's (repeatable; the pass fails "
+                        "if the header declares it)");
     command->add_flag("!--no-preserve", state->conform.preserveNanInf, "skip the SignedZeroInfNanPreserve runs");
     command->add_option("--precision", state->precision, "fp32, fp16, relaxed (mediump/min16float) or all (default)")
         ->check(CLI::IsMember({"fp32", "fp16", "relaxed", "all"}));
@@ -68,10 +73,19 @@ Command addConformCommand(CLI::App& app)
                 for (const std::string& name : conform.functions) {
                     if (!named.insert(name).second) throw Error("--function " + quoteBounded(name) + " is given twice");
                 }
+                std::set<std::string> skipped;
+                for (const std::string& name : conform.skippedFragmentForms) {
+                    if (!skipped.insert(name).second) throw Error("--skip-fragment-form " + quoteBounded(name) + " is given twice");
+                    if (!isFragmentForm(name)) throw Error("--skip-fragment-form " + quoteBounded(name) + " is not a fragment form");
+                }
                 if (!state->json.empty()) checkReportPath("--json", state->json);
                 if (!state->junit.empty()) checkReportPath("--junit", state->junit);
                 if (state->language == "all") conform.languages = {Language::Glsl, Language::Hlsl, Language::Wgsl};
                 else if (state->language != "both") conform.languages = {parseLanguage(state->language)};
+                if (!conform.skippedFragmentForms.empty() &&
+                    std::find(conform.languages.begin(), conform.languages.end(), Language::Wgsl) != conform.languages.end()) {
+                    throw Error("--skip-fragment-form: GLSL and HLSL only (WGSL has no preprocessor to stand in for a form)");
+                }
                 if (state->precision == "relaxed" && conform.languages == std::vector<Language>{Language::Wgsl}) {
                     throw Error("--precision relaxed: WGSL has no relaxed precision (fp32 or fp16)");
                 }

@@ -409,7 +409,9 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
     }
     const bool fragmentPass = options.fragment && options.functions.empty();
     std::uint64_t plannedFormCases = 0;
-    for (Language language : options.languages) plannedFormCases += fragmentCaseCount() + (language == Language::Wgsl ? 0 : quadCaseCount());
+    for (Language language : options.languages) {
+        plannedFormCases += fragmentCaseCount(options.skippedFragmentForms) + (language == Language::Wgsl ? 0 : quadCaseCount());
+    }
     const std::uint64_t plannedCases = compiled.size() * variants.size() + (fragmentPass ? plannedFormCases : 0);
     Progress progress("conform", "inputs", plannedInputs, "cases", plannedCases);
 
@@ -440,7 +442,7 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
 
     if (fragmentPass) {
         for (Language language : options.languages) {
-            FragmentPass pass = runFragmentCheck(context, recipe, language);
+            FragmentPass pass = runFragmentCheck(context, recipe, language, options.skippedFragmentForms);
             recordModule(report.compiledModules, "fragment", language, pass.fragmentModule);
             for (CaseResult& r : pass.cases) {
                 report.results.push_back(std::move(r));

@@ -51,5 +51,10 @@ void checkGlslForOpenGl(const ShaderSource& source);
 void checkWgslWithNaga(const ShaderSource& source);
 // Whether the WGSL compiler's adapter has shader-f16 (the f16 forms need it).
 [[nodiscard]] bool wgslHasShaderF16();
+// HLSL through Slang to one of its source targets (Metal Shading Language, WGSL): the generated
+// text; throws specaa::Error like compileHlslWithSlang. Used to check that one source builds every
+// target the headers name.
+enum class SlangTextTarget { Metal, Wgsl };
+[[nodiscard]] std::string compileHlslWithSlangToText(const ShaderSource& source, SlangTextTarget target);
 
 } // namespace specaa

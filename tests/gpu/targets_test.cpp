@@ -2,12 +2,19 @@
 // misuse test checks the words of the message, not only that compilation fails.
 #include "gpu/compiler.hpp"
 #include "common/error.hpp"
+#include "specaa/model.hpp"
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -281,6 +288,239 @@ TEST(Targets, ComputeDerivativePathCompilesAndValidates)
                                              prefix + "#define SPECAA_COMPUTE_DERIVATIVES 1\n#include \"specaa_compute.glsl\"\n"
                                                           "layout(local_size_x = 64) in;\n" + kComputeDerivativeMain);
     EXPECT_NE(message.find("compute_shader_derivatives"), std::string::npos) << message;
+}
+
+} // namespace
+
+namespace {
+
+std::string readText(const std::filesystem::path& path)
+{
+    std::ifstream file(path, std::ios::binary);
+    std::stringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
+const std::string kWebMain = "in vec3 normalWS;\nout vec4 colour;\n"
+                             "void main() { colour = vec4(specaaFilterIsotropicFragment(0.25, normalWS), "
+                             "specaaFilterAnisotropicStableFragment(vec2(0.1, 0.2), normalize(normalWS))[0], 1.0); }\n";
+
+// The names of the specaa functions a shader file defines (a declaration at the start of a line).
+std::set<std::string> definedNames(const std::string& text)
+{
+    const std::regex declaration(R"(\n[A-Za-z0-9_]+ (specaa[A-Za-z0-9]*)\()");
+    std::set<std::string> names;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), declaration); it != std::sregex_iterator(); ++it) names.insert((*it)[1]);
+    return names;
+}
+
+// Each function definition of a web-size file, from its signature line to its closing brace.
+std::vector<std::string> definitions(const std::string& text)
+{
+    std::vector<std::string> out;
+    const std::regex start(R"(\n[A-Za-z0-9_]+ specaa[A-Za-z0-9]*\([^\n]*\{\n)");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), start); it != std::sregex_iterator(); ++it) {
+        const std::size_t begin = static_cast<std::size_t>(it->position()) + 1;
+        const std::size_t end = text.find("\n}\n", begin);
+        if (end != std::string::npos) out.push_back(text.substr(begin, end + 2 - begin));
+    }
+    return out;
+}
+
+// The functions docs/adoption.md says the paste leaves out: the backquoted names of its
+// "The paste leaves out" paragraph.
+std::set<std::string> documentedLeftOut()
+{
+    const std::string docs = readText(kRoot / "docs" / "adoption.md");
+    const std::size_t begin = docs.find("The paste leaves out");
+    if (begin == std::string::npos) return {};
+    const std::string paragraph = docs.substr(begin, docs.find("\n\n", begin) - begin);
+    std::set<std::string> names;
+    const std::regex name("`(specaa[A-Za-z0-9]*)`");
+    for (auto it = std::sregex_iterator(paragraph.begin(), paragraph.end(), name); it != std::sregex_iterator(); ++it) names.insert((*it)[1]);
+    return names;
+}
+
+TEST(Targets, WebPasteHoldsTheDocumentedFunctions)
+{
+    // What the paste leaves out is documented, and the conformance run's fragment pass skips
+    // exactly its missing fragment forms (tests/CMakeLists.txt: SPECAA_WEB_PASTE_SKIPPED_FORMS).
+    const std::set<std::string> leftOut = documentedLeftOut();
+    ASSERT_GT(leftOut.size(), 10U);
+    std::set<std::string> leftOutForms, skipped;
+    for (const std::string& name : leftOut) {
+        if (name.size() > 8 && name.compare(name.size() - 8, 8, "Fragment") == 0) leftOutForms.insert(name);
+    }
+    std::istringstream list(SPECAA_WEB_PASTE_SKIPPED_FORMS);
+    for (std::string name; std::getline(list, name, ',');) skipped.insert(name);
+    EXPECT_EQ(skipped, leftOutForms);
+    for (const std::string language : {"glsl", "hlsl"}) {
+        const std::string paste = readText(kRoot / "single" / "web" / language / ("specaa_fragment." + language));
+        const std::string core = readText(kRoot / "single" / "web" / language / ("specaa." + language));
+        ASSERT_FALSE(paste.empty() || core.empty()) << language;
+        for (const std::string& name : leftOut) EXPECT_EQ(definedNames(paste).count(name), 0U) << language << ": " << name;
+        // The conformance run checks the core functions through web/*/specaa.*: the paste's are
+        // the same text, definition for definition (it only leaves some out).
+        // The core part ends where the fragment part's derivative macros begin.
+        const std::size_t fragmentPart = paste.find("#if defined(SPECAA_DDX) != defined(SPECAA_DDY)");
+        ASSERT_NE(fragmentPart, std::string::npos) << language;
+        const std::vector<std::string> coreDefinitions = definitions(core);
+        const std::vector<std::string> pasteCore = definitions(paste.substr(0, fragmentPart));
+        for (const std::string& definition : pasteCore) {
+            EXPECT_TRUE(std::find(coreDefinitions.begin(), coreDefinitions.end(), definition) != coreDefinitions.end())
+                << language << ": " << definition.substr(0, definition.find('\n'));
+        }
+        EXPECT_GT(pasteCore.size(), 20U) << language;
+    }
+}
+
+TEST(Targets, WebPasteCompilesAsGlslEs300AfterThePrecisionLine)
+{
+    // The web-size copy pasted as its first lines say: after `#version 300 es` and the precision
+    // line, in highp and in mediump (WebGL 2 as a driver parses it; no include directive).
+    const std::string paste = readText(kRoot / "single" / "web" / "glsl" / "specaa_fragment.glsl");
+    ASSERT_FALSE(paste.empty());
+    for (const std::string precision : {"highp", "mediump"}) {
+        const std::string text = "#version 300 es\nprecision " + precision + " float;\n" + paste + kWebMain;
+        EXPECT_NO_THROW(specaa::checkGlslForOpenGl(makeSource(Language::Glsl, Stage::Fragment, text))) << precision;
+    }
+    // Pasted before the precision line, ES stops at the paste's first float: the error its first
+    // lines quote.
+    const std::string early = "#version 300 es\n" + paste + "precision highp float;\n" + kWebMain;
+    try {
+        specaa::checkGlslForOpenGl(makeSource(Language::Glsl, Stage::Fragment, early));
+        ADD_FAILURE() << "the paste before the precision line compiled";
+    } catch (const specaa::Error& error) {
+        EXPECT_NE(std::string(error.what()).find("type requires declaration of default precision qualifier"), std::string::npos) << error.what();
+    }
+    const std::string firstLines = paste.substr(0, paste.find("#if"));
+    EXPECT_NE(firstLines.find("PASTE after `#version 300 es` and `precision highp float;`"), std::string::npos) << firstLines;
+    EXPECT_NE(firstLines.find("type requires"), std::string::npos) << firstLines;
+}
+
+TEST(Targets, WebPasteHoldsTheFp32FormsOnly)
+{
+    for (const std::string language : {"glsl", "hlsl"}) {
+        for (const std::string header : {"specaa", "specaa_fragment", "specaa_compute"}) {
+            const auto name = header + "." + language;
+            const std::string web = readText(kRoot / "single" / "web" / language / name);
+            const std::string full = readText(kRoot / "single" / language / name);
+            ASSERT_FALSE(web.empty()) << name;
+            // The banner names the options it refuses; the code below it has no fp16 type and none
+            // of HLSL's per-precision building blocks (it calls the intrinsics).
+            std::string code;
+            std::istringstream lines(web.substr(web.find("#endif")));
+            for (std::string line; std::getline(lines, line);) code += line.substr(0, line.find("//")) + "\n";
+            std::smatch found;
+            EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\b(float16_t|f16vec[234]|f16mat2|half[234]?(x2)?|min16float[234]?)\b)")))
+                << name << ": " << found.str();
+            EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\bspecaaImpl(Min|Max|Abs|Saturate|Dot|Normalize)\b)"))) << name << ": " << found.str();
+            // Every function of the full copy is in the web-size copy, building blocks aside, but for
+            // what the paste leaves out: exactly the functions docs/adoption.md lists.
+            std::set<std::string> fullNames = definedNames(full), webNames = definedNames(web);
+            for (const char* impl : {"specaaImplMin", "specaaImplMax", "specaaImplAbs", "specaaImplSaturate", "specaaImplDot", "specaaImplNormalize"}) {
+                fullNames.erase(impl);
+            }
+            if (header == "specaa_fragment") {
+                for (const std::string& leftOut : documentedLeftOut()) EXPECT_EQ(fullNames.erase(leftOut), 1U) << name << ": " << leftOut;
+            }
+            EXPECT_GT(webNames.size(), 30U) << name;
+            EXPECT_EQ(webNames, fullNames) << name;
+            EXPECT_LT(web.size() * 2, full.size()) << name; // one precision of two, and fewer comments
+        }
+    }
+}
+
+TEST(Targets, WebPasteSizeIsTheOneTheDocsState)
+{
+    // docs/adoption.md states the pastes' sizes in bytes; they must be the committed files'.
+    const std::string docs = readText(kRoot / "docs" / "adoption.md");
+    for (const std::string language : {"glsl", "hlsl"}) {
+        std::smatch match;
+        ASSERT_TRUE(std::regex_search(docs, match, std::regex("`single/web/" + language + "/specaa_fragment\\." + language + "` \\(([0-9,]+) bytes")))
+            << language;
+        std::string digits = match[1].str();
+        digits.erase(std::remove(digits.begin(), digits.end(), ','), digits.end());
+        EXPECT_EQ(std::stoul(digits), std::filesystem::file_size(kRoot / "single" / "web" / language / ("specaa_fragment." + language))) << language;
+    }
+}
+
+TEST(Targets, WebPasteFitsTwentyKilobytes)
+{
+    // Issue 17's bound for the GLSL paste: at most 20 KB (20,480 bytes), contracts included.
+    EXPECT_LE(std::filesystem::file_size(kRoot / "single" / "web" / "glsl" / "specaa_fragment.glsl"), 20480U);
+}
+
+TEST(Targets, DocumentedForwardRendererShadersCompile)
+{
+    // docs/adoption.md's forward renderer (N lights, image-based lighting, alpha test) and clear
+    // coat: GLSL through glslang, HLSL through glslang, and through Slang to SPIR-V, Metal and WGSL.
+    for (const std::string example : {"forward", "clear-coat"}) {
+        const std::string glsl = adoptionSnippet("glsl " + example, "glsl");
+        const std::string hlsl = adoptionSnippet("hlsl " + example, "hlsl");
+        EXPECT_EQ(compileError(Language::Glsl, Stage::Fragment, glsl), "") << example;
+        EXPECT_EQ(compileError(Language::Hlsl, Stage::Fragment, hlsl), "") << example;
+        ShaderSource slang = makeSource(Language::Hlsl, Stage::Fragment, hlsl);
+        slang.compiler = specaa::Compiler::Slang;
+        EXPECT_FALSE(specaa::compileToSpirv(slang).empty()) << example;
+        EXPECT_FALSE(specaa::compileHlslWithSlangToText(slang, specaa::SlangTextTarget::Metal).empty()) << example;
+        const std::string wgsl = specaa::compileHlslWithSlangToText(slang, specaa::SlangTextTarget::Wgsl);
+        EXPECT_FALSE(wgsl.empty()) << example;
+        // naga (wgpu's WGSL front end) validates it where installed; Debian 12 packages none.
+        if (std::system("command -v naga > /dev/null 2>&1") == 0) {
+            const auto dir = std::filesystem::path(SPECAA_TEST_TMP) / ("forward-wgsl-" + std::to_string(getpid()));
+            std::filesystem::create_directories(dir);
+            std::ofstream(dir / (example + ".wgsl")) << wgsl;
+            const std::string command = "naga '" + (dir / (example + ".wgsl")).string() + "' > '" + (dir / (example + ".log")).string() + "' 2>&1";
+            EXPECT_EQ(std::system(command.c_str()), 0) << example << ": naga rejected the WGSL, see " << (dir / (example + ".log"));
+        }
+        // The rule the text gives: every filter and every implicit-derivative fetch comes before
+        // the data-dependent exit.
+        for (const std::string* text : {&glsl, &hlsl}) {
+            const std::size_t exit = text->find("discard;");
+            if (exit == std::string::npos) continue;
+            for (const std::string call : {"Fragment(", "texture(", ".Sample("}) {
+                const std::size_t last = text->rfind(call);
+                if (last != std::string::npos) {
+                    EXPECT_LT(last, exit) << example << ": " << call;
+                }
+            }
+        }
+    }
+    // The forward example has one, and it is where the rule matters.
+    EXPECT_NE(adoptionSnippet("glsl forward", "glsl").find("discard;"), std::string::npos);
+}
+
+TEST(Targets, ConventionsPageNamesRealHelpersAndItsNumbersHold)
+{
+    const std::string page = readText(kRoot / "docs" / "conventions.md");
+    const std::string header = readText(kRoot / "single" / "glsl" / "specaa_fragment.glsl");
+    ASSERT_FALSE(page.empty());
+    // Every helper the page tells you to call exists.
+    const std::regex helper(R"(\bspecaa[A-Z][A-Za-z0-9]*(?![A-Za-z0-9*]))"); // not a family such as specaaGgxMatrix*
+    int helpers = 0;
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), helper); it != std::sregex_iterator(); ++it, ++helpers) {
+        EXPECT_NE(header.find(" " + it->str() + "("), std::string::npos) << it->str();
+    }
+    EXPECT_GE(helpers, 8);
+    // The alpha-domain table: each row recomputed, the right-hand column through the model's tail of
+    // the isotropic filter (kappa = 0.18, so no clamp below it). Printed to at least 3 significant
+    // digits, r' to 3 decimals: a relative 5e-3 plus 5e-4 absolute covers the rounding and no more.
+    const std::regex row(R"(\n\| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) \|)");
+    int rows = 0;
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), row); it != std::sregex_iterator(); ++it, ++rows) {
+        std::vector<double> v;
+        for (int i = 1; i <= 8; ++i) v.push_back(std::stod((*it)[i].str()));
+        const double r = v[0], k = v[2];
+        const double onAlpha = std::pow(std::min(1.0, r * r + k), 2.0);
+        const double onAlpha2 = specaa::model::addClampedKernel(specaa::model::alpha2FromPerceptualRoughness(r), k, 0.18);
+        const double computed[] = {r, std::pow(r, 4.0), k, onAlpha, onAlpha2, onAlpha / onAlpha2, std::pow(onAlpha, 0.25), std::pow(onAlpha2, 0.25)};
+        for (int i = 0; i < 8; ++i) EXPECT_NEAR(v[i], computed[i], 5e-3 * computed[i] + 5e-4) << (*it)[0].str() << " column " << i + 1;
+        // The crossover the text states: the alpha-domain kernel filters less exactly below alpha = (1 - k) / 2.
+        EXPECT_EQ(onAlpha < onAlpha2, r * r < (1.0 - k) / 2.0) << (*it)[0].str();
+    }
+    EXPECT_EQ(rows, 15);
 }
 
 } // namespace
