@@ -58,10 +58,15 @@ install_wgpu() {
   build/wgpu-venv/bin/pip show wgpu >/dev/null 2>&1 || build/wgpu-venv/bin/pip install --quiet --no-deps wgpu==0.32.0 # the library only: no cffi
 }
 
+# Where ccache is installed (not a requirement), builds go through it: CI's repeated builds of the
+# same sources then take seconds.
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+
 build() {
   install_slang
   install_wgpu
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
   cmake --build build
 }
 
@@ -71,7 +76,7 @@ run_tests() {
 
 # The same suite under AddressSanitizer and UndefinedBehaviorSanitizer (-O1: the checks, not speed).
 run_sanitized_tests() {
-  cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DSPECAA_SANITIZE=ON
+  cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DSPECAA_SANITIZE=ON "${launcher[@]}"
   cmake --build build-sanitize
   ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
 }
