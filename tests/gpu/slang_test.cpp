@@ -156,15 +156,13 @@ TEST(Slang, OneSourceBuildsSpirvMetalAndWgslWithoutADefine)
     EXPECT_GT(countText(wgsl, "dpdxFine("), 0) << wgsl;
     EXPECT_GT(countText(wgsl, "dpdyFine("), 0) << wgsl;
     EXPECT_EQ(countText(wgsl, "dpdx(") + countText(wgsl, "dpdy("), 0) << wgsl;
-    // The WGSL parses and validates where naga (the WGSL front end of wgpu) is installed; without it
-    // only the text is checked (Debian 12 packages no WGSL validator).
-    if (std::system("command -v naga > /dev/null 2>&1") == 0) {
-        const auto dir = std::filesystem::path(SPECAA_TEST_TMP) / ("slang-wgsl-" + std::to_string(getpid()));
-        std::filesystem::create_directories(dir);
-        std::ofstream(dir / "fragment.wgsl") << wgsl;
-        const std::string command = "naga '" + (dir / "fragment.wgsl").string() + "' > '" + (dir / "naga.log").string() + "' 2>&1";
-        EXPECT_EQ(std::system(command.c_str()), 0) << "naga rejected the WGSL: see " << (dir / "naga.log");
-    }
+    // The WGSL parses and validates in naga (wgpu-native's, the WGSL compiler of specaa conform).
+    specaa::ShaderSource generated;
+    generated.language = specaa::Language::Wgsl;
+    generated.stage = Stage::Fragment;
+    generated.name = "slang-fragment.wgsl";
+    generated.text = wgsl;
+    EXPECT_NO_THROW(specaa::checkWgslWithNaga(generated)) << wgsl;
 }
 
 TEST(Slang, PlainDerivativesOptionStillWinsOnEveryTarget)

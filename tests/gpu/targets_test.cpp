@@ -467,14 +467,9 @@ TEST(Targets, DocumentedForwardRendererShadersCompile)
         EXPECT_FALSE(specaa::compileHlslWithSlangToText(slang, specaa::SlangTextTarget::Metal).empty()) << example;
         const std::string wgsl = specaa::compileHlslWithSlangToText(slang, specaa::SlangTextTarget::Wgsl);
         EXPECT_FALSE(wgsl.empty()) << example;
-        // naga (wgpu's WGSL front end) validates it where installed; Debian 12 packages none.
-        if (std::system("command -v naga > /dev/null 2>&1") == 0) {
-            const auto dir = std::filesystem::path(SPECAA_TEST_TMP) / ("forward-wgsl-" + std::to_string(getpid()));
-            std::filesystem::create_directories(dir);
-            std::ofstream(dir / (example + ".wgsl")) << wgsl;
-            const std::string command = "naga '" + (dir / (example + ".wgsl")).string() + "' > '" + (dir / (example + ".log")).string() + "' 2>&1";
-            EXPECT_EQ(std::system(command.c_str()), 0) << example << ": naga rejected the WGSL, see " << (dir / (example + ".log"));
-        }
+        // naga (wgpu-native's, the WGSL compiler of specaa conform) validates it.
+        ShaderSource generated = makeSource(Language::Wgsl, Stage::Fragment, wgsl);
+        EXPECT_NO_THROW(specaa::checkWgslWithNaga(generated)) << example << ":\n" << wgsl;
         // The rule the text gives: every filter and every implicit-derivative fetch comes before
         // the data-dependent exit.
         for (const std::string* text : {&glsl, &hlsl}) {
