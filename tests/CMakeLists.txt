@@ -67,9 +67,22 @@ target_compile_definitions(specaa_cost_tests PRIVATE SPECAA_TEST_TMP="${PROJECT_
 add_test(NAME Cost COMMAND specaa_cost_tests)
 set_tests_properties(Cost PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 
+# specaa bench, small (tests/trade/bench_test.cpp): runs the binary and reads its JSON (no images:
+# built with or without OpenImageIO).
+add_executable(specaa_bench_tests trade/bench_test.cpp)
+target_include_directories(specaa_bench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(specaa_bench_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_options(specaa_bench_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(specaa_bench_tests PRIVATE
+  SPECAA_BINARY="$<TARGET_FILE:specaa>"
+  SPECAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SPECAA_TEST_TMP="${PROJECT_BINARY_DIR}/test-tmp")
+add_dependencies(specaa_bench_tests specaa)
+gtest_discover_tests(specaa_bench_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
+
 # specaa trade, small (tests/trade/trade_test.cpp): runs the binary and reads its images back.
 if(SPECAA_TRADE_OPENIMAGEIO)
-add_executable(specaa_trade_tests trade/trade_test.cpp trade/advice_test.cpp trade/taa_test.cpp trade/bench_test.cpp)
+add_executable(specaa_trade_tests trade/trade_test.cpp trade/advice_test.cpp trade/taa_test.cpp)
 target_include_directories(specaa_trade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/harness)
 target_link_libraries(specaa_trade_tests PRIVATE specaa_trade GTest::gtest_main)
 target_compile_options(specaa_trade_tests PRIVATE -Wall -Wextra -Wpedantic)
@@ -113,16 +126,16 @@ add_test(NAME Install.ConsumerProjects
 # fragment pass and every language and precision are the same).
 add_test(NAME SingleFiles.MatchTheBuild COMMAND diff -r ${PROJECT_SOURCE_DIR}/single ${PROJECT_BINARY_DIR}/single)
 add_test(NAME SingleFiles.Conform
-  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --shader-root ${PROJECT_BINARY_DIR}/single)
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --validation --count 65536 --shader-root ${PROJECT_BINARY_DIR}/single)
 set_tests_properties(SingleFiles.Conform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 # The web-size copies (single/web/, fp32 forms only) through the same run: fp32 in both languages,
 # and GLSL's relaxed precision (mediump over the same fp32 forms); fp16 they refuse with an #error.
 # The fragment pass checks every fragment form the paste holds: the skipped ones must be absent.
 add_test(NAME SingleFiles.WebConform
-  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --precision fp32 --shader-root ${PROJECT_BINARY_DIR}/single/web
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --validation --count 65536 --precision fp32 --shader-root ${PROJECT_BINARY_DIR}/single/web
           ${SPECAA_WEB_PASTE_SKIP_OPTIONS})
 add_test(NAME SingleFiles.WebConformRelaxed
-  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --count 65536 --precision relaxed --language glsl --shader-root ${PROJECT_BINARY_DIR}/single/web
+  COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --validation --count 65536 --precision relaxed --language glsl --shader-root ${PROJECT_BINARY_DIR}/single/web
           ${SPECAA_WEB_PASTE_SKIP_OPTIONS})
 set_tests_properties(SingleFiles.WebConform SingleFiles.WebConformRelaxed PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
 

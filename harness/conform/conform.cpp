@@ -307,7 +307,9 @@ bool ConformReport::passed() const
     return std::all_of(results.begin(), results.end(), [](const CaseResult& r) { return r.failures == 0; });
 }
 
-ConformReport runConform(const ConformOptions& options, const CompileRecipe& recipe)
+namespace {
+
+ConformReport runConformOnce(const ConformOptions& options, const CompileRecipe& recipe)
 {
     const auto start = Clock::now();
     const std::vector<const FunctionSpec*> selected = selectFunctions(options.functions);
@@ -465,6 +467,28 @@ ConformReport runConform(const ConformOptions& options, const CompileRecipe& rec
     context.device().waitIdle();
     report.validationMessages = context.validationMessages();
     report.totalSeconds = secondsSince(start);
+    return report;
+}
+
+} // namespace
+
+ConformReport runConform(const ConformOptions& options, const CompileRecipe& recipe)
+{
+    // WGSL's error-free products are gated against either form (its fma need not fuse), GLSL's and
+    // HLSL's against their own: with WGSL beside them, WGSL runs on its own so that the model's
+    // products form (a process-wide setting) never loosens the others' gate.
+    const auto wgsl = std::find(options.languages.begin(), options.languages.end(), Language::Wgsl);
+    if (wgsl == options.languages.end() || options.languages.size() == 1) return runConformOnce(options, recipe);
+    ConformOptions others = options, wgslOnly = options;
+    others.languages.erase(others.languages.begin() + (wgsl - options.languages.begin()));
+    wgslOnly.languages = {Language::Wgsl};
+    ConformReport report = runConformOnce(others, recipe);
+    ConformReport wgslReport = runConformOnce(wgslOnly, recipe);
+    for (CaseResult& r : wgslReport.results) report.results.push_back(std::move(r));
+    for (std::string& m : wgslReport.validationMessages) report.validationMessages.push_back(std::move(m));
+    for (CompiledModules& m : wgslReport.compiledModules) report.compiledModules.push_back(std::move(m));
+    report.compileSeconds += wgslReport.compileSeconds;
+    report.totalSeconds += wgslReport.totalSeconds;
     return report;
 }
 

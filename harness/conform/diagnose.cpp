@@ -16,7 +16,6 @@
 #include <fstream>
 #include <iomanip>
 #include <memory>
-#include <regex>
 #include <sstream>
 
 namespace specaa {
@@ -465,8 +464,23 @@ std::string withPort(const std::string& wrapper, const std::string& portText, La
     if (at == std::string::npos) throw Error("internal: the wrapper has no header include");
     const std::size_t after = at + include.size();
     // A GLSL file's own #version line is the wrapper's to set: it becomes a comment (same line count).
-    std::string text = portText;
-    if (language == Language::Glsl) text = std::regex_replace(text, std::regex("(^|\n)[ \t]*#[ \t]*version"), "$1// #version");
+    // Plain scans, not std::regex: libstdc++'s regex recurses per character and a long run of
+    // blanks (the file may be 1 MiB) would overflow the stack.
+    std::string text;
+    text.reserve(portText.size() + 64);
+    for (std::size_t lineStart = 0; lineStart < portText.size();) {
+        std::size_t lineEnd = portText.find('\n', lineStart);
+        if (lineEnd == std::string::npos) lineEnd = portText.size();
+        std::size_t i = lineStart;
+        while (i < lineEnd && (portText[i] == ' ' || portText[i] == '\t')) ++i;
+        std::size_t j = i < lineEnd && portText[i] == '#' ? i + 1 : lineEnd;
+        while (j < lineEnd && (portText[j] == ' ' || portText[j] == '\t')) ++j;
+        const bool versionLine = language == Language::Glsl && j < lineEnd && portText.compare(j, 7, "version") == 0;
+        if (versionLine) text += "// ";
+        text.append(portText, lineStart, lineEnd - lineStart);
+        if (lineEnd < portText.size()) text += '\n';
+        lineStart = lineEnd + 1;
+    }
     return wrapper.substr(0, after) + "#line 1\n" + text + "\n#line 100000\n" + wrapper.substr(after);
 }
 
@@ -492,9 +506,18 @@ std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRe
     } catch (const Error& e) {
         throw Error(quoteBounded(o.file.string(), 200) + " does not compile: " + boundedLine(e.what(), 400));
     }
-    const std::regex named("\\b" + std::regex_replace(o.entry, std::regex("[^A-Za-z0-9_]"), "") + "\\s*\\(");
-    if (o.entry.empty() || !std::all_of(o.entry.begin(), o.entry.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }) ||
-        !std::regex_search(portText, named)) {
+    auto isWordChar = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    // The entry as a whole word followed by blanks and "(" (a call or a definition).
+    auto namesEntry = [&] {
+        for (std::size_t at = portText.find(o.entry); at != std::string::npos; at = portText.find(o.entry, at + 1)) {
+            if (at > 0 && isWordChar(portText[at - 1])) continue;
+            std::size_t k = at + o.entry.size();
+            while (k < portText.size() && std::isspace(static_cast<unsigned char>(portText[k]))) ++k;
+            if (k < portText.size() && portText[k] == '(') return true;
+        }
+        return false;
+    };
+    if (o.entry.empty() || !std::all_of(o.entry.begin(), o.entry.end(), isWordChar) || !namesEntry()) {
         throw Error("no function " + quoteBounded(o.entry) + " in " + quoteBounded(o.file.string(), 200));
     }
     source.text = withPort(wrapper, portText, o.language);
@@ -502,7 +525,15 @@ std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRe
         return recipe.compile(source);
     } catch (const Error& e) {
         // The wrapper's own line numbers mean nothing to the user: keep the compiler's words only.
-        const std::string reason = std::regex_replace(std::string(e.what()), std::regex("^shader compile error: [^:]*:[0-9]+: "), "");
+        std::string reason = e.what();
+        const std::string prefix = "shader compile error: ";
+        if (reason.compare(0, prefix.size(), prefix) == 0) {
+            // "shader compile error: NAME:LINE: message" -> "message"
+            const std::size_t colon = reason.find(':', prefix.size());
+            std::size_t digits = colon == std::string::npos ? colon : colon + 1;
+            while (digits != std::string::npos && digits < reason.size() && std::isdigit(static_cast<unsigned char>(reason[digits]))) ++digits;
+            if (colon != std::string::npos && digits > colon + 1 && reason.compare(digits, 2, ": ") == 0) reason.erase(0, digits + 2);
+        }
         throw Error(quoteBounded(o.entry) + " does not have the signature of an " +
                     std::string(o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic") +
                     " port, " + signatureText(o) + " (" + boundedLine(reason, 300) + ")");

@@ -40,6 +40,10 @@ constexpr double kLightConeRadians = 30.0 * kPi / 180.0;
 // specular lobe's sensitivity to alpha2, stays well inside 1e-3 relative; a wrong quad layout or a
 // difference across the wrong lanes changes filtered pixels by their whole widening (10% to 100x).
 constexpr double kComputeRelativeTolerance = 1e-3;
+// The fp16 twins round their ~40 filter operations at 2^-11 each: a contraction that differs
+// between the passes moves alpha2 by a few fp16 ulp (~2e-3 relative), and the lobe's peak moves by
+// up to a few times that: 1e-2 relative, still a tenth of the smallest widening a wrong quad makes.
+constexpr double kComputeRelativeToleranceFp16 = 1e-2;
 
 struct BenchVariant {
     Variant variant;         // a row of the trade table, or an fp16 twin of one
@@ -123,7 +127,7 @@ double median(std::vector<double> values)
 // after spirv-opt -O.
 int arithmeticOf(const InstructionCounts& counts) { return counts.arithmetic + counts.derivatives + counts.quad; }
 
-// The driver's binary size in bytes, where it reports one (NVIDIA: 16 bytes per instruction).
+// The driver's binary size in bytes, where it reports one (recorded in the JSON, not used for the bound).
 double binaryBytes(const std::vector<PipelineStatistic>& statistics)
 {
     for (const PipelineStatistic& s : statistics) {
@@ -263,14 +267,19 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
         // The check first: a compute pass that shades other pixels makes its timings meaningless.
         double worstCheck = 0;
         std::size_t fewestCompared = SIZE_MAX;
+        bool checkPassed = true;
         for (const Row& row : rows) {
+            const bool half = !row.variant->fp32Twin.empty();
             worstCheck = std::max(worstCheck, row.check.maxRelative);
             fewestCompared = std::min(fewestCompared, row.check.compared);
+            checkPassed = checkPassed && row.check.compared > 0 &&
+                          row.check.maxRelative <= (half ? kComputeRelativeToleranceFp16 : kComputeRelativeTolerance);
         }
-        const bool checkPassed = worstCheck <= kComputeRelativeTolerance && fewestCompared > 0;
         out << "compute pass against fragment pass at " << options.checkSize << "x" << options.checkSize << ": largest relative difference "
-            << worstCheck << " over at least " << fewestCompared << " pixels of whole quads (bound " << kComputeRelativeTolerance << "): "
-            << (checkPassed ? "same pixels" : "DIFFERENT: the timings below do not measure the same shading") << "\n";
+            << worstCheck << " over at least " << fewestCompared << " of " << options.checkSize * options.checkSize
+            << " pixels (those of whole quads on the surface; bound " << kComputeRelativeTolerance << ", fp16 rows "
+            << kComputeRelativeToleranceFp16 << "): " << (checkPassed ? "same pixels" : "DIFFERENT: the timings below do not measure the same shading")
+            << "\n";
         failed = failed || !checkPassed;
 
         const Row& none = rows.front();
@@ -307,7 +316,7 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
                           {"spirvCompute", {{"arithmetic", row.computeCounts.arithmetic}, {"quad", row.computeCounts.quad}}},
                           {"binaryBytesFragment", binaryBytes(Renderer::fragmentStatistics(*row.fragment))},
                           {"binaryBytesCompute", binaryBytes(Renderer::fragmentStatistics(*row.compute))},
-                          {"check", {{"maxRelative", row.check.maxRelative}, {"comparedPixels", row.check.compared}}},
+                          {"check", {{"maxRelative", row.check.maxRelative}, {"comparedPixels", row.check.compared}, {"pixels", row.check.pixels}}},
                           {"timing", json::array()}};
             for (std::size_t s = 0; s < sizes.size(); ++s) {
                 entry["timing"].push_back(

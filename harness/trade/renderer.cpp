@@ -260,6 +260,11 @@ const Renderer::Pipeline& Renderer::createComputePipeline(const std::vector<std:
         subgroup.subgroupSize < 4) {
         throw Error("device " + context_.info().name + " has no subgroup quad operations in compute shaders: the compute pass needs them");
     }
+    // specaaQuadTilePixel's lane index assumes the 64 lanes are whole subgroups.
+    if (64 % subgroup.subgroupSize != 0) {
+        throw Error("device " + context_.info().name + " has subgroups of " + std::to_string(subgroup.subgroupSize) +
+                    " lanes: the compute pass's 64-lane workgroups need a size that divides 64");
+    }
     auto result = std::make_unique<Pipeline>();
     result->target = target;
     result->compute = true;

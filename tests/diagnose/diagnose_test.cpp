@@ -134,8 +134,11 @@ TEST(Diagnose, BadInputIsOneLineAndExitTwo)
                        "f16vec3 dndx");
     const auto broken = writeFile(dir / "broken.glsl", "float broken(float a { return a; }\n");
     expectOneLineError(runSpecaa("diagnose " + broken.string() + " --entry broken --kind isotropic"), "broken.glsl' does not compile: ");
-    const auto binary = writeFile(dir / "binary.glsl", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 14));
+    const auto binary = writeFile(dir / "binary.glsl", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 12));
     expectOneLineError(runSpecaa("diagnose " + binary.string() + " --entry f --kind isotropic"), "binary.glsl' does not compile: ");
+    // Just under the cap, all blanks after a '#': scanned in bounded stack (a std::regex over it overflowed).
+    const auto blanks = writeFile(dir / "blanks.glsl", "#" + std::string((std::size_t{1} << 20) - 2, ' '));
+    expectOneLineError(runSpecaa("diagnose " + blanks.string() + " --entry f --kind isotropic"), "no function 'f'");
     const auto large = writeFile(dir / "large.glsl", std::string((std::size_t{1} << 20) + 1, ' '));
     expectOneLineError(runSpecaa("diagnose " + large.string() + " --entry f --kind isotropic"), "is over 1 MiB");
     expectOneLineError(runSpecaa("diagnose " + correct + " --entry 'port(Isotropic' --kind isotropic"), "no function 'port(Isotropic'");

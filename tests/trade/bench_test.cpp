@@ -37,7 +37,7 @@ const SmallBench& smallBench()
 {
     static SmallBench bench = [] {
         const auto dir = scratchDirectory("bench-small-" + std::to_string(getpid()));
-        auto result = runSpecaa("bench --validation --size 128x128 --lights 1 --lights 4 --frames 5 --check-size 32 "
+        auto result = runSpecaa("bench --validation --scene sparkle --scene brushed --size 128x128 --lights 1 --lights 4 --frames 5 --check-size 32 "
                                 "--fp32-lanes 64 --clock-mhz 1000 --json " + (dir / "bench.json").string());
         EXPECT_EQ(result.exitCode, 0) << result.err << result.out;
         return SmallBench{json::parse(readFile(dir / "bench.json"), nullptr, false), result.out};
@@ -53,14 +53,21 @@ TEST(Bench, SmallRunOnTheTestDevice)
     const json& scene = report["scenes"][0];
     ASSERT_EQ(scene["name"], "sparkle");
 
-    // The compute pass shades what the fragment pass shades. The bound of harness/trade/bench.cpp
-    // (kComputeRelativeTolerance): the same expressions of the same inputs, rounding apart; a wrong
-    // quad layout moves filtered pixels by 10% or more. Sparkle's plane fills the lower part of
-    // the view: at 32x32 more than a quarter of the pixels lie in quads wholly on it.
-    for (const json& v : scene["variants"]) {
-        EXPECT_LE(double(v["check"]["maxRelative"]), 1e-3) << v["id"];
-        EXPECT_GT(int(v["check"]["comparedPixels"]), 32 * 32 / 4) << v["id"];
+    // The compute pass shades what the fragment pass shades. The bounds of harness/trade/bench.cpp
+    // (kComputeRelativeTolerance, ...Fp16): the same expressions of the same inputs, rounding
+    // apart; a wrong quad layout moves filtered pixels by 10% or more. Sparkle's plane fills the
+    // view; brushed has a horizon with background above it, so some quads straddle the background
+    // (their lanes have IDs of their own) and are left out of the comparison, not all.
+    ASSERT_EQ(report["scenes"].size(), 2U);
+    for (const json& checked : report["scenes"]) {
+        for (const json& v : checked["variants"]) {
+            const bool half = !v["fp32Twin"].get<std::string>().empty();
+            EXPECT_LE(double(v["check"]["maxRelative"]), half ? 1e-2 : 1e-3) << checked["name"] << " " << v["id"];
+            EXPECT_GT(int(v["check"]["comparedPixels"]), 32 * 32 / 8) << checked["name"] << " " << v["id"];
+        }
     }
+    const json& brushedNone = variantOf(report["scenes"][1], "none")["check"];
+    EXPECT_LT(int(brushedNone["comparedPixels"]), int(brushedNone["pixels"])) << "brushed's horizon crosses no quad";
 
     // Every shipped filter is timed in both passes, and the bound's columns are printed when asked for.
     std::set<std::string> ids;
@@ -70,8 +77,9 @@ TEST(Bench, SmallRunOnTheTestDevice)
         EXPECT_GT(double(v["timing"][0]["fragmentNs"]), 0.0) << v["id"];
         EXPECT_GT(double(v["timing"][0]["computeNs"]), 0.0) << v["id"];
     }
+    // lavapipe has shaderFloat16, so the fp16 twins run there too.
     for (const char* id : {"none", "ss2x2", "isotropic-jcgt", "anisotropic", "anisotropic-stable", "axis-aligned-stable", "map-and-geometric",
-                           "lean-anisotropic", "kaplanyan2016-deferred"}) {
+                           "lean-anisotropic", "kaplanyan2016-deferred", "isotropic-jcgt-fp16", "anisotropic-fp16"}) {
         EXPECT_EQ(ids.count(id), 1U) << id;
     }
     EXPECT_NE(smallBench().out.find("compute / bound"), std::string::npos) << smallBench().out;
