@@ -196,9 +196,13 @@ void pinLibrariesLoadedByWgpu()
 }
 #endif
 
-void processEventsUntil(const Wgpu& wgpu, const bool& done)
+// Polls wgpu until `done` (a callback's flag) is set; a call that never answers is an error, not a
+// success. Callbacks write into static storage, so that one answering after this gives up writes
+// into nothing freed.
+void processEventsUntil(const Wgpu& wgpu, const bool& done, const char* what)
 {
     for (int i = 0; i < 100000 && !done; ++i) wgpu.instanceProcessEvents(wgpu.instance);
+    if (!done) throw Error(std::string("the WGSL compiler (wgpu-native) did not answer ") + what);
 }
 
 Wgpu& wgpuOnce()
@@ -259,7 +263,8 @@ Wgpu& wgpuOnce()
                 WGPUAdapter adapter = nullptr;
                 WGPUDevice device = nullptr;
                 std::string message;
-            } request;
+            };
+            static Request request; // once per process; static for callbacks that answer late
             WGPURequestAdapterOptions adapterOptions{};
             adapterOptions.featureLevel = WGPUFeatureLevel_Core;
             adapterOptions.backendType = WGPUBackendType_Vulkan;
@@ -274,7 +279,7 @@ Wgpu& wgpuOnce()
             adapterCallback.userdata1 = &request;
             if (wgpu.instance) {
                 wgpu.instanceRequestAdapter(wgpu.instance, &adapterOptions, adapterCallback);
-                processEventsUntil(wgpu, request.done);
+                processEventsUntil(wgpu, request.done, "its adapter request");
             }
             if (quietWayland) unsetenv("WAYLAND_DISPLAY");
             if (oldAdd) setenv("VK_ADD_LAYER_PATH", savedAdd.c_str(), 1);
@@ -307,7 +312,7 @@ Wgpu& wgpuOnce()
             deviceCallback.userdata1 = &request;
             request.done = false;
             wgpu.adapterRequestDevice(request.adapter, &deviceDescriptor, deviceCallback);
-            processEventsUntil(wgpu, request.done);
+            processEventsUntil(wgpu, request.done, "its device request");
             if (!request.device) throw Error("the WGSL compiler (wgpu-native) could not open its device: " + request.message);
             wgpu.device = request.device;
         } catch (const Error& error) {
@@ -331,7 +336,9 @@ std::string popErrorScope(const Wgpu& wgpu)
     struct Popped {
         bool done = false;
         std::string message;
-    } popped;
+    };
+    static Popped popped; // one scope at a time (wgpuMutex); static for a callback that answers late
+    popped = Popped{};
     WGPUPopErrorScopeCallbackInfo callback{};
     callback.mode = WGPUCallbackMode_AllowSpontaneous;
     callback.callback = [](WGPUPopErrorScopeStatus status, WGPUErrorType type, WGPUStringView message, void* user, void*) {
@@ -342,7 +349,7 @@ std::string popErrorScope(const Wgpu& wgpu)
     };
     callback.userdata1 = &popped;
     wgpu.devicePopErrorScope(wgpu.device, callback);
-    processEventsUntil(wgpu, popped.done);
+    processEventsUntil(wgpu, popped.done, "an error scope");
     return popped.message;
 }
 
@@ -421,7 +428,7 @@ std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source)
     const std::string moduleError = popErrorScope(wgpu);
     if (!moduleError.empty() || !module) {
         if (module) wgpu.shaderModuleRelease(module);
-        throw Error("shader compile error (naga): " + compileErrorLine(pasted, moduleError));
+        throw Error("shader compile error (naga): " + compileErrorLine(pasted, moduleError.empty() ? "no module" : moduleError));
     }
 
     const std::string entry = "main", vertexEntry = "specaaCaptureVertex";

@@ -448,7 +448,7 @@ TEST(Targets, WebPasteSizeIsTheOneTheDocsState)
 
 TEST(Targets, WebPasteFitsTwentyKilobytes)
 {
-    // Issue 17's bound for the GLSL paste: at most 20 KB (20,480 bytes), contracts included.
+    // The WebGL paste's budget: at most 20 KB (20,480 bytes), contracts included.
     EXPECT_LE(std::filesystem::file_size(kRoot / "single" / "web" / "glsl" / "specaa_fragment.glsl"), 20480U);
 }
 
