@@ -51,17 +51,6 @@ struct BenchVariant {
     std::string fp32Twin;    // for an fp16 twin: the id of its fp32 variant
 };
 
-std::pair<std::uint32_t, std::uint32_t> parseBenchSize(const std::string& text)
-{
-    unsigned width = 0, height = 0;
-    char tail = 0;
-    if (text.size() > 11 || std::sscanf(text.c_str(), "%ux%u%c", &width, &height, &tail) != 2 || width < 16 || height < 16 || width > 8192 ||
-        height > 8192) {
-        throw Error("--size: expected WIDTHxHEIGHT, each in [16, 8192], e.g. 3840x2160");
-    }
-    return {width, height};
-}
-
 // The defines of pixel.glsl's light loop: the cone's axis (the scene's light) and two vectors
 // perpendicular to it scaled by tan of the cone's half-angle (one light: the axis alone), and the
 // rotation between neighbouring azimuths.
@@ -114,13 +103,6 @@ std::vector<BenchVariant> benchVariants(bool float16)
         chosen.push_back({anisotropic, enable, "anisotropic"});
     }
     return chosen;
-}
-
-double median(std::vector<double> values)
-{
-    std::sort(values.begin(), values.end());
-    const std::size_t n = values.size();
-    return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 // Arithmetic per pixel as the bound counts it: SPIR-V arithmetic, derivative and quad instructions
@@ -179,7 +161,7 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
 {
     const auto started = std::chrono::steady_clock::now();
     std::vector<std::pair<std::uint32_t, std::uint32_t>> sizes;
-    for (const std::string& text : options.sizes) sizes.push_back(parseBenchSize(text));
+    for (const std::string& text : options.sizes) sizes.push_back(parseTimingSize("--size", text));
     if (sizes.empty() || sizes.size() > 4) throw Error("--size: one to four sizes");
     if (options.lightCounts.size() > 4) throw Error("--lights: at most four light counts");
     for (std::uint32_t count : options.lightCounts) {
@@ -259,8 +241,8 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
             for (const Row& row : rows) timed.push_back(row.compute);
             const auto ns = renderer.time(timed, width, height, options.frames);
             for (std::size_t i = 0; i < rows.size(); ++i) {
-                rows[i].fragmentNs.push_back(median(ns[i]));
-                rows[i].computeNs.push_back(median(ns[rows.size() + i]));
+                rows[i].fragmentNs.push_back(medianOf(ns[i]));
+                rows[i].computeNs.push_back(medianOf(ns[rows.size() + i]));
             }
         }
 
@@ -362,8 +344,8 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
             for (std::size_t i = 0; i < lightRows.size(); i += lightVariants.size()) {
                 for (int pass = 0; pass < 2; ++pass) {
                     const std::size_t offset = pass == 0 ? 0 : lightRows.size();
-                    const double base = median(ns[offset + i]), isotropic = median(ns[offset + i + 1]) - base,
-                                 anisotropic = median(ns[offset + i + 2]) - base;
+                    const double base = medianOf(ns[offset + i]), isotropic = medianOf(ns[offset + i + 1]) - base,
+                                 anisotropic = medianOf(ns[offset + i + 2]) - base;
                     out << "| " << lightRows[i].lights << " | " << (pass == 0 ? "fragment" : "compute") << " | " << formatNumber(base / 1e6, 3) << " | "
                         << formatNumber(isotropic / 1e3, 1) << " (" << formatNumber(isotropic / pixels, 4) << ") | " << formatNumber(anisotropic / 1e3, 1)
                         << " (" << formatNumber(anisotropic / pixels, 4) << ") | "

@@ -34,7 +34,6 @@ std::string readShaderFile(const std::filesystem::path& sourceRoot, const char* 
     return text.str();
 }
 
-
 // Offsets (pixels) of k samples along an axis: the midpoints in probability of k equal-weight
 // strata of the Gaussian pixel filter N(0, sigma2), sigma sqrt 2 erfinv(2 (i + 1/2) / k - 1), as a
 // GLSL array. erfinv by bisection on std::erf (60 halvings: to double rounding).
@@ -104,6 +103,25 @@ std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, c
 {
     const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n";
     return compileTradeShader(recipe, shaderText, Stage::Fragment, scene, mode, "reference");
+}
+
+std::pair<std::uint32_t, std::uint32_t> parseTimingSize(const std::string& option, const std::string& text)
+{
+    unsigned width = 0, height = 0;
+    char tail = 0;
+    if (text.size() > 11 || std::sscanf(text.c_str(), "%ux%u%c", &width, &height, &tail) != 2 || width < 16 || height < 16 || width > 8192 ||
+        height > 8192) {
+        throw Error(option + ": expected WIDTHxHEIGHT, each in [16, 8192], e.g. 3840x2160");
+    }
+    return {width, height};
+}
+
+double medianOf(std::vector<double> values)
+{
+    if (values.empty()) return 0;
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 FrameConstants cameraFrame(std::uint32_t frame, std::uint32_t frames)

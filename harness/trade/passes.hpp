@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace specaa::trade {
@@ -34,6 +35,11 @@ namespace specaa::trade {
 // Fragment SPIR-V of the reference (mode 2) with strata x strata samples per pixel (strata even).
 [[nodiscard]] std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText,
                                                                 const Scene& scene, std::uint32_t strata);
+
+// "WIDTHxHEIGHT", each side in [16, 8192]; throws specaa::Error naming `option` otherwise.
+[[nodiscard]] std::pair<std::uint32_t, std::uint32_t> parseTimingSize(const std::string& option, const std::string& text);
+// The median of timed frames (0 for none).
+[[nodiscard]] double medianOf(std::vector<double> values);
 
 // Frame `frame` of a camera path of `frames` frames: it pans one pixel right and half a pixel down
 // over the path, in equal steps (frame 0 is the unmoved camera).

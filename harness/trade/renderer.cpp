@@ -279,67 +279,45 @@ const Renderer::Pipeline& Renderer::createComputePipeline(const std::vector<std:
     return *pipelines_.back();
 }
 
-Renderer::Target2D& Renderer::targetFor(Target kind, std::uint32_t width, std::uint32_t height)
+// One target per kind and pass (colour attachment or storage image): a new size replaces the old
+// one (8K RGBA32F would be 530 MB).
+Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height)
 {
     if (width < 2 || height < 2 || width > kMaxSize || height > kMaxSize) throw Error("internal: render size out of range");
+    const Target kind = pipeline.target;
+    const bool storage = pipeline.compute;
     for (auto& target : targets_) {
-        if (!target->storage && target->kind == kind && target->width == width && target->height == height) return *target;
+        if (target->storage == storage && target->kind == kind && target->width == width && target->height == height) return *target;
     }
-    // One target per kind and pass: a new size replaces the old one (8K RGBA32F would be 530 MB).
-    targets_.erase(std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return !t->storage && t->kind == kind; }),
+    targets_.erase(std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return t->storage == storage && t->kind == kind; }),
                    targets_.end());
     const vk::raii::Device& device = context_.device();
     auto target = std::make_unique<Target2D>();
     target->kind = kind;
+    target->storage = storage;
     target->width = width;
     target->height = height;
-    vk::ImageCreateInfo imageInfo({}, vk::ImageType::e2D, formatOf(kind), vk::Extent3D(width, height, 1), 1, 1,
-                                  vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
-                                  vk::ImageUsageFlagBits::eColorAttachment | vk::ImageUsageFlagBits::eTransferSrc);
-    target->image = vk::raii::Image(device, imageInfo);
-    auto requirements = target->image.getMemoryRequirements();
-    target->memory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(requirements.size, deviceLocalType(context_, requirements.memoryTypeBits)));
-    target->image.bindMemory(*target->memory, 0);
-    target->view = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *target->image, vk::ImageViewType::e2D, formatOf(kind), {},
-                                                                       vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1)));
-    vk::ImageView view = *target->view;
-    target->framebuffer = vk::raii::Framebuffer(device, vk::FramebufferCreateInfo({}, *renderPasses_.at(kind), view, width, height, 1));
-    targets_.push_back(std::move(target));
-    return *targets_.back();
-}
-
-Renderer::Target2D& Renderer::storageTargetFor(Target kind, std::uint32_t width, std::uint32_t height)
-{
-    if (width < 2 || height < 2 || width > kMaxSize || height > kMaxSize) throw Error("internal: render size out of range");
-    for (auto& target : targets_) {
-        if (target->storage && target->kind == kind && target->width == width && target->height == height) return *target;
-    }
-    targets_.erase(std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return t->storage && t->kind == kind; }), targets_.end());
-    const vk::raii::Device& device = context_.device();
-    auto target = std::make_unique<Target2D>();
-    target->kind = kind;
-    target->storage = true;
-    target->width = width;
-    target->height = height;
+    const vk::ImageUsageFlags usage = (storage ? vk::ImageUsageFlagBits::eStorage : vk::ImageUsageFlagBits::eColorAttachment) |
+                                      vk::ImageUsageFlagBits::eTransferSrc;
     vk::ImageCreateInfo imageInfo({}, vk::ImageType::e2D, formatOf(kind), vk::Extent3D(width, height, 1), 1, 1, vk::SampleCountFlagBits::e1,
-                                  vk::ImageTiling::eOptimal, vk::ImageUsageFlagBits::eStorage | vk::ImageUsageFlagBits::eTransferSrc);
+                                  vk::ImageTiling::eOptimal, usage);
     target->image = vk::raii::Image(device, imageInfo);
     auto requirements = target->image.getMemoryRequirements();
     target->memory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(requirements.size, deviceLocalType(context_, requirements.memoryTypeBits)));
     target->image.bindMemory(*target->memory, 0);
     target->view = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *target->image, vk::ImageViewType::e2D, formatOf(kind), {},
                                                                        vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1)));
-    vk::DescriptorSetLayout setLayout = *storageSetLayout_;
-    target->descriptorSet = std::move(vk::raii::DescriptorSets(device, vk::DescriptorSetAllocateInfo(*storagePool_, setLayout)).front());
-    vk::DescriptorImageInfo imageDescriptor({}, *target->view, vk::ImageLayout::eGeneral);
-    device.updateDescriptorSets(vk::WriteDescriptorSet(*target->descriptorSet, 0, 0, vk::DescriptorType::eStorageImage, imageDescriptor), {});
+    if (storage) {
+        vk::DescriptorSetLayout setLayout = *storageSetLayout_;
+        target->descriptorSet = std::move(vk::raii::DescriptorSets(device, vk::DescriptorSetAllocateInfo(*storagePool_, setLayout)).front());
+        vk::DescriptorImageInfo imageDescriptor({}, *target->view, vk::ImageLayout::eGeneral);
+        device.updateDescriptorSets(vk::WriteDescriptorSet(*target->descriptorSet, 0, 0, vk::DescriptorType::eStorageImage, imageDescriptor), {});
+    } else {
+        vk::ImageView view = *target->view;
+        target->framebuffer = vk::raii::Framebuffer(device, vk::FramebufferCreateInfo({}, *renderPasses_.at(kind), view, width, height, 1));
+    }
     targets_.push_back(std::move(target));
     return *targets_.back();
-}
-
-Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height)
-{
-    return pipeline.compute ? storageTargetFor(pipeline.target, width, height) : targetFor(pipeline.target, width, height);
 }
 
 void Renderer::recordPass(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const

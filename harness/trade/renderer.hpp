@@ -82,8 +82,6 @@ public:
 
 private:
     struct Target2D;
-    Target2D& targetFor(Target target, std::uint32_t width, std::uint32_t height);
-    Target2D& storageTargetFor(Target target, std::uint32_t width, std::uint32_t height);
     Target2D& targetOf(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height);
     // Records the pipeline's pass: a draw in its render pass, or a dispatch after a barrier that
     // orders it after the target's earlier writes and reads (it overwrites every pixel).

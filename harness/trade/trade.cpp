@@ -52,25 +52,6 @@ constexpr std::uint32_t kTaaJitterPeriod = 8;
 constexpr std::uint32_t kTaaWarmupFrames = 16;
 
 
-std::pair<std::uint32_t, std::uint32_t> parseSize(const std::string& text)
-{
-    unsigned width = 0, height = 0;
-    char tail = 0;
-    if (text.size() > 11 || std::sscanf(text.c_str(), "%ux%u%c", &width, &height, &tail) != 2 || width < 16 || height < 16 ||
-        width > 8192 || height > 8192) {
-        throw Error("--timing-size: expected WIDTHxHEIGHT, each in [16, 8192], e.g. 3840x2160");
-    }
-    return {width, height};
-}
-
-double median(std::vector<double> values)
-{
-    if (values.empty()) return 0;
-    std::sort(values.begin(), values.end());
-    const std::size_t n = values.size();
-    return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 // Progress on a terminal only: one line rewritten in place, cleared at the end.
 class Progress {
 public:
@@ -641,9 +622,9 @@ void measureTime(const Study& study, const ScenePipelines& pipelines, SceneResul
     for (const auto& [w, h] : study.timingSizes) {
         study.progress.show(where + ": timing " + std::to_string(w) + "x" + std::to_string(h));
         const std::vector<std::vector<double>> ns = study.renderer.time(pipelines.timed, w, h, study.options.timingFrames);
-        const double baseNs = median(ns[0]);
+        const double baseNs = medianOf(ns[0]);
         for (std::size_t v = 0; v < ns.size(); ++v) {
-            const double m = median(ns[v]);
+            const double m = medianOf(ns[v]);
             result.variants[v].timings.push_back({w, h, m, baseNs > 0 ? m / baseNs : 0.0});
         }
     }
@@ -730,7 +711,7 @@ int runTrade(const TradeOptions& options, const CompileRecipe& recipe, std::ostr
         throw Error("--size, --reference-samples, --frames: the reference would shade more than 2^34 samples per scene");
     }
     std::vector<std::pair<std::uint32_t, std::uint32_t>> timingSizes;
-    for (const std::string& text : options.timingSizes) timingSizes.push_back(parseSize(text));
+    for (const std::string& text : options.timingSizes) timingSizes.push_back(parseTimingSize("--timing-size", text));
     if (timingSizes.empty()) timingSizes.emplace_back(options.size, options.size);
     if (timingSizes.size() > 4) throw Error("--timing-size: at most 4 sizes");
     if ((options.images || options.plot) && !imagesSupported()) {
