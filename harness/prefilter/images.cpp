@@ -22,12 +22,6 @@ namespace {
 
 std::string shown(const std::filesystem::path& path) { return quoteBounded(path.string(), 120); }
 
-std::string texelName(std::size_t index, int width)
-{
-    return "texel (" + std::to_string(index % static_cast<std::size_t>(width)) + ", " +
-           std::to_string(index / static_cast<std::size_t>(width)) + ")";
-}
-
 // A file's pixels, every channel: unorm codes (8- or 16-bit) or floats, each kept at its own width.
 struct RawImage {
     int width = 0;
@@ -144,23 +138,6 @@ double channelValue(const RawImage& raw, std::size_t texel, int channel)
     return raw.values[at];
 }
 
-// Rounds a unit double vector to floats whose length, in double, is not below 1 (the component of
-// largest magnitude moves away from 0 by one float step at a time; one or two steps suffice).
-void storeUnitNormal(const double n[3], float* out)
-{
-    for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(n[i]);
-    int largest = 0;
-    for (int i = 1; i < 3; ++i) {
-        if (std::fabs(n[i]) > std::fabs(n[largest])) largest = i;
-    }
-    const float away = n[largest] < 0.0 ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
-    for (int step = 0; step < 8; ++step) {
-        const double x = out[0], y = out[1], z = out[2];
-        if (x * x + y * y + z * z >= 1.0) return;
-        out[largest] = std::nextafter(out[largest], away);
-    }
-}
-
 void writeExr(const std::filesystem::path& file, int width, int height, const std::vector<std::string>& channels, const float* data)
 {
     // A full disk or a failed write leaves no truncated EXR: the file appears only once complete.
@@ -182,37 +159,8 @@ void writeExr(const std::filesystem::path& file, int width, int height, const st
 NormalMap loadNormalMap(const std::filesystem::path& path, GreenConvention green)
 {
     const RawImage raw = readImage(path, "normal map", 2, "2, 3 or 4: x, y[, z[, ignored]]");
-    const int channels = raw.channels;
-    NormalMap map;
-    map.source = "normal map " + shown(path);
-    map.width = raw.width;
-    map.height = raw.height;
-    const std::size_t texels = static_cast<std::size_t>(raw.width) * raw.height;
-    map.normalsTS.resize(texels * 3);
-    const double ySign = green == GreenConvention::DirectX ? -1.0 : 1.0;
-    for (std::size_t t = 0; t < texels; ++t) {
-        double n[3] = {0.0, 0.0, 0.0};
-        for (int c = 0; c < std::min(channels, 3); ++c) {
-            const double v = channelValue(raw, t, c);
-            n[c] = raw.maxCode > 0.0 ? 2.0 * v - 1.0 : v;
-        }
-        if (channels == 2) n[2] = std::sqrt(std::max(0.0, 1.0 - n[0] * n[0] - n[1] * n[1]));
-        n[1] *= ySign;
-        if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2])) {
-            throw Error("normal map " + shown(path) + ": " + texelName(t, raw.width) + " is not finite");
-        }
-        const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        if (!(length > 0.0)) throw Error("normal map " + shown(path) + ": " + texelName(t, raw.width) + " has length 0");
-        for (double& c : n) c /= length;
-        if (n[0] == 0.0 && n[1] == 0.0 && n[2] < 0.0) {
-            throw Error("normal map " + shown(path) + ": " + texelName(t, raw.width) +
-                        " points straight into the surface (0, 0, -1): not a tangent-space normal map");
-        }
-        storeUnitNormal(n, &map.normalsTS[t * 3]);
-        float slope[2];
-        map.steepTexels += limitedSlope(&map.normalsTS[t * 3], slope) ? 1 : 0;
-    }
-    return map;
+    return normalMapFromValues(raw.width, raw.height, raw.channels, raw.maxCode > 0.0,
+                               [&](std::size_t texel, int channel) { return channelValue(raw, texel, channel); }, green, "normal map " + shown(path));
 }
 
 RoughnessMap loadRoughnessMap(const std::filesystem::path& path, int channel)

@@ -8,8 +8,76 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace specaa::prefilter {
+
+std::string texelName(std::size_t index, int width)
+{
+    return "texel (" + std::to_string(index % static_cast<std::size_t>(width)) + ", " +
+           std::to_string(index / static_cast<std::size_t>(width)) + ")";
+}
+
+namespace {
+
+// Rounds a unit double vector to floats whose length, in double, is not below 1 (the component of
+// largest magnitude moves away from 0 by one float step at a time; one or two steps suffice).
+void storeUnitNormal(const double n[3], float* out)
+{
+    for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(n[i]);
+    int largest = 0;
+    for (int i = 1; i < 3; ++i) {
+        if (std::fabs(n[i]) > std::fabs(n[largest])) largest = i;
+    }
+    const float away = n[largest] < 0.0 ? -std::numeric_limits<float>::infinity() : std::numeric_limits<float>::infinity();
+    for (int step = 0; step < 8; ++step) {
+        const double x = out[0], y = out[1], z = out[2];
+        if (x * x + y * y + z * z >= 1.0) return;
+        out[largest] = std::nextafter(out[largest], away);
+    }
+}
+
+} // namespace
+
+NormalMap normalMapFromValues(int width, int height, int channels, bool unorm, const std::function<double(std::size_t, int)>& value,
+                              GreenConvention green, const std::string& source, double scale)
+{
+    if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide) {
+        throw Error(source + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels (1 to " + std::to_string(kMaxSide) + " a side)");
+    }
+    if (channels < 2 || channels > 4) throw Error(source + ": " + std::to_string(channels) + " channels (2, 3 or 4: x, y[, z[, ignored]])");
+    NormalMap map;
+    map.source = source;
+    map.width = width;
+    map.height = height;
+    const std::size_t texels = static_cast<std::size_t>(width) * height;
+    map.normalsTS.resize(texels * 3);
+    const double ySign = green == GreenConvention::DirectX ? -1.0 : 1.0;
+    for (std::size_t t = 0; t < texels; ++t) {
+        double n[3] = {0.0, 0.0, 0.0};
+        for (int c = 0; c < std::min(channels, 3); ++c) {
+            const double v = value(t, c);
+            n[c] = unorm ? 2.0 * v - 1.0 : v;
+        }
+        if (channels == 2) n[2] = std::sqrt(std::max(0.0, 1.0 - n[0] * n[0] - n[1] * n[1]));
+        n[1] *= ySign;
+        n[0] *= scale;
+        n[1] *= scale;
+        if (!std::isfinite(n[0]) || !std::isfinite(n[1]) || !std::isfinite(n[2])) {
+            throw Error(source + ": " + texelName(t, width) + " is not finite");
+        }
+        const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (!(length > 0.0)) throw Error(source + ": " + texelName(t, width) + " has length 0");
+        for (double& c : n) c /= length;
+        if (n[0] == 0.0 && n[1] == 0.0 && n[2] < 0.0) {
+            throw Error(source + ": " + texelName(t, width) + " points straight into the surface (0, 0, -1): not a tangent-space normal map");
+        }
+        storeUnitNormal(n, &map.normalsTS[t * 3]);
+        float slope[2];
+        map.steepTexels += limitedSlope(&map.normalsTS[t * 3], slope) ? 1 : 0;
+    }
+    return map;
+}
 
 bool limitedSlope(const float* normalTS, float* slope)
 {

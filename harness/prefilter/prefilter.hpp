@@ -61,6 +61,16 @@ inline constexpr int kMaxSide = 8192;
 // into the surface (x = y = 0, z < 0).
 [[nodiscard]] NormalMap loadNormalMap(const std::filesystem::path& path, GreenConvention green);
 
+// loadNormalMap's decoding and checks for texels already read by another library (a glTF asset's
+// images, decoded by tinygltf): value(texel, channel) is the stored value, a unorm code already
+// divided by its maximum where `unorm` (then decoded as 2 v - 1). `scale` multiplies x and y before
+// the normalisation (glTF's normalTexture.scale). `source` names the map in errors.
+[[nodiscard]] NormalMap normalMapFromValues(int width, int height, int channels, bool unorm,
+                                            const std::function<double(std::size_t texel, int channel)>& value, GreenConvention green,
+                                            const std::string& source, double scale = 1.0);
+// "texel (x, y)" of a row-major index, as errors name texels.
+[[nodiscard]] std::string texelName(std::size_t index, int width);
+
 // b = n.xy / n.z of a unit normal, its length limited to kMaxSlopeLength (also for z <= 0, in the
 // direction of n.xy); true where it was limited. Computed in float, so that b^2 in double is exact.
 bool limitedSlope(const float* normalTS, float* slope);

@@ -215,20 +215,26 @@ std::vector<TextureLevels> sceneTextures(const Scene& scene)
 {
     if (!scene.normalMapped()) return {};
     std::vector<TextureLevels> textures;
-    for (const Material& material : scene.materials) {
+    const std::vector<int> slots = materialMapSlots(scene);
+    for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+        const Material& material = scene.materials[m];
+        if (slots[m] < 0 || std::size_t(slots[m]) * 3 < textures.size()) continue; // no maps, or a slot already filled
         const double engineAlpha = 0.5 * (material.alphaX + material.alphaY);
-        if (!material.normalMap) {
+        if (!material.hasMaps()) {
             const float roughness = float(std::sqrt(engineAlpha));
             textures.push_back({1, 1, {{0.0F, 0.0F, 1.0F, 0.0F}}});
             textures.push_back({1, 1, {{0.0F, 0.0F, 0.0F, 0.0F}}});
             textures.push_back({1, 1, {{roughness, roughness, 0.0F, 0.0F}}});
             continue;
         }
-        const prefilter::NormalMap map = loadSource(*material.normalMap);
+        const prefilter::NormalMap map = material.mapTexels ? *material.mapTexels : loadSource(*material.normalMap);
         const std::vector<prefilter::MipLevel> mips = prefilter::buildMipChain(map);
         // base: the roughness map's own mips, read only where the material has one (shading.glsl).
         std::vector<std::vector<float>> base, baked;
-        if (!material.roughnessMap.empty()) {
+        if (material.roughnessTexels) {
+            baked = prefilter::bakeRoughness(mips, *material.roughnessTexels);
+            base = averagedLevels(material.roughnessTexels->perceptualRoughness, material.roughnessTexels->width, material.roughnessTexels->height, mips.size());
+        } else if (!material.roughnessMap.empty()) {
 #if SPECAA_TRADE_OPENIMAGEIO
             if (!std::filesystem::exists(material.roughnessMap)) {
                 throw Error("roughness map " + material.roughnessMap.string() + " is missing (the built-in one comes with Debian's assimp-testmodels)");

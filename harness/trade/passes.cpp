@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 namespace specaa::trade {
@@ -34,21 +35,27 @@ std::string readShaderFile(const std::filesystem::path& sourceRoot, const char* 
     return text.str();
 }
 
-// Offsets (pixels) of k samples along an axis: the midpoints in probability of k equal-weight
-// strata of the Gaussian pixel filter N(0, sigma2), sigma sqrt 2 erfinv(2 (i + 1/2) / k - 1), as a
-// GLSL array. erfinv by bisection on std::erf (60 halvings: to double rounding).
+// The offset (pixels) at probability `p` in (0, 1) of the Gaussian pixel filter N(0, sigma2) along
+// an axis, sigma sqrt 2 erfinv(2 p - 1); erfinv by bisection on std::erf (60 halvings: to double rounding).
+double gaussianQuantile(double p, double sigma2)
+{
+    const double target = 2.0 * p - 1.0;
+    double lo = -6.0, hi = 6.0;
+    for (int step = 0; step < 60; ++step) {
+        const double mid = 0.5 * (lo + hi);
+        (std::erf(mid) < target ? lo : hi) = mid;
+    }
+    return std::sqrt(2.0 * sigma2) * 0.5 * (lo + hi);
+}
+
+// Offsets of k samples along an axis: the midpoints in probability of k equal-weight strata of the
+// Gaussian pixel filter, as a GLSL array.
 std::string supersampleOffsets(int k, double sigma2)
 {
     std::string text = "float[" + std::to_string(k) + "](";
     for (int i = 0; i < k; ++i) {
-        const double target = 2.0 * (i + 0.5) / k - 1.0;
-        double lo = -6.0, hi = 6.0;
-        for (int step = 0; step < 60; ++step) {
-            const double mid = 0.5 * (lo + hi);
-            (std::erf(mid) < target ? lo : hi) = mid;
-        }
         char value[40];
-        std::snprintf(value, sizeof value, "%s%.9g", i ? ", " : "", std::sqrt(2.0 * sigma2) * 0.5 * (lo + hi));
+        std::snprintf(value, sizeof value, "%s%.9g", i ? ", " : "", gaussianQuantile((i + 0.5) / k, sigma2));
         text += value;
     }
     return text + ")";
@@ -116,6 +123,42 @@ std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, c
 {
     const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n";
     return compileTradeShader(recipe, shaderText, Stage::Fragment, scene, mode, "reference");
+}
+
+std::vector<std::uint32_t> compileModelVertexShader(const CompileRecipe& recipe, const std::filesystem::path& sourceRoot, const Scene& scene)
+{
+    return compileTradeShader(recipe, readShaderFile(sourceRoot, "trade_model.vert"), Stage::Vertex, scene, "", "vertices");
+}
+
+std::vector<std::vector<MeshSample>> meshSupersampleSamples(const Variant& variant, double sigma2)
+{
+    if (variant.family != Family::Supersampling) return {};
+    const int k = int(variant.supersample);
+    std::vector<MeshSample> samples;
+    for (int j = 0; j < k; ++j) {
+        for (int i = 0; i < k; ++i) {
+            samples.push_back({{float(gaussianQuantile((i + 0.5) / k, sigma2)), float(gaussianQuantile((j + 0.5) / k, sigma2))}, float(1.0 / (k * k))});
+        }
+    }
+    return {samples};
+}
+
+std::vector<std::vector<MeshSample>> meshReferenceSamples(std::uint32_t strata, double sigma2)
+{
+    // Stratified in probability: stratum (i, j) of the K x K grid over the Gaussian's CDF on each
+    // axis, jittered within it by a fixed stream (std::mt19937's output is the same everywhere),
+    // so every sample has the same weight; the halves are the checkerboard's colours.
+    std::mt19937 stream(0x5eca);
+    std::vector<std::vector<MeshSample>> halves(2);
+    const double k = strata;
+    for (std::uint32_t j = 0; j < strata; ++j) {
+        for (std::uint32_t i = 0; i < strata; ++i) {
+            const double jx = (stream() + 0.5) * 0x1.0p-32, jy = (stream() + 0.5) * 0x1.0p-32;
+            halves[(i + j) & 1].push_back({{float(gaussianQuantile((i + jx) / k, sigma2)), float(gaussianQuantile((j + jy) / k, sigma2))},
+                                           float(2.0 / (k * k))});
+        }
+    }
+    return halves;
 }
 
 std::pair<std::uint32_t, std::uint32_t> parseTimingSize(const std::string& option, const std::string& text)

@@ -36,6 +36,16 @@ namespace specaa::trade {
 [[nodiscard]] std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText,
                                                                 const Scene& scene, std::uint32_t strata);
 
+// A mesh scene's vertex shader (harness/trade/shaders/trade_model.vert) with the scene's constants.
+[[nodiscard]] std::vector<std::uint32_t> compileModelVertexShader(const CompileRecipe& recipe, const std::filesystem::path& sourceRoot,
+                                                                  const Scene& scene);
+// A mesh scene's accumulated passes (Renderer::createMeshPipeline): none for a one-pass variant;
+// for k x k supersampling the Gaussian's k equal-weight strata midpoints per axis (what the
+// full-screen pass's TRADE_SS_OFFSETS are); for the reference, strata x strata jittered strata in
+// probability, split into two checkerboard halves, every weight 2 / strata^2 (each half sums to 1).
+[[nodiscard]] std::vector<std::vector<MeshSample>> meshSupersampleSamples(const Variant& variant, double sigma2);
+[[nodiscard]] std::vector<std::vector<MeshSample>> meshReferenceSamples(std::uint32_t strata, double sigma2);
+
 // "WIDTHxHEIGHT", each side in [16, 8192]; throws specaa::Error naming `option` otherwise.
 [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> parseTimingSize(const std::string& option, const std::string& text);
 // The median of timed frames (0 for none).

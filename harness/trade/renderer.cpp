@@ -67,9 +67,12 @@ std::vector<PipelineStatistic> executableStatistics(const VulkanContext& context
 
 struct Renderer::Pipeline {
     vk::raii::ShaderModule module = nullptr;
+    vk::raii::ShaderModule vertexModule = nullptr; // mesh pipelines' own vertex shader
     vk::raii::Pipeline pipeline = nullptr;
     Target target = Target::Readback;
     bool compute = false;
+    bool mesh = false;
+    std::vector<std::vector<MeshSample>> samples; // mesh pipelines: accumulated passes per half (empty: one pass)
     std::vector<PipelineStatistic> statistics;
 };
 
@@ -79,9 +82,20 @@ struct Renderer::Texture {
     vk::raii::ImageView view = nullptr;
 };
 
+struct Renderer::Mesh {
+    HostBuffer vertices, indices;
+    std::uint32_t indexCount = 0;
+};
+
+constexpr vk::Format kDepthFormat = vk::Format::eD32Sfloat;
+
 struct Renderer::Target2D {
     Target kind = Target::Readback;
     bool storage = false; // a compute pass's storage image (descriptorSet), else a colour attachment (framebuffer)
+    bool mesh = false;    // with a depth attachment, for mesh pipelines' render passes
+    vk::raii::Image depthImage = nullptr;
+    vk::raii::DeviceMemory depthMemory = nullptr;
+    vk::raii::ImageView depthView = nullptr;
     std::uint32_t width = 0, height = 0;
     vk::raii::Image image = nullptr;
     vk::raii::DeviceMemory memory = nullptr;
@@ -95,7 +109,12 @@ Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, fl
 {
     const vk::raii::Device& device = context_.device();
     vertexModule_ = context_.createShaderModule(recipe.compile({Language::Glsl, Stage::Vertex, kVertexShader, "trade-fullscreen.vert", {}}));
-    vk::PushConstantRange pushConstants(vk::ShaderStageFlagBits::eFragment, 0, sizeof(FrameConstants));
+    // Both graphics stages: a mesh pipeline's vertex shader moves the camera by the frame's offset.
+    vk::PushConstantRange pushConstants(vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, sizeof(FrameConstants));
+    const auto& limits = context_.physicalDevice().getProperties().limits;
+    if (limits.maxPerStageDescriptorSamplers < kMaxTextures || limits.maxPerStageDescriptorSampledImages < kMaxTextures) {
+        throw Error("device " + context_.info().name + " allows fewer than " + std::to_string(kMaxTextures) + " sampled images per stage (" + std::to_string(limits.maxPerStageDescriptorSamplers) + ")");
+    }
     vk::DescriptorSetLayoutBinding textures(0, vk::DescriptorType::eCombinedImageSampler, kMaxTextures,
                                             vk::ShaderStageFlagBits::eFragment | vk::ShaderStageFlagBits::eCompute);
     textureSetLayout_ = vk::raii::DescriptorSetLayout(device, vk::DescriptorSetLayoutCreateInfo({}, textures));
@@ -217,6 +236,37 @@ void Renderer::setTextures(const std::vector<TextureLevels>& requested)
     device.updateDescriptorSets(write, {});
 }
 
+namespace {
+
+// The fixed-function state every graphics pipeline shares; a mesh pipeline adds vertex input and
+// depth testing (the nearest surface wins).
+vk::raii::Pipeline graphicsPipeline(const VulkanContext& context, const std::array<vk::PipelineShaderStageCreateInfo, 2>& stages,
+                                    const vk::PipelineVertexInputStateCreateInfo& vertexInput, bool depth, const vk::raii::PipelineLayout& layout,
+                                    const vk::raii::RenderPass& renderPass)
+{
+    vk::PipelineInputAssemblyStateCreateInfo inputAssembly({}, vk::PrimitiveTopology::eTriangleList);
+    vk::PipelineViewportStateCreateInfo viewportState({}, 1, nullptr, 1, nullptr); // dynamic: one pipeline, any size
+    // No culling: glTF's single-sided faces are closed meshes' outsides, and the study draws both
+    // sides of double-sided ones (the fragment shader turns a back face's frame over).
+    vk::PipelineRasterizationStateCreateInfo rasterization({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone,
+                                                           vk::FrontFace::eCounterClockwise, false, 0.0F, 0.0F, 0.0F, 1.0F);
+    vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
+    vk::PipelineDepthStencilStateCreateInfo depthStencil({}, true, true, vk::CompareOp::eLess);
+    vk::PipelineColorBlendAttachmentState blend;
+    blend.colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB |
+                           vk::ColorComponentFlagBits::eA;
+    vk::PipelineColorBlendStateCreateInfo colorBlend({}, false, vk::LogicOp::eCopy, blend);
+    std::array<vk::DynamicState, 2> dynamicStates{vk::DynamicState::eViewport, vk::DynamicState::eScissor};
+    vk::PipelineDynamicStateCreateInfo dynamic({}, dynamicStates);
+    vk::PipelineCreateFlags flags;
+    if (context.info().pipelineExecutableInfo) flags |= vk::PipelineCreateFlagBits::eCaptureStatisticsKHR;
+    vk::GraphicsPipelineCreateInfo info(flags, stages, &vertexInput, &inputAssembly, nullptr, &viewportState, &rasterization, &multisample,
+                                        depth ? &depthStencil : nullptr, &colorBlend, &dynamic, *layout, *renderPass, 0);
+    return vk::raii::Pipeline(context.device(), nullptr, info);
+}
+
+} // namespace
+
 const Renderer::Pipeline& Renderer::createPipeline(const std::vector<std::uint32_t>& fragmentSpirv, Target target)
 {
     auto result = std::make_unique<Pipeline>();
@@ -225,24 +275,74 @@ const Renderer::Pipeline& Renderer::createPipeline(const std::vector<std::uint32
     std::array<vk::PipelineShaderStageCreateInfo, 2> stages{
         vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *vertexModule_, "main"),
         vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *result->module, "main")};
-    vk::PipelineVertexInputStateCreateInfo vertexInput;
-    vk::PipelineInputAssemblyStateCreateInfo inputAssembly({}, vk::PrimitiveTopology::eTriangleList);
-    vk::PipelineViewportStateCreateInfo viewportState({}, 1, nullptr, 1, nullptr); // dynamic: one pipeline, any size
-    vk::PipelineRasterizationStateCreateInfo rasterization({}, false, false, vk::PolygonMode::eFill, vk::CullModeFlagBits::eNone,
-                                                           vk::FrontFace::eCounterClockwise, false, 0.0F, 0.0F, 0.0F, 1.0F);
-    vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
-    vk::PipelineColorBlendAttachmentState blend;
-    blend.colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB |
-                           vk::ColorComponentFlagBits::eA;
-    vk::PipelineColorBlendStateCreateInfo colorBlend({}, false, vk::LogicOp::eCopy, blend);
-    std::array<vk::DynamicState, 2> dynamicStates{vk::DynamicState::eViewport, vk::DynamicState::eScissor};
-    vk::PipelineDynamicStateCreateInfo dynamic({}, dynamicStates);
-    vk::PipelineCreateFlags flags;
-    if (context_.info().pipelineExecutableInfo) flags |= vk::PipelineCreateFlagBits::eCaptureStatisticsKHR;
-    vk::GraphicsPipelineCreateInfo info(flags, stages, &vertexInput, &inputAssembly, nullptr, &viewportState, &rasterization,
-                                        &multisample, nullptr, &colorBlend, &dynamic, *layout_, *renderPasses_.at(target), 0);
-    result->pipeline = vk::raii::Pipeline(context_.device(), nullptr, info);
+    result->pipeline = graphicsPipeline(context_, stages, vk::PipelineVertexInputStateCreateInfo(), false, layout_, renderPasses_.at(target));
+    result->statistics = executableStatistics(context_, result->pipeline, vk::ShaderStageFlagBits::eFragment);
+    pipelines_.push_back(std::move(result));
+    return *pipelines_.back();
+}
 
+const vk::raii::RenderPass& Renderer::meshRenderPass(Target target)
+{
+    if (auto found = meshRenderPasses_.find(target); found != meshRenderPasses_.end()) return found->second;
+    // Colour and depth are cleared; colour is left ready for a copy.
+    std::array<vk::AttachmentDescription, 2> attachments{
+        vk::AttachmentDescription({}, formatOf(target), vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eClear, vk::AttachmentStoreOp::eStore,
+                                  vk::AttachmentLoadOp::eDontCare, vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
+                                  vk::ImageLayout::eTransferSrcOptimal),
+        vk::AttachmentDescription({}, kDepthFormat, vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eClear, vk::AttachmentStoreOp::eDontCare,
+                                  vk::AttachmentLoadOp::eDontCare, vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
+                                  vk::ImageLayout::eDepthStencilAttachmentOptimal)};
+    vk::AttachmentReference colour(0, vk::ImageLayout::eColorAttachmentOptimal);
+    vk::AttachmentReference depth(1, vk::ImageLayout::eDepthStencilAttachmentOptimal);
+    vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, colour, {}, &depth);
+    const auto fragmentTests = vk::PipelineStageFlagBits::eEarlyFragmentTests | vk::PipelineStageFlagBits::eLateFragmentTests;
+    std::array<vk::SubpassDependency, 2> dependencies{
+        vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0, vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer | fragmentTests,
+                              vk::PipelineStageFlagBits::eColorAttachmentOutput | fragmentTests,
+                              vk::AccessFlagBits::eColorAttachmentWrite | vk::AccessFlagBits::eDepthStencilAttachmentWrite,
+                              vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite |
+                                  vk::AccessFlagBits::eDepthStencilAttachmentRead | vk::AccessFlagBits::eDepthStencilAttachmentWrite),
+        vk::SubpassDependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                              vk::PipelineStageFlagBits::eTransfer | vk::PipelineStageFlagBits::eColorAttachmentOutput,
+                              vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead | vk::AccessFlagBits::eColorAttachmentRead)};
+    return meshRenderPasses_.emplace(target, vk::raii::RenderPass(context_.device(), vk::RenderPassCreateInfo({}, attachments, subpass, dependencies)))
+        .first->second;
+}
+
+void Renderer::setMesh(const std::vector<MeshVertex>& vertices, const std::vector<std::uint32_t>& indices)
+{
+    if (vertices.empty() || indices.empty() || indices.size() % 3 != 0) throw Error("internal: a mesh needs whole triangles");
+    context_.queue().waitIdle(); // no draw in flight still reads the old one
+    auto mesh = std::make_unique<Mesh>();
+    mesh->vertices = context_.createHostBuffer(vertices.size() * sizeof(MeshVertex), vk::BufferUsageFlagBits::eVertexBuffer);
+    std::memcpy(mesh->vertices.mapped, vertices.data(), vertices.size() * sizeof(MeshVertex));
+    mesh->indices = context_.createHostBuffer(indices.size() * sizeof(std::uint32_t), vk::BufferUsageFlagBits::eIndexBuffer);
+    std::memcpy(mesh->indices.mapped, indices.data(), indices.size() * sizeof(std::uint32_t));
+    mesh->indexCount = static_cast<std::uint32_t>(indices.size());
+    mesh_ = std::move(mesh);
+}
+
+const Renderer::Pipeline& Renderer::createMeshPipeline(const std::vector<std::uint32_t>& vertexSpirv, const std::vector<std::uint32_t>& fragmentSpirv,
+                                                       Target target, std::vector<std::vector<MeshSample>> samplesPerHalf)
+{
+    auto result = std::make_unique<Pipeline>();
+    result->target = target;
+    result->mesh = true;
+    result->samples = std::move(samplesPerHalf);
+    result->vertexModule = context_.createShaderModule(vertexSpirv);
+    result->module = context_.createShaderModule(fragmentSpirv);
+    std::array<vk::PipelineShaderStageCreateInfo, 2> stages{
+        vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eVertex, *result->vertexModule, "main"),
+        vk::PipelineShaderStageCreateInfo({}, vk::ShaderStageFlagBits::eFragment, *result->module, "main")};
+    vk::VertexInputBindingDescription binding(0, sizeof(MeshVertex), vk::VertexInputRate::eVertex);
+    std::array<vk::VertexInputAttributeDescription, 5> attributes{
+        vk::VertexInputAttributeDescription(0, 0, vk::Format::eR32G32B32Sfloat, offsetof(MeshVertex, position)),
+        vk::VertexInputAttributeDescription(1, 0, vk::Format::eR32G32B32Sfloat, offsetof(MeshVertex, normal)),
+        vk::VertexInputAttributeDescription(2, 0, vk::Format::eR32G32B32A32Sfloat, offsetof(MeshVertex, tangent)),
+        vk::VertexInputAttributeDescription(3, 0, vk::Format::eR32G32Sfloat, offsetof(MeshVertex, uv)),
+        vk::VertexInputAttributeDescription(4, 0, vk::Format::eR32Uint, offsetof(MeshVertex, material))};
+    vk::PipelineVertexInputStateCreateInfo vertexInput({}, binding, attributes);
+    result->pipeline = graphicsPipeline(context_, stages, vertexInput, true, layout_, meshRenderPass(target));
     result->statistics = executableStatistics(context_, result->pipeline, vk::ShaderStageFlagBits::eFragment);
     pipelines_.push_back(std::move(result));
     return *pipelines_.back();
@@ -285,16 +385,18 @@ Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t w
 {
     if (width < 2 || height < 2 || width > kMaxSize || height > kMaxSize) throw Error("internal: render size out of range");
     const Target kind = pipeline.target;
-    const bool storage = pipeline.compute;
+    const bool storage = pipeline.compute, mesh = pipeline.mesh;
     for (auto& target : targets_) {
-        if (target->storage == storage && target->kind == kind && target->width == width && target->height == height) return *target;
+        if (target->storage == storage && target->mesh == mesh && target->kind == kind && target->width == width && target->height == height) return *target;
     }
-    targets_.erase(std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return t->storage == storage && t->kind == kind; }),
+    targets_.erase(std::remove_if(targets_.begin(), targets_.end(),
+                                  [&](const auto& t) { return t->storage == storage && t->mesh == mesh && t->kind == kind; }),
                    targets_.end());
     const vk::raii::Device& device = context_.device();
     auto target = std::make_unique<Target2D>();
     target->kind = kind;
     target->storage = storage;
+    target->mesh = mesh;
     target->width = width;
     target->height = height;
     const vk::ImageUsageFlags usage = (storage ? vk::ImageUsageFlagBits::eStorage : vk::ImageUsageFlagBits::eColorAttachment) |
@@ -312,6 +414,17 @@ Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t w
         target->descriptorSet = std::move(vk::raii::DescriptorSets(device, vk::DescriptorSetAllocateInfo(*storagePool_, setLayout)).front());
         vk::DescriptorImageInfo imageDescriptor({}, *target->view, vk::ImageLayout::eGeneral);
         device.updateDescriptorSets(vk::WriteDescriptorSet(*target->descriptorSet, 0, 0, vk::DescriptorType::eStorageImage, imageDescriptor), {});
+    } else if (mesh) {
+        vk::ImageCreateInfo depthInfo({}, vk::ImageType::e2D, kDepthFormat, vk::Extent3D(width, height, 1), 1, 1, vk::SampleCountFlagBits::e1,
+                                      vk::ImageTiling::eOptimal, vk::ImageUsageFlagBits::eDepthStencilAttachment);
+        target->depthImage = vk::raii::Image(device, depthInfo);
+        auto depthRequirements = target->depthImage.getMemoryRequirements();
+        target->depthMemory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(depthRequirements.size, deviceLocalType(context_, depthRequirements.memoryTypeBits)));
+        target->depthImage.bindMemory(*target->depthMemory, 0);
+        target->depthView = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *target->depthImage, vk::ImageViewType::e2D, kDepthFormat, {},
+                                                                                vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eDepth, 0, 1, 0, 1)));
+        std::array<vk::ImageView, 2> views{*target->view, *target->depthView};
+        target->framebuffer = vk::raii::Framebuffer(device, vk::FramebufferCreateInfo({}, *meshRenderPass(kind), views, width, height, 1));
     } else {
         vk::ImageView view = *target->view;
         target->framebuffer = vk::raii::Framebuffer(device, vk::FramebufferCreateInfo({}, *renderPasses_.at(kind), view, width, height, 1));
@@ -320,7 +433,7 @@ Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t w
     return *targets_.back();
 }
 
-void Renderer::recordPass(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const
+void Renderer::recordPass(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame)
 {
     frame.resolution[0] = static_cast<float>(target.width);
     frame.resolution[1] = static_cast<float>(target.height);
@@ -344,12 +457,31 @@ void Renderer::recordPass(const vk::raii::CommandBuffer& commands, const Pipelin
         return;
     }
     vk::Rect2D area({0, 0}, {target.width, target.height});
+    const auto stages = vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment;
+    if (pipeline.mesh) {
+        // One draw of the mesh, the camera moved by the frame's offset: the renderer's callers
+        // accumulate samples (render()) or time their passes (time()).
+        if (!mesh_) throw Error("internal: a mesh pipeline drawn before setMesh");
+        const float background = pipeline.samples.empty() ? -1.0F : 0.0F;
+        std::array<vk::ClearValue, 2> clears{vk::ClearColorValue(std::array<float, 4>{0.0F, 0.0F, 0.0F, background}), vk::ClearDepthStencilValue(1.0F, 0)};
+        commands.beginRenderPass(vk::RenderPassBeginInfo(*meshRenderPass(target.kind), *target.framebuffer, area, clears), vk::SubpassContents::eInline);
+        commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline.pipeline);
+        commands.setViewport(0, vk::Viewport(0.0F, 0.0F, static_cast<float>(target.width), static_cast<float>(target.height), 0.0F, 1.0F));
+        commands.setScissor(0, area);
+        commands.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout_, 0, *textureSet_, {});
+        commands.bindVertexBuffers(0, *mesh_->vertices.buffer, vk::DeviceSize{0});
+        commands.bindIndexBuffer(*mesh_->indices.buffer, 0, vk::IndexType::eUint32);
+        commands.pushConstants<FrameConstants>(*layout_, stages, 0, frame);
+        commands.drawIndexed(mesh_->indexCount, 1, 0, 0, 0);
+        commands.endRenderPass();
+        return;
+    }
     commands.beginRenderPass(vk::RenderPassBeginInfo(*renderPasses_.at(target.kind), *target.framebuffer, area), vk::SubpassContents::eInline);
     commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline.pipeline);
     commands.setViewport(0, vk::Viewport(0.0F, 0.0F, static_cast<float>(target.width), static_cast<float>(target.height), 0.0F, 1.0F));
     commands.setScissor(0, area);
     commands.bindDescriptorSets(vk::PipelineBindPoint::eGraphics, *layout_, 0, *textureSet_, {});
-    commands.pushConstants<FrameConstants>(*layout_, vk::ShaderStageFlagBits::eFragment, 0, frame);
+    commands.pushConstants<FrameConstants>(*layout_, stages, 0, frame);
     commands.draw(3, 1, 0, 0);
     commands.endRenderPass();
 }
@@ -359,19 +491,56 @@ std::vector<float> Renderer::render(const Pipeline& pipeline, std::uint32_t widt
     if (pipeline.target != Target::Readback) throw Error("internal: render() needs a readback pipeline");
     Target2D& target = targetOf(pipeline, width, height);
     const std::size_t floats = std::size_t{width} * height * 4;
-    HostBuffer readback = context_.createHostBuffer(floats * sizeof(float), vk::BufferUsageFlagBits::eTransferDst);
-    VulkanContext::Submission submission(context_);
-    const vk::raii::CommandBuffer& commands = submission.commands();
-    recordPass(commands, pipeline, target, frame);
-    vk::BufferImageCopy region(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0},
-                               vk::Extent3D(width, height, 1));
-    commands.copyImageToBuffer(*target.image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer, region);
-    vk::MemoryBarrier toHost(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
-    commands.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
-    submission.submit();
-    submission.wait();
+    const vk::BufferImageCopy whole(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0}, vk::Extent3D(width, height, 1));
+    const vk::MemoryBarrier toHost(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
+    if (!pipeline.mesh || pipeline.samples.empty()) {
+        HostBuffer readback = context_.createHostBuffer(floats * sizeof(float), vk::BufferUsageFlagBits::eTransferDst);
+        VulkanContext::Submission submission(context_);
+        const vk::raii::CommandBuffer& commands = submission.commands();
+        recordPass(commands, pipeline, target, frame);
+        commands.copyImageToBuffer(*target.image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer, whole);
+        commands.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
+        submission.submit();
+        submission.wait();
+        std::vector<float> pixels(floats);
+        std::memcpy(pixels.data(), readback.mapped, floats * sizeof(float));
+        return pixels;
+    }
+    // An accumulating mesh pipeline: each sample is its own pass (its own nearest surface), copied
+    // out in batches of at most 64 MiB and summed here in double, weighted; alpha is the weight sum.
+    if (frame.halfIndex >= pipeline.samples.size()) throw Error("internal: no such half");
+    const std::vector<MeshSample>& samples = pipeline.samples[frame.halfIndex];
+    const std::size_t batch = std::max<std::size_t>(1, (std::size_t{64} << 20) / (floats * sizeof(float)));
+    std::vector<double> sum(floats, 0.0);
+    double weightSum = 0;
+    for (std::size_t first = 0; first < samples.size(); first += batch) {
+        const std::size_t count = std::min(batch, samples.size() - first);
+        HostBuffer readback = context_.createHostBuffer(count * floats * sizeof(float), vk::BufferUsageFlagBits::eTransferDst);
+        VulkanContext::Submission submission(context_);
+        const vk::raii::CommandBuffer& commands = submission.commands();
+        for (std::size_t i = 0; i < count; ++i) {
+            FrameConstants moved = frame;
+            moved.pixelOffset[0] += samples[first + i].offset[0];
+            moved.pixelOffset[1] += samples[first + i].offset[1];
+            moved.sampleWeight = 1.0F;
+            recordPass(commands, pipeline, target, moved);
+            vk::BufferImageCopy region = whole;
+            region.bufferOffset = i * floats * sizeof(float);
+            commands.copyImageToBuffer(*target.image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer, region);
+        }
+        commands.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eHost, {}, toHost, {}, {});
+        submission.submit();
+        submission.wait();
+        const float* mapped = static_cast<const float*>(readback.mapped);
+        for (std::size_t i = 0; i < count; ++i) {
+            const double weight = samples[first + i].weight;
+            weightSum += weight;
+            const float* pass = mapped + i * floats;
+            for (std::size_t k = 0; k < floats; ++k) sum[k] += weight * pass[k];
+        }
+    }
     std::vector<float> pixels(floats);
-    std::memcpy(pixels.data(), readback.mapped, floats * sizeof(float));
+    for (std::size_t k = 0; k < floats; ++k) pixels[k] = (k % 4 == 3) ? float(weightSum) : float(sum[k] / weightSum);
     return pixels;
 }
 

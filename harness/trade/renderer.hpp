@@ -19,6 +19,22 @@ struct FrameConstants {
     float pixelOffset[2] = {0, 0}; // sub-pixel camera motion, pixels
     float resolution[2] = {0, 0};  // filled in by the renderer
     std::uint32_t halfIndex = 0;   // reference: which half of the strata
+    float sampleWeight = 1;        // a mesh scene's shaders multiply RGB by it (the renderer weights samples itself: 1)
+};
+
+// One vertex of a mesh scene (harness/trade/shaders/trade_model.vert): world space.
+struct MeshVertex {
+    float position[3];
+    float normal[3];
+    float tangent[4];   // xyz unit, w = +-1: bitangent = w cross(normal, tangent)
+    float uv[2];
+    std::uint32_t material;
+};
+
+// One pass of a mesh pipeline's accumulation: the camera moved by `offset` pixels, weighted.
+struct MeshSample {
+    float offset[2] = {0, 0};
+    float weight = 1;
 };
 
 // One texture of RGBA32F texels, its mip levels from the finest (level k is max(1, width >> k) x
@@ -29,7 +45,7 @@ struct TextureLevels {
 };
 
 // Textures a pass may sample: set 0, binding 0, an array of this many combined image samplers.
-inline constexpr std::uint32_t kMaxTextures = 12;
+inline constexpr std::uint32_t kMaxTextures = 30; // ten map slots of three: within lavapipe's 32 samplers per stage
 
 struct PipelineStatistic {
     std::string name;
@@ -61,6 +77,16 @@ public:
     [[nodiscard]] std::string textureFilter() const;
 
     [[nodiscard]] const Pipeline& createPipeline(const std::vector<std::uint32_t>& fragmentSpirv, Target target);
+    // Replaces the mesh that mesh pipelines draw: a triangle list (indices into `vertices`).
+    void setMesh(const std::vector<MeshVertex>& vertices, const std::vector<std::uint32_t>& indices);
+    // A graphics pipeline that rasterises the mesh with `vertexSpirv` (inputs: MeshVertex's fields at
+    // locations 0 to 4; push constants FrameConstants in both stages) and depth testing.
+    // samplesPerHalf empty: one pass, the target cleared to (0, 0, 0, -1) (alpha: the background's
+    // "material" -1). Otherwise render() draws every sample of samplesPerHalf[frame.halfIndex] as a
+    // pass of its own (the camera moved by the sample's offset; the background 0), and returns their
+    // weighted mean, alpha the half's weight sum; time() times one pass (a sample's cost).
+    [[nodiscard]] const Pipeline& createMeshPipeline(const std::vector<std::uint32_t>& vertexSpirv, const std::vector<std::uint32_t>& fragmentSpirv,
+                                                     Target target, std::vector<std::vector<MeshSample>> samplesPerHalf = {});
     // A compute pipeline for harness/trade/shaders/trade.comp SPIR-V (entry main, local size 64,
     // 8x8 pixels per workgroup, push constants FrameConstants, the textures at set 0 and the target
     // as a storage image at set 1, binding 0: rgba32f for Readback, rgba16f for Timing). render()
@@ -85,9 +111,11 @@ private:
     Target2D& targetOf(const Pipeline& pipeline, std::uint32_t width, std::uint32_t height);
     // Records the pipeline's pass: a draw in its render pass, or a dispatch after a barrier that
     // orders it after the target's earlier writes and reads (it overwrites every pixel).
-    void recordPass(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame) const;
+    void recordPass(const vk::raii::CommandBuffer& commands, const Pipeline& pipeline, Target2D& target, FrameConstants frame);
 
     struct Texture;
+    struct Mesh;
+    [[nodiscard]] const vk::raii::RenderPass& meshRenderPass(Target target);
 
     const VulkanContext& context_;
     float maxAnisotropy_ = 1;
@@ -104,6 +132,8 @@ private:
     std::map<Target, vk::raii::RenderPass> renderPasses_;
     std::vector<std::unique_ptr<Pipeline>> pipelines_;
     std::vector<std::unique_ptr<Target2D>> targets_;
+    std::unique_ptr<Mesh> mesh_;
+    std::map<Target, vk::raii::RenderPass> meshRenderPasses_;
 };
 
 } // namespace specaa::trade

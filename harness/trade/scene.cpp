@@ -364,6 +364,34 @@ Scene loadScene(const std::filesystem::path& path)
     return scene;
 }
 
+std::vector<int> materialMapSlots(const Scene& scene)
+{
+    std::vector<int> slots;
+    if (scene.shape != Shape::Model) {
+        for (std::size_t m = 0; m < scene.materials.size(); ++m) slots.push_back(int(m));
+        return slots;
+    }
+    // Materials with the same maps (and, without a roughness map, the same alpha the bake starts
+    // from) share a slot: a texture is uploaded once however many materials read it.
+    struct Key {
+        const void* map;
+        const void* roughness;
+        double alpha;
+    };
+    std::vector<Key> keys;
+    for (const Material& m : scene.materials) {
+        if (!m.hasMaps()) {
+            slots.push_back(-1);
+            continue;
+        }
+        const Key key{m.mapTexels.get(), m.roughnessTexels.get(), m.roughnessTexels ? 0.0 : 0.5 * (m.alphaX + m.alphaY)};
+        const auto found = std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.map == key.map && k.roughness == key.roughness && k.alpha == key.alpha; });
+        slots.push_back(int(found - keys.begin()));
+        if (found == keys.end()) keys.push_back(key);
+    }
+    return slots;
+}
+
 std::string sceneDefines(const Scene& scene)
 {
     const Vec3 forward = normalized(subtract(scene.cameraTarget, scene.cameraPosition));
@@ -387,7 +415,9 @@ std::string sceneDefines(const Scene& scene)
     scalar("CAMERA_TAN_HALF_FOV_Y", std::tan(0.5 * scene.fovYDegrees * kDegrees));
     vector("LIGHT_DIRECTION", scene.lightDirection);
     vector("LIGHT_IRRADIANCE", scene.lightIrradiance);
-    text += "#define SCENE_SHAPE " + std::to_string(scene.shape == Shape::Plane ? 0 : 1) + "\n";
+    text += "#define SCENE_SHAPE " + std::to_string(static_cast<int>(scene.shape)) + "\n";
+    scalar("CAMERA_NEAR", scene.nearDistance);
+    scalar("CAMERA_FAR", scene.farDistance);
     scalar("SCENE_HEIGHT", scene.planeHeight);
     vector("SCENE_CENTER", scene.sphereCenter);
     scalar("SCENE_RADIUS", scene.sphereRadius);
@@ -413,10 +443,27 @@ std::string sceneDefines(const Scene& scene)
     array("MATERIAL_ALPHA_Y", [](const Material& m) { return m.alphaY; });
     array("MATERIAL_F0", [](const Material& m) { return m.f0; });
     array("MATERIAL_DIFFUSE", [](const Material& m) { return m.diffuse; });
-    array("MATERIAL_HAS_NORMAL_MAP", [](const Material& m) { return m.normalMap ? 1.0 : 0.0; });
-    array("MATERIAL_HAS_ROUGHNESS_MAP", [](const Material& m) { return m.roughnessMap.empty() ? 0.0 : 1.0; });
+    array("MATERIAL_HAS_NORMAL_MAP", [](const Material& m) { return m.hasNormalMap() ? 1.0 : 0.0; });
+    array("MATERIAL_HAS_ROUGHNESS_MAP", [](const Material& m) { return m.hasRoughnessMap() ? 1.0 : 0.0; });
     array("MATERIAL_TILES_PER_UNIT", [](const Material& m) { return m.normalMap ? m.normalMap->tilesPerUnit : 1.0; });
     text += std::string("#define SCENE_NORMAL_MAPPED ") + (scene.normalMapped() ? "1" : "0") + "\n";
+    if (scene.shape == Shape::Model) {
+        // A mesh scene's maps sit in slots of three textures, one per mapped material (maps.cpp,
+        // sceneTextures), -1 for none; each material's UV transform as two rows.
+        const std::vector<int> slots = materialMapSlots(scene);
+        text += "#define MATERIAL_MAP_SLOT int[" + std::to_string(count) + "](";
+        for (std::size_t i = 0; i < count; ++i) text += (i ? ", " : "") + std::to_string(slots[i]);
+        text += ")\n#define TRADE_MAP_SLOT_COUNT " + std::to_string(std::max(1, *std::max_element(slots.begin(), slots.end()) + 1)) + "\n";
+        for (int row = 0; row < 2; ++row) {
+            text += "#define MATERIAL_UV_ROW" + std::to_string(row) + " vec3[" + std::to_string(count) + "](";
+            for (std::size_t i = 0; i < count; ++i) {
+                const auto& m = scene.materials[i].uvTransform;
+                std::snprintf(line, sizeof line, "%svec3(%.9g, %.9g, %.9g)", i ? ", " : "", m[3 * row], m[3 * row + 1], m[3 * row + 2]);
+                text += line;
+            }
+            text += ")\n";
+        }
+    }
     scalar("SIGMA2", scene.sigma2);
     scalar("KAPPA", scene.kappa);
     return text;

@@ -5,15 +5,23 @@
 
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+namespace specaa::prefilter {
+struct NormalMap;
+struct RoughnessMap;
+} // namespace specaa::prefilter
+
 namespace specaa::trade {
+
+struct Model;
 
 using Vec3 = std::array<double, 3>;
 
-enum class Shape { Plane, Sphere };
+enum class Shape { Plane, Sphere, Model }; // Model: a glTF asset's triangles (trade/model.hpp)
 enum class Perturbation { None, Bumps, Ridges };
 
 constexpr std::size_t kMaxMaterials = 4;
@@ -35,8 +43,18 @@ struct Material {
     std::filesystem::path roughnessMap; // perceptual roughness, same tiling and size as the normal map;
                                         // replaces alphaX = alphaY (isotropic materials only); empty: none
     int roughnessMapChannel = 0;        // which channel holds it (glTF's metallicRoughness: 1)
+    // A glTF material's maps, decoded by the model loader: a normal map (or, for a roughness
+    // texture alone, a flat one of its size that carries it through the same chain) and its
+    // roughness; the UV transform uv' = (m0 u + m1 v + m2, m3 u + m4 v + m5).
+    std::shared_ptr<const prefilter::NormalMap> mapTexels;
+    bool mapTexelsAreNormals = false;
+    std::shared_ptr<const prefilter::RoughnessMap> roughnessTexels;
+    std::array<double, 6> uvTransform{1, 0, 0, 0, 1, 0};
 
     [[nodiscard]] bool anisotropic() const { return alphaX != alphaY; }
+    [[nodiscard]] bool hasNormalMap() const { return normalMap.has_value() || (mapTexels && mapTexelsAreNormals); }
+    [[nodiscard]] bool hasRoughnessMap() const { return !roughnessMap.empty() || roughnessTexels != nullptr; }
+    [[nodiscard]] bool hasMaps() const { return normalMap.has_value() || mapTexels != nullptr; }
 };
 
 struct Scene {
@@ -61,6 +79,8 @@ struct Scene {
     std::vector<Material> materials{Material{}}; // one, or up to kMaxMaterials in stripes
     double stripeWidth = 1;            // world units of u per material stripe (material i covers stripes i, i + n, ...)
     double exposure = 1;               // the tone map is x e / (1 + x e) per channel
+    std::shared_ptr<const Model> model; // Shape::Model: the asset (its materials are `materials`, in order)
+    double nearDistance = 0.01, farDistance = 1000; // Shape::Model: the depth range along the camera's forward axis
     double sigma2 = 0.159154943091895336; // Gaussian pixel filter of the reference and the filters, px^2
     double kappa = 0.18;
 
@@ -74,7 +94,7 @@ struct Scene {
     [[nodiscard]] bool normalMapped() const
     {
         for (const Material& m : materials) {
-            if (m.normalMap) return true;
+            if (m.hasMaps()) return true;
         }
         return false;
     }
@@ -94,6 +114,10 @@ struct Scene {
 // Reads and checks a scene file. Throws specaa::Error with one line naming the file and the field
 // ("scene F: field material.alphaX: must be a number in [0.001, 1]"); never echoes unbounded text.
 [[nodiscard]] Scene loadScene(const std::filesystem::path& path);
+
+// Which slot of three map textures each material reads (maps.cpp's sceneTextures order): one per
+// material for the analytic scenes; for a model, one per distinct set of maps, -1 for none.
+[[nodiscard]] std::vector<int> materialMapSlots(const Scene& scene);
 
 // The scene as GLSL #defines for harness/trade/shaders (SCENE_*, CAMERA_*, LIGHT_*, MATERIAL_*,
 // SIGMA2, KAPPA).

@@ -6,6 +6,7 @@
 #include "common/version.hpp"
 #include "trade/advice.hpp"
 #include "trade/maps.hpp"
+#include "trade/model.hpp"
 #include "trade/taa.hpp"
 #include "trade/metrics.hpp"
 #include "trade/passes.hpp"
@@ -495,7 +496,7 @@ std::vector<Scene> loadScenes(const TradeOptions& options, const std::filesystem
             throw Error("--scene " + quoteBounded(requested[i]) + " is named twice (each scene runs once, into its own folder)");
         }
     }
-    const bool defaults = requested.empty();
+    const bool defaults = requested.empty() && options.models.empty();
     if (defaults) requested = builtinSceneNames();
     std::vector<Scene> scenes;
     std::string notRun;
@@ -508,6 +509,14 @@ std::vector<Scene> loadScenes(const TradeOptions& options, const std::filesystem
         }
         requireImageFilesSupported(scene);
         scenes.push_back(std::move(scene));
+    }
+    if (options.models.empty() && (!options.camera.empty() || !options.light.empty())) throw Error("--camera and --light are for --model");
+    for (const std::filesystem::path& file : options.models) {
+        auto model = std::make_shared<const Model>(loadModel(file));
+        scenes.push_back(sceneFromModel(model, {options.camera, options.light}));
+        std::cout << "model " << model->name << ": " << model->indices.size() / 3 << " triangles, " << model->materials.size() << " material(s)"
+                  << (model->camera && options.camera.empty() ? ", its own camera" : "") << "\n";
+        for (const std::string& note : model->notes) std::cout << "  note: " << note << "\n";
     }
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         for (std::size_t j = 0; j < i; ++j) {
@@ -570,7 +579,7 @@ void prepareOutputFolder(const std::filesystem::path& directory)
 // analytic-only diagnoses only where none has.
 bool runsOn(const Variant& v, const Scene& scene)
 {
-    return (!v.needsNormalMap || scene.normalMapped()) && (!v.analyticOnly || !scene.normalMapped());
+    return (!v.needsNormalMap || scene.normalMapped()) && (!v.analyticOnly || (!scene.normalMapped() && scene.shape != Shape::Model));
 }
 
 // A variant named with --variant that a scene leaves out (a map term on a scene without a map, an
@@ -589,7 +598,7 @@ void sayWhereNamedVariantsDoNotRun(const TradeOptions& options, const std::vecto
             ++skipped;
         }
         if (skipped == 0) continue;
-        const std::string why = v.needsNormalMap ? "it reads a normal map, which these scenes have none of" : "it is for the analytic scenes, without maps";
+        const std::string why = v.needsNormalMap ? "it reads a normal map, which these scenes have none of" : "it is for the analytic scenes without maps, not meshes";
         if (skipped == scenes.size()) throw Error("--variant " + id + " runs on none of the scenes (" + why + ")");
         out << "variant " << id << " is not run on " << notRun << " (" << why << ")\n";
     }
@@ -631,20 +640,27 @@ struct ScenePipelines {
 ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResult& result)
 {
     ScenePipelines pipelines;
+    // A mesh scene rasterises its triangles; its supersampling and reference accumulate passes.
+    const bool mesh = scene.shape == Shape::Model;
+    const std::vector<std::uint32_t> vertexSpirv = mesh ? compileModelVertexShader(study.recipe, study.recipe.tree.root(), scene) : std::vector<std::uint32_t>{};
+    auto create = [&](const std::vector<std::uint32_t>& spirv, Renderer::Target target, std::vector<std::vector<MeshSample>> samples) -> const Renderer::Pipeline& {
+        return mesh ? study.renderer.createMeshPipeline(vertexSpirv, spirv, target, std::move(samples)) : study.renderer.createPipeline(spirv, target);
+    };
     for (const Variant* v : variantsFor(study, scene)) {
         const std::vector<std::uint32_t> spirv = compileVariantShader(study.recipe, study.shaderText, scene, *v);
         VariantResult vr;
         vr.variant = v;
         vr.spirv = countOptimizedInstructions(spirv);
-        pipelines.readback.push_back(&study.renderer.createPipeline(spirv, Renderer::Target::Readback));
+        const auto samples = mesh ? meshSupersampleSamples(*v, scene.sigma2) : std::vector<std::vector<MeshSample>>{};
+        pipelines.readback.push_back(&create(spirv, Renderer::Target::Readback, samples));
         if (study.options.timing) {
-            pipelines.timed.push_back(&study.renderer.createPipeline(spirv, Renderer::Target::Timing));
+            pipelines.timed.push_back(&create(spirv, Renderer::Target::Timing, samples));
             vr.statistics = Renderer::fragmentStatistics(*pipelines.timed.back());
         }
         result.variants.push_back(vr);
     }
-    pipelines.reference = &study.renderer.createPipeline(compileReferenceShader(study.recipe, study.shaderText, scene, study.strata),
-                                                        Renderer::Target::Readback);
+    pipelines.reference = &create(compileReferenceShader(study.recipe, study.shaderText, scene, study.strata), Renderer::Target::Readback,
+                                  mesh ? meshReferenceSamples(study.strata, scene.sigma2) : std::vector<std::vector<MeshSample>>{});
     return pipelines;
 }
 
@@ -850,6 +866,7 @@ SceneResult measureScene(const Study& study, const Scene& scene, const std::stri
     result.scene = scene;
     study.progress.show(where + ": loading maps");
     study.renderer.setTextures(sceneTextures(scene));
+    if (scene.model) study.renderer.setMesh(scene.model->vertices, scene.model->indices);
     study.progress.show(where + ": compiling");
     const ScenePipelines pipelines = buildPipelines(study, scene, result);
     result.regions = regionsOf(study, result.scene, pipelines);
@@ -873,6 +890,13 @@ void addTradeOptions(CLI::App& command, TradeOptions& options)
     for (const std::string& name : builtinSceneNames()) builtins += (builtins.empty() ? "" : ", ") + name;
     command.add_option("--scene", options.scenes,
                        "a built-in scene (" + builtins + ") or a scene file (docs/trade.md); repeatable, each once; default: every built-in");
+    command.add_option("--model", options.models,
+                       "a glTF 2.0 asset (.gltf with its files, or .glb) as a scene of its own, per material (repeatable; docs/trade.md, "
+                       "\"Your own asset\"); with no --scene only the models run");
+    command.add_option("--camera", options.camera,
+                       "the models' camera: PX,PY,PZ,TX,TY,TZ,FOV (position, target, vertical degrees; default the asset's first camera, "
+                       "else one framing its bounds)");
+    command.add_option("--light", options.light, "the models' light: X,Y,Z towards it (default: over the camera's right shoulder)");
     command.add_option("--variant", options.variants, "only these variant ids (repeatable; none always runs; default all)");
     command.add_option("--size", options.size, "accuracy images are SIZE x SIZE pixels, even, [16, 1024] (default 128)")
         ->check(CLI::Range(16U, 1024U));

@@ -68,6 +68,31 @@ vec3 tradeShadeVariant(SurfacePoint p, vec2 fragCoord)
 }
 #endif
 
+#if SCENE_SHAPE == 2
+// A mesh scene's fragment at surface point p: one shading per pass. The renderer accumulates the
+// supersampling (mode 1) and reference (mode 2) passes, each with the camera moved by one sample's
+// offset and weighted by sampleWeight; mode 1 fetches maps with the gradients divided by
+// TRADE_SUPERSAMPLE (as at k times the resolution), mode 2 at the finest level, bilinear.
+vec4 tradeMeshPixel(SurfacePoint p, vec2 fragCoord, float sampleWeight)
+{
+#if TRADE_MODE == 0
+#if SCENE_NORMAL_MAPPED
+    tradeApplyMap(p, tradeSampleMaps(p.material, p.mapUV, dFdx(p.mapUV), dFdy(p.mapUV)));
+#endif
+    return vec4(tradeShadeVariant(p, fragCoord), float(p.material));
+#elif TRADE_MODE == 1
+#if SCENE_NORMAL_MAPPED
+    tradeApplyMap(p, tradeSampleMaps(p.material, p.mapUV, dFdx(p.mapUV) / float(TRADE_SUPERSAMPLE), dFdy(p.mapUV) / float(TRADE_SUPERSAMPLE)));
+#endif
+    return vec4(sampleWeight * tradeShade(p, tradeMaterialA(p)), sampleWeight);
+#else
+#if SCENE_NORMAL_MAPPED
+    tradeApplyMap(p, tradeSampleMapsFinest(p.material, p.mapUV));
+#endif
+    return vec4(sampleWeight * tradeShade(p, tradeMaterialA(p)), sampleWeight);
+#endif
+}
+#else
 // The pixel whose centre is fragCoord (pixels, origin top left), the camera moved by pixelOffset:
 // RGB radiance and, per mode, alpha (trade.frag says what it holds).
 vec4 tradePixel(vec2 fragCoord, vec2 pixelOffset, vec2 resolution, uint halfIndex)
@@ -126,5 +151,6 @@ vec4 tradePixel(vec2 fragCoord, vec2 pixelOffset, vec2 resolution, uint halfInde
     return vec4(sum / weightSum, weightSum);
 #endif
 }
+#endif // SCENE_SHAPE
 
 #endif // TRADE_PIXEL_GLSL

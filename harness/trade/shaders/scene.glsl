@@ -25,7 +25,8 @@ struct SurfacePoint {
     vec3 positionWS;
     vec3 vertexNormalWS; // the surface's own normal, what an engine interpolates from the vertices
     vec3 baseNormalWS;  // with the analytic perturbation: what a normal map is applied on
-    vec3 baseTangentWS; // the map's tangent (+u) around baseNormalWS; its bitangent is +v
+    vec3 baseTangentWS; // the map's tangent (+u) around baseNormalWS; its bitangent, bitangentSign cross(baseNormalWS, baseTangentWS), is image-up
+    float bitangentSign; // 1 on the analytic surfaces; a mesh vertex's tangent w (turned over on back faces)
     vec3 normalWS;      // the shading normal: perturbation and normal map included
     vec3 tangentWS;     // tangent frame around normalWS (Gram-Schmidt of the surface's tangent)
     vec3 bitangentWS;
@@ -68,6 +69,7 @@ vec2 tradeHeightGradient(vec2 uv)
 
 void tradeFinishFrame(inout SurfacePoint p);
 
+#if SCENE_SHAPE != 2
 // The scene at pixel position pixelXY (pixels, origin top left, y down; centres at .5).
 SurfacePoint tradeSurfaceAt(vec2 pixelXY, vec2 resolution)
 {
@@ -110,6 +112,7 @@ SurfacePoint tradeSurfaceAt(vec2 pixelXY, vec2 resolution)
     p.baseNormalWS = normalize(geometricNormalWS - gradient.x * surfaceTangentWS - gradient.y * surfaceBitangentWS);
     p.baseTangentWS = normalize(surfaceTangentWS - p.baseNormalWS * dot(p.baseNormalWS, surfaceTangentWS));
     p.normalWS = p.baseNormalWS;
+    p.bitangentSign = 1.0;
     // Material stripes along u; the modulo keeps negative u in range.
     p.material = int(mod(floor(uv.x / MATERIAL_STRIPE_WIDTH), float(MATERIAL_COUNT)));
     p.mapUV = vec2(uv.x, -uv.y) * MATERIAL_TILES_PER_UNIT[p.material];
@@ -126,11 +129,39 @@ SurfacePoint tradeSurfaceAt(vec2 pixelXY, vec2 resolution)
     tradeFinishFrame(p);
     return p;
 }
+#else
+// A mesh scene's fragment (trade_model.vert's outputs, interpolated): the vertex normal, the map's
+// tangent frame from the vertex tangent, the material's UV transform. A back face (a double-sided
+// surface seen from behind) turns its normal towards the eye and its bitangent with it.
+SurfacePoint tradeMeshSurface(vec3 positionWS, vec3 normalWS, vec4 tangentWS, vec2 uv, int material, bool frontFacing, vec2 pixelXY, vec2 resolution)
+{
+    SurfacePoint p;
+    p.pixelXY = pixelXY;
+    p.resolution = resolution;
+    p.hit = 1.0;
+    p.material = material;
+    p.positionWS = positionWS;
+    p.viewWS = normalize(CAMERA_POSITION - positionWS);
+    float side = frontFacing ? 1.0 : -1.0;
+    vec3 n = side * normalize(normalWS);
+    p.vertexNormalWS = n;
+    p.baseNormalWS = n;
+    p.baseTangentWS = normalize(tangentWS.xyz - n * dot(n, tangentWS.xyz));
+    p.bitangentSign = side * tangentWS.w;
+    p.normalWS = n;
+    vec3 uv1 = vec3(uv, 1.0);
+    p.mapUV = vec2(dot(MATERIAL_UV_ROW0[material], uv1), dot(MATERIAL_UV_ROW1[material], uv1));
+    p.map = MapSample(vec4(0.0, 0.0, 1.0, 0.0), vec4(0.0), vec4(0.0));
+    p.frameAngle = 0.0;
+    tradeFinishFrame(p);
+    return p;
+}
+#endif
 
 // The tangent frame around p.normalWS: the map's tangent turned by p.frameAngle, Gram-Schmidt.
 void tradeFinishFrame(inout SurfacePoint p)
 {
-    vec3 baseBitangentWS = cross(p.baseNormalWS, p.baseTangentWS);
+    vec3 baseBitangentWS = p.bitangentSign * cross(p.baseNormalWS, p.baseTangentWS);
     vec3 tangentGuessWS = cos(p.frameAngle) * p.baseTangentWS + sin(p.frameAngle) * baseBitangentWS;
     p.tangentWS = normalize(tangentGuessWS - p.normalWS * dot(p.normalWS, tangentGuessWS));
     p.bitangentWS = cross(p.normalWS, p.tangentWS);
@@ -143,14 +174,22 @@ void tradeApplyMap(inout SurfacePoint p, MapSample map)
     p.map = map;
     if (MATERIAL_HAS_NORMAL_MAP[p.material] == 0.0) return;
     vec3 normalTS = normalize(map.normalAndCross.xyz);
-    vec3 baseBitangentWS = cross(p.baseNormalWS, p.baseTangentWS);
+    vec3 baseBitangentWS = p.bitangentSign * cross(p.baseNormalWS, p.baseTangentWS);
     p.normalWS = normalize(normalTS.x * p.baseTangentWS + normalTS.y * baseBitangentWS + normalTS.z * p.baseNormalWS);
     tradeFinishFrame(p);
 }
 
 #if SCENE_NORMAL_MAPPED
-// Three textures per material: normal and cross moment, slopes and squares, roughness (MapSample).
-layout(set = 0, binding = 0) uniform sampler2D tradeMaps[3 * MATERIAL_COUNT];
+// Three textures per map slot: normal and cross moment, slopes and squares, roughness (MapSample).
+// The analytic scenes have a slot per material; a mesh scene's materials share slots
+// (MATERIAL_MAP_SLOT, -1 for a material without maps).
+#if SCENE_SHAPE == 2
+#define TRADE_MAP_SLOT(material) MATERIAL_MAP_SLOT[material]
+#else
+#define TRADE_MAP_SLOT_COUNT MATERIAL_COUNT
+#define TRADE_MAP_SLOT(material) (material)
+#endif
+layout(set = 0, binding = 0) uniform sampler2D tradeMaps[3 * TRADE_MAP_SLOT_COUNT];
 
 // One material's maps at uv with explicit gradients (texels per pixel from uv's differences), so
 // that the fetch may sit in non-uniform control flow. The loop index is dynamically uniform, as a
@@ -158,8 +197,9 @@ layout(set = 0, binding = 0) uniform sampler2D tradeMaps[3 * MATERIAL_COUNT];
 MapSample tradeSampleMaps(int material, vec2 uv, vec2 uvDx, vec2 uvDy)
 {
     vec4 fetched[3] = vec4[3](vec4(0.0, 0.0, 1.0, 0.0), vec4(0.0), vec4(0.0));
-    for (int m = 0; m < MATERIAL_COUNT; ++m) {
-        if (m == material) {
+    int slot = TRADE_MAP_SLOT(material);
+    for (int m = 0; m < TRADE_MAP_SLOT_COUNT; ++m) {
+        if (m == slot) {
             fetched[0] = textureGrad(tradeMaps[3 * m], uv, uvDx, uvDy);
             fetched[1] = textureGrad(tradeMaps[3 * m + 1], uv, uvDx, uvDy);
             fetched[2] = textureGrad(tradeMaps[3 * m + 2], uv, uvDx, uvDy);
@@ -171,8 +211,9 @@ MapSample tradeSampleMaps(int material, vec2 uv, vec2 uvDx, vec2 uvDy)
 MapSample tradeSampleMapsFinest(int material, vec2 uv)
 {
     vec4 fetched[3] = vec4[3](vec4(0.0, 0.0, 1.0, 0.0), vec4(0.0), vec4(0.0));
-    for (int m = 0; m < MATERIAL_COUNT; ++m) {
-        if (m == material) {
+    int slot = TRADE_MAP_SLOT(material);
+    for (int m = 0; m < TRADE_MAP_SLOT_COUNT; ++m) {
+        if (m == slot) {
             fetched[0] = textureLod(tradeMaps[3 * m], uv, 0.0);
             fetched[1] = textureLod(tradeMaps[3 * m + 1], uv, 0.0);
             fetched[2] = textureLod(tradeMaps[3 * m + 2], uv, 0.0);

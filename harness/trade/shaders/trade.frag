@@ -11,6 +11,8 @@
 //   2  the reference: TRADE_STRATA^2 / 2 jittered strata of the Gaussian window (half
 //      frame.halfIndex of a checkerboard), each shading the exact normal unfiltered, with the
 //      maps' finest level, bilinear
+// A mesh scene (SCENE_SHAPE 2, a glTF asset) is rasterised instead (trade_model.vert): modes 1 and 2
+// shade one sample per pass and the renderer accumulates the passes (pixel.glsl, tradeMeshPixel).
 #extension GL_GOOGLE_include_directive : require
 #include "specaa_fragment.glsl"
 #include "scene.glsl"
@@ -20,11 +22,28 @@
 #include "pixel.glsl"
 
 layout(push_constant) uniform Frame {
-    vec2 pixelOffset; // sub-pixel camera motion, pixels
-    vec2 resolution;  // render target size, pixels
-    uint halfIndex;   // reference: which half of the strata (0 or 1)
+    vec2 pixelOffset;   // sub-pixel camera motion, pixels
+    vec2 resolution;    // render target size, pixels
+    uint halfIndex;     // reference: which half of the strata (0 or 1)
+    float sampleWeight; // a mesh scene's accumulated passes: this pass's weight
 } frame;
 
 layout(location = 0) out vec4 outColor;
 
+#if SCENE_SHAPE == 2
+// A mesh scene (trade_model.vert): the surface comes interpolated from the vertices.
+layout(location = 0) in vec3 inPositionWS;
+layout(location = 1) in vec3 inNormalWS;
+layout(location = 2) in vec4 inTangentWS;
+layout(location = 3) in vec2 inUV;
+layout(location = 4) flat in uint inMaterial;
+
+void main()
+{
+    SurfacePoint p = tradeMeshSurface(inPositionWS, inNormalWS, inTangentWS, inUV, int(inMaterial), gl_FrontFacing, gl_FragCoord.xy + frame.pixelOffset,
+                                      frame.resolution);
+    outColor = tradeMeshPixel(p, gl_FragCoord.xy, frame.sampleWeight);
+}
+#else
 void main() { outColor = tradePixel(gl_FragCoord.xy, frame.pixelOffset, frame.resolution, frame.halfIndex); }
+#endif

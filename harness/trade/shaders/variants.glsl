@@ -82,6 +82,7 @@ mat2 variantAnisotropicSlope(SurfacePoint p, vec2 fragCoord)
 // fed the exact change of the scene's normal per pixel (central differences of +-1/64 pixel of the
 // analytic surface, no quad), as a renderer with exact derivatives would. Not a shader an engine
 // can run as it is: it finds the surface at four more points.
+#if SCENE_SHAPE != 2
 mat2 variantIsotropicExactDerivatives(SurfacePoint p, vec2 fragCoord)
 {
     const float h = 1.0 / 64.0;
@@ -91,6 +92,7 @@ mat2 variantIsotropicExactDerivatives(SurfacePoint p, vec2 fragCoord)
     return tradeDiagonal(vec2(specaaFilterIsotropic(a2.x, dndx, dndy, SPECAA_SIGMA2_JCGT2021, KAPPA),
                               specaaFilterIsotropic(a2.y, dndx, dndy, SPECAA_SIGMA2_JCGT2021, KAPPA)));
 }
+#endif
 
 // Calibration (specaa trade --calibrate): the isotropic kernel with its sigma2 at
 // TRADE_CALIBRATION_SIGMA2_SCALE times the scene's pixel filter and kappa TRADE_CALIBRATION_KAPPA.
@@ -111,11 +113,12 @@ float tradeMapLength(SurfacePoint p) { return length(p.map.normalAndCross.xyz); 
 
 // The LEAN term in the shading frame: the moments are in the map's (u, v) frame and the shading
 // tangent is turned by frameAngle from +u, so the matrix is R^T M R with R's columns the shading
-// tangent and bitangent in (u, v).
+// tangent and bitangent in (u, v). Where the map's v runs against the right-handed bitangent
+// (bitangentSign -1, a mirrored UV layout) the cross moment changes sign.
 mat2 tradeLeanAlpha2(SurfacePoint p)
 {
     vec4 slopes = p.map.meanSlopeAndSquares;
-    mat2 mapAlpha2 = specaaNormalMapCovarianceAlpha2(slopes.xy, vec3(slopes.z, p.map.normalAndCross.w, slopes.w));
+    mat2 mapAlpha2 = specaaNormalMapCovarianceAlpha2(slopes.xy * vec2(1.0, p.bitangentSign), vec3(slopes.z, p.bitangentSign * p.map.normalAndCross.w, slopes.w));
     float c = cos(p.frameAngle), s = sin(p.frameAngle);
     mat2 turn = mat2(c, s, -s, c);
     return transpose(turn) * mapAlpha2 * turn;
