@@ -21,7 +21,8 @@ packages=(
   libglm-dev libcli11-dev nlohmann-json3-dev     # model math, command line, reports
   libgtest-dev                                   # tests
   libopenimageio-dev python3-matplotlib          # specaa trade: images and metrics; its error/cost plot
-  assimp-testmodels                              # specaa trade's built-in third-party normal maps (Khronos ClearCoatTest)
+  assimp-testmodels                              # specaa trade's built-in third-party normal maps (Khronos ClearCoatTest) and glTF samples
+  libtinygltf-dev                                # specaa trade --model: glTF 2.0 assets (and their PNG and JPEG images)
   bsdutils                                       # script(1): the progress-line test runs specaa on a terminal
   debootstrap                                    # the fresh-root check (./bootstrap.sh fresh-root, ci)
   libglfw3-dev                                   # specaa view: window, keys, Vulkan surface

@@ -92,7 +92,7 @@ gtest_discover_tests(specaa_lean_maps_tests PROPERTIES ENVIRONMENT "${SPECAA_TES
 
 # specaa trade, small (tests/trade/trade_test.cpp): runs the binary and reads its images back.
 if(SPECAA_TRADE_OPENIMAGEIO)
-add_executable(specaa_trade_tests trade/trade_test.cpp trade/advice_test.cpp trade/taa_test.cpp trade/spirv_count_test.cpp)
+add_executable(specaa_trade_tests trade/trade_test.cpp trade/advice_test.cpp trade/taa_test.cpp trade/spirv_count_test.cpp trade/model_test.cpp)
 target_include_directories(specaa_trade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/harness)
 target_link_libraries(specaa_trade_tests PRIVATE specaa_trade GTest::gtest_main)
 target_compile_options(specaa_trade_tests PRIVATE -Wall -Wextra -Wpedantic)

@@ -48,16 +48,23 @@ const std::set<std::string> kReadExtensions{"KHR_materials_clearcoat", "KHR_text
 
 bool isGlb(const std::string& bytes) { return bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0; }
 
-// glTF 1.0 has another schema: refuse it by its version before tinygltf reads it as 2.0.
-void requireVersion2(const std::string& bytes, const Failure& failure)
+// glTF 1.0 has another schema, and a required extension the study does not read changes what the
+// data means: both are refused from the JSON before tinygltf reads it as plain glTF 2.0.
+void checkDocument(const std::string& bytes, const Failure& failure)
 {
+    std::string text;
     if (isGlb(bytes)) {
-        std::uint32_t version = 0;
-        if (bytes.size() >= 8) std::memcpy(&version, bytes.data() + 4, 4);
+        std::uint32_t version = 0, jsonLength = 0, jsonType = 0;
+        if (bytes.size() >= 20) {
+            std::memcpy(&version, bytes.data() + 4, 4);
+            std::memcpy(&jsonLength, bytes.data() + 12, 4);
+            std::memcpy(&jsonType, bytes.data() + 16, 4);
+        }
         if (version != 2) failure.fail("a binary glTF of version " + std::to_string(version) + ": only glTF 2.0 is read");
-        return;
+        if (jsonType != 0x4E4F534AU || std::uint64_t(jsonLength) + 20 > bytes.size()) failure.fail("a binary glTF whose first chunk is not its JSON");
+        text = bytes.substr(20, jsonLength);
     }
-    const nlohmann::json document = nlohmann::json::parse(bytes, nullptr, false);
+    const nlohmann::json document = nlohmann::json::parse(isGlb(bytes) ? text : bytes, nullptr, false);
     if (document.is_discarded()) failure.fail("not JSON nor a binary glTF (.glb)");
     const auto asset = document.is_object() ? document.find("asset") : document.end();
     if (!document.is_object() || asset == document.end() || !asset->is_object() || !asset->contains("version") || !(*asset)["version"].is_string()) {
@@ -65,6 +72,14 @@ void requireVersion2(const std::string& bytes, const Failure& failure)
     }
     const std::string version = (*asset)["version"];
     if (version.rfind("2.", 0) != 0) failure.fail("glTF " + quoteBounded(version, 12) + ": only glTF 2.0 is read (convert older assets, e.g. with gltf-pipeline)");
+    const auto required = document.find("extensionsRequired");
+    if (required != document.end() && required->is_array()) {
+        for (const auto& extension : *required) {
+            if (extension.is_string() && !kReadExtensions.count(extension.get<std::string>())) {
+                failure.fail("it requires extension " + quoteBounded(extension.get<std::string>(), 48) + ", which the study does not read");
+            }
+        }
+    }
 }
 
 // Every file tinygltf opens (buffers, images) is a regular file within the limit.
@@ -102,7 +117,7 @@ bool keepEncoded(tinygltf::Image* image, const int, std::string*, std::string*, 
 tinygltf::Model readAsset(const std::filesystem::path& file, const Failure& failure)
 {
     const std::string bytes = readRegularFile("model", file, kMaxModelFileBytes);
-    requireVersion2(bytes, failure);
+    checkDocument(bytes, failure);
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, nullptr});
     loader.SetImageLoader(&keepEncoded, nullptr);
@@ -857,6 +872,7 @@ Scene sceneFromModel(const std::shared_ptr<const Model>& model, const ModelView&
     Scene scene;
     scene.name = model->name;
     scene.about = "glTF asset " + shown(model->file);
+    if (view.roughness > 0) scene.about += ", every roughness factor set to " + std::to_string(view.roughness).substr(0, 6) + " (--model-roughness)";
     scene.shape = Shape::Model;
     scene.model = model;
     ModelCamera camera = model->camera ? *model->camera : framingCamera(*model);
@@ -899,7 +915,8 @@ Scene sceneFromModel(const std::shared_ptr<const Model>& model, const ModelView&
     for (const ModelMaterial& m : model->materials) {
         Material material;
         material.name = m.name;
-        material.alphaX = material.alphaY = m.perceptualRoughness * m.perceptualRoughness;
+        const double roughness = view.roughness > 0 ? view.roughness : m.perceptualRoughness;
+        material.alphaX = material.alphaY = roughness * roughness;
         material.f0 = m.f0;
         material.diffuse = m.diffuse;
         material.mapTexels = m.normalTexels;

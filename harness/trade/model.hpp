@@ -82,6 +82,7 @@ struct Model {
 struct ModelView {
     std::string camera; // "PX,PY,PZ,TX,TY,TZ,FOV" (world units, degrees); empty: the asset's first camera, else framingCamera
     std::string light;  // "X,Y,Z" towards the light; empty: from over the camera's right shoulder
+    double roughness = 0; // > 0: a what-if, every material's perceptual roughness (those with a roughness texture keep it)
 };
 
 // The study's scene of an asset: its materials as the scene's (alpha = roughness^2), the camera

@@ -94,6 +94,7 @@ struct VariantResult {
     InstructionCounts spirv;
     std::vector<Timing> timings;
     std::vector<PipelineStatistic> statistics;
+    std::size_t passes = 1;       // a mesh scene's k x k supersampling draws k^2 passes, each one shading
 };
 
 // The reference over one set of pixels.
@@ -147,7 +148,7 @@ int filterArithmetic(const SceneResult& result, const VariantResult& v)
 double costOf(const SceneResult& result, const VariantResult& v)
 {
     if (!v.timings.empty()) return v.timings.back().ratio;
-    return 1.0 + filterArithmetic(result, v) / 1000.0;
+    return (1.0 + filterArithmetic(result, v) / 1000.0) * double(v.passes);
 }
 
 double noiseFreeRmse(const Figures& figures, const ReferenceFigures& reference)
@@ -222,7 +223,7 @@ Advice advise(const SceneResult& result, std::size_t region, double margin)
         << bestFlicker->variant->id << "), bias " << f.bias << " (closest " << figures(*bestBias).bias << ", " << bestBias->variant->id
         << "), cost " << costOf(result, *chosen) << "x";
     why << (chosen->timings.empty() ? " (SPIR-V)" : " of the unfiltered pass") << ". ";
-    const bool mapped = material.normalMap.has_value();
+    const bool mapped = material.hasNormalMap();
     const bool mapTerm = mapped && c.usesMapVariance;
     // The reasons say "within the margins" only where the variant is; otherwise "nearest to them".
     const bool inside = choice.withinMargins;
@@ -410,7 +411,7 @@ json toJson(const SceneResult& result)
             const Material& m = result.scene.materials[result.regions[r].material];
             materials.push_back({{"name", result.regions[r].name},
                                  {"anisotropic", m.anisotropic()},
-                                 {"normalMapped", m.normalMap.has_value()},
+                                 {"normalMapped", m.hasNormalMap()},
                                  {"pixels", std::count_if(result.regions[r].mask.begin(), result.regions[r].mask.end(), [](unsigned char x) { return x != 0; })},
                                  {"reference", referenceJson(result.reference[r])},
                                  {"advice", adviceJson(result.advice[r])}});
@@ -510,10 +511,12 @@ std::vector<Scene> loadScenes(const TradeOptions& options, const std::filesystem
         requireImageFilesSupported(scene);
         scenes.push_back(std::move(scene));
     }
-    if (options.models.empty() && (!options.camera.empty() || !options.light.empty())) throw Error("--camera and --light are for --model");
+    if (options.models.empty() && (!options.camera.empty() || !options.light.empty() || options.modelRoughness > 0)) {
+        throw Error("--camera, --light and --model-roughness are for --model");
+    }
     for (const std::filesystem::path& file : options.models) {
         auto model = std::make_shared<const Model>(loadModel(file));
-        scenes.push_back(sceneFromModel(model, {options.camera, options.light}));
+        scenes.push_back(sceneFromModel(model, {options.camera, options.light, options.modelRoughness}));
         std::cout << "model " << model->name << ": " << model->indices.size() / 3 << " triangles, " << model->materials.size() << " material(s)"
                   << (model->camera && options.camera.empty() ? ", its own camera" : "") << "\n";
         for (const std::string& note : model->notes) std::cout << "  note: " << note << "\n";
@@ -652,6 +655,7 @@ ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResul
         vr.variant = v;
         vr.spirv = countOptimizedInstructions(spirv);
         const auto samples = mesh ? meshSupersampleSamples(*v, scene.sigma2) : std::vector<std::vector<MeshSample>>{};
+        if (!samples.empty()) vr.passes = samples.front().size();
         pipelines.readback.push_back(&create(spirv, Renderer::Target::Readback, samples));
         if (study.options.timing) {
             pipelines.timed.push_back(&create(spirv, Renderer::Target::Timing, samples));
@@ -674,8 +678,10 @@ std::vector<Region> regionsOf(const Study& study, const Scene& scene, const Scen
     const std::vector<float> pixels = study.renderer.render(*pipelines.readback.front(), study.options.size, study.options.size, cameraFrame(0, study.options.frames));
     for (std::size_t m = 0; m < scene.materials.size(); ++m) {
         Region region{scene.materials[m].name, PixelMask(pixels.size() / 4, 0), m};
-        for (std::size_t i = 0; i < region.mask.size(); ++i) region.mask[i] = pixels[4 * i + 3] == float(m) ? 1 : 0;
-        regions.push_back(std::move(region));
+        std::size_t covered = 0;
+        for (std::size_t i = 0; i < region.mask.size(); ++i) covered += region.mask[i] = pixels[4 * i + 3] == float(m) ? 1 : 0;
+        // A material no pixel centre shows (hidden, or smaller than a pixel) has no figures of its own.
+        if (covered > 0) regions.push_back(std::move(region));
     }
     return regions;
 }
@@ -841,7 +847,7 @@ void measureTime(const Study& study, const ScenePipelines& pipelines, SceneResul
         const std::vector<std::vector<double>> ns = study.renderer.time(pipelines.timed, w, h, study.options.timingFrames);
         const double baseNs = medianOf(ns[0]);
         for (std::size_t v = 0; v < ns.size(); ++v) {
-            const double m = medianOf(ns[v]);
+            const double m = medianOf(ns[v]) * double(result.variants[v].passes); // one timed pass of k^2
             result.variants[v].timings.push_back({w, h, m, baseNs > 0 ? m / baseNs : 0.0});
         }
     }
@@ -897,6 +903,10 @@ void addTradeOptions(CLI::App& command, TradeOptions& options)
                        "the models' camera: PX,PY,PZ,TX,TY,TZ,FOV (position, target, vertical degrees; default the asset's first camera, "
                        "else one framing its bounds)");
     command.add_option("--light", options.light, "the models' light: X,Y,Z towards it (default: over the camera's right shoulder)");
+    command.add_option("--model-roughness", options.modelRoughness,
+                       "a what-if: every model material's perceptual roughness set to R, [0.0316, 1] (those with a roughness texture keep it); "
+                       "said in the report")
+        ->check(CLI::Range(0.0316, 1.0));
     command.add_option("--variant", options.variants, "only these variant ids (repeatable; none always runs; default all)");
     command.add_option("--size", options.size, "accuracy images are SIZE x SIZE pixels, even, [16, 1024] (default 128)")
         ->check(CLI::Range(16U, 1024U));

@@ -26,6 +26,7 @@ struct TradeOptions {
     std::vector<std::string> scenes;           // built-in names or scene files; empty: every built-in (unless models are given)
     std::vector<std::filesystem::path> models; // glTF 2.0 assets (.gltf, .glb), each a scene of its own (trade/model.hpp)
     std::string camera, light;                 // the models' view (ModelView)
+    double modelRoughness = 0;                 // > 0: every model material's roughness factor (ModelView)
     std::vector<std::string> variants;         // ids to run (none is always run); empty: all
     std::uint32_t size = 128;                  // accuracy images are size x size pixels
     std::uint32_t referenceSamples = 4096;     // per pixel, a square of an even number of strata
