@@ -135,6 +135,7 @@ struct SceneResult {
     std::vector<ReferenceFigures> reference; // per region
     std::vector<VariantResult> variants;
     std::vector<Advice> advice;              // per region
+    double mapSeconds = 0, accuracySeconds = 0; // the maps' prefilter and upload; the accuracy passes (reference, variants, TAA)
 };
 
 const VariantResult& baseline(const SceneResult& result) { return result.variants.front(); }
@@ -307,6 +308,12 @@ void printScene(const SceneResult& result, const TradeOptions& options, std::ost
 {
     const ReferenceFigures& reference = result.reference.front();
     out << "\nscene " << result.scene.name << (result.scene.about.empty() ? "" : ": " + result.scene.about) << "\n";
+    out << std::setprecision(3);
+    if (result.scene.model) {
+        out << "  " << result.scene.model->indices.size() / 3 << " triangles; maps prefiltered and uploaded in " << result.mapSeconds
+            << " s; accuracy passes (reference, " << result.variants.size() << " variants" << (options.taa ? ", TAA" : "") << ") in "
+            << result.accuracySeconds << " s\n";
+    }
     out << std::setprecision(4);
     out << "  reference " << options.referenceSamples << " spp, noise of one half (RMSE of two half-sample estimates / sqrt 2): "
         << reference.noiseToneMapped << " tone-mapped, " << reference.noiseLinear << " linear; flicker " << reference.flicker
@@ -403,6 +410,7 @@ json toJson(const SceneResult& result)
                   {"normalMapped", result.scene.normalMapped()},
                   {"tangentFrameBroken", result.scene.tangentBroken},
                   {"exposure", result.scene.exposure},
+                  {"seconds", {{"maps", result.mapSeconds}, {"accuracy", result.accuracySeconds}}},
                   {"reference", referenceJson(result.reference.front())},
                   {"advice", adviceJson(result.advice.front())}};
     if (result.regions.size() > 1) {
@@ -515,10 +523,12 @@ std::vector<Scene> loadScenes(const TradeOptions& options, const std::filesystem
         throw Error("--camera, --light and --model-roughness are for --model");
     }
     for (const std::filesystem::path& file : options.models) {
+        const auto started = std::chrono::steady_clock::now();
         auto model = std::make_shared<const Model>(loadModel(file));
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         scenes.push_back(sceneFromModel(model, {options.camera, options.light, options.modelRoughness}));
         std::cout << "model " << model->name << ": " << model->indices.size() / 3 << " triangles, " << model->materials.size() << " material(s)"
-                  << (model->camera && options.camera.empty() ? ", its own camera" : "") << "\n";
+                  << (model->camera && options.camera.empty() ? ", its own camera" : "") << ", read in " << std::setprecision(3) << seconds << " s\n";
         for (const std::string& note : model->notes) std::cout << "  note: " << note << "\n";
     }
     for (std::size_t i = 0; i < scenes.size(); ++i) {
@@ -871,12 +881,16 @@ SceneResult measureScene(const Study& study, const Scene& scene, const std::stri
     SceneResult result;
     result.scene = scene;
     study.progress.show(where + ": loading maps");
+    auto started = std::chrono::steady_clock::now();
     study.renderer.setTextures(sceneTextures(scene));
     if (scene.model) study.renderer.setMesh(scene.model->vertices, scene.model->indices);
+    result.mapSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     study.progress.show(where + ": compiling");
     const ScenePipelines pipelines = buildPipelines(study, scene, result);
     result.regions = regionsOf(study, result.scene, pipelines);
+    started = std::chrono::steady_clock::now();
     const Stills stills = measureAccuracy(study, scene, pipelines, result, where);
+    result.accuracySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (study.options.timing) measureTime(study, pipelines, result, where);
     if (study.options.images) {
         study.progress.show(where + ": writing images");
