@@ -410,9 +410,11 @@ json toJson(const SceneResult& result)
                   {"normalMapped", result.scene.normalMapped()},
                   {"tangentFrameBroken", result.scene.tangentBroken},
                   {"exposure", result.scene.exposure},
-                  {"seconds", {{"maps", result.mapSeconds}, {"accuracy", result.accuracySeconds}}},
                   {"reference", referenceJson(result.reference.front())},
                   {"advice", adviceJson(result.advice.front())}};
+    // A model's wall-clock costs (docs/trade.md, "What it costs"); the analytic scenes' reports stay
+    // a function of the scene and the device alone.
+    if (result.scene.model) scene["seconds"] = {{"maps", result.mapSeconds}, {"accuracy", result.accuracySeconds}};
     if (result.regions.size() > 1) {
         json materials = json::array();
         for (std::size_t r = 1; r < result.regions.size(); ++r) {
