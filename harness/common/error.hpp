@@ -26,6 +26,17 @@ public:
     return quoted;
 }
 
+// A path as a message may name it: one line, at most `limit` characters with the tail kept (the
+// file's name is what tells it apart).
+[[nodiscard]] inline std::string pathForMessage(const std::string& path, std::size_t limit = 80)
+{
+    std::string text = path.size() > limit ? "..." + path.substr(path.size() - (limit - 3)) : path;
+    for (char& c : text) {
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    }
+    return text;
+}
+
 // A message from a tool (a compiler's diagnostic, a library's exception) cut to one bounded line.
 [[nodiscard]] inline std::string boundedLine(std::string_view text, std::size_t limit = 300)
 {

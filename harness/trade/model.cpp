@@ -20,16 +20,7 @@ namespace specaa::trade {
 
 namespace {
 
-// The asset as errors name it: at most 80 characters, the tail kept.
-std::string shown(const std::filesystem::path& path)
-{
-    std::string text = path.string();
-    if (text.size() > 80) text = "..." + text.substr(text.size() - 77);
-    for (char& c : text) {
-        if (static_cast<unsigned char>(c) < 0x20) c = '?';
-    }
-    return text;
-}
+std::string shown(const std::filesystem::path& path) { return pathForMessage(path.string()); }
 
 class Failure {
 public:
@@ -453,7 +444,7 @@ ModelMaterial readMaterial(const tinygltf::Model& model, int index, std::set<std
 // Decoded maps shared between materials that read the same image the same way.
 struct MapCache {
     std::map<std::pair<int, double>, std::shared_ptr<const prefilter::NormalMap>> normals;          // (image, scale)
-    std::map<std::pair<int, double>, std::shared_ptr<const prefilter::NormalMap>> flats;            // (width, height)
+    std::map<std::pair<int, int>, std::shared_ptr<const prefilter::NormalMap>> flats;              // (width, height)
     std::map<std::tuple<int, double, int, int>, std::shared_ptr<const prefilter::RoughnessMap>> roughness; // (image, factor, size)
 };
 
@@ -487,7 +478,7 @@ void decodeMaps(const tinygltf::Model& model, ModelMaterial& m, MapCache& cache,
         m.normalTexels = shared;
     } else if (roughness) {
         // A flat normal map of the roughness map's size carries it through the same chain.
-        auto& shared = cache.flats[{roughness->width, double(roughness->height)}];
+        auto& shared = cache.flats[{roughness->width, roughness->height}];
         if (!shared) {
             auto flat = std::make_shared<prefilter::NormalMap>();
             flat->width = roughness->width;
@@ -806,7 +797,8 @@ Model loadModel(const std::filesystem::path& file)
         decodeMaps(gltf, m, cache, failure);
         if (m.clearcoat > 0) {
             model.notes.push_back("material " + quoteBounded(m.name, 40) + ": KHR_materials_clearcoat (factor " + std::to_string(m.clearcoat).substr(0, 4) +
-                                  ") is read but its coat lobe is not in the study: shaded without it");
+                                  ")" + (m.clearcoatNormal ? " and its clearcoatNormalTexture are" : " is") +
+                                  " read but its coat lobe is not in the study: shaded without it");
         }
     }
 

@@ -522,7 +522,6 @@ std::vector<float> Renderer::render(const Pipeline& pipeline, std::uint32_t widt
             FrameConstants moved = frame;
             moved.pixelOffset[0] += samples[first + i].offset[0];
             moved.pixelOffset[1] += samples[first + i].offset[1];
-            moved.sampleWeight = 1.0F;
             recordPass(commands, pipeline, target, moved);
             vk::BufferImageCopy region = whole;
             region.bufferOffset = i * floats * sizeof(float);

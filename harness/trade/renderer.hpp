@@ -19,7 +19,6 @@ struct FrameConstants {
     float pixelOffset[2] = {0, 0}; // sub-pixel camera motion, pixels
     float resolution[2] = {0, 0};  // filled in by the renderer
     std::uint32_t halfIndex = 0;   // reference: which half of the strata
-    float sampleWeight = 1;        // a mesh scene's shaders multiply RGB by it (the renderer weights samples itself: 1)
 };
 
 // One vertex of a mesh scene (harness/trade/shaders/trade_model.vert): world space.

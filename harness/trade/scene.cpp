@@ -22,16 +22,7 @@ using nlohmann::json;
 constexpr std::uintmax_t kMaxSceneBytes = 64 * 1024; // a scene is a few hundred bytes
 constexpr double kMaxCoordinate = 1e6;
 
-// A path as it may appear in a message: at most 80 characters, the tail kept.
-std::string shown(const std::filesystem::path& path)
-{
-    std::string text = path.string();
-    if (text.size() > 80) text = "..." + text.substr(text.size() - 77);
-    for (char& c : text) {
-        if (static_cast<unsigned char>(c) < 0x20) c = '?';
-    }
-    return text;
-}
+std::string shown(const std::filesystem::path& path) { return pathForMessage(path.string()); }
 
 // Reads the fields of one JSON object, each checked, and refuses fields it does not know.
 class Fields {

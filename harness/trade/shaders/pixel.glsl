@@ -71,9 +71,9 @@ vec3 tradeShadeVariant(SurfacePoint p, vec2 fragCoord)
 #if SCENE_SHAPE == 2
 // A mesh scene's fragment at surface point p: one shading per pass. The renderer accumulates the
 // supersampling (mode 1) and reference (mode 2) passes, each with the camera moved by one sample's
-// offset and weighted by sampleWeight; mode 1 fetches maps with the gradients divided by
+// offset, and weights them itself; mode 1 fetches maps with the gradients divided by
 // TRADE_SUPERSAMPLE (as at k times the resolution), mode 2 at the finest level, bilinear.
-vec4 tradeMeshPixel(SurfacePoint p, vec2 fragCoord, float sampleWeight)
+vec4 tradeMeshPixel(SurfacePoint p, vec2 fragCoord)
 {
 #if TRADE_MODE == 0
 #if SCENE_NORMAL_MAPPED
@@ -84,12 +84,12 @@ vec4 tradeMeshPixel(SurfacePoint p, vec2 fragCoord, float sampleWeight)
 #if SCENE_NORMAL_MAPPED
     tradeApplyMap(p, tradeSampleMaps(p.material, p.mapUV, dFdx(p.mapUV) / float(TRADE_SUPERSAMPLE), dFdy(p.mapUV) / float(TRADE_SUPERSAMPLE)));
 #endif
-    return vec4(sampleWeight * tradeShade(p, tradeMaterialA(p)), sampleWeight);
+    return vec4(tradeShade(p, tradeMaterialA(p)), 1.0);
 #else
 #if SCENE_NORMAL_MAPPED
     tradeApplyMap(p, tradeSampleMapsFinest(p.material, p.mapUV));
 #endif
-    return vec4(sampleWeight * tradeShade(p, tradeMaterialA(p)), sampleWeight);
+    return vec4(tradeShade(p, tradeMaterialA(p)), 1.0);
 #endif
 }
 #else

@@ -25,7 +25,6 @@ layout(push_constant) uniform Frame {
     vec2 pixelOffset;   // sub-pixel camera motion, pixels
     vec2 resolution;    // render target size, pixels
     uint halfIndex;     // reference: which half of the strata (0 or 1)
-    float sampleWeight; // a mesh scene's accumulated passes: this pass's weight
 } frame;
 
 layout(location = 0) out vec4 outColor;
@@ -42,7 +41,7 @@ void main()
 {
     SurfacePoint p = tradeMeshSurface(inPositionWS, inNormalWS, inTangentWS, inUV, int(inMaterial), gl_FrontFacing, gl_FragCoord.xy + frame.pixelOffset,
                                       frame.resolution);
-    outColor = tradeMeshPixel(p, gl_FragCoord.xy, frame.sampleWeight);
+    outColor = tradeMeshPixel(p, gl_FragCoord.xy);
 }
 #else
 void main() { outColor = tradePixel(gl_FragCoord.xy, frame.pixelOffset, frame.resolution, frame.halfIndex); }

@@ -13,7 +13,6 @@ layout(push_constant) uniform Frame {
     vec2 pixelOffset;   // pixels
     vec2 resolution;    // pixels
     uint halfIndex;
-    float sampleWeight;
 } frame;
 
 layout(location = 0) out vec3 outPositionWS;
