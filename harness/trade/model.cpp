@@ -311,8 +311,9 @@ double numberOr(const tinygltf::Value& object, const char* key, double fallback)
 
 struct TextureReference {
     int index = -1, texCoord = 0;
-    const tinygltf::ExtensionMap* extensions = nullptr;
+    const tinygltf::Value* transform = nullptr; // its KHR_texture_transform, if any
 };
+// A textureInfo inside an extension's JSON (tinygltf parses those as plain values).
 TextureReference referenceOf(const tinygltf::Value& object, const char* key)
 {
     TextureReference reference;
@@ -320,7 +321,14 @@ TextureReference referenceOf(const tinygltf::Value& object, const char* key)
     const tinygltf::Value& info = object.Get(key);
     reference.index = info.Has("index") && info.Get("index").IsNumber() ? info.Get("index").GetNumberAsInt() : -1;
     reference.texCoord = info.Has("texCoord") && info.Get("texCoord").IsNumber() ? info.Get("texCoord").GetNumberAsInt() : 0;
+    if (info.Has("extensions") && info.Get("extensions").Has("KHR_texture_transform") && info.Get("extensions").Get("KHR_texture_transform").IsObject()) {
+        reference.transform = &info.Get("extensions").Get("KHR_texture_transform");
+    }
     return reference;
+}
+template <class Info> TextureReference referenceOf(const Info& info)
+{
+    return TextureReference{info.index, info.texCoord, extensionValue(info.extensions, "KHR_texture_transform")};
 }
 
 // The texture's image, its KHR_texture_transform and its sampler's wrap modes checked.
@@ -342,24 +350,22 @@ ModelTexture textureOf(const tinygltf::Model& model, TextureReference reference,
             notes.push_back(where + ": its sampler's clamp or mirror wrap is read as REPEAT (the study's sampler)");
         }
     }
-    if (reference.extensions) {
-        if (const tinygltf::Value* transform = extensionValue(*reference.extensions, "KHR_texture_transform")) {
-            double offset[2] = {0, 0}, scale[2] = {1, 1};
-            if (transform->Has("offset") && transform->Get("offset").IsArray() && transform->Get("offset").ArrayLen() == 2) {
-                for (int i = 0; i < 2; ++i) offset[i] = transform->Get("offset").Get(i).GetNumberAsDouble();
-            }
-            if (transform->Has("scale") && transform->Get("scale").IsArray() && transform->Get("scale").ArrayLen() == 2) {
-                for (int i = 0; i < 2; ++i) scale[i] = transform->Get("scale").Get(i).GetNumberAsDouble();
-            }
-            const double rotation = numberOr(*transform, "rotation", 0.0);
-            if (transform->Has("texCoord")) failure.fail(where + ": KHR_texture_transform's texCoord (only TEXCOORD_0 is read)");
-            for (double x : {offset[0], offset[1], scale[0], scale[1], rotation}) {
-                if (!std::isfinite(x) || std::fabs(x) > 1e6) failure.fail(where + ": KHR_texture_transform holds a value that is not finite or above 1e6");
-            }
-            // uv' = T R S uv, R's columns (cos, sin) and (-sin, cos) (the extension's definition).
-            const double c = std::cos(rotation), s = std::sin(rotation);
-            result.uvTransform = {c * scale[0], -s * scale[1], offset[0], s * scale[0], c * scale[1], offset[1]};
+    if (const tinygltf::Value* transform = reference.transform) {
+        double offset[2] = {0, 0}, scale[2] = {1, 1};
+        if (transform->Has("offset") && transform->Get("offset").IsArray() && transform->Get("offset").ArrayLen() == 2) {
+            for (int i = 0; i < 2; ++i) offset[i] = transform->Get("offset").Get(i).GetNumberAsDouble();
         }
+        if (transform->Has("scale") && transform->Get("scale").IsArray() && transform->Get("scale").ArrayLen() == 2) {
+            for (int i = 0; i < 2; ++i) scale[i] = transform->Get("scale").Get(i).GetNumberAsDouble();
+        }
+        const double rotation = numberOr(*transform, "rotation", 0.0);
+        if (transform->Has("texCoord")) failure.fail(where + ": KHR_texture_transform's texCoord (only TEXCOORD_0 is read)");
+        for (double x : {offset[0], offset[1], scale[0], scale[1], rotation}) {
+            if (!std::isfinite(x) || std::fabs(x) > 1e6) failure.fail(where + ": KHR_texture_transform holds a value that is not finite or above 1e6");
+        }
+        // uv' = T R S uv, R's columns (cos, sin) and (-sin, cos) (the extension's definition).
+        const double c = std::cos(rotation), s = std::sin(rotation);
+        result.uvTransform = {c * scale[0], -s * scale[1], offset[0], s * scale[0], c * scale[1], offset[1]};
     }
     return result;
 }
@@ -420,23 +426,51 @@ ModelMaterial readMaterial(const tinygltf::Model& model, int index, std::set<std
     if (source.occlusionTexture.index >= 0) notes.push_back(where + ": occlusionTexture ignored (one directional light, no ambient term)");
     if (source.alphaMode != "OPAQUE" && !source.alphaMode.empty()) notes.push_back(where + ": alphaMode " + boundedLine(source.alphaMode, 8) + " rendered as OPAQUE");
     if (pbr.metallicRoughnessTexture.index >= 0) {
-        TextureReference reference{pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, &pbr.metallicRoughnessTexture.extensions};
-        m.roughnessTexture = textureOf(model, reference, where + " metallicRoughnessTexture", notes, failure);
+        m.roughnessTexture = textureOf(model, referenceOf(pbr.metallicRoughnessTexture), where + " metallicRoughnessTexture", notes, failure);
     }
     if (source.normalTexture.index >= 0) {
-        TextureReference reference{source.normalTexture.index, source.normalTexture.texCoord, &source.normalTexture.extensions};
-        m.normalTexture = textureOf(model, reference, where + " normalTexture", notes, failure);
+        m.normalTexture = textureOf(model, referenceOf(source.normalTexture), where + " normalTexture", notes, failure);
         m.normalScale = source.normalTexture.scale;
         if (!std::isfinite(m.normalScale) || std::fabs(m.normalScale) > 1e3) failure.fail(where + ": normalTexture.scale is not finite or above 1e3");
     }
     if (m.normalTexture && m.roughnessTexture && m.normalTexture->uvTransform != m.roughnessTexture->uvTransform) {
         failure.fail(where + ": its normal and roughness textures have different KHR_texture_transforms (the study's maps share one)");
     }
-    for (const auto& [extension, value] : source.extensions) {
-        if (extension != "KHR_materials_clearcoat") continue;
-        m.clearcoat = std::clamp(numberOr(value, "clearcoatFactor", 0.0), 0.0, 1.0);
-        m.clearcoatPerceptualRoughness = std::clamp(numberOr(value, "clearcoatRoughnessFactor", 0.0), kMinPerceptualRoughness, 1.0);
-        m.clearcoatNormal = referenceOf(value, "clearcoatNormalTexture").index >= 0;
+    if (const tinygltf::Value* coat = extensionValue(source.extensions, "KHR_materials_clearcoat")) {
+        const double factor = numberOr(*coat, "clearcoatFactor", 0.0), coatRoughness = numberOr(*coat, "clearcoatRoughnessFactor", 0.0);
+        if (!std::isfinite(factor) || !std::isfinite(coatRoughness)) failure.fail(where + ": a KHR_materials_clearcoat factor is not finite");
+        m.clearcoat = std::clamp(factor, 0.0, 1.0);
+        if (m.clearcoat > 0) {
+            ModelMaterial lobe;
+            lobe.name = m.name + " coat";
+            const std::string coatWhere = where + " KHR_materials_clearcoat";
+            // The coat's Fresnel (IOR 1.5) is the layering weight in the shader; its lobe has none.
+            lobe.f0 = 1;
+            lobe.diffuse = 0;
+            lobe.perceptualRoughness = std::clamp(coatRoughness, 0.0, 1.0);
+            if (lobe.perceptualRoughness < kMinPerceptualRoughness) {
+                notes.push_back(coatWhere + ": clearcoatRoughnessFactor " + std::to_string(lobe.perceptualRoughness) +
+                                " is raised to the study's floor 0.0316 (alpha 0.001)");
+                lobe.perceptualRoughness = kMinPerceptualRoughness;
+            }
+            if (referenceOf(*coat, "clearcoatTexture").index >= 0) {
+                notes.push_back(coatWhere + ": clearcoatTexture ignored (the coat is shaded at clearcoatFactor everywhere)");
+            }
+            const TextureReference roughnessReference = referenceOf(*coat, "clearcoatRoughnessTexture");
+            if (roughnessReference.index >= 0) lobe.roughnessTexture = textureOf(model, roughnessReference, coatWhere + " clearcoatRoughnessTexture", notes, failure);
+            const TextureReference normalReference = referenceOf(*coat, "clearcoatNormalTexture");
+            if (normalReference.index >= 0) {
+                lobe.normalTexture = textureOf(model, normalReference, coatWhere + " clearcoatNormalTexture", notes, failure);
+                lobe.normalScale = numberOr(coat->Get("clearcoatNormalTexture"), "scale", 1.0);
+                if (!std::isfinite(lobe.normalScale) || std::fabs(lobe.normalScale) > 1e3) {
+                    failure.fail(coatWhere + ": clearcoatNormalTexture.scale is not finite or above 1e3");
+                }
+            }
+            if (lobe.normalTexture && lobe.roughnessTexture && lobe.normalTexture->uvTransform != lobe.roughnessTexture->uvTransform) {
+                failure.fail(coatWhere + ": its normal and roughness textures have different KHR_texture_transforms (the study's maps share one)");
+            }
+            m.coat = std::make_shared<const ModelMaterial>(std::move(lobe));
+        }
     }
     return m;
 }
@@ -795,10 +829,10 @@ Model loadModel(const std::filesystem::path& file)
     MapCache cache;
     for (ModelMaterial& m : model.materials) {
         decodeMaps(gltf, m, cache, failure);
-        if (m.clearcoat > 0) {
-            model.notes.push_back("material " + quoteBounded(m.name, 40) + ": KHR_materials_clearcoat (factor " + std::to_string(m.clearcoat).substr(0, 4) +
-                                  ")" + (m.clearcoatNormal ? " and its clearcoatNormalTexture are" : " is") +
-                                  " read but its coat lobe is not in the study: shaded without it");
+        if (m.coat) {
+            ModelMaterial coat = *m.coat;
+            decodeMaps(gltf, coat, cache, failure);
+            m.coat = std::make_shared<const ModelMaterial>(std::move(coat));
         }
     }
 
@@ -904,10 +938,9 @@ Scene sceneFromModel(const std::shared_ptr<const Model>& model, const ModelView&
     scene.lightDirection = {light.x, light.y, light.z};
     scene.lightIrradiance = {3, 3, 3};
     scene.materials.clear();
-    for (const ModelMaterial& m : model->materials) {
+    auto sceneMaterial = [&](const ModelMaterial& m, double roughness) {
         Material material;
         material.name = m.name;
-        const double roughness = view.roughness > 0 ? view.roughness : m.perceptualRoughness;
         material.alphaX = material.alphaY = roughness * roughness;
         material.f0 = m.f0;
         material.diffuse = m.diffuse;
@@ -916,7 +949,19 @@ Scene sceneFromModel(const std::shared_ptr<const Model>& model, const ModelView&
         material.roughnessTexels = m.roughnessTexels;
         if (m.normalTexture) material.uvTransform = m.normalTexture->uvTransform;
         else if (m.roughnessTexture) material.uvTransform = m.roughnessTexture->uvTransform;
-        scene.materials.push_back(std::move(material));
+        return material;
+    };
+    for (const ModelMaterial& m : model->materials) scene.materials.push_back(sceneMaterial(m, view.roughness > 0 ? view.roughness : m.perceptualRoughness));
+    // Coat lobes after every base material, so that a pixel's material index is its glTF one's; the
+    // what-if roughness is the base's, a coat keeps its own.
+    for (std::size_t i = 0; i < model->materials.size(); ++i) {
+        const ModelMaterial& m = model->materials[i];
+        if (!m.coat) continue;
+        scene.materials[i].coatLayer = int(scene.materials.size());
+        scene.materials[i].coatFactor = m.clearcoat;
+        Material coat = sceneMaterial(*m.coat, m.coat->perceptualRoughness);
+        coat.coatOf = int(i);
+        scene.materials.push_back(std::move(coat));
     }
     const std::vector<int> slots = materialMapSlots(scene);
     const int used = 1 + *std::max_element(slots.begin(), slots.end());

@@ -34,7 +34,7 @@ struct ModelTexture {
     std::array<double, 6> uvTransform{1, 0, 0, 0, 1, 0}; // KHR_texture_transform: uv' = (m0 u + m1 v + m2, m3 u + m4 v + m5)
 };
 
-// A glTF material as the study shades it.
+// A glTF material as the study shades it (or, as ModelMaterial::coat, its clear-coat lobe).
 struct ModelMaterial {
     std::string name;                   // the glTF name (made unique), or "material N"
     double perceptualRoughness = 1;     // roughnessFactor
@@ -44,9 +44,12 @@ struct ModelMaterial {
     double normalScale = 1;
     std::shared_ptr<const prefilter::NormalMap> normalTexels;       // normalTexture decoded, its scale applied
     std::shared_ptr<const prefilter::RoughnessMap> roughnessTexels; // channel G times roughnessFactor
-    // KHR_materials_clearcoat, where present.
-    double clearcoat = 0, clearcoatPerceptualRoughness = 0;
-    bool clearcoatNormal = false;       // clearcoatNormalTexture given (named as not modelled)
+    // KHR_materials_clearcoat, where clearcoatFactor > 0: the coat's lobe as a material of its own
+    // (f0 1 and no diffuse term: the layering's Fresnel weight is applied in the shader), with
+    // clearcoatRoughnessFactor and clearcoatRoughnessTexture as its roughness and
+    // clearcoatNormalTexture as its normal map (none: the vertex normal, as the extension says).
+    double clearcoat = 0;               // clearcoatFactor
+    std::shared_ptr<const ModelMaterial> coat;
 };
 
 struct ModelCamera {
@@ -71,8 +74,8 @@ struct Model {
 // files past kMaxModelFileBytes, data past its buffer, indices past the vertices, non-finite or
 // zero-length vectors, recursive nodes, no scene, zero triangles, normal maps whose UVs cannot give
 // a tangent, images that are not PNG or JPEG or are larger than prefilter::kMaxSide. Images are
-// decoded only where a material's normal or roughness texture needs them (not in a lean build:
-// then that material is refused with a line saying so).
+// decoded (tinygltf's own decoder, in every build) only where a material's or its coat's normal or
+// roughness texture needs them.
 [[nodiscard]] Model loadModel(const std::filesystem::path& file);
 
 // A camera that frames the bounds: from +z and a little above, looking at their centre, fov 40.
@@ -82,7 +85,7 @@ struct Model {
 struct ModelView {
     std::string camera; // "PX,PY,PZ,TX,TY,TZ,FOV" (world units, degrees); empty: the asset's first camera, else framingCamera
     std::string light;  // "X,Y,Z" towards the light; empty: from over the camera's right shoulder
-    double roughness = 0; // > 0: a what-if, every material's perceptual roughness (those with a roughness texture keep it)
+    double roughness = 0; // > 0: a what-if, every material's perceptual roughness (those with a roughness texture keep it, a clear coat keeps its own)
 };
 
 // The study's scene of an asset: its materials as the scene's (alpha = roughness^2), the camera

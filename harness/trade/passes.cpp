@@ -130,6 +130,11 @@ std::vector<std::uint32_t> compileModelVertexShader(const CompileRecipe& recipe,
     return compileTradeShader(recipe, readShaderFile(sourceRoot, "trade_model.vert"), Stage::Vertex, scene, "", "vertices");
 }
 
+bool variantRunsOn(const Variant& v, const Scene& scene)
+{
+    return (!v.needsNormalMap || scene.normalMapped()) && (!v.analyticOnly || (!scene.normalMapped() && scene.shape != Shape::Model));
+}
+
 std::vector<std::vector<MeshSample>> meshSupersampleSamples(const Variant& variant, double sigma2)
 {
     if (variant.family != Family::Supersampling) return {};

@@ -22,6 +22,10 @@ namespace specaa::trade {
 // A built-in scene name or a scene file path (with / or .json). Throws specaa::Error (one line).
 [[nodiscard]] Scene loadSceneEntry(const std::filesystem::path& sourceRoot, const std::string& entry);
 
+// Whether a scene runs a variant: the normal-map ones only where a material has a map, the
+// analytic-only diagnoses only on an analytic scene without maps.
+[[nodiscard]] bool variantRunsOn(const Variant& variant, const Scene& scene);
+
 // Fragment SPIR-V of one variant (mode 0 or, for supersampling, 1) of one scene, by `recipe`
 // (whose tree holds harness/trade/shaders too). extraDefines follow the scene's and the mode's
 // (the benchmark's lights and fp16, bench.hpp).

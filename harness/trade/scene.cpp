@@ -445,6 +445,18 @@ std::string sceneDefines(const Scene& scene)
         text += "#define MATERIAL_MAP_SLOT int[" + std::to_string(count) + "](";
         for (std::size_t i = 0; i < count; ++i) text += (i ? ", " : "") + std::to_string(slots[i]);
         text += ")\n#define TRADE_MAP_SLOT_COUNT " + std::to_string(std::max(1, *std::max_element(slots.begin(), slots.end()) + 1)) + "\n";
+        // Clear coats (pixel.glsl, tradeCoated): each material's coat lobe, itself where it has none
+        // (then with weight 0, so that every pixel runs the same filters in uniform control flow).
+        bool coated = false;
+        text += "#define MATERIAL_COAT_LAYER int[" + std::to_string(count) + "](";
+        for (std::size_t i = 0; i < count; ++i) {
+            const int layer = scene.materials[i].coatLayer;
+            coated |= layer >= 0;
+            text += (i ? ", " : "") + std::to_string(layer >= 0 ? layer : int(i));
+        }
+        text += ")\n";
+        array("MATERIAL_COAT_FACTOR", [](const Material& m) { return m.coatLayer >= 0 ? m.coatFactor : 0.0; });
+        text += std::string("#define SCENE_COATED ") + (coated ? "1" : "0") + "\n";
         for (int row = 0; row < 2; ++row) {
             text += "#define MATERIAL_UV_ROW" + std::to_string(row) + " vec3[" + std::to_string(count) + "](";
             for (std::size_t i = 0; i < count; ++i) {

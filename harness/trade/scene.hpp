@@ -50,6 +50,13 @@ struct Material {
     bool mapTexelsAreNormals = false;
     std::shared_ptr<const prefilter::RoughnessMap> roughnessTexels;
     std::array<double, 6> uvTransform{1, 0, 0, 0, 1, 0};
+    // A glTF clear coat (KHR_materials_clearcoat): the index of the material that is this one's
+    // coat lobe, and its clearcoatFactor; a coat lobe itself sets coatOf to its base's index. Coat
+    // lobes are materials of the scene (their maps take slots, the filters run on them) that no
+    // pixel is labelled with: the per-material figures are the base's, coat included.
+    int coatLayer = -1;
+    double coatFactor = 0;
+    int coatOf = -1;
 
     [[nodiscard]] bool anisotropic() const { return alphaX != alphaY; }
     [[nodiscard]] bool hasNormalMap() const { return normalMap.has_value() || (mapTexels && mapTexelsAreNormals); }

@@ -529,7 +529,9 @@ std::vector<Scene> loadScenes(const TradeOptions& options, const std::filesystem
         auto model = std::make_shared<const Model>(loadModel(file));
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         scenes.push_back(sceneFromModel(model, {options.camera, options.light, options.modelRoughness}));
+        const auto coated = std::count_if(model->materials.begin(), model->materials.end(), [](const ModelMaterial& m) { return m.coat != nullptr; });
         std::cout << "model " << model->name << ": " << model->indices.size() / 3 << " triangles, " << model->materials.size() << " material(s)"
+                  << (coated ? ", " + std::to_string(coated) + " with a clear coat" : std::string())
                   << (model->camera && options.camera.empty() ? ", its own camera" : "") << ", read in " << std::setprecision(3) << seconds << " s\n";
         for (const std::string& note : model->notes) std::cout << "  note: " << note << "\n";
     }
@@ -590,12 +592,6 @@ void prepareOutputFolder(const std::filesystem::path& directory)
     if (access(directory.c_str(), W_OK | X_OK) != 0) throw Error("--output " + shown + ": not writable");
 }
 
-// Whether a scene runs a variant: the normal-map ones only where a material has a map, the
-// analytic-only diagnoses only where none has.
-bool runsOn(const Variant& v, const Scene& scene)
-{
-    return (!v.needsNormalMap || scene.normalMapped()) && (!v.analyticOnly || (!scene.normalMapped() && scene.shape != Shape::Model));
-}
 
 // A variant named with --variant that a scene leaves out (a map term on a scene without a map, an
 // analytic-only diagnosis on a mapped one) is said, not skipped silently; one that no scene runs
@@ -608,7 +604,7 @@ void sayWhereNamedVariantsDoNotRun(const TradeOptions& options, const std::vecto
         std::string notRun;
         std::size_t skipped = 0;
         for (const Scene& scene : scenes) {
-            if (runsOn(v, scene)) continue;
+            if (variantRunsOn(v, scene)) continue;
             notRun += (notRun.empty() ? "" : ", ") + scene.name;
             ++skipped;
         }
@@ -636,7 +632,7 @@ std::vector<const Variant*> variantsFor(const Study& study, const Scene& scene)
 {
     std::vector<const Variant*> chosen;
     for (const Variant* v : study.variants) {
-        if (runsOn(*v, scene)) chosen.push_back(v);
+        if (variantRunsOn(*v, scene)) chosen.push_back(v);
     }
     return chosen;
 }
@@ -920,7 +916,8 @@ void addTradeOptions(CLI::App& command, TradeOptions& options)
                        "else one framing its bounds)");
     command.add_option("--light", options.light, "the models' light: X,Y,Z towards it (default: over the camera's right shoulder)");
     command.add_option("--model-roughness", options.modelRoughness,
-                       "a what-if: every model material's perceptual roughness set to R, [0.0316, 1] (those with a roughness texture keep it); "
+                       "a what-if: every model material's perceptual roughness set to R, [0.0316, 1] (those with a roughness texture keep it, "
+                       "a clear coat keeps its own); "
                        "said in the report")
         ->check(CLI::Range(0.0316, 1.0));
     command.add_option("--variant", options.variants, "only these variant ids (repeatable; none always runs; default all)");

@@ -7,6 +7,7 @@
 #include "trade/passes.hpp"
 #include "trade/renderer.hpp"
 #include "trade/maps.hpp"
+#include "trade/model.hpp"
 #include "trade/scene.hpp"
 #include "trade/variants.hpp"
 #include "view/window.hpp"
@@ -185,7 +186,9 @@ private:
         return scene;
     }
 
-    // Compiled once per scene, variant and parameters (a key press costs one compile).
+    // Compiled once per scene, variant and parameters (a key press costs one compile). A mesh
+    // scene's pipelines rasterise its triangles; its supersampling and reference accumulate one
+    // pass per sample, as specaa trade's do.
     const Renderer::Pipeline& pipeline(const Scene& scene, const Variant* variant)
     {
         char key[320];
@@ -195,7 +198,11 @@ private:
         if (found != pipelines_.end()) return *found->second;
         const std::vector<std::uint32_t> spirv = variant ? trade::compileVariantShader(recipe_, shaderText_, scene, *variant)
                                                          : trade::compileReferenceShader(recipe_, shaderText_, scene, strata_);
-        const Renderer::Pipeline& created = renderer_.createPipeline(spirv, Renderer::Target::Readback);
+        const Renderer::Pipeline& created =
+            scene.shape != trade::Shape::Model
+                ? renderer_.createPipeline(spirv, Renderer::Target::Readback)
+                : renderer_.createMeshPipeline(trade::compileModelVertexShader(recipe_, recipe_.tree.root(), scene), spirv, Renderer::Target::Readback,
+                                               variant ? trade::meshSupersampleSamples(*variant, scene.sigma2) : trade::meshReferenceSamples(strata_, scene.sigma2));
         pipelines_.emplace(key, &created);
         return created;
     }
@@ -216,8 +223,9 @@ private:
         const std::uint32_t phase = cameraStep_ % (2 * kCameraFrames);
         const trade::FrameConstants frame = trade::cameraFrame(phase <= kCameraFrames ? phase : 2 * kCameraFrames - phase, kCameraFrames);
         const Scene scene = currentScene();
-        if (texturedScene_ != sceneIndex_) { // the maps of the scene on screen, loaded when it first shows
+        if (texturedScene_ != sceneIndex_) { // the maps (and a model's triangles) of the scene on screen, loaded when it shows
             renderer_.setTextures(trade::sceneTextures(scene));
+            if (scene.model) renderer_.setMesh(scene.model->vertices, scene.model->indices);
             texturedScene_ = sceneIndex_;
         }
         const Variant& variant = trade::variantTable()[variantIndex_];
@@ -286,18 +294,29 @@ private:
         return line;
     }
 
+    // The next variant by `step` (mod the table) that the scene runs (specaa trade's rule: map terms
+    // on mapped scenes, the analytic-only diagnoses on analytic ones); none runs everywhere.
+    void stepVariant(std::size_t step)
+    {
+        const auto& table = trade::variantTable();
+        do {
+            variantIndex_ = (variantIndex_ + step) % table.size();
+        } while (!trade::variantRunsOn(table[variantIndex_], scenes_[sceneIndex_]));
+    }
+
     void onKey(int key, int mods)
     {
         const std::size_t variants = trade::variantTable().size(), scenes = scenes_.size();
         auto scale = [](double value, double factor, double low, double high) { return std::clamp(value * factor, low, high); };
         switch (key) {
         case GLFW_KEY_RIGHT:
-        case GLFW_KEY_N: variantIndex_ = (variantIndex_ + 1) % variants; break;
+        case GLFW_KEY_N: stepVariant(1); break;
         case GLFW_KEY_LEFT:
-        case GLFW_KEY_B: variantIndex_ = (variantIndex_ + variants - 1) % variants; break;
+        case GLFW_KEY_B: stepVariant(variants - 1); break;
         case GLFW_KEY_TAB:
             sceneIndex_ = (mods & GLFW_MOD_SHIFT) ? (sceneIndex_ + scenes - 1) % scenes : (sceneIndex_ + 1) % scenes;
             parameters_ = parametersOf(scenes_[sceneIndex_]);
+            if (!trade::variantRunsOn(trade::variantTable()[variantIndex_], scenes_[sceneIndex_])) stepVariant(1);
             break;
         case GLFW_KEY_R: display_ = display_ == Display::Split ? Display::Variant : Display::Split; break;
         case GLFW_KEY_H: display_ = display_ == Display::Heat ? Display::Variant : Display::Heat; break;
@@ -383,6 +402,10 @@ void addViewOptions(CLI::App& command, ViewOptions& options)
         ->check(CLI::IsMember({"variant", "split", "heat"}));
     command.add_flag("--paused", options.paused, "start with the camera still (Space moves it)");
     command.add_option("--trade-json", options.tradeJson, "a specaa trade --json report: show its RMSE, flicker and cost per variant");
+    command.add_option("--model", options.models,
+                       "a glTF 2.0 asset (.gltf with its files, or .glb) as a scene, shown first (repeatable; as specaa trade --model)");
+    command.add_option("--camera", options.camera, "the models' camera: PX,PY,PZ,TX,TY,TZ,FOV (as specaa trade --camera)");
+    command.add_option("--light", options.light, "the models' light: X,Y,Z towards it (as specaa trade --light)");
     addShaderRootOption(command, options.shaderRoot, "glsl/ and harness/trade/ (shaders, scenes), read at run time");
     command.footer(keyList());
 }
@@ -403,12 +426,29 @@ int runView(const ViewOptions& options, const CompileRecipe& recipe)
         for (const Variant& v : table) ids += (ids.empty() ? "" : ", ") + v.id;
         throw Error("--variant " + quoteBounded(options.variant) + ": unknown id (ids: " + ids + ")");
     }
+    if (options.models.empty() && (!options.camera.empty() || !options.light.empty())) throw Error("--camera and --light are for --model");
     std::vector<Scene> scenes;
     for (const std::string& name : trade::builtinSceneNames()) scenes.push_back(trade::loadScene(trade::builtinScenePath(root, name)));
     const Scene first = trade::loadSceneEntry(root, options.scene);
     auto named = std::find_if(scenes.begin(), scenes.end(), [&](const Scene& s) { return s.name == options.scene; });
     if (named == scenes.end()) named = scenes.insert(scenes.end(), first); // a user's file joins the built-ins
-    const std::size_t sceneIndex = std::size_t(named - scenes.begin());
+    std::size_t sceneIndex = std::size_t(named - scenes.begin());
+    // The models join the scenes, the first one shown first; each is read and checked here, before
+    // the window opens, as specaa trade checks them before its device work.
+    for (const std::filesystem::path& file : options.models) {
+        auto model = std::make_shared<const trade::Model>(trade::loadModel(file));
+        for (const std::string& note : model->notes) std::cout << "model " << model->name << ": note: " << note << "\n";
+        Scene scene = trade::sceneFromModel(model, {options.camera, options.light, 0});
+        if (std::any_of(scenes.begin(), scenes.end(), [&](const Scene& s) { return s.name == scene.name; })) {
+            throw Error("--model " + quoteBounded(file.string(), 120) + ": a scene is already named " + quoteBounded(scene.name));
+        }
+        if (file == options.models.front()) sceneIndex = scenes.size();
+        scenes.push_back(std::move(scene));
+    }
+    if (!trade::variantRunsOn(*chosen, scenes[sceneIndex])) {
+        throw Error("--variant " + quoteBounded(options.variant) + ": does not run on " + scenes[sceneIndex].name +
+                    (chosen->needsNormalMap ? " (a normal-map term; the scene has no map)" : " (an analytic-only diagnosis)"));
+    }
     // The screenshot's path and format are checked before the window opens, not at exit.
     if (!options.screenshot.empty()) trade::checkImageOutputPath("--screenshot", options.screenshot);
     nlohmann::json report;

@@ -1,6 +1,7 @@
 // specaa view: a live window over the trade scenes, shaders and variants (harness/trade/), drawn
 // by trade's renderer: one variant with the camera moving slowly, the reference beside it or the
-// difference as a heat map, keys to switch variant, scene and parameters.
+// difference as a heat map, keys to switch variant, scene and parameters. A user's glTF asset
+// (--model) is one more scene, rasterised as specaa trade rasterises it.
 #pragma once
 
 #include "common/command.hpp"
@@ -10,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -30,6 +32,8 @@ struct ViewOptions {
     bool paused = false;                    // start with the camera still
     std::filesystem::path tradeJson;        // a `specaa trade --json` report: RMSE and cost per variant
     std::filesystem::path shaderRoot;       // holds glsl/ and harness/trade/; empty: this source tree
+    std::vector<std::filesystem::path> models; // glTF 2.0 assets, shown first (specaa trade --model)
+    std::string camera, light;              // the models' view (specaa trade --camera, --light)
 };
 
 // The key list, as printed by --help and the K key.

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
+#include <map>
 
 namespace {
 
@@ -128,9 +130,27 @@ TEST(Model, ReadsThePackagedSamplesWithTheirNodesAndMaps)
     for (const specaa::trade::ModelMaterial& m : coat.materials) mapped += m.normalTexels && m.normalTexture ? 1 : 0;
     EXPECT_GE(mapped, 5U) << "ClearCoatTest's normal-mapped materials";
     EXPECT_GT(coat.generatedTangentVertices, 0U) << "it has no TANGENT: tangents are generated where maps are";
-    bool notedCoat = false;
-    for (const std::string& note : coat.notes) notedCoat |= note.find("KHR_materials_clearcoat") != std::string::npos;
-    EXPECT_TRUE(notedCoat) << "what is not modelled is said";
+    // KHR_materials_clearcoat: each coated material carries its coat lobe with the coat's own
+    // roughness (0.03, raised to the floor), roughness texture and normal map.
+    std::map<std::string, const specaa::trade::ModelMaterial*> byName;
+    for (const specaa::trade::ModelMaterial& m : coat.materials) byName[m.name] = &m;
+    for (const char* name : {"Simple_Coated", "Partial_Coated", "RoughVariations_Coated", "BaseNorm_Coated", "CoatNorm_Coated", "SharedNorm_Coated"}) {
+        ASSERT_TRUE(byName.count(name)) << name;
+        ASSERT_TRUE(byName[name]->coat) << name << " is coated";
+        EXPECT_EQ(byName[name]->clearcoat, 1.0) << name;
+        EXPECT_EQ(byName[name]->coat->f0, 1.0) << name << ": the coat's Fresnel is the layering weight, not the lobe's";
+    }
+    for (const char* name : {"Simple_Base", "Simple_Coating", "CoatNorm_Coating"}) EXPECT_FALSE(byName.at(name)->coat) << name;
+    EXPECT_NEAR(byName["Simple_Coated"]->coat->perceptualRoughness, 0.0316, 1e-4);
+    EXPECT_NEAR(byName["Simple_Coated"]->perceptualRoughness, 0.44, 1e-6) << "the base keeps its own roughness";
+    EXPECT_FALSE(byName["Simple_Coated"]->coat->normalTexels) << "no clearcoatNormalTexture: the coat has the vertex normal";
+    EXPECT_TRUE(byName["CoatNorm_Coated"]->coat->normalTexture.has_value()) << "clearcoatNormalTexture";
+    EXPECT_FALSE(byName["CoatNorm_Coated"]->normalTexture.has_value()) << "the base under it has no normal map";
+    EXPECT_TRUE(byName["BaseNorm_Coated"]->normalTexture.has_value() && !byName["BaseNorm_Coated"]->coat->normalTexels) << "a mapped base under a smooth coat";
+    EXPECT_TRUE(byName["RoughVariations_Coated"]->coat->roughnessTexels) << "clearcoatRoughnessTexture";
+    bool notedCoatTexture = false;
+    for (const std::string& note : coat.notes) notedCoatTexture |= note.find("'Partial_Coated' KHR_materials_clearcoat: clearcoatTexture ignored") != std::string::npos;
+    EXPECT_TRUE(notedCoatTexture) << "what is not modelled is said";
 }
 
 TEST(Model, BrokenPackagedAssetsEndInOneLineNamingTheCause)
@@ -227,6 +247,44 @@ TEST(Model, SmallStudyOfARealAssetConvergesAndAdvisesPerMaterial)
     std::size_t advised = 0;
     for (const json& region : scene["materials"]) advised += region["name"].get<std::string>().rfind("Material_", 0) == 0 ? 1 : 0;
     EXPECT_GE(advised, 3U) << "the engine's visible materials, by their glTF names";
+}
+
+// The clear coat is shaded as the extension layers it: under a coat of weight 1, a base of radiance
+// L_base and a coat lobe of radiance L_coat (without Fresnel) give (1 - F) L_base + F L_coat, F
+// Schlick's at IOR 1.5 for n.v. Three quads seen head-on with the light behind the camera: the
+// coated one, its base alone, and a bare metal of the coat's roughness with f0 1 (L_coat itself).
+// Every view ray meets the quad within 14 degrees of its normal (camera 3 units away, fov 30), so
+// F is 0.04 + 0.96 (1 - n.v)^5 = 0.04 to within 2e-8, and the reference means obey
+// mean(coated) = 0.96 mean(base) + 0.04 mean(bare) up to float rounding of the sums (the three
+// references shade the same samples; 1e-4 of the coat's term is far above float rounding, far below
+// what a coat at the base's roughness or without its Fresnel weight would give).
+TEST(Model, ClearCoatLayersItsOwnLobeUnderItsFresnelWeight)
+{
+    const auto dir = scratchDirectory("model-coat-" + std::to_string(getpid()));
+    auto material = [](double baseColor, double roughness, bool coated) {
+        json m = {{"name", "quad"}, {"pbrMetallicRoughness", {{"baseColorFactor", {baseColor, baseColor, baseColor, 1.0}}, {"metallicFactor", 1.0}, {"roughnessFactor", roughness}}}};
+        if (coated) m["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 1.0}, {"clearcoatRoughnessFactor", 0.3}};
+        return m;
+    };
+    // The base: a rough dark metal (f0 0.2); the bare lobe: the coat's roughness at f0 1.
+    const std::vector<std::pair<std::string, json>> quads{{"coated", material(0.2, 0.8, true)}, {"base", material(0.2, 0.8, false)}, {"bare", material(1.0, 0.3, false)}};
+    std::map<std::string, double> mean;
+    for (const auto& [name, m] : quads) {
+        const auto file = writeQuad(dir, name, [&](json& d) {
+            d["materials"][0] = m;
+            if (name == "coated") d["extensionsUsed"] = {"KHR_materials_clearcoat"};
+        });
+        auto result = runSpecaa("trade --validation --no-progress --no-images --no-timing --size 32 --reference-samples 16 --frames 2 --variant none --model " +
+                                file.string() + " --camera 0.5,0.5,3,0.5,0.5,0,30 --light 0,0,1 --json " + (dir / (name + ".json")).string());
+        ASSERT_EQ(result.exitCode, 0) << result.out << result.err;
+        const json report = json::parse(readFile(dir / (name + ".json")), nullptr, false);
+        ASSERT_TRUE(report.is_object());
+        mean[name] = report["scenes"][0]["reference"]["meanLinear"];
+    }
+    ASSERT_GT(mean["bare"], 0.0);
+    ASSERT_GT(mean["base"], 0.0);
+    EXPECT_NEAR(mean["coated"], 0.96 * mean["base"] + 0.04 * mean["bare"], 1e-4 * 0.04 * mean["bare"])
+        << "coated " << mean["coated"] << ", base " << mean["base"] << ", bare coat lobe " << mean["bare"];
 }
 
 } // namespace

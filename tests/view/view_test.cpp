@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -256,6 +257,29 @@ TEST_F(ViewTest, KeySwitchesVariantAndChangesImage)
     expectNoValidationMessages(*viewer);
 }
 
+// A user's asset (--model) is a scene of the viewer as it is of specaa trade: the same rasterised
+// pixels (maps and clear coats included: ClearCoatTest has both), and the variant keys step over
+// the variants the scene does not run (the analytic-only diagnoses after isotropic-jcgt-albedo).
+TEST_F(ViewTest, ModelIsShownAsTradeRendersIt)
+{
+    ASSERT_TRUE(onPath("xdotool")) << "xdotool is missing (Debian: apt-get install xdotool; bootstrap.sh installs it)";
+    const std::string model = "/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf";
+    ASSERT_TRUE(std::filesystem::exists(model)) << model << " is missing: apt-get install assimp-testmodels";
+    const auto trade = runSpecaa("trade --no-progress --no-timing --model " + model + " --variant map-variance --size 64 --reference-samples 16 --frames 2 --output " +
+                                 (dir_ / "trade").string());
+    ASSERT_EQ(trade.exitCode, 0) << trade.err;
+    auto viewer = startViewer("--model " + model + " --variant isotropic-jcgt-albedo --size 64x64 --paused --screenshot " + (dir_ / "view.png").string());
+    ASSERT_TRUE(viewer->started());
+    ASSERT_TRUE(viewer->waitFor("showing ClearCoatTest | isotropic-jcgt-albedo ", kStartSeconds)) << viewer->output() << readFile(dir_ / "view.err");
+    ASSERT_TRUE(xdotool("windowfocus --sync key Right")) << readFile(dir_ / "xdotool.log");
+    ASSERT_TRUE(viewer->waitFor("showing ClearCoatTest | map-variance ", kStartSeconds)) << viewer->output() << readFile(dir_ / "view.err");
+    xdotool("windowfocus --sync key Escape");
+    ASSERT_EQ(viewer->wait(kExitSeconds), 0) << readFile(dir_ / "view.err") << readFile(dir_ / "xdotool.log");
+    EXPECT_LE(compareImages(dir_ / "view.png", dir_ / "trade" / "ClearCoatTest" / "map-variance.png").maxerror, kOneLevel);
+    EXPECT_GT(compareImages(dir_ / "view.png", dir_ / "trade" / "ClearCoatTest" / "none.png").rms_error, 1e-4) << "the filter changes the mapped materials";
+    expectNoValidationMessages(*viewer);
+}
+
 TEST_F(ViewTest, ParameterAndSceneKeysChangeWhatIsShown)
 {
     ASSERT_TRUE(onPath("xdotool")) << "xdotool is missing (Debian: apt-get install xdotool; bootstrap.sh installs it)";
@@ -395,7 +419,9 @@ TEST(View, NoDisplayFailsWithOneLine)
 TEST(View, BadOptionsFailWithOneLineBeforeAWindowOpens)
 {
     for (const char* arguments : {"view --size 5x5", "view --variant nonesuch", "view --scene nonesuch", "view --reference-samples 63",
-                                  "view --trade-json /nonexistent/trade.json"}) {
+                                  "view --trade-json /nonexistent/trade.json", "view --model /nonexistent.glb", "view --camera 0,0,1,0,0,0,40",
+                                  "view --model /usr/share/assimp/models/glTF2/RecursiveNodes/RecursiveNodes.gltf",
+                                  "view --model /usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb --variant map-variance"}) {
         const auto result = runSpecaa(arguments, "-u DISPLAY");
         EXPECT_EQ(result.exitCode, kUsageOrSetupError) << arguments << ": " << result.err;
         EXPECT_EQ(lineCount(result.err), 1) << arguments << ": " << result.err;

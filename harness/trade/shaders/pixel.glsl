@@ -69,27 +69,60 @@ vec3 tradeShadeVariant(SurfacePoint p, vec2 fragCoord)
 #endif
 
 #if SCENE_SHAPE == 2
-// A mesh scene's fragment at surface point p: one shading per pass. The renderer accumulates the
-// supersampling (mode 1) and reference (mode 2) passes, each with the camera moved by one sample's
-// offset, and weights them itself; mode 1 fetches maps with the gradients divided by
+#if SCENE_COATED
+// The clear-coat layering of glTF's KHR_materials_clearcoat: under a coat of weight w
+// (MATERIAL_COAT_FACTOR of the base material), base (1 - w F) + w F coatSpecular, with F Schlick's
+// Fresnel at IOR 1.5 (F0 = 0.04) for the coat's shading normal and the view (the extension's
+// fresnel_coat). coatSpecular is the coat lobe's radiance, shaded without Fresnel (its material has
+// f0 1 and no diffuse term).
+vec3 tradeCoated(vec3 baseRadiance, int baseMaterial, SurfacePoint coat, vec3 coatSpecular)
+{
+    float weight = MATERIAL_COAT_FACTOR[baseMaterial];
+    float fresnel = 0.04 + 0.96 * pow(1.0 - clamp(abs(dot(coat.normalWS, coat.viewWS)), 0.0, 1.0), 5.0);
+    return baseRadiance * (1.0 - weight * fresnel) + weight * fresnel * coatSpecular;
+}
+#endif
+
+// A mesh scene's fragment at surface point p, with its coat lobe's surface point coat (the same
+// fragment seen by the coat's material, MATERIAL_COAT_LAYER: its own normal map and roughness, the
+// vertex normal without one; equal to p and unused in a scene without coats): one shading per pass.
+// Mode 0 runs the variant on both lobes, each with its own derivatives. The renderer accumulates
+// the supersampling (mode 1) and reference (mode 2) passes, each with the camera moved by one
+// sample's offset, and weights them itself; mode 1 fetches maps with the gradients divided by
 // TRADE_SUPERSAMPLE (as at k times the resolution), mode 2 at the finest level, bilinear.
-vec4 tradeMeshPixel(SurfacePoint p, vec2 fragCoord)
+vec4 tradeMeshPixel(SurfacePoint p, SurfacePoint coat, vec2 fragCoord)
 {
 #if TRADE_MODE == 0
 #if SCENE_NORMAL_MAPPED
     tradeApplyMap(p, tradeSampleMaps(p.material, p.mapUV, dFdx(p.mapUV), dFdy(p.mapUV)));
+#if SCENE_COATED
+    tradeApplyMap(coat, tradeSampleMaps(coat.material, coat.mapUV, dFdx(coat.mapUV), dFdy(coat.mapUV)));
 #endif
-    return vec4(tradeShadeVariant(p, fragCoord), float(p.material));
-#elif TRADE_MODE == 1
-#if SCENE_NORMAL_MAPPED
-    tradeApplyMap(p, tradeSampleMaps(p.material, p.mapUV, dFdx(p.mapUV) / float(TRADE_SUPERSAMPLE), dFdy(p.mapUV) / float(TRADE_SUPERSAMPLE)));
 #endif
-    return vec4(tradeShade(p, tradeMaterialA(p)), 1.0);
+    vec3 radiance = tradeShadeVariant(p, fragCoord);
+#if SCENE_COATED
+    radiance = tradeCoated(radiance, p.material, coat, tradeShadeVariant(coat, fragCoord));
+#endif
+    return vec4(radiance, float(p.material));
 #else
 #if SCENE_NORMAL_MAPPED
-    tradeApplyMap(p, tradeSampleMapsFinest(p.material, p.mapUV));
+#if TRADE_MODE == 1
+    tradeApplyMap(p, tradeSampleMaps(p.material, p.mapUV, dFdx(p.mapUV) / float(TRADE_SUPERSAMPLE), dFdy(p.mapUV) / float(TRADE_SUPERSAMPLE)));
+#if SCENE_COATED
+    tradeApplyMap(coat, tradeSampleMaps(coat.material, coat.mapUV, dFdx(coat.mapUV) / float(TRADE_SUPERSAMPLE), dFdy(coat.mapUV) / float(TRADE_SUPERSAMPLE)));
 #endif
-    return vec4(tradeShade(p, tradeMaterialA(p)), 1.0);
+#else
+    tradeApplyMap(p, tradeSampleMapsFinest(p.material, p.mapUV));
+#if SCENE_COATED
+    tradeApplyMap(coat, tradeSampleMapsFinest(coat.material, coat.mapUV));
+#endif
+#endif
+#endif
+    vec3 radiance = tradeShade(p, tradeMaterialA(p));
+#if SCENE_COATED
+    radiance = tradeCoated(radiance, p.material, coat, tradeShade(coat, tradeMaterialA(coat)));
+#endif
+    return vec4(radiance, 1.0);
 #endif
 }
 #else

@@ -41,7 +41,13 @@ void main()
 {
     SurfacePoint p = tradeMeshSurface(inPositionWS, inNormalWS, inTangentWS, inUV, int(inMaterial), gl_FrontFacing, gl_FragCoord.xy + frame.pixelOffset,
                                       frame.resolution);
-    outColor = tradeMeshPixel(p, gl_FragCoord.xy);
+#if SCENE_COATED
+    SurfacePoint coat = tradeMeshSurface(inPositionWS, inNormalWS, inTangentWS, inUV, MATERIAL_COAT_LAYER[inMaterial], gl_FrontFacing,
+                                         gl_FragCoord.xy + frame.pixelOffset, frame.resolution);
+#else
+    SurfacePoint coat = p;
+#endif
+    outColor = tradeMeshPixel(p, coat, gl_FragCoord.xy);
 }
 #else
 void main() { outColor = tradePixel(gl_FragCoord.xy, frame.pixelOffset, frame.resolution, frame.halfIndex); }
