@@ -4,11 +4,15 @@
 Usage: results_tables.py TRADE_JSON > tables.md
        results_tables.py --margins TRADE_JSON > margins.md
        results_tables.py --document "dated line of the run" TRADE_JSON > docs/results-scenes.md
+       results_tables.py --asset [--device-times DEVICE_JSON] TRADE_JSON > asset-tables.md
 Per scene: the run's table as `specaa trade` prints it (RMSE tm and lin, flicker, excess, bias,
 SPIR-V, NaN px, time ratio at the largest timed size) and the advice; for a scene of several
 materials, the advice per material. With --margins: one row per scene, the variants within all
 three of the advice's margins with their cost, and the shipped filter least outside with each
-figure's distance in margins; then, for a --calibrate run, the best settings. Every number comes
+figure's distance in margins; then, for a --calibrate run, the best settings. With --asset: per
+scene of a `--model` run, the short table of docs/results.md's "Your own asset" (a row per
+variant family, the cost as passes and SPIR-V, and with --device-times the time ratio of another
+run of the same asset, on a GPU), the asset's advice and the per-material advice counted. Every number comes
 from the report, so the document's tables and the run cannot disagree.
 """
 import argparse
@@ -104,12 +108,62 @@ def document(report, dated_line):
     return "\n".join(parts)
 
 
+# The rows of an asset's short table: the baselines, one of each shipped family, the map filters
+# where the asset has maps, and the peers.
+ASSET_ROWS = ["none", "ss2x2", "ss4x4", "isotropic-jcgt", "isotropic-jcgt-mixture", "kaplanyan2016-deferred", "anisotropic",
+              "anisotropic-stable", "map-variance", "map-and-geometric", "lean-anisotropic", "peer-unity-hdrp", "peer-filament",
+              "peer-godot4", "peer-unreal"]
+
+
+def asset_tables(report, device):
+    times = {}
+    if device is not None:
+        for scene in device["scenes"]:
+            times[scene["name"]] = {v["id"]: v["timing"][-1] for v in scene["variants"] if v.get("timing")}
+    parts = []
+    for scene in report["scenes"]:
+        name = scene["name"]
+        timed = times.get(name, {})
+        size = next(iter(timed.values()), None)
+        head = "| variant | RMSE tm | flicker | bias | cost: passes, SPIR-V |" + (" time at %dx%d |" % (size["width"], size["height"]) if size else "")
+        lines = [head, "|---|---:|---:|---:|---:|" + ("---:|" if size else "")]
+        reference = scene["reference"]
+        lines.append("| reference (%d spp) | (noise %.4f) | %.4f | 1 | %d |%s" % (report["referenceSamples"], reference["noiseToneMapped"],
+                                                                                  reference["flicker"], report["referenceSamples"], " |" if size else ""))
+        by_id = {v["id"]: v for v in scene["variants"]}
+        for row in ASSET_ROWS:
+            v = by_id.get(row)
+            if v is None:
+                continue
+            passes = int(row[2]) ** 2 if row.startswith("ss") else 1
+            time = (" %.3f× |" % timed[row]["ratio"] if row in timed else " |") if size else ""
+            bold = "**" if row == scene["advice"]["variant"] else ""
+            lines.append("| %s`%s`%s | %.4f | %.4f | %.3f | %d, %+d |%s" % (bold, row, bold, v["rmseToneMapped"], v["flicker"], v["bias"], passes,
+                                                                      v["spirv"]["filterArithmetic"], time))
+        advice = scene["advice"]
+        within = ", ".join("`%s`" % s["variant"] for s in advice["withinMargins"]) or "none"
+        best = advice["bestShippedFilter"]
+        lines += ["", "The asset: choose `%s`; within all three margins: %s; the shipped filter %s, `%s`, is %s." % (
+            advice["variant"], within, "cheapest within" if best["within"] else "least outside", best["variant"], margins(best))]
+        counts = {}
+        for m in scene.get("materials", []):
+            counts[m["advice"]["variant"]] = counts.get(m["advice"]["variant"], 0) + 1
+        if counts:
+            ranked = sorted(counts.items(), key=lambda item: (-item[1], item[0]))
+            lines.append("Per material (%d visible at %d px): %s." % (sum(counts.values()), report["size"],
+                                                                       ", ".join("`%s` for %d" % item for item in ranked)))
+        parts.append("#### %s\n\n%s\n" % (name, "\n".join(lines)))
+    return "\n".join(parts)
+
+
 def main():
     parser = argparse.ArgumentParser(description="Markdown tables for docs/results.md from a `specaa trade` JSON report.")
     parser.add_argument("--margins", action="store_true", help="the per-scene margins table (and a --calibrate run's tables)")
     parser.add_argument("--document", metavar="DATED_LINE", help="the whole generated docs/results-scenes.md, headed by the run's dated line")
     parser.add_argument("--document-from", metavar="FOLDER",
                         help="the same from a measurement folder: its trade.json, and the first bullet of its README.md as the dated line")
+    parser.add_argument("--asset", action="store_true", help="the short per-asset tables of a --model run")
+    parser.add_argument("--device-times", metavar="DEVICE_JSON", help="with --asset: the time ratios of this run of the same assets")
     parser.add_argument("report", nargs="?", help="trade.json written by specaa trade")
     arguments = parser.parse_args()
     if arguments.document_from:
@@ -131,6 +185,16 @@ def main():
     try:
         if arguments.margins:
             print(margins_table(report))
+            return
+        if arguments.asset:
+            device = None
+            if arguments.device_times:
+                try:
+                    with open(arguments.device_times) as f:
+                        device = json.load(f)
+                except (OSError, ValueError) as error:
+                    sys.exit("results_tables.py: %s: %s" % (arguments.device_times, error))
+            print(asset_tables(report, device), end="")
             return
         if arguments.document is not None:
             print(document(report, arguments.document), end="")
