@@ -66,11 +66,24 @@ double roundTo(Precision precision, double x)
 
 // ---- the sweep ------------------------------------------------------------------------------------
 
+// The contract's probes: a base sample's derivatives swapped (every filter is symmetric in them),
+// rotated (isotropic: one rotation of both vectors in 3D; anisotropic: the pair mixed by a rotation
+// of the screen, which keeps dU dU^T + dV dV^T; axis-aligned bounds have no such invariance) and
+// doubled (no filter narrows as the normal varies more).
+enum class Probe { None, Swapped, Rotated, Doubled };
+
 struct Sample {
     std::vector<float> portInputs;    // what the port reads, in its roughness domain
     std::vector<float> shippedInputs; // the shipped function's arguments (alpha2 domain)
     std::array<double, 2> alpha2{};   // the alpha2 the port's (rounded) roughness stands for, per axis
     std::array<double, 3> du{}, dv{}; // derivatives: dndx, dndy (isotropic) or deltaU, deltaV (xy)
+    Probe probe = Probe::None;        // a contract probe of base sample `base`, never fitted
+    std::size_t base = 0;
+
+    [[nodiscard]] bool zeroDerivatives() const
+    {
+        return du == std::array<double, 3>{} && dv == std::array<double, 3>{};
+    }
 };
 
 // alpha2 from smooth to fully rough; 0 shows a kernel alone, which tells the domains apart.
@@ -80,6 +93,52 @@ const std::vector<double> kAlpha2Sweep{0, 1e-6, 1e-4, 1e-3, 0.01, 0.04, 0.1, 0.2
 const std::vector<double> kMagnitudes{0, 1e-3, 3e-3, 0.01, 0.03, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2, 4, 16, 64, 1024, 1e6};
 // The second derivative's length relative to the first.
 const std::vector<double> kRatios{0, 0.5, 1, 2};
+
+// The base samples followed by their contract probes (every base sample with a derivative), each
+// the base's inputs with new derivatives rounded to the precision.
+std::vector<Sample> withProbes(const DiagnoseOptions& o, std::vector<Sample> samples, double limit)
+{
+    const std::size_t bases = samples.size();
+    const int axes = o.kind == PortKind::Isotropic ? 1 : 2, width = o.kind == PortKind::Isotropic ? 3 : 2;
+    auto add = [&](std::size_t b, Probe probe, const std::array<double, 3>& du, const std::array<double, 3>& dv) {
+        Sample p = samples[b];
+        p.probe = probe;
+        p.base = b;
+        for (int c = 0; c < 3; ++c) {
+            p.du[c] = roundTo(o.precision, du[c]);
+            p.dv[c] = roundTo(o.precision, dv[c]);
+        }
+        for (int c = 0; c < width; ++c) {
+            for (auto* inputs : {&p.portInputs, &p.shippedInputs}) {
+                (*inputs)[std::size_t(axes + c)] = static_cast<float>(p.du[c]);
+                (*inputs)[std::size_t(axes + width + c)] = static_cast<float>(p.dv[c]);
+            }
+        }
+        samples.push_back(std::move(p));
+    };
+    // An exact rotation of 3-space (rows of 3-4-5 and 12-16-20 triangles, orthonormal in binary
+    // to within rounding) and the screen rotation by the angle with cosine 0.6.
+    const std::array<std::array<double, 3>, 3> rotation{{{0.36, 0.48, -0.8}, {-0.8, 0.6, 0}, {0.48, 0.64, 0.6}}};
+    auto rotated = [&](const std::array<double, 3>& v) {
+        std::array<double, 3> r{};
+        for (int i = 0; i < 3; ++i) r[i] = rotation[i][0] * v[0] + rotation[i][1] * v[1] + rotation[i][2] * v[2];
+        return r;
+    };
+    for (std::size_t b = 0; b < bases; ++b) {
+        const Sample& s = samples[b];
+        if (s.zeroDerivatives()) continue;
+        const std::array<double, 3> du = s.du, dv = s.dv;
+        add(b, Probe::Swapped, dv, du);
+        if (o.kind == PortKind::Isotropic) add(b, Probe::Rotated, rotated(du), rotated(dv));
+        if (o.kind == PortKind::Anisotropic) {
+            add(b, Probe::Rotated, {0.6 * du[0] + 0.8 * dv[0], 0.6 * du[1] + 0.8 * dv[1], 0}, {-0.8 * du[0] + 0.6 * dv[0], -0.8 * du[1] + 0.6 * dv[1], 0});
+        }
+        double largest = 0;
+        for (int c = 0; c < 3; ++c) largest = std::max({largest, std::abs(du[c]), std::abs(dv[c])});
+        if (2 * largest <= limit) add(b, Probe::Doubled, {2 * du[0], 2 * du[1], 2 * du[2]}, {2 * dv[0], 2 * dv[1], 2 * dv[2]});
+    }
+    return samples;
+}
 
 std::vector<Sample> makeSweep(const DiagnoseOptions& o, double sigma2, double kappa)
 {
@@ -134,7 +193,7 @@ std::vector<Sample> makeSweep(const DiagnoseOptions& o, double sigma2, double ka
                 }
             }
         }
-        return samples;
+        return withProbes(o, std::move(samples), limit);
     }
     const double pi = 3.14159265358979323846;
     for (std::size_t r = 0; r < kAlpha2Sweep.size(); ++r) {
@@ -156,7 +215,7 @@ std::vector<Sample> makeSweep(const DiagnoseOptions& o, double sigma2, double ka
             }
         }
     }
-    return samples;
+    return withProbes(o, std::move(samples), limit);
 }
 
 // ---- hypotheses: the shipped filter and the known ways ports get it wrong, in double -------------
@@ -308,7 +367,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         std::vector<std::pair<double, double>> kernelByQuantity; // (|d|^2 quantity, added kernel)
         for (std::size_t i = 0; i < samples.size(); ++i) {
             const Sample& s = samples[i];
-            if (!outputs[i].finite || (!aniso && s.alpha2[0] != 0)) continue; // the x axis alone for axis-aligned ports
+            if (s.probe != Probe::None || !outputs[i].finite || (!aniso && s.alpha2[0] != 0)) continue; // the x axis alone for axis-aligned ports
             const double q = iso ? dot3(s.du, s.du) + dot3(s.dv, s.dv)
                                  : aniso ? (s.du[0] * s.du[0] + s.dv[0] * s.dv[0] + s.du[1] * s.du[1] + s.dv[1] * s.dv[1])
                                          : std::pow(std::abs(s.du[0]) + std::abs(s.dv[0]), 2);
@@ -640,6 +699,145 @@ std::string describeValues(const DiagnoseOptions& o, const float* values)
     return "[" + number(values[0]) + " " + number(values[1]) + "; " + number(values[2]) + " " + number(values[3]) + "]";
 }
 
+// Whether two outputs agree within the tolerance (relative to the larger, plus the floor); a
+// matrix compares entries against its larger diagonal entry.
+bool sameOutput(PortKind kind, const PortOutput& a, const PortOutput& b, const Tolerance& t)
+{
+    const int n = kind == PortKind::Isotropic ? 1 : kind == PortKind::AxisAligned ? 2 : 3;
+    const double matrixScale = std::max({std::abs(a.alpha2[0]), std::abs(a.alpha2[2]), std::abs(b.alpha2[0]), std::abs(b.alpha2[2])});
+    for (int e = 0; e < n; ++e) {
+        const double scale = kind == PortKind::Anisotropic ? matrixScale : std::max(std::abs(a.alpha2[e]), std::abs(b.alpha2[e]));
+        if (std::abs(a.alpha2[e] - b.alpha2[e]) > t.relative * scale + t.floor) return false;
+    }
+    return true;
+}
+
+// The port's output is its input (per axis; a matrix: the input's diagonal, no off-diagonal term).
+bool unchanged(PortKind kind, const Sample& s, const PortOutput& y, const Tolerance& t)
+{
+    PortOutput input;
+    input.alpha2 = kind == PortKind::Isotropic ? std::array<double, 3>{s.alpha2[0], 0, 0}
+                   : kind == PortKind::AxisAligned ? std::array<double, 3>{s.alpha2[0], s.alpha2[1], 0}
+                                                   : std::array<double, 3>{s.alpha2[0], 0, s.alpha2[1]};
+    return sameOutput(kind, input, y, t);
+}
+
+// Every output component at alpha2 1 (the saturate), within the tolerance.
+bool saturated(PortKind kind, const PortOutput& y, const Tolerance& t)
+{
+    const int n = kind == PortKind::Isotropic ? 1 : 2;
+    for (int e = 0; e < n; ++e) {
+        if (y.alpha2[e] < 1 - t.relative - t.floor) return false;
+    }
+    return true;
+}
+
+// The output is below the input roughness: per axis, and for a matrix A' - diag(alpha2) not
+// positive semidefinite (a negative diagonal entry or determinant beyond the tolerance).
+bool belowInput(PortKind kind, const Sample& s, const PortOutput& y, const Tolerance& t)
+{
+    if (kind == PortKind::Anisotropic) {
+        const double scale = std::max({std::abs(y.alpha2[0]), std::abs(y.alpha2[2]), s.alpha2[0], s.alpha2[1]});
+        const double slack = t.relative * scale + t.floor;
+        const double xx = y.alpha2[0] - s.alpha2[0], yy = y.alpha2[2] - s.alpha2[1], xy = y.alpha2[1];
+        return xx < -slack || yy < -slack || xx * yy - xy * xy < -slack * scale;
+    }
+    const int n = kind == PortKind::Isotropic ? 1 : 2;
+    for (int e = 0; e < n; ++e) {
+        if (y.alpha2[e] < s.alpha2[e] - (t.relative * s.alpha2[e] + t.floor)) return true;
+    }
+    return false;
+}
+
+// The contract every filter of the kind keeps, whatever its constants; each broken clause is one
+// [contract] line with the count and the first input that shows it.
+std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs,
+                                            const Tolerance& t)
+{
+    struct Clause {
+        explicit Clause(std::string text) : words(std::move(text)) {}
+        std::string words;
+        std::size_t count = 0, of = 0;
+        std::string example;
+    };
+    const char* pair = o.kind == PortKind::Isotropic ? "dndx and dndy" : "deltaU and deltaV";
+    Clause identity{"changes the roughness where both derivatives are zero (a filter returns its input there: a floor, a bias or a cap is not a kernel)"};
+    Clause widens{"returns less than its input roughness (a filter only widens the lobe: a cap, a clamp on the sum or a sign error narrows it)"};
+    Clause symmetric{std::string("is not symmetric in ") + pair + " (swapping them changes the output; the pixel's two axes are alike)"};
+    Clause rotation{o.kind == PortKind::Isotropic ? "is not invariant under rotating both derivative vectors (an isotropic kernel depends on their lengths only)"
+                                                  : "is not invariant under rotating the screen axes (mixing deltaU and deltaV by a rotation keeps dU dU^T + dV dV^T)"};
+    Clause monotone{"is not monotone in the derivatives: doubling them lowers the output (a wider spread of normals never narrows the lobe)"};
+    auto record = [&](Clause& c, bool violated, const std::string& example) {
+        ++c.of;
+        if (!violated) return;
+        if (c.count++ == 0) c.example = example;
+    };
+    auto values = [&](const PortOutput& y) {
+        if (o.kind == PortKind::Isotropic) return "alpha2 " + number(y.alpha2[0]);
+        if (o.kind == PortKind::AxisAligned) return "alpha2 (" + number(y.alpha2[0]) + ", " + number(y.alpha2[1]) + ")";
+        return "alpha2 [" + number(y.alpha2[0]) + " " + number(y.alpha2[1]) + "; " + number(y.alpha2[1]) + " " + number(y.alpha2[2]) + "]";
+    };
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const Sample& s = samples[i];
+        const PortOutput& y = outputs[i];
+        if (!y.finite) continue; // said as [nan-inf]
+        if (s.probe == Probe::None) {
+            if (s.zeroDerivatives()) record(identity, !unchanged(o.kind, s, y, t), describeInput(o, s) + ": yours " + values(y));
+            record(widens, belowInput(o.kind, s, y, t), describeInput(o, s) + ": yours " + values(y));
+            continue;
+        }
+        const PortOutput& base = outputs[s.base];
+        if (!base.finite) continue;
+        const std::string example = describeInput(o, samples[s.base]) + ": yours " + values(base) + "; ";
+        if (s.probe == Probe::Swapped) record(symmetric, !sameOutput(o.kind, base, y, t), example + "swapped, " + values(y));
+        if (s.probe == Probe::Rotated) record(rotation, !sameOutput(o.kind, base, y, t), example + "rotated, " + values(y));
+        if (s.probe == Probe::Doubled) {
+            // Lower than the base's output beyond the tolerance, in any component (a matrix: its trace).
+            bool lower = false;
+            if (o.kind == PortKind::Anisotropic) {
+                const double a = base.alpha2[0] + base.alpha2[2], b = y.alpha2[0] + y.alpha2[2];
+                lower = b < a - (t.relative * std::abs(a) + t.floor);
+            } else {
+                for (int e = 0; e < (o.kind == PortKind::Isotropic ? 1 : 2); ++e) {
+                    lower = lower || y.alpha2[e] < base.alpha2[e] - (t.relative * std::abs(base.alpha2[e]) + t.floor);
+                }
+            }
+            record(monotone, lower, example + "doubled, " + values(y));
+        }
+    }
+    std::vector<std::string> words;
+    for (const Clause* c : {&identity, &widens, &symmetric, &rotation, &monotone}) {
+        if (c->count) {
+            words.push_back("[contract] " + c->words + ": on " + std::to_string(c->count) + " of " + std::to_string(c->of) + " inputs, e.g. " + c->example);
+        }
+    }
+    return words;
+}
+
+// A port explained by the shipped shape with only its coefficient and clamp changed (the kernel in
+// alpha2, the saturate kept) is the shipped filter at other constants: the sigma2 and kappa at
+// which it matches, and the command that confirms it. Empty otherwise, or where they fall outside
+// the filters' contract.
+std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypothesis& h, const Hypothesis& shipped, double sigma2, double kappa)
+{
+    if (h.shape != Shape::Correct || h.domain != RoughnessDomain::Alpha2 || h.clampOnSum || h.saturate != shipped.saturate) return {};
+    if (h.coefficientWords.empty() && h.clampWords.empty()) return {};
+    const double matchingSigma2 = o.kind == PortKind::Isotropic ? h.coefficient : h.coefficient / 2;
+    const std::optional<double> matchingKappa = h.clamp;
+    if (!(matchingSigma2 >= 1.0 / 256 && matchingSigma2 <= 1)) return {};
+    if (o.kind != PortKind::Anisotropic && !(matchingKappa && *matchingKappa > 0 && *matchingKappa <= 1)) return {};
+    std::string constants = "--sigma2 " + number(matchingSigma2);
+    if (o.kind != PortKind::Anisotropic) constants += " --kappa " + number(*matchingKappa);
+    const char* kind = o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic";
+    std::string command = "specaa diagnose " + o.file.string() + " --entry " + o.entry + " --kind " + kind + " " + constants;
+    if (o.domainIn != RoughnessDomain::Alpha2) command += std::string(" --roughness-in ") + (o.domainIn == RoughnessDomain::Alpha ? "alpha" : o.domainIn == RoughnessDomain::Smoothness ? "smoothness" : "perceptual-roughness");
+    if (o.domainOut != RoughnessDomain::Alpha2) command += std::string(" --roughness-out ") + (o.domainOut == RoughnessDomain::Alpha ? "alpha" : o.domainOut == RoughnessDomain::Smoothness ? "smoothness" : "perceptual-roughness");
+    if (o.precision == Precision::Fp16) command += " --precision fp16";
+    (void)sigma2;
+    (void)kappa;
+    return {"it is " + std::string(shippedName(o.kind)) + " at " + constants + ": confirm with `" + command + "`"};
+}
+
 } // namespace
 
 int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostream& out)
@@ -712,64 +910,97 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
         }
     }
 
+    const auto bases = static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [](const Sample& s) { return s.probe == Probe::None; }));
     out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " ("
         << (o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic") << ", "
         << domainName(o.domainIn) << " -> " << domainName(o.domainOut) << ", " << languageName(o.language) << " " << precisionName(o.precision)
         << ") against " << shipped->name << " (sigma2 " << number(sigma2) << (o.kind == PortKind::Anisotropic ? "" : ", kappa " + number(kappa))
-        << ") on " << context.info().name << ", " << samples.size() << " inputs\n";
+        << ") on " << context.info().name << ", " << bases << " inputs and " << samples.size() - bases << " contract probes\n";
 
     const Tolerance tolerance = toleranceOf(o.precision);
     const Candidates candidates = makeCandidates(o, sigma2, kappa, samples, outputs);
+    std::vector<std::string> closest; // an unexplained port's nearest hypothesis, in words (not tagged)
     std::size_t finiteCount = 0;
     std::vector<std::size_t> nonFinite, negative;
     for (std::size_t i = 0; i < samples.size(); ++i) {
+        if (samples[i].probe != Probe::None) continue;
         if (!outputs[i].finite) nonFinite.push_back(i);
         else ++finiteCount;
         if (outputs[i].negative) negative.push_back(i);
     }
-    // The hypothesis with the fewest deviations that explains every finite output; failing that,
-    // the one that explains the most.
-    const Hypothesis* best = nullptr;
-    std::size_t bestExplained = 0;
-    int bestDeviations = 0;
-    for (const Hypothesis& h : candidates.all) {
-        std::size_t explained = 0;
-        for (std::size_t i = 0; i < samples.size(); ++i) {
-            if (outputs[i].finite && explains(o.kind, predict(o.kind, h, samples[i]), outputs[i], tolerance)) ++explained;
-        }
-        const int deviations = h.deviations() + (h.saturate != candidates.shipped.saturate);
-        if (!best || explained > bestExplained || (explained == bestExplained && deviations < bestDeviations)) {
-            best = &h;
-            bestExplained = explained;
-            bestDeviations = deviations;
-        }
-    }
     std::vector<std::string> words;
     if (!nonFinite.empty()) {
-        words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite.size()) + " of " + std::to_string(samples.size()) +
+        words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite.size()) + " of " + std::to_string(finiteCount + nonFinite.size()) +
                         " inputs inside the contract (the shipped filter is finite on all of them)");
     }
     if (!negative.empty()) words.push_back("[range] negative outputs on " + std::to_string(negative.size()) + " inputs");
+
+    // The contract, before any fit: what every filter of this kind does, whatever its constants.
+    const std::vector<std::string> contract = contractViolations(o, samples, outputs, tolerance);
+    words.insert(words.end(), contract.begin(), contract.end());
+
+    // Inputs whose outputs carry information about the kernel: a derivative, an output that
+    // changed and is not saturated at 1 (where every unclamped kernel agrees).
+    std::vector<char> informative(samples.size(), 0);
+    std::size_t informativeCount = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const Sample& s = samples[i];
+        if (s.probe != Probe::None || !outputs[i].finite || s.zeroDerivatives()) continue;
+        if (unchanged(o.kind, s, outputs[i], tolerance) || (o.kind != PortKind::Anisotropic && saturated(o.kind, outputs[i], tolerance))) continue;
+        informative[i] = 1;
+        ++informativeCount;
+    }
+    // A hypothesis is named only if it explains every finite output; among those, the one with the
+    // fewest deviations. Failing that, the one that explains the most informative outputs is shown
+    // as the closest, never as the deviation.
+    const Hypothesis* best = nullptr;
+    std::size_t bestExplained = 0, bestInformative = 0;
+    int bestDeviations = 0;
+    for (const Hypothesis& h : candidates.all) {
+        std::size_t explained = 0, explainedInformative = 0;
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            if (samples[i].probe != Probe::None || !outputs[i].finite) continue;
+            if (explains(o.kind, predict(o.kind, h, samples[i]), outputs[i], tolerance)) {
+                ++explained;
+                explainedInformative += informative[i];
+            }
+        }
+        const int deviations = h.deviations() + (h.saturate != candidates.shipped.saturate);
+        const bool all = explained == finiteCount, bestAll = best && bestExplained == finiteCount;
+        const bool better = !best || (all && !bestAll) ||
+                            (all == bestAll && (all ? deviations < bestDeviations
+                                                    : explainedInformative > bestInformative ||
+                                                          (explainedInformative == bestInformative && deviations < bestDeviations)));
+        if (better) {
+            best = &h;
+            bestExplained = explained;
+            bestInformative = explainedInformative;
+            bestDeviations = deviations;
+        }
+    }
     const bool explainedAll = best && bestExplained == finiteCount;
     std::vector<std::size_t> unexplained;
+    std::vector<std::string> matching; // the constants at which a port that differs only in them matches
     if (best) {
         for (std::size_t i = 0; i < samples.size(); ++i) {
-            if (outputs[i].finite && !explains(o.kind, predict(o.kind, *best, samples[i]), outputs[i], tolerance)) unexplained.push_back(i);
+            if (samples[i].probe == Probe::None && outputs[i].finite && !explains(o.kind, predict(o.kind, *best, samples[i]), outputs[i], tolerance)) {
+                unexplained.push_back(i);
+            }
         }
         const std::vector<std::string> bugs = deviationWords(o.kind, *best, candidates.shipped.saturate);
-        // A majority explained: the rest are failures of that formula (in fp16, of the precision).
-        if (!explainedAll && bestExplained * 2 > finiteCount) {
-            const std::string follows = bugs.empty() ? "the shipped filter" : "the deviations below";
-            words.push_back(std::string(o.precision == Precision::Fp16 ? "[fp16] fp16 failure: " : "[unexplained] ") + "it follows " + follows +
-                            " except on " + std::to_string(unexplained.size()) + " of " + std::to_string(finiteCount) +
-                            " inputs, where its output is off by more than " + (o.precision == Precision::Fp16 ? "2^-5" : "2^-12") +
-                            " relative");
+        const bool shippedShape = bugs.empty();
+        if (explainedAll) {
             words.insert(words.end(), bugs.begin(), bugs.end());
-        } else if (!explainedAll) {
-            words.push_back("[unexplained] none of the known deviations explains it (the closest explains " + std::to_string(bestExplained) +
-                            " of " + std::to_string(finiteCount) + " inputs)");
+            matching = matchingConstants(o, *best, candidates.shipped, sigma2, kappa);
+        } else if (o.precision == Precision::Fp16 && shippedShape && bestInformative * 2 > informativeCount) {
+            // The shipped formula, lost to fp16 arithmetic on some inputs: a precision failure.
+            words.push_back("[fp16] fp16 failure: it follows the shipped filter except on " + std::to_string(unexplained.size()) + " of " +
+                            std::to_string(finiteCount) + " inputs, where its output is off by more than 2^-5 relative");
         } else {
-            words.insert(words.end(), bugs.begin(), bugs.end());
+            words.push_back("[unexplained] no known deviation explains every output: the closest explains " + std::to_string(bestInformative) +
+                            " of the " + std::to_string(informativeCount) + " informative inputs (a derivative, a changed and unsaturated output) and " +
+                            std::to_string(bestExplained) + " of all " + std::to_string(finiteCount));
+            closest = bugs.empty() ? std::vector<std::string>{"the shipped filter"} : bugs;
         }
         if (o.precision == Precision::Fp16 && !nonFinite.empty() && bugs.empty() && explainedAll) {
             words.insert(words.begin(), "[fp16] fp16 failure: NaN or Inf where fp32 arithmetic would be finite");
@@ -784,6 +1015,8 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     }
     out << "deviates from " << shipped->name << ":\n";
     for (const std::string& w : words) out << "  " << w << "\n";
+    for (const std::string& c : closest) out << "    closest: " << (c.front() == '[' ? c.substr(c.find("] ") + 2) : c) << "\n";
+    for (const std::string& m : matching) out << m << "\n";
     // The inputs that show it: non-finite outputs first, then the largest departures from the
     // shipped model, at most one per roughness, then per derivative magnitude.
     std::vector<std::size_t> order(samples.size());
@@ -811,6 +1044,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     std::vector<float> roughnessShown;
     for (std::size_t i : order) {
         if (shown == 4 || departures[i] <= tolerance.relative) break;
+        if (samples[i].probe != Probe::None) continue;
         if (std::find(roughnessShown.begin(), roughnessShown.end(), samples[i].portInputs[0]) != roughnessShown.end()) continue;
         roughnessShown.push_back(samples[i].portInputs[0]);
         std::array<float, 4> shippedValues{};

@@ -78,15 +78,17 @@ TEST(Diagnose, EachBugClassIsNamed)
     expectDiagnosis({"double_kernel.glsl", kIsotropic, {"coefficient"}, {"2x the average kernel"}});
     expectDiagnosis({"half_kernel.glsl", kIsotropic, {"coefficient"}, {"1/2 the average kernel"}});
     expectDiagnosis({"missing_clamp.glsl", kIsotropic, {"clamp"}, {"missing clamp"}});
-    expectDiagnosis({"misplaced_clamp.glsl", kIsotropic, {"clamp"}, {"misplaced clamp", "alpha2 + kernel"}});
+    // A clamp on the sum narrows rough inputs: the contract says so too, with the zero-derivative case.
+    expectDiagnosis({"misplaced_clamp.glsl", kIsotropic, {"clamp", "contract", "contract"},
+                     {"misplaced clamp", "alpha2 + kernel", "returns less than its input", "where both derivatives are zero"}});
     expectDiagnosis({"threshold_not_squared.glsl", "--kind isotropic --entry portIsotropic --sigma2 0.25 --kappa 0.04", {"clamp"},
                      {"threshold not squared", "sqrt(kappa) = 0.2"}});
-    expectDiagnosis({"dndx_twice.glsl", kIsotropic, {"derivatives"}, {"only dndx is used"}});
+    expectDiagnosis({"dndx_twice.glsl", kIsotropic, {"contract", "derivatives"}, {"only dndx is used", "not symmetric in dndx and dndy"}});
     expectDiagnosis({"nan_at_zero.glsl", kIsotropic + " --roughness-out alpha", {"nan-inf"}, {"NaN or Inf outputs", "yours NaN"}});
     expectDiagnosis({"fp16_relative.glsl", kIsotropic + " --precision fp16", {"fp16"}, {"fp16 failure", "follows the shipped filter"}});
     expectDiagnosis({"axis_swapped.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"derivatives"}, {"swapped axes"}});
-    expectDiagnosis({"aniso_transposed.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {"derivatives"},
-                     {"transposed delta matrix"}});
+    expectDiagnosis({"aniso_transposed.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {"contract", "contract", "derivatives"},
+                     {"transposed delta matrix", "not symmetric in deltaU and deltaV", "rotating the screen axes"}});
 }
 
 // The engines' formulas with the constants their code names (docs/porting.md, docs/trade.md).
@@ -106,10 +108,23 @@ TEST(Diagnose, EngineFormulas)
     expectDiagnosis({"engine_bevy_24427.glsl", "--kind isotropic --entry engineBevy --sigma2 0.25 --kappa 0.18", {}, {"matches within"}});
 }
 
+// The contract comes before any fit, and a port no known deviation explains is "unexplained", its
+// nearest hypothesis shown as closest and never as a deviation (a majority of inputs explained once
+// named three deviations a max-combined power law does not have).
+TEST(Diagnose, ContractBreachesAndUnexplainedPortsAreSaidAsSuch)
+{
+    expectDiagnosis({"contract_floor.glsl", kIsotropic, {"contract", "unexplained"}, {"changes the roughness where both derivatives are zero", "closest: "}});
+    expectDiagnosis({"contract_cap.glsl", kIsotropic, {"contract", "contract", "unexplained"}, {"returns less than its input roughness", "e.g. alpha2 "}});
+    expectDiagnosis({"max_power_law.glsl", "--kind isotropic --entry portVlachos" + kPerceptual, {"unexplained"}, {"informative inputs", "closest: "}});
+    expectDiagnosis({"linear_component_max.glsl", "--kind isotropic --entry portThree" + kPerceptual, {"contract", "unexplained"},
+                     {"not invariant under rotating both derivative vectors"}});
+}
+
 // Constants the port does not name: the fitted ones are reported, and naming the right ones matches.
 TEST(Diagnose, UnnamedConstantsAreFittedAndReported)
 {
-    expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de", {"coefficient"}, {"coefficient 0.5 on |d|^2"}});
+    expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de", {"coefficient"},
+                     {"coefficient 0.5 on |d|^2", "at --sigma2 0.5 --kappa 0.18: confirm with `specaa diagnose"}});
     expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de --sigma2 0.5 --kappa 0.18", {}, {"matches within"}});
 }
 
