@@ -12,10 +12,16 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <thread>
+#include <mutex>
+#include <iostream>
+#include <condition_variable>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -611,6 +617,91 @@ void refusePortResources(const DiagnoseOptions& o, const std::vector<std::uint32
     }
 }
 
+// The most scalars a port may hold in function-local or private arrays: a filter needs a handful,
+// and a driver's compiler was measured past 120 s and 3.3 GB on a 4,000,000-element local array
+// (lavapipe, LLVM 15), so a large one is refused before the device sees it.
+constexpr std::uint64_t kMaxPortLocalScalars = std::uint64_t{1} << 16;
+
+struct LocalStorage : Error {
+    using Error::Error;
+};
+void refuseLargeLocalStorage(const DiagnoseOptions& o, const std::vector<std::uint32_t>& module)
+{
+    std::map<std::uint32_t, std::uint64_t> constants, scalars; // id -> value; type id -> scalars it holds
+    std::map<std::uint32_t, std::uint32_t> pointee;            // pointer type id -> pointee type id
+    std::uint64_t total = 0;
+    auto scalarsOf = [&](std::uint32_t type) { const auto found = scalars.find(type); return found == scalars.end() ? std::uint64_t{1} : found->second; };
+    spirv::forEachInstruction(module, [&](const spirv::Instruction& in) {
+        const std::uint32_t* w = in.words;
+        switch (in.opcode) {
+        case spv::OpConstant:
+            if (in.wordCount >= 4) constants[w[2]] = w[3];
+            break;
+        case spv::OpTypeVector:
+        case spv::OpTypeMatrix:
+            if (in.wordCount >= 4) scalars[w[1]] = scalarsOf(w[2]) * w[3];
+            break;
+        case spv::OpTypeArray:
+            if (in.wordCount >= 4) scalars[w[1]] = std::min(scalarsOf(w[2]) * (constants.count(w[3]) ? constants[w[3]] : 1), std::uint64_t{1} << 40);
+            break;
+        case spv::OpTypeStruct: {
+            std::uint64_t sum = 0;
+            for (std::uint32_t k = 2; k < in.wordCount; ++k) sum = std::min(sum + scalarsOf(w[k]), std::uint64_t{1} << 40);
+            scalars[w[1]] = sum;
+            break;
+        }
+        case spv::OpTypePointer:
+            if (in.wordCount >= 4) pointee[w[1]] = w[3];
+            break;
+        case spv::OpVariable:
+            if (in.wordCount >= 4 && (w[3] == spv::StorageClassFunction || w[3] == spv::StorageClassPrivate || w[3] == spv::StorageClassWorkgroup)) {
+                total = std::min(total + scalarsOf(pointee[w[1]]), std::uint64_t{1} << 40);
+            }
+            break;
+        default: break;
+        }
+    });
+    if (total > kMaxPortLocalScalars) {
+        throw LocalStorage(quoteBounded(o.file.string(), 200) + " holds " + std::to_string(total) + " scalars of local storage (more than " +
+                    std::to_string(kMaxPortLocalScalars) + "): a filter port needs a handful, and a driver may not finish compiling such a shader");
+    }
+}
+
+// The port's pipeline and dispatch run under a deadline: a loop without end (or a compile that
+// does not finish) on a CPU driver never returns, and on a GPU ends in a lost device. Past it the
+// process says so in one line and exits 2 (a device call cannot be abandoned from another thread).
+constexpr std::chrono::seconds kPortDeadline{60};
+
+class Deadline {
+public:
+    explicit Deadline(std::string message) : message_(std::move(message)), thread_([this] { watch(); }) {}
+    Deadline(const Deadline&) = delete;
+    Deadline& operator=(const Deadline&) = delete;
+    ~Deadline()
+    {
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            done_ = true;
+        }
+        wake_.notify_one();
+        thread_.join();
+    }
+
+private:
+    void watch()
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (wake_.wait_for(lock, kPortDeadline, [this] { return done_; })) return;
+        std::cerr << "specaa: error: " << message_ << std::endl;
+        std::_Exit(2);
+    }
+    std::string message_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool done_ = false;
+    std::thread thread_;
+};
+
 // Throws one line for a file that does not compile, lacks the entry, or has another signature.
 std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::string& portText)
 {
@@ -652,8 +743,11 @@ std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRe
     try {
         std::vector<std::uint32_t> module = recipe.compile(source);
         refusePortResources(o, module);
+        refuseLargeLocalStorage(o, module);
         return module;
     } catch (const PortResources&) {
+        throw;
+    } catch (const LocalStorage&) {
         throw;
     } catch (const Error& e) {
         // The wrapper's own line numbers mean nothing to the user: keep the compiler's words only.
@@ -864,7 +958,13 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
         portInputs.insert(portInputs.end(), s.portInputs.begin(), s.portInputs.end());
         shippedInputs.insert(shippedInputs.end(), s.shippedInputs.begin(), s.shippedInputs.end());
     }
-    const std::vector<float> portOutputs = evaluateSpirvOnDevice(context, portSpirv, static_cast<std::size_t>(port.inputStride()), width, portInputs);
+    std::vector<float> portOutputs;
+    {
+        const Deadline deadline(quoteBounded(o.file.string(), 200) + ": the device did not finish compiling and running " + quoteBounded(o.entry) +
+                                " on " + std::to_string(samples.size()) + " inputs within " + std::to_string(kPortDeadline.count()) +
+                                " s (a loop without end, or a shader its compiler cannot finish)");
+        portOutputs = evaluateSpirvOnDevice(context, portSpirv, static_cast<std::size_t>(port.inputStride()), width, portInputs);
+    }
     const std::vector<float> shippedOutputs = evaluateOnDevice(context, *shipped, o.language, o.precision, recipe, shippedInputs);
     context.device().waitIdle();
     const std::vector<std::string> messages = context.validationMessages();

@@ -157,6 +157,12 @@ TEST(Diagnose, BadInputIsOneLineAndExitTwo)
     const auto large = writeFile(dir / "large.glsl", std::string((std::size_t{1} << 20) + 1, ' '));
     expectOneLineError(runSpecaa("diagnose " + large.string() + " --entry f --kind isotropic"), "is over 1 MiB");
     expectOneLineError(runSpecaa("diagnose " + correct + " --entry 'port(Isotropic' --kind isotropic"), "no function 'port(Isotropic'");
+    // A 4,000,000-element local array kept lavapipe's compiler busy past 120 s and 3.3 GB: refused
+    // from its SPIR-V before the device sees it.
+    const auto huge = writeFile(dir / "huge.glsl", "float f(float alpha2, vec3 dndx, vec3 dndy)\n{\n    float a[4000000];\n"
+                                                   "    for (int i = 0; i < 4000000; ++i) a[i] = float(i) * dot(dndx, dndy);\n"
+                                                   "    return alpha2 + a[int(alpha2 * 3999999.0)];\n}\n");
+    expectOneLineError(runSpecaa("diagnose " + huge.string() + " --entry f --kind isotropic"), "scalars of local storage (more than 65536)");
     const auto text = writeFile(dir / "port.txt", "float f(float a, vec3 b, vec3 c) { return a; }\n");
     expectOneLineError(runSpecaa("diagnose " + text.string() + " --entry f --kind isotropic"), "pass --language");
     expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --sigma2 5"), "--sigma2 must lie in");
