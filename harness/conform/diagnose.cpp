@@ -228,6 +228,11 @@ std::vector<Sample> makeSweep(const DiagnoseOptions& o, double sigma2, double ka
 
 enum class Shape { Correct, FirstTwice, SecondTwice, SwappedAxes, Transposed };
 
+// What the kernel is a function of (isotropic ports): the shipped quadratic, c (|dndx|^2 + |dndy|^2);
+// a power law c m^p of the sum or of the larger of the two squared lengths; linear in the length,
+// c sqrt(|dndx|^2 + |dndy|^2); or linear in the largest component of max(|dndx|, |dndy|).
+enum class KernelForm { Quadratic, PowerOfSum, PowerOfLarger, Length, ComponentMax };
+
 struct Hypothesis {
     RoughnessDomain domain = RoughnessDomain::Alpha2; // where the kernel is added
     double coefficient = 0;                           // the kernel's factor on |d|^2
@@ -237,10 +242,15 @@ struct Hypothesis {
     bool clampOnSum = false;
     bool saturate = true;
     Shape shape = Shape::Correct;
+    KernelForm form = KernelForm::Quadratic;
+    double exponent = 1;                              // a power law's p
+    std::string formWords;                            // empty: the quadratic kernel
+    bool maxCombine = false;                          // max(roughness, kernel) in the domain, not the sum
 
     [[nodiscard]] int deviations() const
     {
-        return (domain != RoughnessDomain::Alpha2) + !coefficientWords.empty() + !clampWords.empty() + clampOnSum + (shape != Shape::Correct);
+        return (domain != RoughnessDomain::Alpha2) + !coefficientWords.empty() + !clampWords.empty() + clampOnSum + (shape != Shape::Correct) +
+               (form != KernelForm::Quadratic) + (form == KernelForm::PowerOfLarger) + maxCombine;
     }
 };
 
@@ -248,13 +258,31 @@ double addKernel(const Hypothesis& h, double alpha2, double kernel, bool saturat
 {
     const double x = fromAlpha2(h.domain, alpha2);
     if (h.clamp && !h.clampOnSum) kernel = std::min(kernel, *h.clamp);
-    double sum = x + kernel;
+    double sum = h.maxCombine ? std::max(x, kernel) : x + kernel;
     if (h.clamp && h.clampOnSum) sum = std::min(sum, *h.clamp);
     if (saturate) sum = std::clamp(sum, 0.0, 1.0);
     return toAlpha2(h.domain, sum);
 }
 
 double dot3(const std::array<double, 3>& a, const std::array<double, 3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// The kernel before its coefficient: q (the shipped |dndx|^2 + |dndy|^2, or a shape's version of it)
+// for the quadratic form, else the form's measure of the sample's derivatives.
+double kernelMeasure(KernelForm form, double exponent, double q, const Sample& s)
+{
+    switch (form) {
+    case KernelForm::Quadratic: return q;
+    case KernelForm::PowerOfSum: return std::pow(dot3(s.du, s.du) + dot3(s.dv, s.dv), exponent);
+    case KernelForm::PowerOfLarger: return std::pow(std::max(dot3(s.du, s.du), dot3(s.dv, s.dv)), exponent);
+    case KernelForm::Length: return std::sqrt(dot3(s.du, s.du) + dot3(s.dv, s.dv));
+    case KernelForm::ComponentMax: {
+        double m = 0;
+        for (int c = 0; c < 3; ++c) m = std::max({m, std::abs(s.du[c]), std::abs(s.dv[c])});
+        return m;
+    }
+    }
+    return q;
+}
 
 // The prediction in alpha2: 1 value (isotropic), 2 (axis-aligned) or 3 (xx, xy, yy).
 std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& s)
@@ -263,7 +291,7 @@ std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& 
     const auto& dv = s.dv;
     if (kind == PortKind::Isotropic) {
         const double q = h.shape == Shape::FirstTwice ? 2 * dot3(du, du) : h.shape == Shape::SecondTwice ? 2 * dot3(dv, dv) : dot3(du, du) + dot3(dv, dv);
-        return {addKernel(h, s.alpha2[0], h.coefficient * q, h.saturate), 0, 0};
+        return {addKernel(h, s.alpha2[0], h.coefficient * kernelMeasure(h.form, h.exponent, q, s), h.saturate), 0, 0};
     }
     if (kind == PortKind::AxisAligned) {
         std::array<double, 2> r{std::abs(du[0]) + std::abs(dv[0]), std::abs(du[1]) + std::abs(dv[1])};
@@ -330,6 +358,71 @@ struct Candidates {
     std::vector<Hypothesis> all;
     Hypothesis shipped;
 };
+
+// Kernels engines ship that are not quadratic in |d| (isotropic ports): each form's constants fitted
+// from the smooth (alpha2 = 0) inputs in each domain, where the output is the kernel itself whether
+// it is added or combined by max, from the unsaturated outputs (a power law by least squares in
+// log-log, a linear one by the median ratio); then each fit added, combined by max, with and without
+// the saturate, and with no clamp on the kernel.
+void addOtherKernelForms(const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs, std::vector<Hypothesis>& all)
+{
+    const char* measureNames[] = {"", "|dndx|^2 + |dndy|^2", "max(|dndx|^2, |dndy|^2)", "", ""};
+    for (RoughnessDomain domain : {RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness}) {
+        for (KernelForm form : {KernelForm::PowerOfSum, KernelForm::PowerOfLarger, KernelForm::Length, KernelForm::ComponentMax}) {
+            std::vector<std::pair<double, double>> points; // (measure at exponent 1, kernel)
+            for (std::size_t i = 0; i < samples.size(); ++i) {
+                const Sample& s = samples[i];
+                if (s.probe != Probe::None || !outputs[i].finite || s.alpha2[0] != 0 || s.zeroDerivatives()) continue;
+                const double kernel = fromAlpha2(domain, outputs[i].alpha2[0]);
+                const double measure = kernelMeasure(form, 1, 0, s);
+                if (kernel > 0 && kernel < 0.999 && measure > 0 && std::isfinite(kernel)) points.emplace_back(measure, kernel);
+            }
+            if (points.size() < 3) continue;
+            double coefficient = 0, exponent = 1;
+            if (form == KernelForm::PowerOfSum || form == KernelForm::PowerOfLarger) {
+                double sx = 0, sy = 0, sxx = 0, sxy = 0;
+                for (const auto& [m, k] : points) {
+                    const double x = std::log(m), y = std::log(k);
+                    sx += x, sy += y, sxx += x * x, sxy += x * y;
+                }
+                const double n = double(points.size()), denominator = n * sxx - sx * sx;
+                if (!(std::abs(denominator) > 0)) continue;
+                exponent = (n * sxy - sx * sy) / denominator;
+                coefficient = std::exp((sy - exponent * sx) / n);
+            } else {
+                std::vector<double> ratios;
+                for (const auto& [m, k] : points) ratios.push_back(k / m);
+                std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+                coefficient = ratios[ratios.size() / 2];
+            }
+            if (!std::isfinite(coefficient) || !(coefficient > 0) || !std::isfinite(exponent) || !(exponent > 0)) continue;
+            std::string words;
+            if (form == KernelForm::PowerOfSum || form == KernelForm::PowerOfLarger) {
+                words = "power law: k = " + number(coefficient) + " m^" + number(exponent) + " of m = " + measureNames[int(form)] +
+                        " (fitted), not sigma2 (|dndx|^2 + |dndy|^2)";
+            } else if (form == KernelForm::Length) {
+                words = "linear in |d|: k = " + number(coefficient) + " sqrt(|dndx|^2 + |dndy|^2) (fitted), not quadratic";
+            } else {
+                words = "linear in the largest derivative component: k = " + number(coefficient) +
+                        " max over x, y, z of max(|dndx|, |dndy|) (fitted), not quadratic in |d| (and not invariant under rotation)";
+            }
+            for (bool maxCombine : {false, true}) {
+                for (bool saturate : {true, false}) {
+                    Hypothesis h;
+                    h.domain = domain;
+                    h.coefficient = coefficient;
+                    h.form = form;
+                    h.exponent = exponent;
+                    h.formWords = words;
+                    h.maxCombine = maxCombine;
+                    h.saturate = saturate;
+                    h.clampWords = "missing clamp: no clamp on the kernel, which grows with the derivatives until alpha2 saturates at 1";
+                    all.push_back(std::move(h));
+                }
+            }
+        }
+    }
+}
 
 Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa, const std::vector<Sample>& samples,
                           const std::vector<PortOutput>& outputs)
@@ -440,18 +533,33 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
             }
         }
     }
+    if (iso) addOtherKernelForms(samples, outputs, result.all);
     return result;
 }
 
-std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool shippedSaturates)
+std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool shippedSaturates, RoughnessDomain portDomain)
 {
     std::vector<std::string> words;
     if (h.domain == RoughnessDomain::Alpha) {
-        words.push_back("[domain] kernel added to alpha (GGX roughness), not to alpha2: alpha' = alpha + k, so alpha2' = (sqrt(alpha2) + k)^2");
+        words.push_back(h.maxCombine ? "[domain] kernel taken in alpha (GGX roughness), not in alpha2: alpha' = max(alpha, k)"
+                                     : "[domain] kernel added to alpha (GGX roughness), not to alpha2: alpha' = alpha + k, so alpha2' = (sqrt(alpha2) + k)^2");
     }
     if (h.domain == RoughnessDomain::PerceptualRoughness) {
-        words.push_back("[domain] kernel added to perceptual roughness, not to alpha2: r' = r + k, so alpha2' = (alpha2^(1/4) + k)^4");
+        words.push_back(h.maxCombine ? "[domain] kernel taken in perceptual roughness, not in alpha2: r' = max(r, k)"
+                                     : "[domain] kernel added to perceptual roughness, not to alpha2: r' = r + k, so alpha2' = (alpha2^(1/4) + k)^4");
     }
+    if (h.maxCombine) words.push_back("[combine] combined by max(roughness, kernel) in that domain, not added to it");
+    if (!h.formWords.empty()) {
+        std::string form = h.formWords;
+        // max() commutes with the domains' monotone conversions: the same law in the port's own roughness.
+        const bool power = h.form == KernelForm::PowerOfSum || h.form == KernelForm::PowerOfLarger;
+        if (power && h.maxCombine && h.domain == RoughnessDomain::Alpha2 && (portDomain == RoughnessDomain::Alpha || portDomain == RoughnessDomain::PerceptualRoughness)) {
+            const double root = portDomain == RoughnessDomain::Alpha ? 0.5 : 0.25;
+            form += "; in the port's " + std::string(domainName(portDomain)) + ": k = " + number(std::pow(h.coefficient, root)) + " m^" + number(h.exponent * root);
+        }
+        words.push_back("[kernel] " + form);
+    }
+    if (h.form == KernelForm::PowerOfLarger) words.push_back("[derivatives] the larger of |dndx|^2 and |dndy|^2, not their sum");
     if (!h.coefficientWords.empty()) words.push_back("[coefficient] " + h.coefficientWords);
     if (!h.clampWords.empty()) words.push_back("[clamp] " + h.clampWords);
     if (h.clampOnSum) {
@@ -914,7 +1022,10 @@ std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std:
 // the filters' contract.
 std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypothesis& h, const Hypothesis& shipped, double sigma2, double kappa)
 {
-    if (h.shape != Shape::Correct || h.domain != RoughnessDomain::Alpha2 || h.clampOnSum || h.saturate != shipped.saturate) return {};
+    if (h.shape != Shape::Correct || h.domain != RoughnessDomain::Alpha2 || h.clampOnSum || h.saturate != shipped.saturate || h.form != KernelForm::Quadratic ||
+        h.maxCombine) {
+        return {};
+    }
     if (h.coefficientWords.empty() && h.clampWords.empty()) return {};
     const double matchingSigma2 = o.kind == PortKind::Isotropic ? h.coefficient : h.coefficient / 2;
     const std::optional<double> matchingKappa = h.clamp;
@@ -1087,7 +1198,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
                 unexplained.push_back(i);
             }
         }
-        const std::vector<std::string> bugs = deviationWords(o.kind, *best, candidates.shipped.saturate);
+        const std::vector<std::string> bugs = deviationWords(o.kind, *best, candidates.shipped.saturate, o.domainOut);
         const bool shippedShape = bugs.empty();
         if (explainedAll) {
             words.insert(words.end(), bugs.begin(), bugs.end());

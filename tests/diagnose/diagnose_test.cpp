@@ -109,15 +109,22 @@ TEST(Diagnose, EngineFormulas)
 }
 
 // The contract comes before any fit, and a port no known deviation explains is "unexplained", its
-// nearest hypothesis shown as closest and never as a deviation (a majority of inputs explained once
-// named three deviations a max-combined power law does not have).
+// nearest hypothesis shown as closest and never as a deviation.
 TEST(Diagnose, ContractBreachesAndUnexplainedPortsAreSaidAsSuch)
 {
     expectDiagnosis({"contract_floor.glsl", kIsotropic, {"contract", "unexplained"}, {"changes the roughness where both derivatives are zero", "closest: "}});
     expectDiagnosis({"contract_cap.glsl", kIsotropic, {"contract", "contract", "unexplained"}, {"returns less than its input roughness", "e.g. alpha2 "}});
-    expectDiagnosis({"max_power_law.glsl", "--kind isotropic --entry portVlachos" + kPerceptual, {"unexplained"}, {"informative inputs", "closest: "}});
-    expectDiagnosis({"linear_component_max.glsl", "--kind isotropic --entry portThree" + kPerceptual, {"contract", "unexplained"},
-                     {"not invariant under rotating both derivative vectors"}});
+}
+
+// Kernels engines ship that are not the shipped quadratic: each named as what it is, its constants
+// fitted (a majority rule once named three deviations the max-combined power law does not have).
+TEST(Diagnose, OtherKernelFormsAreNamed)
+{
+    expectDiagnosis({"max_power_law.glsl", "--kind isotropic --entry portVlachos" + kPerceptual, {"combine", "kernel", "derivatives", "clamp"},
+                     {"combined by max(roughness, kernel)", "power law", "in the port's perceptual roughness: k = 1 m^0.333", "the larger of |dndx|^2 and |dndy|^2"}});
+    expectDiagnosis({"linear_component_max.glsl", "--kind isotropic --entry portThree" + kPerceptual, {"contract", "domain", "kernel", "clamp"},
+                     {"not invariant under rotating both derivative vectors", "linear in the largest derivative component: k = 1 ",
+                      "kernel added to perceptual roughness"}});
 }
 
 // Constants the port does not name: the fitted ones are reported, and naming the right ones matches.
