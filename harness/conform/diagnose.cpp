@@ -246,21 +246,25 @@ struct Hypothesis {
     double exponent = 1;                              // a power law's p
     std::string formWords;                            // empty: the quadratic kernel
     bool maxCombine = false;                          // max(roughness, kernel) in the domain, not the sum
+    std::optional<double> floor;                      // a minimum roughness in the domain (fitted)
+    bool floorOnInput = false;                        // raised before the kernel is added, or the result after
 
     [[nodiscard]] int deviations() const
     {
         return (domain != RoughnessDomain::Alpha2) + !coefficientWords.empty() + !clampWords.empty() + clampOnSum + (shape != Shape::Correct) +
-               (form != KernelForm::Quadratic) + (form == KernelForm::PowerOfLarger) + maxCombine;
+               (form != KernelForm::Quadratic) + (form == KernelForm::PowerOfLarger) + maxCombine + floor.has_value();
     }
 };
 
 double addKernel(const Hypothesis& h, double alpha2, double kernel, bool saturate)
 {
-    const double x = fromAlpha2(h.domain, alpha2);
+    double x = fromAlpha2(h.domain, alpha2);
+    if (h.floor && h.floorOnInput) x = std::max(x, *h.floor);
     if (h.clamp && !h.clampOnSum) kernel = std::min(kernel, *h.clamp);
     double sum = h.maxCombine ? std::max(x, kernel) : x + kernel;
     if (h.clamp && h.clampOnSum) sum = std::min(sum, *h.clamp);
     if (saturate) sum = std::clamp(sum, 0.0, 1.0);
+    if (h.floor && !h.floorOnInput) sum = std::max(sum, *h.floor);
     return toAlpha2(h.domain, sum);
 }
 
@@ -364,60 +368,93 @@ struct Candidates {
 // it is added or combined by max, from the unsaturated outputs (a power law by least squares in
 // log-log, a linear one by the median ratio); then each fit added, combined by max, with and without
 // the saturate, and with no clamp on the kernel.
-void addOtherKernelForms(const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs, std::vector<Hypothesis>& all)
+void addOtherKernelForms(const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs, const Hypothesis& shipped,
+                         std::vector<Hypothesis>& all)
 {
     const char* measureNames[] = {"", "|dndx|^2 + |dndy|^2", "max(|dndx|^2, |dndy|^2)", "", ""};
     for (RoughnessDomain domain : {RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness}) {
+        // A floor: the output where the roughness is 0 and nothing varies, if it is above 0.
+        std::optional<double> floor;
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            const Sample& s = samples[i];
+            if (s.probe == Probe::None && s.zeroDerivatives() && s.alpha2[0] == 0 && outputs[i].finite) {
+                const double f = fromAlpha2(domain, outputs[i].alpha2[0]);
+                if (f > 1e-4 && f < 0.5) floor = f;
+            }
+        }
+        // The shipped kernel with a floor on its input or its result.
+        if (floor) {
+            for (bool onInput : {false, true}) {
+                Hypothesis h = shipped;
+                h.domain = domain;
+                h.floor = floor;
+                h.floorOnInput = onInput;
+                all.push_back(h);
+            }
+        }
+        // Each form fitted from the smoothest inputs: the kernel is the output less the input there
+        // (alpha2 0, or with a floor on the input the floor itself), from unsaturated outputs.
         for (KernelForm form : {KernelForm::PowerOfSum, KernelForm::PowerOfLarger, KernelForm::Length, KernelForm::ComponentMax}) {
-            std::vector<std::pair<double, double>> points; // (measure at exponent 1, kernel)
-            for (std::size_t i = 0; i < samples.size(); ++i) {
-                const Sample& s = samples[i];
-                if (s.probe != Probe::None || !outputs[i].finite || s.alpha2[0] != 0 || s.zeroDerivatives()) continue;
-                const double kernel = fromAlpha2(domain, outputs[i].alpha2[0]);
-                const double measure = kernelMeasure(form, 1, 0, s);
-                if (kernel > 0 && kernel < 0.999 && measure > 0 && std::isfinite(kernel)) points.emplace_back(measure, kernel);
-            }
-            if (points.size() < 3) continue;
-            double coefficient = 0, exponent = 1;
-            if (form == KernelForm::PowerOfSum || form == KernelForm::PowerOfLarger) {
-                double sx = 0, sy = 0, sxx = 0, sxy = 0;
-                for (const auto& [m, k] : points) {
-                    const double x = std::log(m), y = std::log(k);
-                    sx += x, sy += y, sxx += x * x, sxy += x * y;
+            for (bool floorOnInput : floor ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
+                std::vector<std::pair<double, double>> points; // (measure at exponent 1, kernel)
+                for (std::size_t i = 0; i < samples.size(); ++i) {
+                    const Sample& s = samples[i];
+                    if (s.probe != Probe::None || !outputs[i].finite || s.alpha2[0] != 0 || s.zeroDerivatives()) continue;
+                    const double out = fromAlpha2(domain, outputs[i].alpha2[0]);
+                    const double kernel = floorOnInput ? out - *floor : out;
+                    const double measure = kernelMeasure(form, 1, 0, s);
+                    if (floor && !floorOnInput && out <= *floor * (1 + 1e-3)) continue; // raised to the floor: no kernel shows
+                    if (kernel > 0 && out < 0.999 && measure > 0 && std::isfinite(kernel)) points.emplace_back(measure, kernel);
                 }
-                const double n = double(points.size()), denominator = n * sxx - sx * sx;
-                if (!(std::abs(denominator) > 0)) continue;
-                exponent = (n * sxy - sx * sy) / denominator;
-                coefficient = std::exp((sy - exponent * sx) / n);
-            } else {
-                std::vector<double> ratios;
-                for (const auto& [m, k] : points) ratios.push_back(k / m);
-                std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-                coefficient = ratios[ratios.size() / 2];
-            }
-            if (!std::isfinite(coefficient) || !(coefficient > 0) || !std::isfinite(exponent) || !(exponent > 0)) continue;
-            std::string words;
-            if (form == KernelForm::PowerOfSum || form == KernelForm::PowerOfLarger) {
-                words = "power law: k = " + number(coefficient) + " m^" + number(exponent) + " of m = " + measureNames[int(form)] +
-                        " (fitted), not sigma2 (|dndx|^2 + |dndy|^2)";
-            } else if (form == KernelForm::Length) {
-                words = "linear in |d|: k = " + number(coefficient) + " sqrt(|dndx|^2 + |dndy|^2) (fitted), not quadratic";
-            } else {
-                words = "linear in the largest derivative component: k = " + number(coefficient) +
-                        " max over x, y, z of max(|dndx|, |dndy|) (fitted), not quadratic in |d| (and not invariant under rotation)";
-            }
-            for (bool maxCombine : {false, true}) {
-                for (bool saturate : {true, false}) {
-                    Hypothesis h;
-                    h.domain = domain;
-                    h.coefficient = coefficient;
-                    h.form = form;
-                    h.exponent = exponent;
-                    h.formWords = words;
-                    h.maxCombine = maxCombine;
-                    h.saturate = saturate;
-                    h.clampWords = "missing clamp: no clamp on the kernel, which grows with the derivatives until alpha2 saturates at 1";
-                    all.push_back(std::move(h));
+                if (points.size() < 3) continue;
+                double coefficient = 0, exponent = 1;
+                if (form == KernelForm::PowerOfSum || form == KernelForm::PowerOfLarger) {
+                    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+                    for (const auto& [m, k] : points) {
+                        const double x = std::log(m), y = std::log(k);
+                        sx += x, sy += y, sxx += x * x, sxy += x * y;
+                    }
+                    const double n = double(points.size()), denominator = n * sxx - sx * sx;
+                    if (!(std::abs(denominator) > 0)) continue;
+                    exponent = (n * sxy - sx * sy) / denominator;
+                    coefficient = std::exp((sy - exponent * sx) / n);
+                } else {
+                    std::vector<double> ratios;
+                    for (const auto& [m, k] : points) ratios.push_back(k / m);
+                    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+                    coefficient = ratios[ratios.size() / 2];
+                }
+                if (!std::isfinite(coefficient) || !(coefficient > 0) || !std::isfinite(exponent) || !(exponent > 0)) continue;
+                std::string words;
+                if (form == KernelForm::PowerOfSum || form == KernelForm::PowerOfLarger) {
+                    words = "power law: k = " + number(coefficient) + " m^" + number(exponent) + " of m = " + measureNames[int(form)] +
+                            " (fitted), not sigma2 (|dndx|^2 + |dndy|^2)";
+                } else if (form == KernelForm::Length) {
+                    words = "linear in |d|: k = " + number(coefficient) + " sqrt(|dndx|^2 + |dndy|^2) (fitted), not quadratic";
+                } else {
+                    words = "linear in the largest derivative component: k = " + number(coefficient) +
+                            " max over x, y, z of max(|dndx|, |dndy|) (fitted), not quadratic in |d| (and not invariant under rotation)";
+                }
+                for (bool maxCombine : {false, true}) {
+                    for (bool saturate : {true, false}) {
+                        for (bool floored : floor ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
+                            if (floorOnInput && !floored) continue;
+                            Hypothesis h;
+                            h.domain = domain;
+                            h.coefficient = coefficient;
+                            h.form = form;
+                            h.exponent = exponent;
+                            h.formWords = words;
+                            h.maxCombine = maxCombine;
+                            h.saturate = saturate;
+                            h.clampWords = "missing clamp: no clamp on the kernel, which grows with the derivatives until alpha2 saturates at 1";
+                            if (floored) {
+                                h.floor = floor;
+                                h.floorOnInput = floorOnInput;
+                            }
+                            all.push_back(std::move(h));
+                        }
+                    }
                 }
             }
         }
@@ -533,7 +570,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
             }
         }
     }
-    if (iso) addOtherKernelForms(samples, outputs, result.all);
+    if (iso) addOtherKernelForms(samples, outputs, result.shipped, result.all);
     return result;
 }
 
@@ -547,6 +584,10 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
     if (h.domain == RoughnessDomain::PerceptualRoughness) {
         words.push_back(h.maxCombine ? "[domain] kernel taken in perceptual roughness, not in alpha2: r' = max(r, k)"
                                      : "[domain] kernel added to perceptual roughness, not to alpha2: r' = r + k, so alpha2' = (alpha2^(1/4) + k)^4");
+    }
+    if (h.floor) {
+        words.push_back("[floor] a minimum roughness: " + std::string(domainName(h.domain)) + " raised to at least " + number(*h.floor) +
+                        (h.floorOnInput ? " before the kernel is added" : " after the kernel") + " (fitted), where a filter returns its input");
     }
     if (h.maxCombine) words.push_back("[combine] combined by max(roughness, kernel) in that domain, not added to it");
     if (!h.formWords.empty()) {
@@ -1023,7 +1064,7 @@ std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std:
 std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypothesis& h, const Hypothesis& shipped, double sigma2, double kappa)
 {
     if (h.shape != Shape::Correct || h.domain != RoughnessDomain::Alpha2 || h.clampOnSum || h.saturate != shipped.saturate || h.form != KernelForm::Quadratic ||
-        h.maxCombine) {
+        h.maxCombine || h.floor) {
         return {};
     }
     if (h.coefficientWords.empty() && h.clampWords.empty()) return {};

@@ -108,20 +108,32 @@ TEST(Diagnose, EngineFormulas)
     expectDiagnosis({"engine_bevy_24427.glsl", "--kind isotropic --entry engineBevy --sigma2 0.25 --kappa 0.18", {}, {"matches within"}});
 }
 
+// Ports of real engines' code (each file's header names the repository, file and commit, and the
+// diagnosis made by hand before the tool ran): each gets exactly that diagnosis.
+TEST(Diagnose, RealEnginesCodeGetsItsHandDiagnosis)
+{
+    expectDiagnosis({"engine_threejs.glsl", "--kind isotropic --entry engineThreejs" + kPerceptual, {"contract", "contract", "domain", "floor", "kernel", "clamp"},
+                     {"changes the roughness where both derivatives are zero", "not invariant under rotating both derivative vectors",
+                      "kernel added to perceptual roughness", "raised to at least 0.0525 before the kernel is added",
+                      "linear in the largest derivative component: k = 1 ", "missing clamp"}});
+    expectDiagnosis({"engine_galacean.glsl", "--kind isotropic --entry engineGalacean" + kPerceptual, {"contract", "contract", "domain", "floor", "kernel", "clamp"},
+                     {"raised to at least 0.045 after the kernel", "linear in the largest derivative component: k = 1 "}});
+    expectDiagnosis({"engine_babylon.glsl", "--kind isotropic --entry engineBabylon" + kPerceptual, {"combine", "kernel", "derivatives", "clamp"},
+                     {"combined by max(roughness, kernel)", "power law", "in the port's perceptual roughness: k = 1 m^0.333", "the larger of |dndx|^2 and |dndy|^2"}});
+}
+
 // The contract comes before any fit, and a port no known deviation explains is "unexplained", its
 // nearest hypothesis shown as closest and never as a deviation.
 TEST(Diagnose, ContractBreachesAndUnexplainedPortsAreSaidAsSuch)
 {
-    expectDiagnosis({"contract_floor.glsl", kIsotropic, {"contract", "unexplained"}, {"changes the roughness where both derivatives are zero", "closest: "}});
-    expectDiagnosis({"contract_cap.glsl", kIsotropic, {"contract", "contract", "unexplained"}, {"returns less than its input roughness", "e.g. alpha2 "}});
+    expectDiagnosis({"contract_floor.glsl", kIsotropic, {"contract", "floor"}, {"changes the roughness where both derivatives are zero", "raised to at least 0.002 after the kernel"}});
+    expectDiagnosis({"contract_cap.glsl", kIsotropic, {"contract", "contract", "unexplained"}, {"returns less than its input roughness", "e.g. alpha2 ", "closest: "}});
 }
 
 // Kernels engines ship that are not the shipped quadratic: each named as what it is, its constants
 // fitted (a majority rule once named three deviations the max-combined power law does not have).
 TEST(Diagnose, OtherKernelFormsAreNamed)
 {
-    expectDiagnosis({"max_power_law.glsl", "--kind isotropic --entry portVlachos" + kPerceptual, {"combine", "kernel", "derivatives", "clamp"},
-                     {"combined by max(roughness, kernel)", "power law", "in the port's perceptual roughness: k = 1 m^0.333", "the larger of |dndx|^2 and |dndy|^2"}});
     expectDiagnosis({"linear_component_max.glsl", "--kind isotropic --entry portThree" + kPerceptual, {"contract", "domain", "kernel", "clamp"},
                      {"not invariant under rotating both derivative vectors", "linear in the largest derivative component: k = 1 ",
                       "kernel added to perceptual roughness"}});
