@@ -226,7 +226,7 @@ std::vector<Sample> makeSweep(const DiagnoseOptions& o, double sigma2, double ka
 
 // ---- hypotheses: the shipped filter and the known ways ports get it wrong, in double -------------
 
-enum class Shape { Correct, FirstTwice, SecondTwice, SwappedAxes, Transposed };
+enum class Shape { Correct, FirstTwice, SecondTwice, SwappedAxes, Transposed, MissingAbs };
 
 // What the kernel is a function of (isotropic ports): the shipped quadratic, c (|dndx|^2 + |dndy|^2);
 // a power law c m^p of the sum or of the larger of the two squared lengths; linear in the length,
@@ -260,7 +260,8 @@ double addKernel(const Hypothesis& h, double alpha2, double kernel, bool saturat
 {
     double x = fromAlpha2(h.domain, alpha2);
     if (h.floor && h.floorOnInput) x = std::max(x, *h.floor);
-    if (h.clamp && !h.clampOnSum) kernel = std::min(kernel, *h.clamp);
+    // The clamp bounds the kernel's size (a subtracted kernel's too).
+    if (h.clamp && !h.clampOnSum) kernel = kernel < 0 ? -std::min(-kernel, *h.clamp) : std::min(kernel, *h.clamp);
     double sum = h.maxCombine ? std::max(x, kernel) : x + kernel;
     if (h.clamp && h.clampOnSum) sum = std::min(sum, *h.clamp);
     if (saturate) sum = std::clamp(sum, 0.0, 1.0);
@@ -301,6 +302,7 @@ std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& 
         std::array<double, 2> r{std::abs(du[0]) + std::abs(dv[0]), std::abs(du[1]) + std::abs(dv[1])};
         if (h.shape == Shape::SwappedAxes) std::swap(r[0], r[1]);
         if (h.shape == Shape::Transposed) r = {std::abs(du[0]) + std::abs(du[1]), std::abs(dv[0]) + std::abs(dv[1])};
+        if (h.shape == Shape::MissingAbs) r = {du[0] + dv[0], du[1] + dv[1]};
         return {addKernel(h, s.alpha2[0], h.coefficient * r[0] * r[0], h.saturate),
                 addKernel(h, s.alpha2[1], h.coefficient * r[1] * r[1], h.saturate), 0};
     }
@@ -333,7 +335,9 @@ struct PortOutput {
     bool negative = false;
 };
 
-bool explains(PortKind kind, const std::array<double, 3>& predicted, const PortOutput& y, const Tolerance& t)
+// Relative to the prediction, or to the input roughness where that is larger: a kernel subtracted
+// from the roughness cancels, and the port's rounding error is the input's size, not the result's.
+bool explains(PortKind kind, const std::array<double, 3>& predicted, const PortOutput& y, const Tolerance& t, const Sample& s)
 {
     if (kind == PortKind::Anisotropic) {
         const double scale = std::max(std::abs(predicted[0]), std::abs(predicted[2]));
@@ -344,7 +348,7 @@ bool explains(PortKind kind, const std::array<double, 3>& predicted, const PortO
     }
     const int n = kind == PortKind::Isotropic ? 1 : 2;
     for (int e = 0; e < n; ++e) {
-        if (std::abs(y.alpha2[e] - predicted[e]) > t.relative * std::abs(predicted[e]) + t.floor) return false;
+        if (std::abs(y.alpha2[e] - predicted[e]) > t.relative * std::max(std::abs(predicted[e]), s.alpha2[e]) + t.floor) return false;
     }
     return true;
 }
@@ -477,7 +481,8 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
                                      {0.5 * shippedCoefficient, "1/2 " + kernelName},
                                      {4 * shippedCoefficient, "4x " + kernelName},
                                      {0.25 * shippedCoefficient, "1/4 " + kernelName},
-                                     {0, "no kernel: the roughness comes back unchanged, whatever the derivatives"}};
+                                     {0, "no kernel: the roughness comes back unchanged, whatever the derivatives"},
+                                     {-shippedCoefficient, "negative kernel: " + kernelName + " is subtracted (a sign error), so the lobe narrows as the normal varies"}};
     std::vector<std::optional<double>> clampValues;
     std::vector<std::string> clampWords;
     if (!aniso) {
@@ -545,7 +550,8 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         aniso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2}
               : std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness};
     const std::vector<Shape> shapes = iso ? std::vector<Shape>{Shape::Correct, Shape::FirstTwice, Shape::SecondTwice}
-                                          : std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed};
+                                          : aniso ? std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed}
+                                                  : std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed, Shape::MissingAbs};
     for (RoughnessDomain domain : domains) {
         for (const Tagged& c : coefficients) {
             for (std::size_t k = 0; k < clampValues.size(); ++k) {
@@ -612,6 +618,10 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
     if (h.shape == Shape::SecondTwice) words.push_back("[derivatives] only dndy is used (|dndy|^2 twice); dndx is ignored");
     if (h.shape == Shape::SwappedAxes) {
         words.push_back("[derivatives] swapped axes: x is widened by the y components of deltaU and deltaV and y by the x components");
+    }
+    if (h.shape == Shape::MissingAbs) {
+        words.push_back("[derivatives] missing abs(): the bounds are deltaU + deltaV per axis, not |deltaU| + |deltaV|, so derivatives of "
+                        "opposite signs cancel and the kernel vanishes where the normal varies most across the pixel");
     }
     if (h.shape == Shape::Transposed) {
         words.push_back(kind == PortKind::Anisotropic
@@ -1212,7 +1222,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
         std::size_t explained = 0, explainedInformative = 0;
         for (std::size_t i = 0; i < samples.size(); ++i) {
             if (samples[i].probe != Probe::None || !outputs[i].finite) continue;
-            if (explains(o.kind, predict(o.kind, h, samples[i]), outputs[i], tolerance)) {
+            if (explains(o.kind, predict(o.kind, h, samples[i]), outputs[i], tolerance, samples[i])) {
                 ++explained;
                 explainedInformative += informative[i];
             }
@@ -1235,7 +1245,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     std::vector<std::string> matching; // the constants at which a port that differs only in them matches
     if (best) {
         for (std::size_t i = 0; i < samples.size(); ++i) {
-            if (samples[i].probe == Probe::None && outputs[i].finite && !explains(o.kind, predict(o.kind, *best, samples[i]), outputs[i], tolerance)) {
+            if (samples[i].probe == Probe::None && outputs[i].finite && !explains(o.kind, predict(o.kind, *best, samples[i]), outputs[i], tolerance, samples[i])) {
                 unexplained.push_back(i);
             }
         }

@@ -87,6 +87,9 @@ TEST(Diagnose, EachBugClassIsNamed)
     expectDiagnosis({"nan_at_zero.glsl", kIsotropic + " --roughness-out alpha", {"nan-inf"}, {"NaN or Inf outputs", "yours NaN"}});
     expectDiagnosis({"fp16_relative.glsl", kIsotropic + " --precision fp16", {"fp16"}, {"fp16 failure", "follows the shipped filter"}});
     expectDiagnosis({"axis_swapped.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"derivatives"}, {"swapped axes"}});
+    expectDiagnosis({"axis_missing_abs.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"derivatives"}, {"missing abs()"}});
+    expectDiagnosis({"negative_kernel.glsl", kIsotropic, {"contract", "contract", "coefficient"},
+                     {"negative kernel", "returns less than its input roughness", "doubling them lowers the output"}});
     expectDiagnosis({"aniso_transposed.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {"contract", "contract", "derivatives"},
                      {"transposed delta matrix", "not symmetric in deltaU and deltaV", "rotating the screen axes"}});
 }
