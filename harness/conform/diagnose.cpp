@@ -42,6 +42,11 @@ const char* domainName(RoughnessDomain domain)
     return "?";
 }
 
+const char* kindName(PortKind kind)
+{
+    return kind == PortKind::Isotropic ? "isotropic" : kind == PortKind::AxisAligned ? "axis-aligned" : kind == PortKind::Anisotropic ? "anisotropic" : "normal-map";
+}
+
 double toAlpha2(RoughnessDomain domain, double x)
 {
     switch (domain) {
@@ -655,6 +660,11 @@ FunctionSpec portSpec(const DiagnoseOptions& o)
 {
     FunctionSpec spec;
     spec.name = o.entry;
+    if (o.kind == PortKind::NormalMap) {
+        spec.args = {{"roughness", 1, Domain::UnitInterval}, {"averageNormalLength", 1, Domain::UnitInterval}};
+        spec.resultWidth = 1;
+        return spec;
+    }
     if (o.kind == PortKind::Isotropic) {
         spec.args = {{"roughness", 1, Domain::UnitInterval}, {"dndx", 3, Domain::Derivative}, {"dndy", 3, Domain::Derivative}};
         spec.resultWidth = 1;
@@ -919,9 +929,8 @@ std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRe
             while (digits != std::string::npos && digits < reason.size() && std::isdigit(static_cast<unsigned char>(reason[digits]))) ++digits;
             if (colon != std::string::npos && digits > colon + 1 && reason.compare(digits, 2, ": ") == 0) reason.erase(0, digits + 2);
         }
-        throw Error(quoteBounded(o.entry) + " does not have the signature of an " +
-                    std::string(o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic") +
-                    " port, " + signatureText(o) + " (" + boundedLine(reason, 300) + ")");
+        throw Error(quoteBounded(o.entry) + " does not have the signature of " + (o.kind == PortKind::NormalMap ? "a " : "an ") +
+                    std::string(kindName(o.kind)) + " port, " + signatureText(o) + " (" + boundedLine(reason, 300) + ")");
     }
 }
 
@@ -1094,6 +1103,252 @@ std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypot
     return {"it is " + std::string(shippedName(o.kind)) + " at " + constants + ": confirm with `" + command + "`"};
 }
 
+// ---- normal-map ports ------------------------------------------------------------------------------
+// A map term on the filtered normal's length r, R NAME(R roughness, T averageNormalLength), against
+// saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)) (specaaFilterIsotropicNormalMapped with no
+// derivatives). The hypotheses: the vMF term 2 (1 - r^2) / (r (3 - r^2)) or Toksvig's (1 - r) / r
+// (equal to it to first order in 1 - r at twice its constant), either at the shipped constant, a
+// half, a quarter, twice or the fitted one; added in alpha2, alpha or perceptual roughness;
+// clamped at kappa, kappa^2, the fitted plateau or not at all (the shipped term is not clamped:
+// kappa bounds only the geometric kernel); with or without the saturate.
+
+enum class MapTerm { VonMisesFisher, Toksvig };
+
+struct MapHypothesis {
+    RoughnessDomain domain = RoughnessDomain::Alpha2;
+    MapTerm term = MapTerm::VonMisesFisher;
+    double constant = 2;                 // the shipped vMF term is 2 (1 - r^2) / (r (3 - r^2))
+    std::optional<double> clamp;
+    std::string clampWords;
+    bool saturate = true;
+
+    [[nodiscard]] int deviations() const
+    {
+        return (domain != RoughnessDomain::Alpha2) + (term != MapTerm::VonMisesFisher) + (std::abs(constant - 2) > 1e-9) + clamp.has_value() + !saturate;
+    }
+};
+
+// The term's shape at r, the length floored at 1/2 as the shipped function floors it, 0 at r >= 1.
+double mapShape(MapTerm term, double r)
+{
+    if (!(r < 1)) return 0;
+    const double length = std::max(r, 0.5);
+    return term == MapTerm::VonMisesFisher ? (1 - length * length) / (length * (3 - length * length)) : (1 - length) / length;
+}
+
+double predictMap(const MapHypothesis& h, double alpha2, double r)
+{
+    double term = h.constant * mapShape(h.term, r);
+    if (h.clamp) term = std::min(term, *h.clamp);
+    double sum = fromAlpha2(h.domain, alpha2) + term;
+    if (h.saturate) sum = std::clamp(sum, 0.0, 1.0);
+    return toAlpha2(h.domain, sum);
+}
+
+std::vector<std::string> mapDeviationWords(const MapHypothesis& h)
+{
+    std::vector<std::string> words;
+    if (h.domain == RoughnessDomain::Alpha) words.push_back("[domain] map term added to alpha (GGX roughness), not to alpha2");
+    if (h.domain == RoughnessDomain::PerceptualRoughness) words.push_back("[domain] map term added to perceptual roughness, not to alpha2");
+    if (h.term == MapTerm::Toksvig) {
+        words.push_back("[term] Toksvig's (1 - r) / r, not the vMF fit (1 - r^2) / (r (3 - r^2)) (equal to first order in 1 - r at twice the constant)");
+    }
+    // The constant against the shipped term's (2 on the vMF shape; on Toksvig's, 2 is its first-order equal).
+    const double ratio = h.constant / 2;
+    if (std::abs(ratio - 1) > 1e-9) {
+        const char* named = std::abs(ratio - 0.25) < 1e-9 ? " (a quarter)" : std::abs(ratio - 0.5) < 1e-9 ? " (a half)" : std::abs(ratio - 2) < 1e-9 ? " (twice)" : "";
+        words.push_back("[constant] the term's constant is " + number(h.constant) + ", " + number(ratio) + " times the shipped " + "2" + named);
+    }
+    if (h.clamp) words.push_back("[clamp] " + h.clampWords + " (the shipped map term is not clamped: kappa bounds only the geometric kernel)");
+    if (!h.saturate) words.push_back("[clamp] missing saturate: the result is not clamped to 1 and exceeds it");
+    return words;
+}
+
+int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::vector<std::uint32_t>& portSpirv, double sigma2, double kappa,
+                         std::ostream& out)
+{
+    const FunctionSpec* shipped = findFunction("specaaFilterIsotropicNormalMapped");
+    if (!shipped) throw Error("internal: no specaaFilterIsotropicNormalMapped");
+    VulkanContext context({o.run.device, o.run.validation});
+    if (o.precision == Precision::Fp16 && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
+    // The sweep: alpha2 from smooth to rough, r from above 1 (rounding of a flat map) through the
+    // shipped floor of 1/2 to 0, the lengths a mip chain holds.
+    const std::vector<double> lengths{1.02, 1, 0.9999, 0.999, 0.995, 0.99, 0.98, 0.95, 0.9, 0.85, 0.8, 0.7, 0.6, 0.5, 0.4, 0.25, 0};
+    struct MapSample {
+        double alpha2, r;
+        float roughnessIn, rIn;
+    };
+    std::vector<MapSample> samples;
+    std::vector<float> portInputs, shippedInputs;
+    for (double a : kAlpha2Sweep) {
+        for (double r : lengths) {
+            const double in = roundTo(o.precision, fromAlpha2(o.domainIn, a));
+            const double length = roundTo(o.precision, r);
+            MapSample m{toAlpha2(o.domainIn, in), length, static_cast<float>(in), static_cast<float>(length)};
+            samples.push_back(m);
+            portInputs.insert(portInputs.end(), {m.roughnessIn, m.rIn});
+            shippedInputs.insert(shippedInputs.end(), {static_cast<float>(roundTo(o.precision, m.alpha2)), 0.0F, 0.0F, 0.0F, 0.0F, 0.0F, 0.0F, m.rIn,
+                                                       static_cast<float>(sigma2), static_cast<float>(kappa)});
+        }
+    }
+    std::vector<float> portOutputs;
+    {
+        const Deadline deadline(quoteBounded(o.file.string(), 200) + ": the device did not finish compiling and running " + quoteBounded(o.entry) + " within " +
+                                std::to_string(kPortDeadline.count()) + " s (a loop without end, or a shader its compiler cannot finish)");
+        portOutputs = evaluateSpirvOnDevice(context, portSpirv, 2, 1, portInputs);
+    }
+    const std::vector<float> shippedOutputs = evaluateOnDevice(context, *shipped, o.language, o.precision, recipe, shippedInputs);
+    context.device().waitIdle();
+    const std::vector<std::string> messages = context.validationMessages();
+
+    const Tolerance t = toleranceOf(o.precision);
+    const FloatFormat& format = formatOf(o.precision);
+    std::vector<double> outAlpha2(samples.size()), model(samples.size());
+    std::vector<char> finite(samples.size(), 1);
+    double portUlp = 0, shippedUlp = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const float y = portOutputs[i];
+        finite[i] = std::isfinite(y);
+        outAlpha2[i] = toAlpha2(o.domainOut, y);
+        double in[10] = {samples[i].alpha2, 0, 0, 0, 0, 0, 0, samples[i].r, sigma2, kappa}, ideal[4] = {};
+        shipped->evaluateDouble(in, ideal);
+        model[i] = ideal[0];
+        const double expected = fromAlpha2(o.domainOut, ideal[0]);
+        if (finite[i]) portUlp = std::max(portUlp, std::abs(y - expected) / format.ulp(std::abs(expected)));
+        double shippedIn[10] = {double(shippedInputs[10 * i]), 0, 0, 0, 0, 0, 0, double(shippedInputs[10 * i + 7]), sigma2, kappa}, shippedIdeal[4] = {};
+        shipped->evaluateDouble(shippedIn, shippedIdeal);
+        if (std::isfinite(shippedOutputs[i])) shippedUlp = std::max(shippedUlp, std::abs(shippedOutputs[i] - shippedIdeal[0]) / format.ulp(std::abs(shippedIdeal[0])));
+    }
+    auto close = [&](double a, double b, double scale) { return std::abs(a - b) <= t.relative * scale + t.floor; };
+    auto describe = [&](std::size_t i) {
+        return std::string(domainName(o.domainIn)) + " " + number(samples[i].roughnessIn) + ", r " + number(samples[i].rIn);
+    };
+
+    out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " (normal-map, " << domainName(o.domainIn) << " -> " << domainName(o.domainOut)
+        << ", " << languageName(o.language) << " " << precisionName(o.precision) << ") against saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)) on "
+        << context.info().name << ", " << samples.size() << " inputs\n";
+
+    std::vector<std::string> words;
+    std::size_t nonFinite = std::count(finite.begin(), finite.end(), 0);
+    if (nonFinite) words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite) + " of " + std::to_string(samples.size()) + " inputs");
+    // The contract: a flat map (r >= 1) leaves the roughness alone; the term never narrows; a shorter
+    // average normal (more spread) never lowers the output.
+    struct Clause {
+        explicit Clause(const char* text) : words(text) {}
+        const char* words;
+        std::size_t count = 0;
+        std::string example;
+    };
+    Clause flat{"changes the roughness where the map is flat (r >= 1: a map term is 0 there)"};
+    Clause widens{"returns less than its input roughness (a map term only widens the lobe)"};
+    Clause monotone{"is not monotone in r: a shorter average normal (more spread) lowers the output"};
+    auto record = [](Clause& c, bool violated, const std::string& example) {
+        if (violated && c.count++ == 0) c.example = example;
+    };
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        if (!finite[i]) continue;
+        const double a = samples[i].alpha2;
+        const std::string example = describe(i) + ": yours alpha2 " + number(outAlpha2[i]);
+        if (samples[i].r >= 1) record(flat, !close(outAlpha2[i], a, a), example);
+        record(widens, outAlpha2[i] < a - (t.relative * a + t.floor), example);
+        if (i > 0 && samples[i - 1].alpha2 == a && samples[i].r < samples[i - 1].r && finite[i - 1]) {
+            record(monotone, outAlpha2[i] < outAlpha2[i - 1] - (t.relative * outAlpha2[i - 1] + t.floor),
+                   example + "; at r " + number(samples[i - 1].rIn) + ", alpha2 " + number(outAlpha2[i - 1]));
+        }
+    }
+    for (const Clause* c : {&flat, &widens, &monotone}) {
+        if (c->count) words.push_back(std::string("[contract] ") + c->words + ": on " + std::to_string(c->count) + " inputs, e.g. " + c->example);
+    }
+
+    // The hypotheses, with constants and a plateau fitted per domain and shape from the smooth
+    // (alpha2 = 0) inputs with 1/2 <= r < 1 and an unsaturated output.
+    std::vector<MapHypothesis> hypotheses;
+    for (RoughnessDomain domain : {RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness}) {
+        for (MapTerm term : {MapTerm::VonMisesFisher, MapTerm::Toksvig}) {
+            std::vector<double> ratios;
+            double plateau = 0;
+            for (std::size_t i = 0; i < samples.size(); ++i) {
+                if (!finite[i] || samples[i].alpha2 != 0 || samples[i].r >= 1 || samples[i].r < 0.5) continue;
+                const double value = fromAlpha2(domain, outAlpha2[i]);
+                plateau = std::max(plateau, value);
+                if (value < 0.999 && mapShape(term, samples[i].r) > 0) ratios.push_back(value / mapShape(term, samples[i].r));
+            }
+            std::vector<double> constants{2, 1, 0.5, 4};
+            if (!ratios.empty()) {
+                std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+                const double fitted = ratios[ratios.size() / 2];
+                if (std::isfinite(fitted) && fitted > 0) constants.push_back(fitted);
+            }
+            std::vector<std::pair<std::optional<double>, std::string>> clamps{{std::nullopt, ""},
+                                                                              {kappa, "the term is clamped at kappa = " + number(kappa)},
+                                                                              {kappa * kappa, "the term is clamped at kappa^2 = " + number(kappa * kappa)}};
+            if (plateau > 0 && plateau < 0.999) clamps.push_back({plateau, "the term is clamped at " + number(plateau) + " (fitted)"});
+            for (double constant : constants) {
+                for (const auto& [clamp, clampWords] : clamps) {
+                    for (bool saturate : {true, false}) {
+                        MapHypothesis h;
+                        h.domain = domain;
+                        h.term = term;
+                        h.constant = constant;
+                        h.clamp = clamp;
+                        h.clampWords = clampWords;
+                        h.saturate = saturate;
+                        hypotheses.push_back(h);
+                    }
+                }
+            }
+        }
+    }
+    const std::size_t finiteCount = samples.size() - nonFinite;
+    const MapHypothesis* best = nullptr;
+    std::size_t bestExplained = 0;
+    for (const MapHypothesis& h : hypotheses) {
+        std::size_t explained = 0;
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            const double predicted = predictMap(h, samples[i].alpha2, samples[i].r);
+            if (finite[i] && close(outAlpha2[i], predicted, std::max(std::abs(predicted), samples[i].alpha2))) ++explained;
+        }
+        if (!best || explained > bestExplained || (explained == bestExplained && h.deviations() < best->deviations())) {
+            best = &h;
+            bestExplained = explained;
+        }
+    }
+    const std::vector<std::string> bugs = mapDeviationWords(*best);
+    if (bestExplained == finiteCount) {
+        words.insert(words.end(), bugs.begin(), bugs.end());
+    } else {
+        words.push_back("[unexplained] no known map term explains every output: the closest explains " + std::to_string(bestExplained) + " of " +
+                        std::to_string(finiteCount));
+    }
+    if (!messages.empty()) words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
+    if (words.empty()) {
+        out << "matches within " << static_cast<long long>(std::ceil(portUlp)) << " ulp of the double-precision model (the shipped function on this device: "
+            << static_cast<long long>(std::ceil(shippedUlp)) << " ulp)\n";
+        return kExitPassed;
+    }
+    out << "deviates from saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)):\n";
+    for (const std::string& w : words) out << "  " << w << "\n";
+    if (bestExplained != finiteCount) {
+        for (const std::string& c : bugs.empty() ? std::vector<std::string>{"the shipped term"} : bugs) {
+            out << "    closest: " << (c.front() == '[' ? c.substr(c.find("] ") + 2) : c) << "\n";
+        }
+    }
+    // The inputs that show it: the largest departures from the shipped term, one per roughness.
+    std::vector<std::size_t> order(samples.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    auto departure = [&](std::size_t i) { return finite[i] ? std::abs(outAlpha2[i] - model[i]) / (std::abs(model[i]) + t.floor) : HUGE_VAL; };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return departure(a) > departure(b); });
+    out << "shown by:\n";
+    std::vector<double> shownRoughness;
+    for (std::size_t i : order) {
+        if (shownRoughness.size() == 4 || departure(i) <= t.relative) break;
+        if (std::find(shownRoughness.begin(), shownRoughness.end(), samples[i].alpha2) != shownRoughness.end()) continue;
+        shownRoughness.push_back(samples[i].alpha2);
+        out << "  " << describe(i) << ": shipped " << number(fromAlpha2(o.domainOut, model[i])) << ", yours " << number(portOutputs[i]) << "\n";
+    }
+    return kExitFailed;
+}
+
 } // namespace
 
 int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostream& out)
@@ -1105,8 +1360,10 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     if (o.kind == PortKind::Anisotropic && (o.domainIn != RoughnessDomain::Alpha2 || o.domainOut != RoughnessDomain::Alpha2)) {
         throw Error("an anisotropic port takes and returns alpha2 (its result is a matrix in alpha2): --roughness-in and --roughness-out alpha2");
     }
+    if (o.kind == PortKind::NormalMap && o.takesParameters) throw Error("--parameters is for the derivative kinds: a normal-map port takes (roughness, averageNormalLength)");
     const std::string portText = readPortFile(o.file);
     const std::vector<std::uint32_t> portSpirv = compilePort(o, recipe, portText);
+    if (o.kind == PortKind::NormalMap) return runNormalMapDiagnose(o, recipe, portSpirv, sigma2, kappa, out);
     const FunctionSpec* shipped = findFunction(shippedName(o.kind));
     if (!shipped) throw Error("internal: no shipped function for the kind");
 
@@ -1334,7 +1591,8 @@ Command addDiagnoseCommand(CLI::App& app)
         "run your port of a specaa filter beside the shipped one and name how it deviates (docs/porting.md). Signatures (GLSL; HLSL "
         "float3/float2/float2x2, fp16 f16vec/half types): isotropic float NAME(float roughness, vec3 dndx, vec3 dndy); axis-aligned "
         "vec2 NAME(vec2 roughnessXY, vec2 deltaU, vec2 deltaV); anisotropic mat2 NAME(vec2 alpha2XY, vec2 deltaU, vec2 deltaV) "
-        "returning the alpha2 matrix; with --parameters each ends in (float sigma2, float kappa) (anisotropic: sigma2 only)");
+        "returning the alpha2 matrix; with --parameters each ends in (float sigma2, float kappa) (anisotropic: sigma2 only); normal-map "
+        "float NAME(float roughness, float averageNormalLength), the roughness with a map term on the filtered normal's length added");
     command->add_option("--device", state->diagnose.run.device, "Vulkan device: index or part of its name (default: the first)")->check(nonEmpty());
     command->add_flag("--validation", state->diagnose.run.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
     addShaderOptions(*command, state->shaders);
@@ -1342,9 +1600,9 @@ Command addDiagnoseCommand(CLI::App& app)
         ->required()
         ->check(nonEmpty());
     command->add_option("--entry", state->diagnose.entry, "the function's name")->required()->check(nonEmpty());
-    command->add_option("--kind", state->kind, "isotropic, axis-aligned or anisotropic")
+    command->add_option("--kind", state->kind, "isotropic, axis-aligned, anisotropic, or normal-map (a map term on the filtered normal's length)")
         ->required()
-        ->check(CLI::IsMember({"isotropic", "axis-aligned", "anisotropic"}));
+        ->check(CLI::IsMember({"isotropic", "axis-aligned", "anisotropic", "normal-map"}));
     const auto domains = CLI::IsMember({"alpha2", "alpha", "perceptual-roughness", "smoothness"});
     command->add_option("--roughness-in", state->domainIn, "the roughness it takes: alpha2 (default), alpha, perceptual-roughness or smoothness (1 - perceptual roughness)")->check(domains);
     command->add_option("--roughness-out", state->domainOut, "the roughness it returns: alpha2 (default), alpha, perceptual-roughness or smoothness")->check(domains);
@@ -1358,7 +1616,10 @@ Command addDiagnoseCommand(CLI::App& app)
                 DiagnoseOptions& o = state->diagnose;
                 if (command->count("--sigma2")) o.sigma2 = state->sigma2;
                 if (command->count("--kappa")) o.kappa = state->kappa;
-                o.kind = state->kind == "isotropic" ? PortKind::Isotropic : state->kind == "axis-aligned" ? PortKind::AxisAligned : PortKind::Anisotropic;
+                o.kind = state->kind == "isotropic"      ? PortKind::Isotropic
+                         : state->kind == "axis-aligned" ? PortKind::AxisAligned
+                         : state->kind == "normal-map"   ? PortKind::NormalMap
+                                                         : PortKind::Anisotropic;
                 auto domain = [](const std::string& d) {
                     return d == "alpha"                  ? RoughnessDomain::Alpha
                            : d == "perceptual-roughness" ? RoughnessDomain::PerceptualRoughness

@@ -16,8 +16,10 @@ namespace specaa {
 //   Isotropic    R NAME(R roughness, T3 dndx, T3 dndy)              -> specaaFilterIsotropic
 //   AxisAligned  T2 NAME(T2 roughnessXY, T2 deltaU, T2 deltaV)     -> specaaFilterAxisAligned
 //   Anisotropic  T2X2 NAME(T2 alpha2XY, T2 deltaU, T2 deltaV)      -> specaaFilterAnisotropic
-// each optionally followed by (T sigma2, T kappa) (the anisotropic filter: sigma2 only).
-enum class PortKind { Isotropic, AxisAligned, Anisotropic };
+// each optionally followed by (T sigma2, T kappa) (the anisotropic filter: sigma2 only), and a
+// normal map's term on the filtered normal's length:
+//   NormalMap    R NAME(R roughness, T averageNormalLength)         -> saturate(alpha2 + specaaNormalMapVarianceAlpha2(r))
+enum class PortKind { Isotropic, AxisAligned, Anisotropic, NormalMap };
 // The roughness a port takes and returns: alpha2 (GGX alpha squared), alpha, perceptual roughness
 // (alpha = perceptualRoughness^2) or smoothness (Unity: 1 - perceptual roughness).
 enum class RoughnessDomain { Alpha2, Alpha, PerceptualRoughness, Smoothness };

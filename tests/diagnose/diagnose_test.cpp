@@ -142,6 +142,23 @@ TEST(Diagnose, OtherKernelFormsAreNamed)
                       "kernel added to perceptual roughness"}});
 }
 
+// --kind normal-map: a map term on the filtered normal's length against the shipped vMF term, its
+// shape, constant, domain and clamp named (Unity HDRP's from its code, with --kappa 0.2 for its
+// threshold 0.2).
+TEST(Diagnose, NormalMapTermsAreNamed)
+{
+    expectDiagnosis({"map_correct.glsl", "--kind normal-map --entry portMap", {}, {"normal-map", "matches within"}});
+    expectDiagnosis({"map_toksvig.glsl", "--kind normal-map --entry portMap", {"term"}, {"Toksvig's (1 - r) / r"}});
+    expectDiagnosis({"engine_unity_hdrp_texture_normal.hlsl",
+                     "--kind normal-map --entry engineHdrpTextureNormal --roughness-in smoothness --roughness-out smoothness --kappa 0.2",
+                     {"constant", "clamp"},
+                     {"the term's constant is 0.5, 0.25 times the shipped 2 (a quarter)", "clamped at kappa^2 = 0.04"}});
+    expectOneLineError(runSpecaa("diagnose " + fixture("map_correct.glsl") + " --entry portMap --kind normal-map --parameters"),
+                       "--parameters is for the derivative kinds");
+    expectOneLineError(runSpecaa("diagnose " + fixture("correct_alpha2.glsl") + " --entry portIsotropic --kind normal-map"),
+                       "does not have the signature of a normal-map port, float portIsotropic(float roughness, float averageNormalLength)");
+}
+
 // Constants the port does not name: the fitted ones are reported, and naming the right ones matches.
 TEST(Diagnose, UnnamedConstantsAreFittedAndReported)
 {
