@@ -38,6 +38,7 @@ const char* domainName(RoughnessDomain domain)
     case RoughnessDomain::Alpha: return "alpha";
     case RoughnessDomain::PerceptualRoughness: return "perceptual roughness";
     case RoughnessDomain::Smoothness: return "smoothness";
+    case RoughnessDomain::Projected: return "projected alpha2";
     }
     return "?";
 }
@@ -54,6 +55,7 @@ double toAlpha2(RoughnessDomain domain, double x)
     case RoughnessDomain::Alpha: return x * x;
     case RoughnessDomain::PerceptualRoughness: return (x * x) * (x * x);
     case RoughnessDomain::Smoothness: return ((1 - x) * (1 - x)) * ((1 - x) * (1 - x));
+    case RoughnessDomain::Projected: return x / (1 + x);
     }
     return x;
 }
@@ -66,6 +68,7 @@ double fromAlpha2(RoughnessDomain domain, double alpha2)
     case RoughnessDomain::Alpha: return std::sqrt(a);
     case RoughnessDomain::PerceptualRoughness: return std::sqrt(std::sqrt(a));
     case RoughnessDomain::Smoothness: return 1 - std::sqrt(std::sqrt(a));
+    case RoughnessDomain::Projected: return a < 1 ? a / (1 - a) : HUGE_VAL;
     }
     return alpha2;
 }
@@ -553,6 +556,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
     result.shipped.saturate = !aniso;
     const std::vector<RoughnessDomain> domains =
         aniso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2}
+        : iso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness, RoughnessDomain::Projected}
               : std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness};
     const std::vector<Shape> shapes = iso ? std::vector<Shape>{Shape::Correct, Shape::FirstTwice, Shape::SecondTwice}
                                           : aniso ? std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed}
@@ -591,6 +595,10 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
     if (h.domain == RoughnessDomain::Alpha) {
         words.push_back(h.maxCombine ? "[domain] kernel taken in alpha (GGX roughness), not in alpha2: alpha' = max(alpha, k)"
                                      : "[domain] kernel added to alpha (GGX roughness), not to alpha2: alpha' = alpha + k, so alpha2' = (sqrt(alpha2) + k)^2");
+    }
+    if (h.domain == RoughnessDomain::Projected) {
+        words.push_back(std::string("[domain] kernel added in projected space, p' = p + k with p = alpha2 / (1 - alpha2) (the stable form of Tokuyoshi and "
+                                    "Kaplanyan 2021)") + (h.saturate ? ", and the saturate on p: alpha2' never exceeds 1/2" : ""));
     }
     if (h.domain == RoughnessDomain::PerceptualRoughness) {
         words.push_back(h.maxCombine ? "[domain] kernel taken in perceptual roughness, not in alpha2: r' = max(r, k)"

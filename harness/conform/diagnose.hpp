@@ -22,7 +22,9 @@ namespace specaa {
 enum class PortKind { Isotropic, AxisAligned, Anisotropic, NormalMap };
 // The roughness a port takes and returns: alpha2 (GGX alpha squared), alpha, perceptual roughness
 // (alpha = perceptualRoughness^2) or smoothness (Unity: 1 - perceptual roughness).
-enum class RoughnessDomain { Alpha2, Alpha, PerceptualRoughness, Smoothness };
+// Projected is a hypothesis's domain only (where a kernel may be added: p = alpha2 / (1 - alpha2),
+// Tokuyoshi and Kaplanyan 2021), never a port's input or output.
+enum class RoughnessDomain { Alpha2, Alpha, PerceptualRoughness, Smoothness, Projected };
 
 struct DiagnoseOptions {
     RunOptions run;

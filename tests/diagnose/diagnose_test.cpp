@@ -121,6 +121,11 @@ TEST(Diagnose, RealEnginesCodeGetsItsHandDiagnosis)
                       "linear in the largest derivative component: k = 1 ", "missing clamp"}});
     expectDiagnosis({"engine_galacean.glsl", "--kind isotropic --entry engineGalacean" + kPerceptual, {"contract", "contract", "domain", "floor", "kernel", "clamp"},
                      {"raised to at least 0.045 after the kernel", "linear in the largest derivative component: k = 1 "}});
+    expectDiagnosis({"engine_unity_hdrp_projected.hlsl",
+                     "--kind isotropic --entry engineHdrpProjected --roughness-in smoothness --roughness-out smoothness --sigma2 0.1 --kappa 0.2",
+                     {"contract", "contract", "domain", "coefficient", "clamp"},
+                     {"kernel added in projected space", "alpha2' never exceeds 1/2", "2x the average kernel", "kappa^2 = 0.04",
+                      "returns less than its input roughness"}});
     expectDiagnosis({"engine_babylon.glsl", "--kind isotropic --entry engineBabylon" + kPerceptual, {"combine", "kernel", "derivatives", "clamp"},
                      {"combined by max(roughness, kernel)", "power law", "in the port's perceptual roughness: k = 1 m^0.333", "the larger of |dndx|^2 and |dndy|^2"}});
 }
