@@ -2,6 +2,7 @@
 # (paths from harness/, e.g. "gpu/compiler.hpp"):
 #   main.cpp   the command line: one table of commands
 #   view/      specaa view              -> trade
+#   diagnose/  specaa diagnose: a user's port against the shipped filters, the catalogue of deviations -> conform
 #   prefilter/ specaa prefilter         -> common, the model (the chain always; images and the command with OpenImageIO)
 #   trade/     specaa trade             -> prefilter (the chain), gpu, common
 #   cost/      specaa cost              -> conform (registry, wrappers), gpu, common
@@ -43,8 +44,7 @@ add_library(specaa_conform STATIC
   conform/eval.cpp
   conform/eval_input.cpp
   conform/study.cpp
-  conform/commands.cpp
-  conform/diagnose.cpp)
+  conform/commands.cpp)
 target_compile_options(specaa_conform PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(specaa_conform PUBLIC specaa_gpu specaa_model nlohmann_json::nlohmann_json)
 
@@ -104,13 +104,14 @@ add_dependencies(specaa_gpu specaa_spirv_capture)
 option(SPECAA_TRADE_OPENIMAGEIO "specaa trade: metrics and images through OpenImageIO (OFF: own loops, no images; for a machine without OpenImageIO's shared libraries)" ON)
 add_subdirectory(prefilter) # the chain in every build; the images and the command with OpenImageIO
 add_subdirectory(trade)
+add_subdirectory(diagnose)
 if(SPECAA_TRADE_OPENIMAGEIO)
   add_subdirectory(view)
 endif()
 
 add_executable(specaa main.cpp)
 target_compile_options(specaa PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(specaa PRIVATE specaa_conform specaa_cost specaa_trade CLI11::CLI11)
+target_link_libraries(specaa PRIVATE specaa_conform specaa_cost specaa_trade specaa_diagnose CLI11::CLI11)
 if(SPECAA_TRADE_OPENIMAGEIO)
   target_link_libraries(specaa PRIVATE specaa_view specaa_prefilter)
   target_compile_definitions(specaa PRIVATE SPECAA_VIEW=1 SPECAA_PREFILTER=1)

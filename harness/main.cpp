@@ -15,7 +15,7 @@
 #include "common/error.hpp"
 #include "common/version.hpp"
 #include "conform/commands.hpp"
-#include "conform/diagnose.hpp"
+#include "diagnose/diagnose.hpp"
 #include "cost/cost.hpp"
 #include "trade/bench.hpp"
 #include "trade/trade.hpp"
@@ -112,6 +112,8 @@ int main(int argc, char** argv)
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::Success& e) { // a flag that answers and exits (diagnose --classes)
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::cerr << "specaa: error: " << specaa::boundedLine(e.what()) << " (see specaa --help)\n";

@@ -140,6 +140,7 @@ add_test(NAME Docs.ResultsScenesMatchTheRun
          COMMAND sh -c "python3 harness/trade/results_tables.py --document-from docs/measurements/2026-12-24-lavapipe | diff docs/results-scenes.md -"
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # So are its per-asset tables: every row results_tables.py --asset writes from the committed reports.
+add_test(NAME Docs.DiagnoseClassesMatchTheTool COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/diagnose/classes_check.sh $<TARGET_FILE:specaa> ${PROJECT_SOURCE_DIR})
 add_test(NAME Docs.AssetTablesMatchTheRuns COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/trade/asset_tables_check.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME SingleFiles.Conform
   COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --validation --count 65536 --shader-root ${PROJECT_BINARY_DIR}/single)

@@ -88,6 +88,8 @@ TEST(Diagnose, EachBugClassIsNamed)
     expectDiagnosis({"fp16_relative.glsl", kIsotropic + " --precision fp16", {"fp16"}, {"fp16 failure", "follows the shipped filter"}});
     expectDiagnosis({"axis_swapped.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"derivatives"}, {"swapped axes"}});
     expectDiagnosis({"axis_missing_abs.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"derivatives"}, {"missing abs()"}});
+    expectDiagnosis({"negative_output.glsl", kIsotropic, {"range", "contract", "contract", "coefficient", "clamp"},
+                     {"negative outputs", "negative kernel", "missing saturate"}});
     expectDiagnosis({"negative_kernel.glsl", kIsotropic, {"contract", "contract", "coefficient"},
                      {"negative kernel", "returns less than its input roughness", "doubling them lowers the output"}});
     expectDiagnosis({"aniso_transposed.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {"contract", "contract", "derivatives"},

@@ -1,4 +1,5 @@
-#include "conform/diagnose.hpp"
+#include "diagnose/diagnose.hpp"
+#include "diagnose/classes.hpp"
 
 #include "common/error.hpp"
 #include "conform/eval.hpp"
@@ -626,7 +627,7 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
         words.push_back("[clamp] misplaced clamp: kappa clamps alpha2 + kernel instead of the kernel alone, so rough materials lose "
                         "roughness (alpha2 above kappa comes out as kappa)");
     }
-    if (shippedSaturates && !h.saturate) words.push_back("[clamp] missing saturate: the result is not clamped to 1 and exceeds it");
+    if (shippedSaturates && !h.saturate) words.push_back("[clamp] missing saturate: the result is not clamped to [0, 1] and leaves it");
     if (h.shape == Shape::FirstTwice) words.push_back("[derivatives] only dndx is used (|dndx|^2 twice); dndy is ignored");
     if (h.shape == Shape::SecondTwice) words.push_back("[derivatives] only dndy is used (|dndy|^2 twice); dndx is ignored");
     if (h.shape == Shape::SwappedAxes) {
@@ -971,12 +972,13 @@ std::string describeValues(const DiagnoseOptions& o, const float* values)
 
 // Whether two outputs agree within the tolerance (relative to the larger, plus the floor); a
 // matrix compares entries against its larger diagonal entry.
-bool sameOutput(PortKind kind, const PortOutput& a, const PortOutput& b, const Tolerance& t)
+bool sameOutput(PortKind kind, const PortOutput& a, const PortOutput& b, const Tolerance& t, double inputScale = 0)
 {
     const int n = kind == PortKind::Isotropic ? 1 : kind == PortKind::AxisAligned ? 2 : 3;
     const double matrixScale = std::max({std::abs(a.alpha2[0]), std::abs(a.alpha2[2]), std::abs(b.alpha2[0]), std::abs(b.alpha2[2])});
     for (int e = 0; e < n; ++e) {
-        const double scale = kind == PortKind::Anisotropic ? matrixScale : std::max(std::abs(a.alpha2[e]), std::abs(b.alpha2[e]));
+        // A result that cancels below its input keeps the input's rounding: the scale is at least the input's.
+        const double scale = std::max(kind == PortKind::Anisotropic ? matrixScale : std::max(std::abs(a.alpha2[e]), std::abs(b.alpha2[e])), inputScale);
         if (std::abs(a.alpha2[e] - b.alpha2[e]) > t.relative * scale + t.floor) return false;
     }
     return true;
@@ -1059,8 +1061,9 @@ std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std:
         const PortOutput& base = outputs[s.base];
         if (!base.finite) continue;
         const std::string example = describeInput(o, samples[s.base]) + ": yours " + values(base) + "; ";
-        if (s.probe == Probe::Swapped) record(symmetric, !sameOutput(o.kind, base, y, t), example + "swapped, " + values(y));
-        if (s.probe == Probe::Rotated) record(rotation, !sameOutput(o.kind, base, y, t), example + "rotated, " + values(y));
+        const double inputScale = std::max(s.alpha2[0], s.alpha2[1]);
+        if (s.probe == Probe::Swapped) record(symmetric, !sameOutput(o.kind, base, y, t, inputScale), example + "swapped, " + values(y));
+        if (s.probe == Probe::Rotated) record(rotation, !sameOutput(o.kind, base, y, t, inputScale), example + "rotated, " + values(y));
         if (s.probe == Probe::Doubled) {
             // Lower than the base's output beyond the tolerance, in any component (a matrix: its trace).
             bool lower = false;
@@ -1109,6 +1112,18 @@ std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypot
     (void)sigma2;
     (void)kappa;
     return {"it is " + std::string(shippedName(o.kind)) + " at " + constants + ": confirm with `" + command + "`"};
+}
+
+// Every verdict line's tag is one of the catalogue's (diagnose/classes.cpp): a new class is added
+// there, with its meaning and its fixture, or the run stops here.
+void requireCatalogued(const std::vector<std::string>& words)
+{
+    for (const std::string& w : words) {
+        const std::size_t end = w.find(']');
+        if (w.empty() || w.front() != '[' || end == std::string::npos || !isDeviationTag(w.substr(1, end - 1))) {
+            throw Error("internal: a verdict line without a catalogued tag: " + boundedLine(w, 120));
+        }
+    }
 }
 
 // ---- normal-map ports ------------------------------------------------------------------------------
@@ -1168,7 +1183,7 @@ std::vector<std::string> mapDeviationWords(const MapHypothesis& h)
         words.push_back("[constant] the term's constant is " + number(h.constant) + ", " + number(ratio) + " times the shipped " + "2" + named);
     }
     if (h.clamp) words.push_back("[clamp] " + h.clampWords + " (the shipped map term is not clamped: kappa bounds only the geometric kernel)");
-    if (!h.saturate) words.push_back("[clamp] missing saturate: the result is not clamped to 1 and exceeds it");
+    if (!h.saturate) words.push_back("[clamp] missing saturate: the result is not clamped to [0, 1] and leaves it");
     return words;
 }
 
@@ -1334,6 +1349,7 @@ int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, 
             << static_cast<long long>(std::ceil(shippedUlp)) << " ulp)\n";
         return kExitPassed;
     }
+    requireCatalogued(words);
     out << "deviates from saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)):\n";
     for (const std::string& w : words) out << "  " << w << "\n";
     if (bestExplained != finiteCount) {
@@ -1540,6 +1556,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
             << " (the shipped function on this device: " << static_cast<long long>(std::ceil(shippedUlp)) << " ulp)\n";
         return kExitPassed;
     }
+    requireCatalogued(words);
     out << "deviates from " << shipped->name << ":\n";
     for (const std::string& w : words) out << "  " << w << "\n";
     for (const std::string& c : closest) out << "    closest: " << (c.front() == '[' ? c.substr(c.find("] ") + 2) : c) << "\n";
@@ -1601,6 +1618,13 @@ Command addDiagnoseCommand(CLI::App& app)
         "vec2 NAME(vec2 roughnessXY, vec2 deltaU, vec2 deltaV); anisotropic mat2 NAME(vec2 alpha2XY, vec2 deltaU, vec2 deltaV) "
         "returning the alpha2 matrix; with --parameters each ends in (float sigma2, float kappa) (anisotropic: sigma2 only); normal-map "
         "float NAME(float roughness, float averageNormalLength), the roughness with a map term on the filtered normal's length added");
+    command->add_flag_callback(
+               "--classes", [] {
+                   std::cout << deviationClassesTable();
+                   throw CLI::Success();
+               },
+               "print the classes of deviation it can name (tag, ports, meaning, fixture) and exit")
+        ->trigger_on_parse();
     command->add_option("--device", state->diagnose.run.device, "Vulkan device: index or part of its name (default: the first)")->check(nonEmpty());
     command->add_flag("--validation", state->diagnose.run.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
     addShaderOptions(*command, state->shaders);
