@@ -16,11 +16,11 @@ const std::vector<DeviationClass>& deviationClasses()
         {"domain", "all but anisotropic",
          "the kernel (or map term) is added in alpha, perceptual roughness or projected space (p = alpha2 / (1 - alpha2)), not alpha2",
          "alpha_domain.glsl"},
-        {"floor", "isotropic", "a minimum roughness (fitted), raised before the kernel is added or after it", "engine_threejs.glsl"},
-        {"combine", "isotropic", "the kernel is combined by max(roughness, kernel), not added", "engine_babylon.glsl"},
-        {"kernel", "isotropic",
+        {"floor", "isotropic, axis-aligned", "a minimum roughness (fitted), raised before the kernel is added or after it", "engine_threejs.glsl"},
+        {"combine", "isotropic, axis-aligned", "the kernel is combined by max(roughness, kernel), not added", "engine_babylon.glsl"},
+        {"kernel", "isotropic, axis-aligned",
          "the kernel is not quadratic in |d|: a power law of the sum or of the larger squared length (fitted exponent), linear in |d|, or linear "
-         "in the largest derivative component",
+         "in the largest derivative component; for axis-aligned bounds, a power law of the bound's square or linear in the bound",
          "linear_component_max.glsl"},
         {"derivatives", "isotropic, axis-aligned, anisotropic",
          "the derivatives are taken wrongly: one used twice, the larger of the two, the axes swapped, the delta matrix transposed, abs() "

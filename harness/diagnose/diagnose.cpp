@@ -312,8 +312,11 @@ std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& 
         if (h.shape == Shape::SwappedAxes) std::swap(r[0], r[1]);
         if (h.shape == Shape::Transposed) r = {std::abs(du[0]) + std::abs(du[1]), std::abs(dv[0]) + std::abs(dv[1])};
         if (h.shape == Shape::MissingAbs) r = {du[0] + dv[0], du[1] + dv[1]};
-        return {addKernel(h, s.alpha2[0], h.coefficient * r[0] * r[0], h.saturate),
-                addKernel(h, s.alpha2[1], h.coefficient * r[1] * r[1], h.saturate), 0};
+        // The bound's form: quadratic (shipped), a power law of its square, or linear in it.
+        auto measure = [&](double bound) {
+            return h.form == KernelForm::PowerOfSum ? std::pow(bound * bound, h.exponent) : h.form == KernelForm::Length ? std::abs(bound) : bound * bound;
+        };
+        return {addKernel(h, s.alpha2[0], h.coefficient * measure(r[0]), h.saturate), addKernel(h, s.alpha2[1], h.coefficient * measure(r[1]), h.saturate), 0};
     }
     std::array<double, 3> m{du[0] * du[0] + dv[0] * dv[0], du[0] * du[1] + dv[0] * dv[1], du[1] * du[1] + dv[1] * dv[1]};
     if (h.shape == Shape::Transposed) m = {du[0] * du[0] + du[1] * du[1], du[0] * dv[0] + du[1] * dv[1], dv[0] * dv[0] + dv[1] * dv[1]};
@@ -381,10 +384,21 @@ struct Candidates {
 // it is added or combined by max, from the unsaturated outputs (a power law by least squares in
 // log-log, a linear one by the median ratio); then each fit added, combined by max, with and without
 // the saturate, and with no clamp on the kernel.
-void addOtherKernelForms(const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs, const Hypothesis& shipped,
+void addOtherKernelForms(PortKind kind, const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs, const Hypothesis& shipped,
                          std::vector<Hypothesis>& all)
 {
-    const char* measureNames[] = {"", "|dndx|^2 + |dndy|^2", "max(|dndx|^2, |dndy|^2)", "", ""};
+    // Axis-aligned ports: the same forms of each axis's bound b = |deltaU.x| + |deltaV.x| (a power
+    // law of b^2, linear in b), fitted on the x axis.
+    const bool axis = kind == PortKind::AxisAligned;
+    const char* measureNames[] = {"", axis ? "(|deltaU.x| + |deltaV.x|)^2 per axis" : "|dndx|^2 + |dndy|^2", "max(|dndx|^2, |dndy|^2)", "", ""};
+    auto measureOf = [&](KernelForm form, const Sample& s) {
+        if (!axis) return kernelMeasure(form, 1, 0, s);
+        const double bound = std::abs(s.du[0]) + std::abs(s.dv[0]);
+        return form == KernelForm::Length ? bound : bound * bound;
+    };
+    // Linear before the power laws: a power law at exponent 1/2 is the linear form, named as such.
+    const std::vector<KernelForm> forms = axis ? std::vector<KernelForm>{KernelForm::Length, KernelForm::PowerOfSum}
+                                               : std::vector<KernelForm>{KernelForm::Length, KernelForm::ComponentMax, KernelForm::PowerOfSum, KernelForm::PowerOfLarger};
     for (RoughnessDomain domain : {RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness}) {
         // A floor: the output where the roughness is 0 and nothing varies, if it is above 0.
         std::optional<double> floor;
@@ -407,7 +421,7 @@ void addOtherKernelForms(const std::vector<Sample>& samples, const std::vector<P
         }
         // Each form fitted from the smoothest inputs: the kernel is the output less the input there
         // (alpha2 0, or with a floor on the input the floor itself), from unsaturated outputs.
-        for (KernelForm form : {KernelForm::PowerOfSum, KernelForm::PowerOfLarger, KernelForm::Length, KernelForm::ComponentMax}) {
+        for (KernelForm form : forms) {
             for (bool floorOnInput : floor ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
                 std::vector<std::pair<double, double>> points; // (measure at exponent 1, kernel)
                 for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -415,7 +429,7 @@ void addOtherKernelForms(const std::vector<Sample>& samples, const std::vector<P
                     if (s.probe != Probe::None || !outputs[i].finite || s.alpha2[0] != 0 || s.zeroDerivatives()) continue;
                     const double out = fromAlpha2(domain, outputs[i].alpha2[0]);
                     const double kernel = floorOnInput ? out - *floor : out;
-                    const double measure = kernelMeasure(form, 1, 0, s);
+                    const double measure = measureOf(form, s);
                     if (floor && !floorOnInput && out <= *floor * (1 + 1e-3)) continue; // raised to the floor: no kernel shows
                     if (kernel > 0 && out < 0.999 && measure > 0 && std::isfinite(kernel)) points.emplace_back(measure, kernel);
                 }
@@ -441,9 +455,10 @@ void addOtherKernelForms(const std::vector<Sample>& samples, const std::vector<P
                 std::string words;
                 if (form == KernelForm::PowerOfSum || form == KernelForm::PowerOfLarger) {
                     words = "power law: k = " + number(coefficient) + " m^" + number(exponent) + " of m = " + measureNames[int(form)] +
-                            " (fitted), not sigma2 (|dndx|^2 + |dndy|^2)";
+                            (axis ? " (fitted), not quadratic" : " (fitted), not sigma2 (|dndx|^2 + |dndy|^2)");
                 } else if (form == KernelForm::Length) {
-                    words = "linear in |d|: k = " + number(coefficient) + " sqrt(|dndx|^2 + |dndy|^2) (fitted), not quadratic";
+                    words = axis ? "linear in the bound: k = " + number(coefficient) + " (|deltaU.x| + |deltaV.x|) per axis (fitted), not quadratic"
+                                 : "linear in |d|: k = " + number(coefficient) + " sqrt(|dndx|^2 + |dndy|^2) (fitted), not quadratic";
                 } else {
                     words = "linear in the largest derivative component: k = " + number(coefficient) +
                             " max over x, y, z of max(|dndx|, |dndy|) (fitted), not quadratic in |d| (and not invariant under rotation)";
@@ -557,8 +572,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
     result.shipped.saturate = !aniso;
     const std::vector<RoughnessDomain> domains =
         aniso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2}
-        : iso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness, RoughnessDomain::Projected}
-              : std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness};
+              : std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness, RoughnessDomain::Projected};
     const std::vector<Shape> shapes = iso ? std::vector<Shape>{Shape::Correct, Shape::FirstTwice, Shape::SecondTwice}
                                           : aniso ? std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed}
                                                   : std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed, Shape::MissingAbs};
@@ -586,7 +600,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
             }
         }
     }
-    if (iso) addOtherKernelForms(samples, outputs, result.shipped, result.all);
+    if (!aniso) addOtherKernelForms(o.kind, samples, outputs, result.shipped, result.all);
     return result;
 }
 

@@ -144,6 +144,8 @@ TEST(Diagnose, ContractBreachesAndUnexplainedPortsAreSaidAsSuch)
 // fitted (a majority rule once named three deviations the max-combined power law does not have).
 TEST(Diagnose, OtherKernelFormsAreNamed)
 {
+    expectDiagnosis({"axis_linear_bound.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"kernel", "clamp"},
+                     {"linear in the bound: k = 0.5 (|deltaU.x| + |deltaV.x|) per axis", "missing clamp"}});
     expectDiagnosis({"linear_component_max.glsl", "--kind isotropic --entry portThree" + kPerceptual, {"contract", "domain", "kernel", "clamp"},
                      {"not invariant under rotating both derivative vectors", "linear in the largest derivative component: k = 1 ",
                       "kernel added to perceptual roughness"}});
