@@ -1513,26 +1513,40 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     const Hypothesis* best = nullptr;
     std::size_t bestExplained = 0, bestInformative = 0;
     int bestDeviations = 0;
+    auto deviationsOf = [&](const Hypothesis& h) { return h.deviations() + (h.saturate != candidates.shipped.saturate); };
+    // First the hypotheses that explain every finite output, each tried until its first miss (most
+    // miss within a few inputs); only when none does are all of them counted in full.
     for (const Hypothesis& h : candidates.all) {
-        std::size_t explained = 0, explainedInformative = 0;
-        for (std::size_t i = 0; i < samples.size(); ++i) {
+        bool all = true;
+        for (std::size_t i = 0; i < samples.size() && all; ++i) {
             if (samples[i].probe != Probe::None || !outputs[i].finite) continue;
-            if (explains(o.kind, predict(o.kind, h, samples[i]), outputs[i], tolerance, samples[i])) {
-                ++explained;
-                explainedInformative += informative[i];
-            }
+            all = explains(o.kind, predict(o.kind, h, samples[i]), outputs[i], tolerance, samples[i]);
         }
-        const int deviations = h.deviations() + (h.saturate != candidates.shipped.saturate);
-        const bool all = explained == finiteCount, bestAll = best && bestExplained == finiteCount;
-        const bool better = !best || (all && !bestAll) ||
-                            (all == bestAll && (all ? deviations < bestDeviations
-                                                    : explainedInformative > bestInformative ||
-                                                          (explainedInformative == bestInformative && deviations < bestDeviations)));
-        if (better) {
+        if (all && (!best || deviationsOf(h) < bestDeviations)) {
             best = &h;
-            bestExplained = explained;
-            bestInformative = explainedInformative;
-            bestDeviations = deviations;
+            bestExplained = finiteCount;
+            bestInformative = informativeCount;
+            bestDeviations = deviationsOf(h);
+        }
+    }
+    if (!best) {
+        for (const Hypothesis& h : candidates.all) {
+            std::size_t explained = 0, explainedInformative = 0;
+            for (std::size_t i = 0; i < samples.size(); ++i) {
+                if (samples[i].probe != Probe::None || !outputs[i].finite) continue;
+                if (explains(o.kind, predict(o.kind, h, samples[i]), outputs[i], tolerance, samples[i])) {
+                    ++explained;
+                    explainedInformative += informative[i];
+                }
+            }
+            const int deviations = deviationsOf(h);
+            const bool better = !best || explainedInformative > bestInformative || (explainedInformative == bestInformative && deviations < bestDeviations);
+            if (better) {
+                best = &h;
+                bestExplained = explained;
+                bestInformative = explainedInformative;
+                bestDeviations = deviations;
+            }
         }
     }
     const bool explainedAll = best && bestExplained == finiteCount;
