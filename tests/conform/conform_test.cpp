@@ -32,14 +32,14 @@ bool replaceInFile(const std::filesystem::path& path, const std::string& from, c
 }
 
 // The default run's cases (every function, language, precision and form, the extreme inputs, the
-// fragment and quad passes) with a quarter of its random inputs per function: the default count's
+// fragment and quad passes) with an eighth of its random inputs per function: the default count's
 // run is the README's main job, which CI runs whole in the fresh root (bootstrap.sh conform); here
-// the suite's time is the budget, and the gate on 2^18 random inputs of each function still has to
+// the suite's time is the budget, and the gate on 2^17 random inputs of each function still has to
 // pass with no failure.
 TEST(Conform, EveryCasePassesOnBothLanguagesWithValidation)
 {
     const auto dir = scratchDirectory("conform-default");
-    const auto result = runSpecaa("conform --validation --count 262144 --json " + (dir / "report.json").string());
+    const auto result = runSpecaa("conform --validation --count 131072 --json " + (dir / "report.json").string());
     ASSERT_EQ(result.exitCode, 0) << result.out << result.err;
     EXPECT_NE(result.out.find("PASS: "), std::string::npos);
     const auto report = nlohmann::json::parse(readFile(dir / "report.json"));
@@ -74,10 +74,10 @@ TEST(Conform, EveryCasePassesOnBothLanguagesWithValidation)
         }
         EXPECT_FALSE(c["unsupported"].get<bool>()) << "lavapipe supports SignedZeroInfNanPreserve";
         const bool preserve = c["signedZeroInfNanPreserve"].get<bool>();
-        // --count (2^18) random inputs plus the extreme cases per function and language in fp32, a
+        // --count (2^17) random inputs plus the extreme cases per function and language in fp32, a
         // quarter of it in fp16; the SignedZeroInfNanPreserve and relaxed-precision runs take 1/16.
         const bool reduced = preserve || c["precision"] == "relaxed";
-        const std::uint64_t random = reduced ? (1ULL << 14) : (c["precision"] == "fp16" ? (1ULL << 16) : (1ULL << 18));
+        const std::uint64_t random = reduced ? (1ULL << 13) : (c["precision"] == "fp16" ? (1ULL << 15) : (1ULL << 17));
         EXPECT_EQ(c["inputs"].get<std::uint64_t>(), random + c["extremeInputs"].get<std::uint64_t>());
         EXPECT_GT(c["extremeInputs"].get<int>(), 10);
         EXPECT_EQ(c["extremeCases"].size(), c["extremeInputs"].get<std::size_t>());
