@@ -167,6 +167,7 @@ TEST(Model, BrokenPackagedAssetsEndInOneLineNamingTheCause)
         {"TestNoRootNode/SceneWithoutNodes.gltf", "no triangles"},
         {"draco/2CylinderEngine.gltf", "KHR_draco_mesh_compression"},
         {"../glTF/BoxTextured-glTF/BoxTextured.gltf", "only glTF 2.0 is read"},
+        {"../glTF/CesiumMilkTruck/CesiumMilkTruck.gltf", "not a glTF 2.0 file"}, // glTF 1.0 without asset.version
     };
     for (const auto& [file, cause] : cases) {
         const std::string error = loadError(sample(file));
