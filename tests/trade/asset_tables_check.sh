@@ -7,7 +7,7 @@ runs=docs/measurements/2026-12-24-lavapipe-models
 device=docs/measurements/2026-12-24-h200-models/trade-models.json
 {
   python3 harness/trade/results_tables.py --asset --device-times "$device" "$runs/trade-authored.json" | sed '/^#### ClearCoatTest/,$d'
-  python3 harness/trade/results_tables.py --asset "$runs/trade-clearcoat-head-on.json"
+  python3 harness/trade/results_tables.py --asset --device-times docs/measurements/2026-12-24-h200-models/trade-clearcoat-head-on.json "$runs/trade-clearcoat-head-on.json"
   python3 harness/trade/results_tables.py --asset "$runs/trade-roughness-0.2.json"
 } | grep -e '^|' -e '^The asset:' -e '^Per material' | while IFS= read -r line; do
   grep -qxF -- "$line" docs/results.md || { echo "docs/results.md lacks the generated line: $line"; exit 1; }
