@@ -1105,7 +1105,7 @@ std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std:
 // alpha2, the saturate kept) is the shipped filter at other constants: the sigma2 and kappa at
 // which it matches, and the command that confirms it. Empty otherwise, or where they fall outside
 // the filters' contract.
-std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypothesis& h, const Hypothesis& shipped, double sigma2, double kappa)
+std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypothesis& h, const Hypothesis& shipped)
 {
     if (h.shape != Shape::Correct || h.domain != RoughnessDomain::Alpha2 || h.clampOnSum || h.saturate != shipped.saturate || h.form != KernelForm::Quadratic ||
         h.maxCombine || h.floor) {
@@ -1123,8 +1123,6 @@ std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypot
     if (o.domainIn != RoughnessDomain::Alpha2) command += std::string(" --roughness-in ") + (o.domainIn == RoughnessDomain::Alpha ? "alpha" : o.domainIn == RoughnessDomain::Smoothness ? "smoothness" : "perceptual-roughness");
     if (o.domainOut != RoughnessDomain::Alpha2) command += std::string(" --roughness-out ") + (o.domainOut == RoughnessDomain::Alpha ? "alpha" : o.domainOut == RoughnessDomain::Smoothness ? "smoothness" : "perceptual-roughness");
     if (o.precision == Precision::Fp16) command += " --precision fp16";
-    (void)sigma2;
-    (void)kappa;
     return {"it is " + std::string(shippedName(o.kind)) + " at " + constants + ": confirm with `" + command + "`"};
 }
 
@@ -1562,7 +1560,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
         const bool shippedShape = bugs.empty();
         if (explainedAll) {
             words.insert(words.end(), bugs.begin(), bugs.end());
-            matching = matchingConstants(o, *best, candidates.shipped, sigma2, kappa);
+            matching = matchingConstants(o, *best, candidates.shipped);
         } else if (o.precision == Precision::Fp16 && shippedShape && bestInformative * 2 > informativeCount) {
             // The shipped formula, lost to fp16 arithmetic on some inputs: a precision failure.
             words.push_back("[fp16] fp16 failure: it follows the shipped filter except on " + std::to_string(unexplained.size()) + " of " +
