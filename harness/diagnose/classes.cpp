@@ -13,8 +13,9 @@ const std::vector<DeviationClass>& deviationClasses()
          "a clause every filter keeps is broken: the input comes back where nothing varies (or the map is flat), the output is never below the "
          "input, symmetric in the two derivatives, invariant under rotating them (not for axis-aligned bounds), monotone in the spread",
          "contract_floor.glsl"},
-        {"domain", "all but anisotropic",
-         "the kernel (or map term) is added in alpha, perceptual roughness or projected space (p = alpha2 / (1 - alpha2)), not alpha2",
+        {"domain", "all",
+         "the kernel (or map term) is added in alpha, perceptual roughness or projected space (p = alpha2 / (1 - alpha2); for a matrix, "
+         "P = A (I - A)^-1), not alpha2",
          "alpha_domain.glsl"},
         {"floor", "isotropic, axis-aligned", "a minimum roughness (fitted), raised before the kernel is added or after it", "engine_threejs.glsl"},
         {"combine", "isotropic, axis-aligned", "the kernel is combined by max(roughness, kernel), not added", "engine_babylon.glsl"},

@@ -321,6 +321,14 @@ std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& 
     std::array<double, 3> m{du[0] * du[0] + dv[0] * dv[0], du[0] * du[1] + dv[0] * dv[1], du[1] * du[1] + dv[1] * dv[1]};
     if (h.shape == Shape::Transposed) m = {du[0] * du[0] + du[1] * du[1], du[0] * dv[0] + du[1] * dv[1], dv[0] * dv[0] + dv[1] * dv[1]};
     if (h.shape == Shape::SwappedAxes) std::swap(m[0], m[2]);
+    if (h.domain == RoughnessDomain::Projected) {
+        // The kernel added to P = A (I - A)^-1 and A' = P' (I + P')^-1 (the stable form, Tokuyoshi and
+        // Kaplanyan 2021); alpha2 1 stands for a P too large to change.
+        auto projected = [](double a) { return a < 1 ? a / (1 - a) : 1e150; };
+        const double p = projected(s.alpha2[0]) + h.coefficient * m[0], q = h.coefficient * m[1], r = projected(s.alpha2[1]) + h.coefficient * m[2];
+        const double det = (1 + p) * (1 + r) - q * q;
+        return {(p + p * r - q * q) / det, q / det, (r + p * r - q * q) / det};
+    }
     return {s.alpha2[0] + h.coefficient * m[0], h.coefficient * m[1], s.alpha2[1] + h.coefficient * m[2]};
 }
 
@@ -571,7 +579,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
     result.shipped.clamp = aniso ? std::nullopt : std::optional<double>(kappa);
     result.shipped.saturate = !aniso;
     const std::vector<RoughnessDomain> domains =
-        aniso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2}
+        aniso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Projected}
               : std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness, RoughnessDomain::Projected};
     const std::vector<Shape> shapes = iso ? std::vector<Shape>{Shape::Correct, Shape::FirstTwice, Shape::SecondTwice}
                                           : aniso ? std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed}
@@ -612,8 +620,12 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
                                      : "[domain] kernel added to alpha (GGX roughness), not to alpha2: alpha' = alpha + k, so alpha2' = (sqrt(alpha2) + k)^2");
     }
     if (h.domain == RoughnessDomain::Projected) {
-        words.push_back(std::string("[domain] kernel added in projected space, p' = p + k with p = alpha2 / (1 - alpha2) (the stable form of Tokuyoshi and "
-                                    "Kaplanyan 2021)") + (h.saturate ? ", and the saturate on p: alpha2' never exceeds 1/2" : ""));
+        words.push_back(kind == PortKind::Anisotropic
+                            ? std::string("[domain] kernel added in projected space, P' = P + K with P = A (I - A)^-1 and A' = P' (I + P')^-1 (the stable "
+                                          "form of Tokuyoshi and Kaplanyan 2021: specaaFilterAnisotropicStable's, not specaaFilterAnisotropic's)")
+                            : std::string("[domain] kernel added in projected space, p' = p + k with p = alpha2 / (1 - alpha2) (the stable form of "
+                                          "Tokuyoshi and Kaplanyan 2021)") +
+                                  (h.saturate ? ", and the saturate on p: alpha2' never exceeds 1/2" : ""));
     }
     if (h.domain == RoughnessDomain::PerceptualRoughness) {
         words.push_back(h.maxCombine ? "[domain] kernel taken in perceptual roughness, not in alpha2: r' = max(r, k)"
@@ -1037,8 +1049,11 @@ bool belowInput(PortKind kind, const Sample& s, const PortOutput& y, const Toler
 
 // The contract every filter of the kind keeps, whatever its constants; each broken clause is one
 // [contract] line with the count and the first input that shows it.
+// A probe is judged only where the shipped filter itself keeps the clause on the same inputs
+// (`shipped`, its device outputs in alpha2): at extreme derivatives a rank-one kernel makes the stable
+// forms ill-conditioned in fp32, and the probes' own rounding then moves any faithful port.
 std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs,
-                                            const Tolerance& t)
+                                            const std::vector<PortOutput>& shipped, const Tolerance& t)
 {
     struct Clause {
         explicit Clause(std::string text) : words(std::move(text)) {}
@@ -1076,6 +1091,8 @@ std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std:
         if (!base.finite) continue;
         const std::string example = describeInput(o, samples[s.base]) + ": yours " + values(base) + "; ";
         const double inputScale = std::max(s.alpha2[0], s.alpha2[1]);
+        const bool shippedKeepsIt = s.probe == Probe::Doubled || sameOutput(o.kind, shipped[s.base], shipped[i], t, inputScale);
+        if (!shippedKeepsIt) continue;
         if (s.probe == Probe::Swapped) record(symmetric, !sameOutput(o.kind, base, y, t, inputScale), example + "swapped, " + values(y));
         if (s.probe == Probe::Rotated) record(rotation, !sameOutput(o.kind, base, y, t, inputScale), example + "rotated, " + values(y));
         if (s.probe == Probe::Doubled) {
@@ -1491,7 +1508,16 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     if (!negative.empty()) words.push_back("[range] negative outputs on " + std::to_string(negative.size()) + " inputs");
 
     // The contract, before any fit: what every filter of this kind does, whatever its constants.
-    const std::vector<std::string> contract = contractViolations(o, samples, outputs, tolerance);
+    // The shipped filter's device outputs in alpha2, for the contract's probes.
+    std::vector<PortOutput> shippedAlpha2(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const float* z = shippedOutputs.data() + i * width;
+        shippedAlpha2[i].alpha2 = o.kind == PortKind::Anisotropic ? std::array<double, 3>{z[0], z[1], z[3]}
+                                  : o.kind == PortKind::AxisAligned ? std::array<double, 3>{z[0], z[1], 0}
+                                                                    : std::array<double, 3>{z[0], 0, 0};
+        for (std::size_t e = 0; e < width; ++e) shippedAlpha2[i].finite = shippedAlpha2[i].finite && std::isfinite(z[e]);
+    }
+    const std::vector<std::string> contract = contractViolations(o, samples, outputs, shippedAlpha2, tolerance);
     words.insert(words.end(), contract.begin(), contract.end());
 
     // Inputs whose outputs carry information about the kernel: a derivative, an output that

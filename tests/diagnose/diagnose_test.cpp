@@ -144,6 +144,9 @@ TEST(Diagnose, ContractBreachesAndUnexplainedPortsAreSaidAsSuch)
 // fitted (a majority rule once named three deviations the max-combined power law does not have).
 TEST(Diagnose, OtherKernelFormsAreNamed)
 {
+    expectDiagnosis({"linear_length.glsl", kIsotropic, {"kernel", "clamp"}, {"linear in |d|: k = 0.5 sqrt(|dndx|^2 + |dndy|^2)", "missing clamp"}});
+    expectDiagnosis({"aniso_projected.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {"contract", "domain"},
+                     {"kernel added in projected space, P' = P + K", "rotating the screen axes"}});
     expectDiagnosis({"axis_linear_bound.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"kernel", "clamp"},
                      {"linear in the bound: k = 0.5 (|deltaU.x| + |deltaV.x|) per axis", "missing clamp"}});
     expectDiagnosis({"linear_component_max.glsl", "--kind isotropic --entry portThree" + kPerceptual, {"contract", "domain", "kernel", "clamp"},
