@@ -14,6 +14,11 @@ device=docs/measurements/2026-12-24-h200-models/trade-models.json
 done
 # The H200 bench tables of "Where the GPU computes" are bench's own rows from its committed output.
 bench=docs/measurements/2026-12-24-h200-models/bench.txt
-sed -n '/^\*\*NVIDIA H200, 2026-12-24\*\*/,/^What it says:/p' docs/results.md | grep -e '^| `' -e '^| [0-9]' | while IFS= read -r line; do
+sed -n '/^\*\*NVIDIA H200, 2026-12-24\*\*/,/^\*\*NVIDIA H100 80GB HBM3/p' docs/results.md | grep -e '^| `' -e '^| [0-9]' | while IFS= read -r line; do
   grep -qxF -- "$line" "$bench" || { echo "docs/results.md has a bench row that $bench lacks: $line"; exit 1; }
+done
+# And the H100's rows, from its own committed output.
+h100=docs/measurements/2026-12-24-h100/bench.txt
+sed -n '/^\*\*NVIDIA H100 80GB HBM3 (SXM5), 2026-12-24\*\*/,/^What it says:/p' docs/results.md | grep -e '^| `' -e '^| [0-9]' | while IFS= read -r line; do
+  grep -qxF -- "$line" "$h100" || { echo "docs/results.md has an H100 bench row that $h100 lacks: $line"; exit 1; }
 done
