@@ -22,6 +22,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -72,6 +73,14 @@ double fromAlpha2(RoughnessDomain domain, double alpha2)
     case RoughnessDomain::Projected: return a < 1 ? a / (1 - a) : HUGE_VAL;
     }
     return alpha2;
+}
+
+// The upper median (what the fits take of their ratios); empty gives NaN, which no fit accepts.
+double upperMedian(std::vector<double> values)
+{
+    if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    return values[values.size() / 2];
 }
 
 double roundTo(Precision precision, double x)
@@ -456,8 +465,7 @@ void addOtherKernelForms(PortKind kind, const std::vector<Sample>& samples, cons
                 } else {
                     std::vector<double> ratios;
                     for (const auto& [m, k] : points) ratios.push_back(k / m);
-                    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-                    coefficient = ratios[ratios.size() / 2];
+                    coefficient = upperMedian(std::move(ratios));
                 }
                 if (!std::isfinite(coefficient) || !(coefficient > 0) || !std::isfinite(exponent) || !(exponent > 0)) continue;
                 std::string words;
@@ -554,8 +562,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         for (std::size_t i = 0; i < std::max<std::size_t>(3, kernelByQuantity.size() / 5); ++i) {
             ratios.push_back(kernelByQuantity[i].second / kernelByQuantity[i].first);
         }
-        std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-        const double fitted = ratios[ratios.size() / 2];
+        const double fitted = upperMedian(std::move(ratios));
         if (std::isfinite(fitted) && fitted > 0) fittedCoefficients.push_back({fitted, "coefficient " + number(fitted) + " on |d|^2 where the shipped filter has " + number(shippedCoefficient)});
         const double plateau = kernelByQuantity.back().second;
         if (!aniso && std::isfinite(plateau) && plateau > 0 && plateau < 0.999) {
@@ -794,7 +801,9 @@ void refuseReservedEntry(const DiagnoseOptions& o, const FunctionSpec& spec)
 // A port takes its inputs as arguments and returns its result: a buffer, image or push constant of
 // its own could read or overwrite the wrapper's (set 0, bindings 0 and 1). Its module must hold
 // exactly the wrapper's two bindings and no push constants.
-struct PortResources : Error {
+// What the port may not do (resources of its own, too much local storage): said as such, not
+// rewrapped as a signature mismatch.
+struct PortRefused : Error {
     using Error::Error;
 };
 void refusePortResources(const DiagnoseOptions& o, const std::vector<std::uint32_t>& module)
@@ -815,7 +824,7 @@ void refusePortResources(const DiagnoseOptions& o, const std::vector<std::uint32
         }
     });
     if (bindings > 2 || foreignBinding || foreignSet || pushConstant) {
-        throw PortResources(quoteBounded(o.file.string(), 200) + " declares resources of its own (" +
+        throw PortRefused(quoteBounded(o.file.string(), 200) + " declares resources of its own (" +
                             (pushConstant ? std::string("push constants") : std::to_string(bindings - 2) + " more binding(s)") +
                             "): a filter port takes its inputs as arguments and binds nothing, or it could change the harness's buffers");
     }
@@ -826,9 +835,6 @@ void refusePortResources(const DiagnoseOptions& o, const std::vector<std::uint32
 // (lavapipe, LLVM 15), so a large one is refused before the device sees it.
 constexpr std::uint64_t kMaxPortLocalScalars = std::uint64_t{1} << 16;
 
-struct LocalStorage : Error {
-    using Error::Error;
-};
 void refuseLargeLocalStorage(const DiagnoseOptions& o, const std::vector<std::uint32_t>& module)
 {
     std::map<std::uint32_t, std::uint64_t> constants, scalars; // id -> value; type id -> scalars it holds
@@ -866,7 +872,7 @@ void refuseLargeLocalStorage(const DiagnoseOptions& o, const std::vector<std::ui
         }
     });
     if (total > kMaxPortLocalScalars) {
-        throw LocalStorage(quoteBounded(o.file.string(), 200) + " holds " + std::to_string(total) + " scalars of local storage (more than " +
+        throw PortRefused(quoteBounded(o.file.string(), 200) + " holds " + std::to_string(total) + " scalars of local storage (more than " +
                     std::to_string(kMaxPortLocalScalars) + "): a filter port needs a handful, and a driver may not finish compiling such a shader");
     }
 }
@@ -878,7 +884,13 @@ constexpr std::chrono::seconds kPortDeadline{60};
 
 class Deadline {
 public:
-    explicit Deadline(std::string message) : message_(std::move(message)), thread_([this] { watch(); }) {}
+    Deadline(const DiagnoseOptions& o, std::size_t inputs)
+        : message_(quoteBounded(o.file.string(), 200) + ": the device did not finish compiling and running " + quoteBounded(o.entry) + " on " +
+                   std::to_string(inputs) + " inputs within " + std::to_string(kPortDeadline.count()) +
+                   " s (a loop without end, or a shader its compiler cannot finish)"),
+          thread_([this] { watch(); })
+    {
+    }
     Deadline(const Deadline&) = delete;
     Deadline& operator=(const Deadline&) = delete;
     ~Deadline()
@@ -949,9 +961,7 @@ std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRe
         refusePortResources(o, module);
         refuseLargeLocalStorage(o, module);
         return module;
-    } catch (const PortResources&) {
-        throw;
-    } catch (const LocalStorage&) {
+    } catch (const PortRefused&) {
         throw;
     } catch (const Error& e) {
         // The wrapper's own line numbers mean nothing to the user: keep the compiler's words only.
@@ -1135,7 +1145,7 @@ std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypot
     if (o.kind != PortKind::Anisotropic && !(matchingKappa && *matchingKappa > 0 && *matchingKappa <= 1)) return {};
     std::string constants = "--sigma2 " + number(matchingSigma2);
     if (o.kind != PortKind::Anisotropic) constants += " --kappa " + number(*matchingKappa);
-    const char* kind = o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic";
+    const char* kind = kindName(o.kind);
     std::string command = "specaa diagnose " + o.file.string() + " --entry " + o.entry + " --kind " + kind + " " + constants;
     if (o.domainIn != RoughnessDomain::Alpha2) command += std::string(" --roughness-in ") + (o.domainIn == RoughnessDomain::Alpha ? "alpha" : o.domainIn == RoughnessDomain::Smoothness ? "smoothness" : "perceptual-roughness");
     if (o.domainOut != RoughnessDomain::Alpha2) command += std::string(" --roughness-out ") + (o.domainOut == RoughnessDomain::Alpha ? "alpha" : o.domainOut == RoughnessDomain::Smoothness ? "smoothness" : "perceptual-roughness");
@@ -1245,8 +1255,7 @@ int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, 
     }
     std::vector<float> portOutputs;
     {
-        const Deadline deadline(quoteBounded(o.file.string(), 200) + ": the device did not finish compiling and running " + quoteBounded(o.entry) + " within " +
-                                std::to_string(kPortDeadline.count()) + " s (a loop without end, or a shader its compiler cannot finish)");
+        const Deadline deadline(o, samples.size());
         portOutputs = evaluateSpirvOnDevice(context, portSpirv, 2, 1, portInputs);
     }
     const std::vector<float> shippedOutputs = evaluateOnDevice(context, *shipped, o.language, o.precision, recipe, shippedInputs);
@@ -1326,11 +1335,8 @@ int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, 
                 if (value < 0.999 && mapShape(term, samples[i].r) > 0) ratios.push_back(value / mapShape(term, samples[i].r));
             }
             std::vector<double> constants{2, 1, 0.5, 4};
-            if (!ratios.empty()) {
-                std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
-                const double fitted = ratios[ratios.size() / 2];
-                if (std::isfinite(fitted) && fitted > 0) constants.push_back(fitted);
-            }
+            const double fitted = upperMedian(std::move(ratios));
+            if (std::isfinite(fitted) && fitted > 0) constants.push_back(fitted);
             std::vector<std::pair<std::optional<double>, std::string>> clamps{{std::nullopt, ""},
                                                                               {kappa, "the term is clamped at kappa = " + number(kappa)},
                                                                               {kappa * kappa, "the term is clamped at kappa^2 = " + number(kappa * kappa)}};
@@ -1432,9 +1438,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     }
     std::vector<float> portOutputs;
     {
-        const Deadline deadline(quoteBounded(o.file.string(), 200) + ": the device did not finish compiling and running " + quoteBounded(o.entry) +
-                                " on " + std::to_string(samples.size()) + " inputs within " + std::to_string(kPortDeadline.count()) +
-                                " s (a loop without end, or a shader its compiler cannot finish)");
+        const Deadline deadline(o, samples.size());
         portOutputs = evaluateSpirvOnDevice(context, portSpirv, static_cast<std::size_t>(port.inputStride()), width, portInputs);
     }
     const std::vector<float> shippedOutputs = evaluateOnDevice(context, *shipped, o.language, o.precision, recipe, shippedInputs);
@@ -1484,7 +1488,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
 
     const auto bases = static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [](const Sample& s) { return s.probe == Probe::None; }));
     out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " ("
-        << (o.kind == PortKind::Isotropic ? "isotropic" : o.kind == PortKind::AxisAligned ? "axis-aligned" : "anisotropic") << ", "
+        << kindName(o.kind) << ", "
         << domainName(o.domainIn) << " -> " << domainName(o.domainOut) << ", " << languageName(o.language) << " " << precisionName(o.precision)
         << ") against " << shipped->name << " (sigma2 " << number(sigma2) << (o.kind == PortKind::Anisotropic ? "" : ", kappa " + number(kappa))
         << ") on " << context.info().name << ", " << bases << " inputs and " << samples.size() - bases << " contract probes\n";

@@ -201,10 +201,19 @@ private:
         const Renderer::Pipeline& created =
             scene.shape != trade::Shape::Model
                 ? renderer_.createPipeline(spirv, Renderer::Target::Readback)
-                : renderer_.createMeshPipeline(trade::compileModelVertexShader(recipe_, recipe_.tree.root(), scene), spirv, Renderer::Target::Readback,
+                : renderer_.createMeshPipeline(vertexShader(scene), spirv, Renderer::Target::Readback,
                                                variant ? trade::meshSupersampleSamples(*variant, scene.sigma2) : trade::meshReferenceSamples(strata_, scene.sigma2));
         pipelines_.emplace(key, &created);
         return created;
+    }
+
+    // A mesh scene's vertex shader, compiled once per scene: it reads the camera only, which no key
+    // changes, so every variant and parameter of the scene shares it.
+    const std::vector<std::uint32_t>& vertexShader(const Scene& scene)
+    {
+        auto found = vertexShaders_.find(scene.name);
+        if (found == vertexShaders_.end()) found = vertexShaders_.emplace(scene.name, trade::compileModelVertexShader(recipe_, recipe_.tree.root(), scene)).first;
+        return found->second;
     }
 
     Image renderToneMapped(const Renderer::Pipeline& pipeline, vk::Extent2D extent, const trade::FrameConstants& frame, bool reference)
@@ -362,6 +371,7 @@ private:
     Image lastDisplay_;
     vk::Extent2D lastExtent_{0, 0};
     std::map<std::string, const Renderer::Pipeline*> pipelines_;
+    std::map<std::string, std::vector<std::uint32_t>> vertexShaders_; // by scene name
     std::size_t texturedScene_ = SIZE_MAX; // whose maps the renderer holds
 };
 
