@@ -18,10 +18,12 @@ const std::vector<DeviationClass>& deviationClasses()
          "P = A (I - A)^-1), not alpha2",
          "alpha_domain.glsl"},
         {"floor", "isotropic, axis-aligned", "a minimum roughness (fitted), raised before the kernel is added or after it", "engine_threejs.glsl"},
-        {"combine", "isotropic, axis-aligned", "the kernel is combined by max(roughness, kernel), not added", "engine_babylon.glsl"},
-        {"kernel", "isotropic, axis-aligned",
+        {"combine", "isotropic, axis-aligned, anisotropic",
+         "the kernel is combined by max(roughness, kernel), not added (for a matrix, per diagonal entry)", "engine_babylon.glsl"},
+        {"kernel", "isotropic, axis-aligned, anisotropic",
          "the kernel is not quadratic in |d|: a power law of the sum or of the larger squared length (fitted exponent), linear in |d|, or linear "
-         "in the largest derivative component; for axis-aligned bounds, a power law of the bound's square or linear in the bound",
+         "in the largest derivative component; for axis-aligned bounds, a power law of the bound's square or linear in the bound; for a "
+         "matrix, a power law of its trace or linear in |d|, its shape kept",
          "linear_component_max.glsl"},
         {"derivatives", "isotropic, axis-aligned, anisotropic",
          "the derivatives are taken wrongly: one used twice, the larger of the two, the axes swapped, the delta matrix transposed, abs() "
@@ -30,10 +32,14 @@ const std::vector<DeviationClass>& deviationClasses()
         {"coefficient", "isotropic, axis-aligned, anisotropic",
          "the kernel's factor: 2, 1/2, 4 or 1/4 times the shipped one, fitted, 0 (no kernel) or negative (subtracted)", "double_kernel.glsl"},
         {"clamp", "all",
-         "the clamp: kappa squared or not squared, misplaced (2 kappa, kappa/2, on the sum), fitted, missing; or the saturate missing",
+         "the clamp: kappa squared or not squared, misplaced (2 kappa, kappa/2, on the sum), fitted, missing; or the saturate missing; for a "
+         "LEAN term, the variances not clamped at 0 or the covariance not clamped to the bound they allow",
          "missing_clamp.glsl"},
-        {"term", "normal-map", "Toksvig's (1 - r) / r, not the vMF fit", "map_toksvig.glsl"},
-        {"constant", "normal-map", "the map term's constant as a fraction of the shipped 2 (a quarter, a half, twice, fitted)",
+        {"term", "normal-map, lean-map",
+         "Toksvig's (1 - r) / r, not the vMF fit; for a LEAN term, the raw second moments (mean not subtracted), the covariance dropped or of "
+         "the other sign, the axes swapped",
+         "map_toksvig.glsl"},
+        {"constant", "normal-map, lean-map", "the map term's constant as a fraction of the shipped 2 (a quarter, a half, twice, fitted)",
          "engine_unity_hdrp_texture_normal.hlsl"},
         {"fp16", "all", "the shipped formula, lost to fp16 arithmetic on some inputs", "fp16_relative.glsl"},
         {"unexplained", "all",

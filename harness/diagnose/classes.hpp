@@ -10,7 +10,7 @@ namespace specaa {
 
 struct DeviationClass {
     const char* tag;     // the bracketed word of the verdict line
-    const char* kinds;   // the ports it is named for: isotropic, axis-aligned, anisotropic, normal-map, or all
+    const char* kinds;   // the ports it is named for: isotropic, axis-aligned, anisotropic, normal-map, lean-map, or all
     const char* meaning; // what it says about the port
     const char* fixture; // a file of tests/diagnose/fixtures/ that shows it
 };

@@ -1,5 +1,8 @@
 #include "diagnose/diagnose.hpp"
 #include "diagnose/classes.hpp"
+#include "diagnose/normal_map.hpp"
+#include "diagnose/port.hpp"
+#include "diagnose/support.hpp"
 
 #include "common/error.hpp"
 #include "conform/eval.hpp"
@@ -31,62 +34,8 @@ namespace specaa {
 
 namespace {
 
-// ---- roughness domains ---------------------------------------------------------------------------
+using namespace diagnosis;
 
-const char* domainName(RoughnessDomain domain)
-{
-    switch (domain) {
-    case RoughnessDomain::Alpha2: return "alpha2";
-    case RoughnessDomain::Alpha: return "alpha";
-    case RoughnessDomain::PerceptualRoughness: return "perceptual roughness";
-    case RoughnessDomain::Smoothness: return "smoothness";
-    case RoughnessDomain::Projected: return "projected alpha2";
-    }
-    return "?";
-}
-
-const char* kindName(PortKind kind)
-{
-    return kind == PortKind::Isotropic ? "isotropic" : kind == PortKind::AxisAligned ? "axis-aligned" : kind == PortKind::Anisotropic ? "anisotropic" : "normal-map";
-}
-
-double toAlpha2(RoughnessDomain domain, double x)
-{
-    switch (domain) {
-    case RoughnessDomain::Alpha2: return x;
-    case RoughnessDomain::Alpha: return x * x;
-    case RoughnessDomain::PerceptualRoughness: return (x * x) * (x * x);
-    case RoughnessDomain::Smoothness: return ((1 - x) * (1 - x)) * ((1 - x) * (1 - x));
-    case RoughnessDomain::Projected: return x / (1 + x);
-    }
-    return x;
-}
-
-double fromAlpha2(RoughnessDomain domain, double alpha2)
-{
-    const double a = std::max(alpha2, 0.0);
-    switch (domain) {
-    case RoughnessDomain::Alpha2: return alpha2;
-    case RoughnessDomain::Alpha: return std::sqrt(a);
-    case RoughnessDomain::PerceptualRoughness: return std::sqrt(std::sqrt(a));
-    case RoughnessDomain::Smoothness: return 1 - std::sqrt(std::sqrt(a));
-    case RoughnessDomain::Projected: return a < 1 ? a / (1 - a) : HUGE_VAL;
-    }
-    return alpha2;
-}
-
-// The upper median (what the fits take of their ratios); empty gives NaN, which no fit accepts.
-double upperMedian(std::vector<double> values)
-{
-    if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    return values[values.size() / 2];
-}
-
-double roundTo(Precision precision, double x)
-{
-    return precision == Precision::Fp16 ? static_cast<double>(Half(x)) : static_cast<double>(static_cast<float>(x));
-}
 
 // ---- the sweep ------------------------------------------------------------------------------------
 
@@ -110,8 +59,6 @@ struct Sample {
     }
 };
 
-// alpha2 from smooth to fully rough; 0 shows a kernel alone, which tells the domains apart.
-const std::vector<double> kAlpha2Sweep{0, 1e-6, 1e-4, 1e-3, 0.01, 0.04, 0.1, 0.2, 0.3, 0.5, 0.8, 1};
 // Derivative magnitudes per pixel: below, around and beyond where the clamp sets in (k ~ kappa at
 // |d| ~ 1), then large ones where only the clamp and the saturate act. fp16's contract stops at 64.
 const std::vector<double> kMagnitudes{0, 1e-3, 3e-3, 0.01, 0.03, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2, 4, 16, 64, 1024, 1e6};
@@ -307,6 +254,9 @@ double kernelMeasure(KernelForm form, double exponent, double q, const Sample& s
     return q;
 }
 
+// The exponent p of an anisotropic kernel's size, tr K = c (tr M)^p: 1/2 for the linear form.
+double anisotropicExponent(const Hypothesis& h) { return h.form == KernelForm::Length ? 0.5 : h.form == KernelForm::Quadratic ? 1 : h.exponent; }
+
 // The prediction in alpha2: 1 value (isotropic), 2 (axis-aligned) or 3 (xx, xy, yy).
 std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& s)
 {
@@ -330,33 +280,26 @@ std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& 
     std::array<double, 3> m{du[0] * du[0] + dv[0] * dv[0], du[0] * du[1] + dv[0] * dv[1], du[1] * du[1] + dv[1] * dv[1]};
     if (h.shape == Shape::Transposed) m = {du[0] * du[0] + du[1] * du[1], du[0] * dv[0] + du[1] * dv[1], dv[0] * dv[0] + dv[1] * dv[1]};
     if (h.shape == Shape::SwappedAxes) std::swap(m[0], m[2]);
+    // The kernel matrix K = c t^(p - 1) M with t = tr M: the shipped quadratic at p = 1, a power law
+    // of the kernel's size keeping its shape otherwise (linear in |d| at p = 1/2).
+    double scale = h.coefficient;
+    if (h.form != KernelForm::Quadratic) {
+        const double trace = m[0] + m[2];
+        scale = trace > 0 ? h.coefficient * std::pow(trace, anisotropicExponent(h) - 1) : 0;
+    }
+    const std::array<double, 3> k{scale * m[0], scale * m[1], scale * m[2]};
     if (h.domain == RoughnessDomain::Projected) {
         // The kernel added to P = A (I - A)^-1 and A' = P' (I + P')^-1 (the stable form, Tokuyoshi and
         // Kaplanyan 2021); alpha2 1 stands for a P too large to change.
         auto projected = [](double a) { return a < 1 ? a / (1 - a) : 1e150; };
-        const double p = projected(s.alpha2[0]) + h.coefficient * m[0], q = h.coefficient * m[1], r = projected(s.alpha2[1]) + h.coefficient * m[2];
+        const double p = projected(s.alpha2[0]) + k[0], q = k[1], r = projected(s.alpha2[1]) + k[2];
         const double det = (1 + p) * (1 + r) - q * q;
         return {(p + p * r - q * q) / det, q / det, (r + p * r - q * q) / det};
     }
-    return {s.alpha2[0] + h.coefficient * m[0], h.coefficient * m[1], s.alpha2[1] + h.coefficient * m[2]};
+    if (h.maxCombine) return {std::max(s.alpha2[0], k[0]), k[1], std::max(s.alpha2[1], k[2])};
+    return {s.alpha2[0] + k[0], k[1], s.alpha2[1] + k[2]};
 }
 
-// How close a port's output must come to a hypothesis to be explained by it, relative to the value
-// (plus a floor for values near 0). fp32: 2^-12, 4096 ulp: a port of these filters is a handful of
-// operations, each within 3 ulp by the Vulkan precision table except pow and exp2/log2-based domain
-// conversions (exp2: 3 + 2|x| ulp, |x| <= 4 |log2 alpha| ~ 80 for the smallest alpha2 here), so a
-// faithful port stays below ~300 ulp; every bug class moves the output by a factor (2, 1/2, a
-// square, a square root) wherever it shows, far beyond 2^-12. fp16: 2^-5, 32 fp16 ulp for the same
-// handful of operations at 2^-11 each, and a floor of 2^-12 (four flushed or subnormal intermediates
-// of at most 2^-14, the smallest normal binary16, each).
-struct Tolerance {
-    double relative;
-    double floor;
-};
-Tolerance toleranceOf(Precision precision)
-{
-    return precision == Precision::Fp16 ? Tolerance{0x1p-5, 0x1p-12} : Tolerance{0x1p-12, 0x1p-100};
-}
 
 struct PortOutput {
     std::array<double, 3> alpha2{}; // the port's output in alpha2 (xx, xy, yy for a matrix)
@@ -382,14 +325,6 @@ bool explains(PortKind kind, const std::array<double, 3>& predicted, const PortO
     return true;
 }
 
-std::string number(double x)
-{
-    if (std::isnan(x)) return "NaN";
-    if (std::isinf(x)) return x > 0 ? "Inf" : "-Inf";
-    std::ostringstream s;
-    s << std::setprecision(4) << x;
-    return s.str();
-}
 
 struct Candidates {
     std::vector<Hypothesis> all;
@@ -401,9 +336,64 @@ struct Candidates {
 // it is added or combined by max, from the unsaturated outputs (a power law by least squares in
 // log-log, a linear one by the median ratio); then each fit added, combined by max, with and without
 // the saturate, and with no clamp on the kernel.
+// Anisotropic ports: the same laws on the kernel matrix's size, its shape kept, K = c t^(p - 1) M
+// with M = dU dU^T + dV dV^T and t = tr M = |dU|^2 + |dV|^2 (so tr K = c t^p, linear in |d| at
+// p = 1/2), fitted from the inputs smooth along x, where the output's xx entry is K's whether the
+// kernel is added or combined by max: t K.xx / M.xx = c t^p. Each fit, and the shipped quadratic
+// kernel, added to diag(alpha2) or combined with it by max per diagonal entry.
+void addAnisotropicKernelForms(const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs, const Hypothesis& shipped,
+                               std::vector<Hypothesis>& all)
+{
+    Hypothesis quadraticMax = shipped;
+    quadraticMax.maxCombine = true;
+    all.push_back(quadraticMax);
+    for (KernelForm form : {KernelForm::Length, KernelForm::PowerOfSum}) {
+        std::vector<std::pair<double, double>> points; // (t, c t^p)
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            const Sample& s = samples[i];
+            if (s.probe != Probe::None || !outputs[i].finite || s.alpha2[0] != 0 || s.zeroDerivatives()) continue;
+            const double mxx = s.du[0] * s.du[0] + s.dv[0] * s.dv[0], trace = mxx + s.du[1] * s.du[1] + s.dv[1] * s.dv[1];
+            const double size = outputs[i].alpha2[0] * trace / mxx;
+            if (mxx > 1e-3 * trace && size > 0 && std::isfinite(size) && trace < 1e12) points.emplace_back(trace, size);
+        }
+        if (points.size() < 3) continue;
+        Hypothesis h;
+        h.form = form;
+        h.saturate = false;
+        if (form == KernelForm::Length) {
+            std::vector<double> ratios;
+            for (const auto& [t, k] : points) ratios.push_back(k / std::sqrt(t));
+            h.coefficient = upperMedian(std::move(ratios));
+            h.formWords = "linear in |d|: K = " + number(h.coefficient) + " M / sqrt(tr M), tr K = " + number(h.coefficient) +
+                          " sqrt(|deltaU|^2 + |deltaV|^2) (fitted), not quadratic (M = dU dU^T + dV dV^T)";
+        } else {
+            double sx = 0, sy = 0, sxx = 0, sxy = 0;
+            for (const auto& [t, k] : points) {
+                const double x = std::log(t), y = std::log(k);
+                sx += x, sy += y, sxx += x * x, sxy += x * y;
+            }
+            const double n = double(points.size()), denominator = n * sxx - sx * sx;
+            if (!(std::abs(denominator) > 0)) continue;
+            h.exponent = (n * sxy - sx * sy) / denominator;
+            h.coefficient = std::exp((sy - h.exponent * sx) / n);
+            h.formWords = "power law: K = " + number(h.coefficient) + " t^" + number(h.exponent - 1) + " M, tr K = " + number(h.coefficient) + " t^" +
+                          number(h.exponent) + " of t = |deltaU|^2 + |deltaV|^2 (fitted), not 2 sigma2 M (M = dU dU^T + dV dV^T)";
+        }
+        if (!std::isfinite(h.coefficient) || !(h.coefficient > 0) || !std::isfinite(h.exponent) || !(h.exponent > 0)) continue;
+        for (bool maxCombine : {false, true}) {
+            h.maxCombine = maxCombine;
+            all.push_back(h);
+        }
+    }
+}
+
 void addOtherKernelForms(PortKind kind, const std::vector<Sample>& samples, const std::vector<PortOutput>& outputs, const Hypothesis& shipped,
                          std::vector<Hypothesis>& all)
 {
+    if (kind == PortKind::Anisotropic) {
+        addAnisotropicKernelForms(samples, outputs, shipped, all);
+        return;
+    }
     // Axis-aligned ports: the same forms of each axis's bound b = |deltaU.x| + |deltaV.x| (a power
     // law of b^2, linear in b), fitted on the x axis.
     const bool axis = kind == PortKind::AxisAligned;
@@ -615,7 +605,7 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
             }
         }
     }
-    if (!aniso) addOtherKernelForms(o.kind, samples, outputs, result.shipped, result.all);
+    addOtherKernelForms(o.kind, samples, outputs, result.shipped, result.all);
     return result;
 }
 
@@ -642,7 +632,11 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
         words.push_back("[floor] a minimum roughness: " + std::string(domainName(h.domain)) + " raised to at least " + number(*h.floor) +
                         (h.floorOnInput ? " before the kernel is added" : " after the kernel") + " (fitted), where a filter returns its input");
     }
-    if (h.maxCombine) words.push_back("[combine] combined by max(roughness, kernel) in that domain, not added to it");
+    if (h.maxCombine) {
+        words.push_back(kind == PortKind::Anisotropic ? "[combine] combined by max per diagonal entry, max(alpha2.x, K.xx) and max(alpha2.y, K.yy) "
+                                                        "(K.xy kept), not added to diag(alpha2)"
+                                                      : "[combine] combined by max(roughness, kernel) in that domain, not added to it");
+    }
     if (!h.formWords.empty()) {
         std::string form = h.formWords;
         // max() commutes with the domains' monotone conversions: the same law in the port's own roughness.
@@ -681,303 +675,6 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
     return words;
 }
 
-// ---- the port's wrapper ---------------------------------------------------------------------------
-
-std::string readPortFile(const std::filesystem::path& path)
-{
-    std::error_code error;
-    if (!std::filesystem::exists(path, error)) throw Error("cannot read " + quoteBounded(path.string(), 200) + ": no such file");
-    if (!std::filesystem::is_regular_file(path, error)) throw Error("cannot read " + quoteBounded(path.string(), 200) + ": not a file");
-    if (std::filesystem::file_size(path, error) > (std::uintmax_t{1} << 20)) throw Error(quoteBounded(path.string(), 200) + " is over 1 MiB: not a shader function");
-    std::ifstream file(path, std::ios::binary);
-    std::ostringstream text;
-    text << file.rdbuf();
-    if (!file && !file.eof()) throw Error("cannot read " + quoteBounded(path.string(), 200));
-    return text.str();
-}
-
-// The FunctionSpec of the port's signature: what the wrapper generator needs (name, arguments,
-// result). It has no model: diagnose compares it with the shipped function instead.
-FunctionSpec portSpec(const DiagnoseOptions& o)
-{
-    FunctionSpec spec;
-    spec.name = o.entry;
-    if (o.kind == PortKind::NormalMap) {
-        spec.args = {{"roughness", 1, Domain::UnitInterval}, {"averageNormalLength", 1, Domain::UnitInterval}};
-        spec.resultWidth = 1;
-        return spec;
-    }
-    if (o.kind == PortKind::Isotropic) {
-        spec.args = {{"roughness", 1, Domain::UnitInterval}, {"dndx", 3, Domain::Derivative}, {"dndy", 3, Domain::Derivative}};
-        spec.resultWidth = 1;
-    } else {
-        spec.args = {{"roughnessXY", 2, Domain::UnitInterval}, {"deltaU", 2, Domain::Derivative}, {"deltaV", 2, Domain::Derivative}};
-        spec.resultWidth = o.kind == PortKind::AxisAligned ? 2 : 4;
-        spec.resultIsMatrix = o.kind == PortKind::Anisotropic;
-    }
-    if (o.takesParameters) {
-        spec.args.push_back({"sigma2", 1, Domain::Sigma2});
-        if (o.kind != PortKind::Anisotropic) spec.args.push_back({"kappa", 1, Domain::Kappa});
-    }
-    return spec;
-}
-
-std::string signatureText(const DiagnoseOptions& o)
-{
-    const FunctionSpec spec = portSpec(o);
-    std::string text = shaderTypeName(o.language, o.precision, spec.resultWidth, spec.resultIsMatrix) + " " + o.entry + "(";
-    for (std::size_t i = 0; i < spec.args.size(); ++i) {
-        text += (i ? ", " : "") + shaderTypeName(o.language, o.precision, spec.args[i].width) + " " + spec.args[i].name;
-    }
-    return text + ")";
-}
-
-// The wrapper the conformance run generates for the port's signature, with the port's file pasted
-// after the shipped header's include (so the port may call specaa* helpers).
-std::string withPort(const std::string& wrapper, const std::string& portText, Language language)
-{
-    const std::string include = language == Language::Glsl ? "#include \"specaa.glsl\"\n" : "#include \"specaa.hlsl\"\n";
-    const std::size_t at = wrapper.find(include);
-    if (at == std::string::npos) throw Error("internal: the wrapper has no header include");
-    const std::size_t after = at + include.size();
-    // A GLSL file's own #version line is the wrapper's to set: it becomes a comment (same line count).
-    // Plain scans, not std::regex: libstdc++'s regex recurses per character and a long run of
-    // blanks (the file may be 1 MiB) would overflow the stack.
-    std::string text;
-    text.reserve(portText.size() + 64);
-    for (std::size_t lineStart = 0; lineStart < portText.size();) {
-        std::size_t lineEnd = portText.find('\n', lineStart);
-        if (lineEnd == std::string::npos) lineEnd = portText.size();
-        std::size_t i = lineStart;
-        while (i < lineEnd && (portText[i] == ' ' || portText[i] == '\t')) ++i;
-        std::size_t j = i < lineEnd && portText[i] == '#' ? i + 1 : lineEnd;
-        while (j < lineEnd && (portText[j] == ' ' || portText[j] == '\t')) ++j;
-        const bool versionLine = language == Language::Glsl && j < lineEnd && portText.compare(j, 7, "version") == 0;
-        if (versionLine) text += "// ";
-        text.append(portText, lineStart, lineEnd - lineStart);
-        if (lineEnd < portText.size()) text += '\n';
-        lineStart = lineEnd + 1;
-    }
-    return wrapper.substr(0, after) + "#line 1\n" + text + "\n#line 100000\n" + wrapper.substr(after);
-}
-
-// Line numbers the compiler gives past the port's own lines (the wrapper after it starts at 100000)
-// are its end: "NAME:100001:" becomes "NAME:<last line + 1> (end of file):".
-std::string mapWrapperLines(std::string message, const std::string& portText)
-{
-    const std::size_t lines = static_cast<std::size_t>(std::count(portText.begin(), portText.end(), '\n')) + 1;
-    for (std::size_t at = message.find(":1000"); at != std::string::npos; at = message.find(":1000", at + 1)) {
-        std::size_t end = at + 1;
-        while (end < message.size() && std::isdigit(static_cast<unsigned char>(message[end]))) ++end;
-        if (end - at - 1 != 6 || end >= message.size() || message[end] != ':') continue;
-        const std::string replacement = ":" + std::to_string(lines + 1) + " (end of file)";
-        message.replace(at, end - at, replacement);
-        at += replacement.size() - 1;
-    }
-    return message;
-}
-
-// The entry must not be a name the wrapper itself declares (its locals and buffers: a port called
-// `invocation` would be shadowed, not called) or one the language reserves (gl_ in GLSL, and a
-// leading __ in both): said as such, not as a signature mismatch.
-void refuseReservedEntry(const DiagnoseOptions& o, const FunctionSpec& spec)
-{
-    const std::string shown = quoteBounded(o.entry);
-    if (o.entry.rfind("gl_", 0) == 0 && o.language == Language::Glsl) throw Error(shown + ": names beginning gl_ are reserved in GLSL: rename the function");
-    if (o.entry.rfind("__", 0) == 0) throw Error(shown + ": names beginning with two underscores are reserved: rename the function");
-    FunctionSpec placeholder = spec;
-    placeholder.name = "specaaDiagnosePortEntry";
-    const std::string wrapper = computeWrapperSource(placeholder, o.language, o.precision);
-    const std::string include = o.language == Language::Glsl ? "#include \"specaa.glsl\"\n" : "#include \"specaa.hlsl\"\n";
-    const std::string own = wrapper.substr(wrapper.find(include) + include.size());
-    auto isWordChar = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
-    for (std::size_t at = own.find(o.entry); at != std::string::npos; at = own.find(o.entry, at + 1)) {
-        const bool starts = at == 0 || (!isWordChar(own[at - 1]) && own[at - 1] != '.'); // not a swizzle or member
-        const bool ends = at + o.entry.size() == own.size() || !isWordChar(own[at + o.entry.size()]);
-        if (starts && ends) throw Error(shown + " is a name the harness's wrapper uses for its own variables: rename the function for the check");
-    }
-}
-
-// A port takes its inputs as arguments and returns its result: a buffer, image or push constant of
-// its own could read or overwrite the wrapper's (set 0, bindings 0 and 1). Its module must hold
-// exactly the wrapper's two bindings and no push constants.
-// What the port may not do (resources of its own, too much local storage): said as such, not
-// rewrapped as a signature mismatch.
-struct PortRefused : Error {
-    using Error::Error;
-};
-void refusePortResources(const DiagnoseOptions& o, const std::vector<std::uint32_t>& module)
-{
-    int bindings = 0;
-    bool pushConstant = false;
-    std::uint32_t foreignBinding = 0, foreignSet = 0;
-    spirv::forEachInstruction(module, [&](const spirv::Instruction& instruction) {
-        if (instruction.opcode == spv::OpDecorate && instruction.wordCount >= 4) {
-            if (instruction.words[2] == spv::DecorationBinding) {
-                ++bindings;
-                if (instruction.words[3] > 1) foreignBinding = instruction.words[3];
-            }
-            if (instruction.words[2] == spv::DecorationDescriptorSet && instruction.words[3] != 0) foreignSet = instruction.words[3];
-        }
-        if (instruction.opcode == spv::OpVariable && instruction.wordCount >= 4 && instruction.words[3] == spv::StorageClassPushConstant) {
-            pushConstant = true;
-        }
-    });
-    if (bindings > 2 || foreignBinding || foreignSet || pushConstant) {
-        throw PortRefused(quoteBounded(o.file.string(), 200) + " declares resources of its own (" +
-                            (pushConstant ? std::string("push constants") : std::to_string(bindings - 2) + " more binding(s)") +
-                            "): a filter port takes its inputs as arguments and binds nothing, or it could change the harness's buffers");
-    }
-}
-
-// The most scalars a port may hold in function-local or private arrays: a filter needs a handful,
-// and a driver's compiler was measured past 120 s and 3.3 GB on a 4,000,000-element local array
-// (lavapipe, LLVM 15), so a large one is refused before the device sees it.
-constexpr std::uint64_t kMaxPortLocalScalars = std::uint64_t{1} << 16;
-
-void refuseLargeLocalStorage(const DiagnoseOptions& o, const std::vector<std::uint32_t>& module)
-{
-    std::map<std::uint32_t, std::uint64_t> constants, scalars; // id -> value; type id -> scalars it holds
-    std::map<std::uint32_t, std::uint32_t> pointee;            // pointer type id -> pointee type id
-    std::uint64_t total = 0;
-    auto scalarsOf = [&](std::uint32_t type) { const auto found = scalars.find(type); return found == scalars.end() ? std::uint64_t{1} : found->second; };
-    spirv::forEachInstruction(module, [&](const spirv::Instruction& in) {
-        const std::uint32_t* w = in.words;
-        switch (in.opcode) {
-        case spv::OpConstant:
-            if (in.wordCount >= 4) constants[w[2]] = w[3];
-            break;
-        case spv::OpTypeVector:
-        case spv::OpTypeMatrix:
-            if (in.wordCount >= 4) scalars[w[1]] = scalarsOf(w[2]) * w[3];
-            break;
-        case spv::OpTypeArray:
-            if (in.wordCount >= 4) scalars[w[1]] = std::min(scalarsOf(w[2]) * (constants.count(w[3]) ? constants[w[3]] : 1), std::uint64_t{1} << 40);
-            break;
-        case spv::OpTypeStruct: {
-            std::uint64_t sum = 0;
-            for (std::uint32_t k = 2; k < in.wordCount; ++k) sum = std::min(sum + scalarsOf(w[k]), std::uint64_t{1} << 40);
-            scalars[w[1]] = sum;
-            break;
-        }
-        case spv::OpTypePointer:
-            if (in.wordCount >= 4) pointee[w[1]] = w[3];
-            break;
-        case spv::OpVariable:
-            if (in.wordCount >= 4 && (w[3] == spv::StorageClassFunction || w[3] == spv::StorageClassPrivate || w[3] == spv::StorageClassWorkgroup)) {
-                total = std::min(total + scalarsOf(pointee[w[1]]), std::uint64_t{1} << 40);
-            }
-            break;
-        default: break;
-        }
-    });
-    if (total > kMaxPortLocalScalars) {
-        throw PortRefused(quoteBounded(o.file.string(), 200) + " holds " + std::to_string(total) + " scalars of local storage (more than " +
-                    std::to_string(kMaxPortLocalScalars) + "): a filter port needs a handful, and a driver may not finish compiling such a shader");
-    }
-}
-
-// The port's pipeline and dispatch run under a deadline: a loop without end (or a compile that
-// does not finish) on a CPU driver never returns, and on a GPU ends in a lost device. Past it the
-// process says so in one line and exits 2 (a device call cannot be abandoned from another thread).
-constexpr std::chrono::seconds kPortDeadline{60};
-
-class Deadline {
-public:
-    Deadline(const DiagnoseOptions& o, std::size_t inputs)
-        : message_(quoteBounded(o.file.string(), 200) + ": the device did not finish compiling and running " + quoteBounded(o.entry) + " on " +
-                   std::to_string(inputs) + " inputs within " + std::to_string(kPortDeadline.count()) +
-                   " s (a loop without end, or a shader its compiler cannot finish)"),
-          thread_([this] { watch(); })
-    {
-    }
-    Deadline(const Deadline&) = delete;
-    Deadline& operator=(const Deadline&) = delete;
-    ~Deadline()
-    {
-        {
-            const std::lock_guard<std::mutex> lock(mutex_);
-            done_ = true;
-        }
-        wake_.notify_one();
-        thread_.join();
-    }
-
-private:
-    void watch()
-    {
-        std::unique_lock<std::mutex> lock(mutex_);
-        if (wake_.wait_for(lock, kPortDeadline, [this] { return done_; })) return;
-        std::cerr << "specaa: error: " << message_ << std::endl;
-        std::_Exit(2);
-    }
-    std::string message_;
-    std::mutex mutex_;
-    std::condition_variable wake_;
-    bool done_ = false;
-    std::thread thread_;
-};
-
-// Throws one line for a file that does not compile, lacks the entry, or has another signature.
-std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::string& portText)
-{
-    const FunctionSpec spec = portSpec(o);
-    const std::string wrapper = computeWrapperSource(spec, o.language, o.precision);
-    ShaderSource source;
-    source.language = o.language;
-    source.stage = Stage::Compute;
-    source.name = o.file.filename().string();
-    source.includeDirs = {o.file.parent_path().empty() ? std::filesystem::path(".") : o.file.parent_path()};
-    source.enable16BitTypes = o.precision == Precision::Fp16;
-    // First the file on its own (an empty entry point after it): its own errors come first.
-    const std::string mainMarker = o.language == Language::Glsl ? "layout(local_size_x" : "[[vk::binding(0, 0)]]";
-    const std::size_t mainAt = wrapper.find(mainMarker);
-    if (mainAt == std::string::npos) throw Error("internal: the wrapper has no entry point");
-    source.text = withPort(wrapper.substr(0, mainAt), portText, o.language) +
-                  (o.language == Language::Glsl ? "layout(local_size_x = 1) in;\nvoid main() {}\n" : "[numthreads(1, 1, 1)]\nvoid main() {}\n");
-    try {
-        (void)recipe.compile(source);
-    } catch (const Error& e) {
-        throw Error(quoteBounded(o.file.string(), 200) + " does not compile: " + boundedLine(mapWrapperLines(e.what(), portText), 400));
-    }
-    auto isWordChar = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
-    // The entry as a whole word followed by blanks and "(" (a call or a definition).
-    auto namesEntry = [&] {
-        for (std::size_t at = portText.find(o.entry); at != std::string::npos; at = portText.find(o.entry, at + 1)) {
-            if (at > 0 && isWordChar(portText[at - 1])) continue;
-            std::size_t k = at + o.entry.size();
-            while (k < portText.size() && std::isspace(static_cast<unsigned char>(portText[k]))) ++k;
-            if (k < portText.size() && portText[k] == '(') return true;
-        }
-        return false;
-    };
-    if (o.entry.empty() || !std::all_of(o.entry.begin(), o.entry.end(), isWordChar) || !namesEntry()) {
-        throw Error("no function " + quoteBounded(o.entry) + " in " + quoteBounded(o.file.string(), 200));
-    }
-    refuseReservedEntry(o, spec);
-    source.text = withPort(wrapper, portText, o.language);
-    try {
-        std::vector<std::uint32_t> module = recipe.compile(source);
-        refusePortResources(o, module);
-        refuseLargeLocalStorage(o, module);
-        return module;
-    } catch (const PortRefused&) {
-        throw;
-    } catch (const Error& e) {
-        // The wrapper's own line numbers mean nothing to the user: keep the compiler's words only.
-        std::string reason = e.what();
-        const std::string prefix = "shader compile error: ";
-        if (reason.compare(0, prefix.size(), prefix) == 0) {
-            // "shader compile error: NAME:LINE: message" -> "message"
-            const std::size_t colon = reason.find(':', prefix.size());
-            std::size_t digits = colon == std::string::npos ? colon : colon + 1;
-            while (digits != std::string::npos && digits < reason.size() && std::isdigit(static_cast<unsigned char>(reason[digits]))) ++digits;
-            if (colon != std::string::npos && digits > colon + 1 && reason.compare(digits, 2, ": ") == 0) reason.erase(0, digits + 2);
-        }
-        throw Error(quoteBounded(o.entry) + " does not have the signature of " + (o.kind == PortKind::NormalMap ? "a " : "an ") +
-                    std::string(kindName(o.kind)) + " port, " + signatureText(o) + " (" + boundedLine(reason, 300) + ")");
-    }
-}
 
 const char* shippedName(PortKind kind)
 {
@@ -1153,260 +850,7 @@ std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypot
     return {"it is " + std::string(shippedName(o.kind)) + " at " + constants + ": confirm with `" + command + "`"};
 }
 
-// Every verdict line's tag is one of the catalogue's (diagnose/classes.cpp): a new class is added
-// there, with its meaning and its fixture, or the run stops here.
-void requireCatalogued(const std::vector<std::string>& words)
-{
-    for (const std::string& w : words) {
-        const std::size_t end = w.find(']');
-        if (w.empty() || w.front() != '[' || end == std::string::npos || !isDeviationTag(w.substr(1, end - 1))) {
-            throw Error("internal: a verdict line without a catalogued tag: " + boundedLine(w, 120));
-        }
-    }
-}
 
-// ---- normal-map ports ------------------------------------------------------------------------------
-// A map term on the filtered normal's length r, R NAME(R roughness, T averageNormalLength), against
-// saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)) (specaaFilterIsotropicNormalMapped with no
-// derivatives). The hypotheses: the vMF term 2 (1 - r^2) / (r (3 - r^2)) or Toksvig's (1 - r) / r
-// (equal to it to first order in 1 - r at twice its constant), either at the shipped constant, a
-// half, a quarter, twice or the fitted one; added in alpha2, alpha or perceptual roughness;
-// clamped at kappa, kappa^2, the fitted plateau or not at all (the shipped term is not clamped:
-// kappa bounds only the geometric kernel); with or without the saturate.
-
-enum class MapTerm { VonMisesFisher, Toksvig };
-
-struct MapHypothesis {
-    RoughnessDomain domain = RoughnessDomain::Alpha2;
-    MapTerm term = MapTerm::VonMisesFisher;
-    double constant = 2;                 // the shipped vMF term is 2 (1 - r^2) / (r (3 - r^2))
-    std::optional<double> clamp;
-    std::string clampWords;
-    bool saturate = true;
-
-    [[nodiscard]] int deviations() const
-    {
-        return (domain != RoughnessDomain::Alpha2) + (term != MapTerm::VonMisesFisher) + (std::abs(constant - 2) > 1e-9) + clamp.has_value() + !saturate;
-    }
-};
-
-// The term's shape at r, the length floored at 1/2 as the shipped function floors it, 0 at r >= 1.
-double mapShape(MapTerm term, double r)
-{
-    if (!(r < 1)) return 0;
-    const double length = std::max(r, 0.5);
-    return term == MapTerm::VonMisesFisher ? (1 - length * length) / (length * (3 - length * length)) : (1 - length) / length;
-}
-
-double predictMap(const MapHypothesis& h, double alpha2, double r)
-{
-    double term = h.constant * mapShape(h.term, r);
-    if (h.clamp) term = std::min(term, *h.clamp);
-    double sum = fromAlpha2(h.domain, alpha2) + term;
-    if (h.saturate) sum = std::clamp(sum, 0.0, 1.0);
-    return toAlpha2(h.domain, sum);
-}
-
-std::vector<std::string> mapDeviationWords(const MapHypothesis& h)
-{
-    std::vector<std::string> words;
-    if (h.domain == RoughnessDomain::Alpha) words.push_back("[domain] map term added to alpha (GGX roughness), not to alpha2");
-    if (h.domain == RoughnessDomain::PerceptualRoughness) words.push_back("[domain] map term added to perceptual roughness, not to alpha2");
-    if (h.term == MapTerm::Toksvig) {
-        words.push_back("[term] Toksvig's (1 - r) / r, not the vMF fit (1 - r^2) / (r (3 - r^2)) (equal to first order in 1 - r at twice the constant)");
-    }
-    // The constant against the shipped term's (2 on the vMF shape; on Toksvig's, 2 is its first-order equal).
-    const double ratio = h.constant / 2;
-    if (std::abs(ratio - 1) > 1e-9) {
-        const char* named = std::abs(ratio - 0.25) < 1e-9 ? " (a quarter)" : std::abs(ratio - 0.5) < 1e-9 ? " (a half)" : std::abs(ratio - 2) < 1e-9 ? " (twice)" : "";
-        words.push_back("[constant] the term's constant is " + number(h.constant) + ", " + number(ratio) + " times the shipped " + "2" + named);
-    }
-    if (h.clamp) words.push_back("[clamp] " + h.clampWords + " (the shipped map term is not clamped: kappa bounds only the geometric kernel)");
-    if (!h.saturate) words.push_back("[clamp] missing saturate: the result is not clamped to [0, 1] and leaves it");
-    return words;
-}
-
-int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::vector<std::uint32_t>& portSpirv, double sigma2, double kappa,
-                         std::ostream& out)
-{
-    const FunctionSpec* shipped = findFunction("specaaFilterIsotropicNormalMapped");
-    if (!shipped) throw Error("internal: no specaaFilterIsotropicNormalMapped");
-    VulkanContext context({o.run.device, o.run.validation});
-    if (o.precision == Precision::Fp16 && !context.info().shaderFloat16) throw Error("device " + context.info().name + " lacks shaderFloat16");
-    // The sweep: alpha2 from smooth to rough, r from above 1 (rounding of a flat map) through the
-    // shipped floor of 1/2 to 0, the lengths a mip chain holds.
-    const std::vector<double> lengths{1.02, 1, 0.9999, 0.999, 0.995, 0.99, 0.98, 0.95, 0.9, 0.85, 0.8, 0.7, 0.6, 0.5, 0.4, 0.25, 0};
-    struct MapSample {
-        double alpha2, r;
-        float roughnessIn, rIn;
-    };
-    std::vector<MapSample> samples;
-    std::vector<float> portInputs, shippedInputs;
-    for (double a : kAlpha2Sweep) {
-        for (double r : lengths) {
-            const double in = roundTo(o.precision, fromAlpha2(o.domainIn, a));
-            const double length = roundTo(o.precision, r);
-            MapSample m{toAlpha2(o.domainIn, in), length, static_cast<float>(in), static_cast<float>(length)};
-            samples.push_back(m);
-            portInputs.insert(portInputs.end(), {m.roughnessIn, m.rIn});
-            shippedInputs.insert(shippedInputs.end(), {static_cast<float>(roundTo(o.precision, m.alpha2)), 0.0F, 0.0F, 0.0F, 0.0F, 0.0F, 0.0F, m.rIn,
-                                                       static_cast<float>(sigma2), static_cast<float>(kappa)});
-        }
-    }
-    std::vector<float> portOutputs;
-    {
-        const Deadline deadline(o, samples.size());
-        portOutputs = evaluateSpirvOnDevice(context, portSpirv, 2, 1, portInputs);
-    }
-    const std::vector<float> shippedOutputs = evaluateOnDevice(context, *shipped, o.language, o.precision, recipe, shippedInputs);
-    context.device().waitIdle();
-    const std::vector<std::string> messages = context.validationMessages();
-
-    const Tolerance t = toleranceOf(o.precision);
-    const FloatFormat& format = formatOf(o.precision);
-    std::vector<double> outAlpha2(samples.size()), model(samples.size());
-    std::vector<char> finite(samples.size(), 1);
-    double portUlp = 0, shippedUlp = 0;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-        const float y = portOutputs[i];
-        finite[i] = std::isfinite(y);
-        outAlpha2[i] = toAlpha2(o.domainOut, y);
-        double in[10] = {samples[i].alpha2, 0, 0, 0, 0, 0, 0, samples[i].r, sigma2, kappa}, ideal[4] = {};
-        shipped->evaluateDouble(in, ideal);
-        model[i] = ideal[0];
-        const double expected = fromAlpha2(o.domainOut, ideal[0]);
-        if (finite[i]) portUlp = std::max(portUlp, std::abs(y - expected) / format.ulp(std::abs(expected)));
-        double shippedIn[10] = {double(shippedInputs[10 * i]), 0, 0, 0, 0, 0, 0, double(shippedInputs[10 * i + 7]), sigma2, kappa}, shippedIdeal[4] = {};
-        shipped->evaluateDouble(shippedIn, shippedIdeal);
-        if (std::isfinite(shippedOutputs[i])) shippedUlp = std::max(shippedUlp, std::abs(shippedOutputs[i] - shippedIdeal[0]) / format.ulp(std::abs(shippedIdeal[0])));
-    }
-    auto close = [&](double a, double b, double scale) { return std::abs(a - b) <= t.relative * scale + t.floor; };
-    auto describe = [&](std::size_t i) {
-        return std::string(domainName(o.domainIn)) + " " + number(samples[i].roughnessIn) + ", r " + number(samples[i].rIn);
-    };
-
-    out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " (normal-map, " << domainName(o.domainIn) << " -> " << domainName(o.domainOut)
-        << ", " << languageName(o.language) << " " << precisionName(o.precision) << ") against saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)) on "
-        << context.info().name << ", " << samples.size() << " inputs\n";
-
-    std::vector<std::string> words;
-    std::size_t nonFinite = std::count(finite.begin(), finite.end(), 0);
-    if (nonFinite) words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite) + " of " + std::to_string(samples.size()) + " inputs");
-    // The contract: a flat map (r >= 1) leaves the roughness alone; the term never narrows; a shorter
-    // average normal (more spread) never lowers the output.
-    struct Clause {
-        explicit Clause(const char* text) : words(text) {}
-        const char* words;
-        std::size_t count = 0;
-        std::string example;
-    };
-    Clause flat{"changes the roughness where the map is flat (r >= 1: a map term is 0 there)"};
-    Clause widens{"returns less than its input roughness (a map term only widens the lobe)"};
-    Clause monotone{"is not monotone in r: a shorter average normal (more spread) lowers the output"};
-    auto record = [](Clause& c, bool violated, const std::string& example) {
-        if (violated && c.count++ == 0) c.example = example;
-    };
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-        if (!finite[i]) continue;
-        const double a = samples[i].alpha2;
-        const std::string example = describe(i) + ": yours alpha2 " + number(outAlpha2[i]);
-        if (samples[i].r >= 1) record(flat, !close(outAlpha2[i], a, a), example);
-        record(widens, outAlpha2[i] < a - (t.relative * a + t.floor), example);
-        if (i > 0 && samples[i - 1].alpha2 == a && samples[i].r < samples[i - 1].r && finite[i - 1]) {
-            record(monotone, outAlpha2[i] < outAlpha2[i - 1] - (t.relative * outAlpha2[i - 1] + t.floor),
-                   example + "; at r " + number(samples[i - 1].rIn) + ", alpha2 " + number(outAlpha2[i - 1]));
-        }
-    }
-    for (const Clause* c : {&flat, &widens, &monotone}) {
-        if (c->count) words.push_back(std::string("[contract] ") + c->words + ": on " + std::to_string(c->count) + " inputs, e.g. " + c->example);
-    }
-
-    // The hypotheses, with constants and a plateau fitted per domain and shape from the smooth
-    // (alpha2 = 0) inputs with 1/2 <= r < 1 and an unsaturated output.
-    std::vector<MapHypothesis> hypotheses;
-    for (RoughnessDomain domain : {RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness}) {
-        for (MapTerm term : {MapTerm::VonMisesFisher, MapTerm::Toksvig}) {
-            std::vector<double> ratios;
-            double plateau = 0;
-            for (std::size_t i = 0; i < samples.size(); ++i) {
-                if (!finite[i] || samples[i].alpha2 != 0 || samples[i].r >= 1 || samples[i].r < 0.5) continue;
-                const double value = fromAlpha2(domain, outAlpha2[i]);
-                plateau = std::max(plateau, value);
-                if (value < 0.999 && mapShape(term, samples[i].r) > 0) ratios.push_back(value / mapShape(term, samples[i].r));
-            }
-            std::vector<double> constants{2, 1, 0.5, 4};
-            const double fitted = upperMedian(std::move(ratios));
-            if (std::isfinite(fitted) && fitted > 0) constants.push_back(fitted);
-            std::vector<std::pair<std::optional<double>, std::string>> clamps{{std::nullopt, ""},
-                                                                              {kappa, "the term is clamped at kappa = " + number(kappa)},
-                                                                              {kappa * kappa, "the term is clamped at kappa^2 = " + number(kappa * kappa)}};
-            if (plateau > 0 && plateau < 0.999) clamps.push_back({plateau, "the term is clamped at " + number(plateau) + " (fitted)"});
-            for (double constant : constants) {
-                for (const auto& [clamp, clampWords] : clamps) {
-                    for (bool saturate : {true, false}) {
-                        MapHypothesis h;
-                        h.domain = domain;
-                        h.term = term;
-                        h.constant = constant;
-                        h.clamp = clamp;
-                        h.clampWords = clampWords;
-                        h.saturate = saturate;
-                        hypotheses.push_back(h);
-                    }
-                }
-            }
-        }
-    }
-    const std::size_t finiteCount = samples.size() - nonFinite;
-    const MapHypothesis* best = nullptr;
-    std::size_t bestExplained = 0;
-    for (const MapHypothesis& h : hypotheses) {
-        std::size_t explained = 0;
-        for (std::size_t i = 0; i < samples.size(); ++i) {
-            const double predicted = predictMap(h, samples[i].alpha2, samples[i].r);
-            if (finite[i] && close(outAlpha2[i], predicted, std::max(std::abs(predicted), samples[i].alpha2))) ++explained;
-        }
-        if (!best || explained > bestExplained || (explained == bestExplained && h.deviations() < best->deviations())) {
-            best = &h;
-            bestExplained = explained;
-        }
-    }
-    const std::vector<std::string> bugs = mapDeviationWords(*best);
-    if (bestExplained == finiteCount) {
-        words.insert(words.end(), bugs.begin(), bugs.end());
-    } else {
-        words.push_back("[unexplained] no known map term explains every output: the closest explains " + std::to_string(bestExplained) + " of " +
-                        std::to_string(finiteCount));
-    }
-    if (!messages.empty()) words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
-    if (words.empty()) {
-        out << "matches within " << static_cast<long long>(std::ceil(portUlp)) << " ulp of the double-precision model (the shipped function on this device: "
-            << static_cast<long long>(std::ceil(shippedUlp)) << " ulp)\n";
-        return kExitPassed;
-    }
-    requireCatalogued(words);
-    out << "deviates from saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)):\n";
-    for (const std::string& w : words) out << "  " << w << "\n";
-    if (bestExplained != finiteCount) {
-        for (const std::string& c : bugs.empty() ? std::vector<std::string>{"the shipped term"} : bugs) {
-            out << "    closest: " << (c.front() == '[' ? c.substr(c.find("] ") + 2) : c) << "\n";
-        }
-    }
-    // The inputs that show it: the largest departures from the shipped term, one per roughness.
-    std::vector<std::size_t> order(samples.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    auto departure = [&](std::size_t i) { return finite[i] ? std::abs(outAlpha2[i] - model[i]) / (std::abs(model[i]) + t.floor) : HUGE_VAL; };
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return departure(a) > departure(b); });
-    out << "shown by:\n";
-    std::vector<double> shownRoughness;
-    for (std::size_t i : order) {
-        if (shownRoughness.size() == 4 || departure(i) <= t.relative) break;
-        if (std::find(shownRoughness.begin(), shownRoughness.end(), samples[i].alpha2) != shownRoughness.end()) continue;
-        shownRoughness.push_back(samples[i].alpha2);
-        out << "  " << describe(i) << ": shipped " << number(fromAlpha2(o.domainOut, model[i])) << ", yours " << number(portOutputs[i]) << "\n";
-    }
-    return kExitFailed;
-}
 
 } // namespace
 
@@ -1420,9 +864,18 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
         throw Error("an anisotropic port takes and returns alpha2 (its result is a matrix in alpha2): --roughness-in and --roughness-out alpha2");
     }
     if (o.kind == PortKind::NormalMap && o.takesParameters) throw Error("--parameters is for the derivative kinds: a normal-map port takes (roughness, averageNormalLength)");
+    if (o.kind == PortKind::LeanMap) {
+        if (o.takesParameters || o.sigma2 || o.kappa) {
+            throw Error("--parameters, --sigma2 and --kappa are for the derivative kinds: a LEAN term has no constant to set (lean-map ports take (meanSlope, secondMoments))");
+        }
+        if (o.domainIn != RoughnessDomain::Alpha2 || o.domainOut != RoughnessDomain::Alpha2) {
+            throw Error("a lean-map port takes slope moments and returns the alpha2 matrix: --roughness-in and --roughness-out do not apply");
+        }
+    }
     const std::string portText = readPortFile(o.file);
     const std::vector<std::uint32_t> portSpirv = compilePort(o, recipe, portText);
     if (o.kind == PortKind::NormalMap) return runNormalMapDiagnose(o, recipe, portSpirv, sigma2, kappa, out);
+    if (o.kind == PortKind::LeanMap) return runLeanMapDiagnose(o, recipe, portSpirv, out);
     const FunctionSpec* shipped = findFunction(shippedName(o.kind));
     if (!shipped) throw Error("internal: no shipped function for the kind");
 
@@ -1665,6 +1118,7 @@ Command addDiagnoseCommand(CLI::App& app)
         ShaderOptions shaders;
         std::string language, kind, domainIn = "alpha2", domainOut = "alpha2", precision = "fp32";
         double sigma2 = 0, kappa = 0;
+        int timeLimitSeconds = 60;
     };
     auto state = std::make_shared<State>();
     CLI::App* command = app.add_subcommand(
@@ -1673,7 +1127,8 @@ Command addDiagnoseCommand(CLI::App& app)
         "float3/float2/float2x2, fp16 f16vec/half types): isotropic float NAME(float roughness, vec3 dndx, vec3 dndy); axis-aligned "
         "vec2 NAME(vec2 roughnessXY, vec2 deltaU, vec2 deltaV); anisotropic mat2 NAME(vec2 alpha2XY, vec2 deltaU, vec2 deltaV) "
         "returning the alpha2 matrix; with --parameters each ends in (float sigma2, float kappa) (anisotropic: sigma2 only); normal-map "
-        "float NAME(float roughness, float averageNormalLength), the roughness with a map term on the filtered normal's length added");
+        "float NAME(float roughness, float averageNormalLength), the roughness with a map term on the filtered normal's length added; "
+        "lean-map mat2 NAME(vec2 meanSlope, vec3 secondMoments), the alpha2 matrix a LEAN map adds");
     command->add_flag_callback(
                "--classes", [] {
                    std::cout << deviationClassesTable();
@@ -1688,9 +1143,14 @@ Command addDiagnoseCommand(CLI::App& app)
         ->required()
         ->check(nonEmpty());
     command->add_option("--entry", state->diagnose.entry, "the function's name")->required()->check(nonEmpty());
-    command->add_option("--kind", state->kind, "isotropic, axis-aligned, anisotropic, or normal-map (a map term on the filtered normal's length)")
+    command->add_option("--kind", state->kind,
+                        "isotropic, axis-aligned, anisotropic, normal-map (a map term on the filtered normal's length) or lean-map (a LEAN "
+                        "map's term on the slope moments)")
         ->required()
-        ->check(CLI::IsMember({"isotropic", "axis-aligned", "anisotropic", "normal-map"}));
+        ->check(CLI::IsMember({"isotropic", "axis-aligned", "anisotropic", "normal-map", "lean-map"}));
+    command->add_option("--time-limit", state->timeLimitSeconds,
+                        "seconds the device may take to compile and run the port (default 60): past it, one line and exit 2")
+        ->check(CLI::Range(1, 3600));
     const auto domains = CLI::IsMember({"alpha2", "alpha", "perceptual-roughness", "smoothness"});
     command->add_option("--roughness-in", state->domainIn, "the roughness it takes: alpha2 (default), alpha, perceptual-roughness or smoothness (1 - perceptual roughness)")->check(domains);
     command->add_option("--roughness-out", state->domainOut, "the roughness it returns: alpha2 (default), alpha, perceptual-roughness or smoothness")->check(domains);
@@ -1704,9 +1164,11 @@ Command addDiagnoseCommand(CLI::App& app)
                 DiagnoseOptions& o = state->diagnose;
                 if (command->count("--sigma2")) o.sigma2 = state->sigma2;
                 if (command->count("--kappa")) o.kappa = state->kappa;
+                o.timeLimit = std::chrono::seconds(state->timeLimitSeconds);
                 o.kind = state->kind == "isotropic"      ? PortKind::Isotropic
                          : state->kind == "axis-aligned" ? PortKind::AxisAligned
                          : state->kind == "normal-map"   ? PortKind::NormalMap
+                         : state->kind == "lean-map"     ? PortKind::LeanMap
                                                          : PortKind::Anisotropic;
                 auto domain = [](const std::string& d) {
                     return d == "alpha"                  ? RoughnessDomain::Alpha

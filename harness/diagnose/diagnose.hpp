@@ -5,6 +5,7 @@
 #include "common/command.hpp"
 #include "conform/wrapper.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <ostream>
@@ -19,7 +20,9 @@ namespace specaa {
 // each optionally followed by (T sigma2, T kappa) (the anisotropic filter: sigma2 only), and a
 // normal map's term on the filtered normal's length:
 //   NormalMap    R NAME(R roughness, T averageNormalLength)         -> saturate(alpha2 + specaaNormalMapVarianceAlpha2(r))
-enum class PortKind { Isotropic, AxisAligned, Anisotropic, NormalMap };
+// and a LEAN map's term on the slope moments (the alpha2 matrix it adds):
+//   LeanMap      T2X2 NAME(T2 meanSlope, T3 secondMoments)          -> specaaNormalMapCovarianceAlpha2
+enum class PortKind { Isotropic, AxisAligned, Anisotropic, NormalMap, LeanMap };
 // The roughness a port takes and returns: alpha2 (GGX alpha squared), alpha, perceptual roughness
 // (alpha = perceptualRoughness^2) or smoothness (Unity: 1 - perceptual roughness).
 // Projected is a hypothesis's domain only (where a kernel may be added: p = alpha2 / (1 - alpha2),
@@ -38,6 +41,7 @@ struct DiagnoseOptions {
     std::optional<double> kappa;
     bool takesParameters = false; // the signature ends in (sigma2, kappa), fed the values above
     Precision precision = Precision::Fp32;
+    std::chrono::seconds timeLimit{60}; // for compiling and running the port on the device
 };
 
 // Returns 0 when the port matches the shipped filter, 1 when it deviates (the words say how);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -149,6 +150,11 @@ TEST(Diagnose, OtherKernelFormsAreNamed)
                      {"kernel added in projected space, P' = P + K", "rotating the screen axes"}});
     expectDiagnosis({"axis_linear_bound.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"kernel", "clamp"},
                      {"linear in the bound: k = 0.5 (|deltaU.x| + |deltaV.x|) per axis", "missing clamp"}});
+    const std::string anisotropic = "--kind anisotropic --entry portAnisotropic --sigma2 0.25";
+    expectDiagnosis({"aniso_max_combine.glsl", anisotropic, {"contract", "combine"},
+                     {"returns less than its input roughness", "combined by max per diagonal entry, max(alpha2.x, K.xx)"}});
+    expectDiagnosis({"aniso_power.glsl", anisotropic, {"kernel"}, {"power law: K = 0.5 t^-0.25 M, tr K = 0.5 t^0.75"}});
+    expectDiagnosis({"aniso_linear.glsl", anisotropic, {"kernel"}, {"linear in |d|: K = 0.5 M / sqrt(tr M)"}});
     expectDiagnosis({"linear_component_max.glsl", "--kind isotropic --entry portThree" + kPerceptual, {"contract", "domain", "kernel", "clamp"},
                      {"not invariant under rotating both derivative vectors", "linear in the largest derivative component: k = 1 ",
                       "kernel added to perceptual roughness"}});
@@ -165,6 +171,17 @@ TEST(Diagnose, NormalMapTermsAreNamed)
                      "--kind normal-map --entry engineHdrpTextureNormal --roughness-in smoothness --roughness-out smoothness --kappa 0.2",
                      {"constant", "clamp"},
                      {"the term's constant is 0.5, 0.25 times the shipped 2 (a quarter)", "clamped at kappa^2 = 0.04"}});
+    // --kind lean-map: the LEAN term on the slope moments against specaaNormalMapCovarianceAlpha2.
+    expectDiagnosis({"lean_correct.glsl", "--kind lean-map --entry portLean", {}, {"lean-map", "matches within"}});
+    expectDiagnosis({"lean_beckmann.glsl", "--kind lean-map --entry portLean", {"contract", "constant", "clamp", "clamp"},
+                     {"not positive semidefinite", "the term's constant is 1, 0.5 times the shipped 2 (a half", "variances are not clamped at 0",
+                      "covariance is not clamped"}});
+    expectDiagnosis({"lean_raw_moments.glsl", "--kind lean-map --entry portLean", {"contract", "term"},
+                     {"gives a term where the map is flat", "the raw second moments E[b b^T]"}});
+    expectOneLineError(runSpecaa("diagnose " + fixture("lean_correct.glsl") + " --entry portLean --kind lean-map --kappa 0.2"),
+                       "a LEAN term has no constant to set");
+    expectOneLineError(runSpecaa("diagnose " + fixture("map_correct.glsl") + " --entry portMap --kind lean-map"),
+                       "does not have the signature of a lean-map port, mat2 portMap(vec2 meanSlope, vec3 secondMoments)");
     expectOneLineError(runSpecaa("diagnose " + fixture("map_correct.glsl") + " --entry portMap --kind normal-map --parameters"),
                        "--parameters is for the derivative kinds");
     expectOneLineError(runSpecaa("diagnose " + fixture("correct_alpha2.glsl") + " --entry portIsotropic --kind normal-map"),
@@ -240,6 +257,19 @@ namespace {
 // A port named like the wrapper's own variables or a reserved GLSL name was told it "does not have
 // the signature"; an unclosed function was reported at line 100001, past the file's end; and a port
 // could bind a buffer of its own at the wrapper's output binding. Each is now said as what it is.
+// A port the device does not finish: stopped at --time-limit with one line, well before a test's
+// own timeout (the limit plus the run's start and its compile, a few seconds on lavapipe).
+TEST(Diagnose, APortThatDoesNotFinishIsStoppedAtTheTimeLimit)
+{
+    const auto start = std::chrono::steady_clock::now();
+    const auto result = runSpecaa("diagnose " + fixture("long_loop.glsl") + " " + kIsotropic + " --time-limit 2");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    expectOneLineError(result, "did not finish compiling and running 'portIsotropic' on ");
+    EXPECT_NE(result.err.find("within 2 s (--time-limit"), std::string::npos) << result.err;
+    EXPECT_LT(seconds, 30) << result.err;
+    expectOneLineError(runSpecaa("diagnose " + fixture("correct_alpha2.glsl") + " " + kIsotropic + " --time-limit 0"), "--time-limit");
+}
+
 TEST(Diagnose, ReservedNamesEndOfFileAndOwnResourcesAreSaid)
 {
     const auto dir = scratchDirectory("diagnose-reserved");
