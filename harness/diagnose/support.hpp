@@ -4,6 +4,7 @@
 
 #include "diagnose/diagnose.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,8 @@ namespace specaa::diagnosis {
 [[nodiscard]] double roundTo(Precision precision, double x);
 
 extern const std::vector<double> kAlpha2Sweep;
+
+[[nodiscard]] inline double dot3(const std::array<double, 3>& a, const std::array<double, 3>& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // How close a port's output must come to a hypothesis to be explained by it, relative to the value
 // (plus a floor for values near 0). fp32: 2^-12, 4096 ulp: a port of these filters is a handful of
