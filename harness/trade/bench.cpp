@@ -126,6 +126,22 @@ struct ComparedPasses {
     std::size_t pixels = 0;
 };
 
+// RMSE of a's RGB against b's over the pixels both shade (alpha >= 0), relative to b's RMS there:
+// how far a shading strays from a reference, whatever the scene's brightness.
+double relativeRmse(const std::vector<float>& a, const std::vector<float>& b)
+{
+    double squaredError = 0, squaredReference = 0;
+    for (std::size_t p = 0; p + 3 < std::min(a.size(), b.size()); p += 4) {
+        if (a[p + 3] < 0 || b[p + 3] < 0) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double d = double(a[p + c]) - double(b[p + c]);
+            squaredError += d * d;
+            squaredReference += double(b[p + c]) * double(b[p + c]);
+        }
+    }
+    return squaredReference > 0 ? std::sqrt(squaredError / squaredReference) : 0;
+}
+
 ComparedPasses comparePasses(const std::vector<float>& fragment, const std::vector<float>& compute, std::uint32_t size)
 {
     ComparedPasses result;
@@ -342,37 +358,50 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
             sceneJson["variants"].push_back(entry);
         }
 
-        // Forward shading with N lights at the first size: none, the isotropic filter once per pixel,
-        // the practical anisotropic filter once per light (its half vector is the light's).
+        // Forward shading with N lights at the first size: none; the isotropic filter once per pixel;
+        // the practical anisotropic filter once per light (its half vector is the light's, so its
+        // derivatives too); and what a forward renderer can do instead, the anisotropic filter and
+        // its projected-space (stable) form once per pixel, for the dominant light's half vector (the
+        // cone's axis, the scene's light), the matrix shared by every light.
         if (!options.lightCounts.empty()) {
             const auto [width, height] = sizes.front();
             const double pixels = double(width) * height;
+            struct LightVariant {
+                const char* id;
+                bool perLight;
+                const char* words;
+            };
+            const std::vector<LightVariant> lightVariants{{"none", false, "no filtering"},
+                                                          {"isotropic-jcgt", false, "isotropic, once per pixel"},
+                                                          {"anisotropic", true, "anisotropic, once per light"},
+                                                          {"anisotropic", false, "anisotropic, once per pixel (dominant light)"},
+                                                          {"anisotropic-stable", false, "anisotropic-stable, once per pixel (dominant light)"}};
+            constexpr std::size_t kPerLightRow = 2; // the exact filtering of every light, what the others are set against
             struct LightRow {
                 std::uint32_t lights;
-                const Variant* variant;
-                bool perLight;
+                const LightVariant* variant;
                 const Renderer::Pipeline* fragment;
                 const Renderer::Pipeline* compute;
                 int alu;
                 ComparedPasses check; // as the variant rows: the compute pass shades what the fragment pass shades
+                std::vector<float> image; // the fragment pass at the check size
             };
             std::vector<LightRow> lightRows;
-            const std::vector<std::pair<const char*, bool>> lightVariants{{"none", false}, {"isotropic-jcgt", false}, {"anisotropic", true}};
             for (std::uint32_t count : options.lightCounts) {
-                for (const auto& [id, perLight] : lightVariants) {
-                    const Variant& v = variantById(id);
-                    const std::string defines = sceneDefines + lightDefines(scene, count, perLight);
+                for (const LightVariant& lv : lightVariants) {
+                    const Variant& v = variantById(lv.id);
+                    const std::string defines = sceneDefines + lightDefines(scene, count, lv.perLight);
                     const auto fragmentSpirv = compileVariantShader(recipe, fragmentText, scene, v, defines);
                     const auto computeSpirv = compileVariantComputeShader(recipe, computeText, scene, v, Renderer::Target::Timing, defines);
                     const auto& fragmentCheck = renderer.createPipeline(fragmentSpirv, Renderer::Target::Readback);
                     const auto& computeCheck = renderer.createComputePipeline(
                         compileVariantComputeShader(recipe, computeText, scene, v, Renderer::Target::Readback, defines), Renderer::Target::Readback);
                     const FrameConstants frame = cameraFrame(1, 4);
-                    lightRows.push_back({count, &v, perLight, &renderer.createPipeline(fragmentSpirv, Renderer::Target::Timing),
+                    std::vector<float> image = renderer.render(fragmentCheck, options.checkSize, options.checkSize, frame);
+                    const ComparedPasses check = comparePasses(image, renderer.render(computeCheck, options.checkSize, options.checkSize, frame), options.checkSize);
+                    lightRows.push_back({count, &lv, &renderer.createPipeline(fragmentSpirv, Renderer::Target::Timing),
                                          &renderer.createComputePipeline(computeSpirv, Renderer::Target::Timing),
-                                         arithmeticOf(countOptimizedInstructions(computeSpirv)),
-                                         comparePasses(renderer.render(fragmentCheck, options.checkSize, options.checkSize, frame),
-                                                       renderer.render(computeCheck, options.checkSize, options.checkSize, frame), options.checkSize)});
+                                         arithmeticOf(countOptimizedInstructions(computeSpirv)), check, std::move(image)});
                 }
             }
             double worstLightCheck = 0;
@@ -390,31 +419,36 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
             for (const LightRow& row : lightRows) timed.push_back(row.compute);
             const auto ns = renderer.time(timed, width, height, options.frames);
             out << "\nForward shading at " << width << "x" << height << ": N lights on a " << kLightConeRadians * 180 / kPi
-                << "° cone; time of no filtering, and what each filter adds (µs; ns per pixel)\n\n";
-            out << "| lights | pass | no filtering, ms | isotropic, once per pixel | anisotropic, once per light | anisotropic / isotropic |\n";
+                << "° cone; time of no filtering, what each filter adds (µs; ns per pixel), and its radiance against the anisotropic "
+                << "filter once per light at " << options.checkSize << "x" << options.checkSize << " (RMSE relative to that image's RMS)\n\n";
+            out << "| lights | shading | fragment | compute | compute / isotropic | RMSE against per light |\n";
             out << "| --- | --- | --- | --- | --- | --- |\n";
-            for (std::size_t i = 0; i < lightRows.size(); i += lightVariants.size()) {
-                for (int pass = 0; pass < 2; ++pass) {
-                    const std::size_t offset = pass == 0 ? 0 : lightRows.size();
-                    const double base = medianOf(ns[offset + i]), isotropic = medianOf(ns[offset + i + 1]) - base,
-                                 anisotropic = medianOf(ns[offset + i + 2]) - base;
-                    out << "| " << lightRows[i].lights << " | " << (pass == 0 ? "fragment" : "compute") << " | " << formatNumber(base / 1e6, 3) << " | "
-                        << formatNumber(isotropic / 1e3, 1) << " (" << formatNumber(isotropic / pixels, 4) << ") | " << formatNumber(anisotropic / 1e3, 1)
-                        << " (" << formatNumber(anisotropic / pixels, 4) << ") | "
-                        << (isotropic > 0 ? formatNumber(anisotropic / isotropic, 1) + "×" : "-") << " |\n";
-                    sceneJson["lights"].push_back({{"lights", lightRows[i].lights},
-                                                   {"pass", pass == 0 ? "fragment" : "compute"},
-                                                   {"width", width},
-                                                   {"height", height},
-                                                   {"noneNs", base},
-                                                   {"isotropicAddedNs", isotropic},
-                                                   {"anisotropicPerLightAddedNs", anisotropic},
-                                                   {"aluNone", lightRows[i].alu},
-                                                   {"aluIsotropic", lightRows[i + 1].alu},
-                                                   {"aluAnisotropicPerLight", lightRows[i + 2].alu},
-                                                   {"checkMaxRelative", std::max({lightRows[i].check.maxRelative, lightRows[i + 1].check.maxRelative,
-                                                                                  lightRows[i + 2].check.maxRelative})}});
+            const std::size_t group = lightVariants.size();
+            for (std::size_t i = 0; i < lightRows.size(); i += group) {
+                const LightRow& exact = lightRows[i + kPerLightRow];
+                const double fragmentBase = medianOf(ns[i]), computeBase = medianOf(ns[lightRows.size() + i]);
+                const double computeIsotropic = medianOf(ns[lightRows.size() + i + 1]) - computeBase;
+                json lightsJson = {{"lights", lightRows[i].lights}, {"width", width}, {"height", height}, {"rows", json::array()}};
+                for (std::size_t k = 0; k < group; ++k) {
+                    const LightRow& row = lightRows[i + k];
+                    const double fragmentAdded = medianOf(ns[i + k]) - fragmentBase, computeAdded = medianOf(ns[lightRows.size() + i + k]) - computeBase;
+                    const double error = relativeRmse(row.image, exact.image);
+                    auto cell = [&](double added, double base) {
+                        return k == 0 ? formatNumber(base / 1e6, 3) + " ms" : formatNumber(added / 1e3, 1) + " (" + formatNumber(added / pixels, 4) + ")";
+                    };
+                    out << "| " << row.lights << " | " << row.variant->words << " | " << cell(fragmentAdded, fragmentBase) << " | "
+                        << cell(computeAdded, computeBase) << " | "
+                        << (k == 0 || !(computeIsotropic > 0) ? std::string("-") : formatNumber(computeAdded / computeIsotropic, 1) + "×") << " | "
+                        << formatNumber(error, 4) << " |\n";
+                    lightsJson["rows"].push_back({{"variant", row.variant->id},
+                                                  {"perLight", row.variant->perLight},
+                                                  {"fragmentNs", medianOf(ns[i + k])},
+                                                  {"computeNs", medianOf(ns[lightRows.size() + i + k])},
+                                                  {"alu", row.alu},
+                                                  {"relativeRmseAgainstPerLight", error},
+                                                  {"checkMaxRelative", row.check.maxRelative}});
                 }
+                sceneJson["lights"].push_back(lightsJson);
             }
         }
         report["scenes"].push_back(sceneJson);

@@ -92,18 +92,34 @@ TEST(Bench, SmallRunOnTheTestDevice)
     EXPECT_GT(double(ss["computeNs"]), double(none["computeNs"]));
 
     // Light counts are timed per pass (their ordering is left to the benchmark: on a shared CPU the
-    // light loop's share of the pass is too small to order reliably).
+    // light loop's share of the pass is too small to order reliably). Each count has five shadings:
+    // none, isotropic once per pixel, anisotropic once per light, and the two once-per-pixel
+    // anisotropic forms for the dominant light.
     const json& lights = scene["lights"];
-    ASSERT_EQ(lights.size(), 4U); // 1 and 4 lights, fragment and compute
-    for (const json& row : lights) {
-        EXPECT_GT(double(row["noneNs"]), 0.0);
-        EXPECT_TRUE(row["pass"] == "fragment" || row["pass"] == "compute");
-    }
-    // The light rows are checked as the variant rows are: the compute pass shades the fragment
-    // pass's pixels (the same bound, 1e-3 relative, harness/trade/bench.cpp).
-    for (const json& row : lights) EXPECT_LE(row["checkMaxRelative"].get<double>(), 1e-3) << row;
+    ASSERT_EQ(lights.size(), 2U); // 1 and 4 lights
     EXPECT_EQ(lights[0]["lights"], 1);
-    EXPECT_EQ(lights[2]["lights"], 4);
+    EXPECT_EQ(lights[1]["lights"], 4);
+    for (const json& count : lights) {
+        ASSERT_EQ(count["rows"].size(), 5U);
+        for (const json& row : count["rows"]) {
+            EXPECT_GT(double(row["fragmentNs"]), 0.0);
+            EXPECT_GT(double(row["computeNs"]), 0.0);
+            // Checked as the variant rows are: the compute pass shades the fragment pass's pixels
+            // (the same bound, 1e-3 relative, harness/trade/bench.cpp).
+            EXPECT_LE(row["checkMaxRelative"].get<double>(), 1e-3) << row;
+        }
+        EXPECT_EQ(count["rows"][2]["perLight"], true);
+        EXPECT_EQ(double(count["rows"][2]["relativeRmseAgainstPerLight"]), 0.0); // the reference itself
+    }
+    // One light is the dominant light: filtering once per pixel for it is filtering per light, the
+    // same shader arithmetic on the same direction (1e-6: a normalize of the same vector twice).
+    EXPECT_LE(double(lights[0]["rows"][3]["relativeRmseAgainstPerLight"]), 1e-6);
+    // With four lights on a 30-degree cone the dominant light's matrix is not each light's: the
+    // once-per-pixel forms differ from the per-light filter, yet far less than no filtering does.
+    const json& four = lights[1]["rows"];
+    EXPECT_GT(double(four[3]["relativeRmseAgainstPerLight"]), 0.0);
+    EXPECT_LT(double(four[3]["relativeRmseAgainstPerLight"]), double(four[0]["relativeRmseAgainstPerLight"]));
+    EXPECT_LT(double(four[4]["relativeRmseAgainstPerLight"]), double(four[0]["relativeRmseAgainstPerLight"]));
 }
 
 TEST(Bench, BadOptionsAreOneLineAndExitTwo)
