@@ -1,7 +1,8 @@
 #!/bin/sh
 # docs/results.md's tables from committed runs: the per-asset ones ("Your own asset") are generated
-# by results_tables.py --asset from the committed reports, and the bench tables of "Where the GPU
-# computes" are bench's own rows; every such row must be in its source as it is.
+# by results_tables.py --asset from the committed reports, the bench tables of "Where the GPU
+# computes" are bench's own rows, and the formulations' table is its script's output; every such
+# row must be in its source as it is.
 set -eu
 cd "$1"
 runs=docs/measurements/2026-12-24-lavapipe-models
@@ -23,5 +24,10 @@ lines_in() {
 # The H200's and the H100's bench rows, each from its own committed output.
 sed -n '/^\*\*NVIDIA H200, 2026-12-24\*\*/,/^\*\*NVIDIA H100 80GB HBM3/p' docs/results.md | grep -e '^| `' -e '^| [0-9]' |
   lines_in "$device/bench.txt" "$device/bench.txt (quoted by docs/results.md)"
-sed -n '/^\*\*NVIDIA H100 80GB HBM3 (SXM5), 2026-12-24\*\*/,/^What it says:/p' docs/results.md | grep -e '^| `' -e '^| [0-9]' |
-  lines_in docs/measurements/2026-12-24-h100/bench.txt "docs/measurements/2026-12-24-h100/bench.txt (quoted by docs/results.md)"
+sed -n '/^\*\*NVIDIA H100 80GB HBM3 (SXM5), 2026-12-24\*\*/,/^\*\*NVIDIA H100 80GB HBM3 (SXM5), 2026-12-25\*\*/p' docs/results.md |
+  grep -e '^| `' -e '^| [0-9]' | lines_in docs/measurements/2026-12-24-h100/bench.txt "docs/measurements/2026-12-24-h100/bench.txt (quoted by docs/results.md)"
+h100=docs/measurements/2026-12-25-h100
+sed -n '/^\*\*NVIDIA H100 80GB HBM3 (SXM5), 2026-12-25\*\*/,/^What it says:/p' docs/results.md | grep -e '^| `' -e '^| [0-9]' |
+  lines_in "$h100/bench.txt" "$h100/bench.txt (quoted by docs/results.md)"
+# The two formulations' table is formulations_table.py's output from the committed runs.
+python3 "$h100/formulations_table.py" | lines_in docs/results.md "docs/results.md (the formulations' table)"
