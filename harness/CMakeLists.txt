@@ -12,6 +12,7 @@
 add_library(specaa_gpu STATIC
   common/command.cpp
   common/files.cpp
+  common/module.cpp
   common/version.cpp
   common/progress.cpp
   gpu/device.cpp
@@ -29,7 +30,7 @@ target_compile_definitions(specaa_gpu PUBLIC
 target_compile_options(specaa_gpu PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(specaa_gpu PUBLIC
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
-  SPIRV-Tools-opt Vulkan::Vulkan CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
+  SPIRV-Tools-opt Vulkan::Vulkan CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 add_library(specaa_conform STATIC
   conform/functions.cpp
@@ -102,6 +103,12 @@ add_dependencies(specaa_gpu specaa_spirv_capture)
 # Declared before prefilter/ and trade/, which both read it (on a fresh configure an option declared
 # in a later folder is still unset here).
 option(SPECAA_TRADE_OPENIMAGEIO "specaa trade: metrics and images through OpenImageIO (OFF: own loops, no images; for a machine without OpenImageIO's shared libraries)" ON)
+if(SPECAA_TRADE_OPENIMAGEIO)
+  find_package(PkgConfig REQUIRED)
+  # OpenImageIO 2.4's CMake target lists /usr/include/opencv4, absent here: pkg-config instead. GLOBAL:
+  # the modules of prefilter/ and trade/ and the tests that read images back all link it.
+  pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
+endif()
 add_subdirectory(prefilter) # the chain in every build; the images and the command with OpenImageIO
 add_subdirectory(trade)
 add_subdirectory(diagnose)

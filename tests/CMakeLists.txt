@@ -94,7 +94,8 @@ gtest_discover_tests(specaa_lean_maps_tests PROPERTIES ENVIRONMENT "${SPECAA_TES
 if(SPECAA_TRADE_OPENIMAGEIO)
 add_executable(specaa_trade_tests trade/trade_test.cpp trade/advice_test.cpp trade/taa_test.cpp trade/spirv_count_test.cpp trade/model_test.cpp)
 target_include_directories(specaa_trade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/harness)
-target_link_libraries(specaa_trade_tests PRIVATE specaa_trade GTest::gtest_main)
+# OpenImageIO: the tests read written images back with it.
+target_link_libraries(specaa_trade_tests PRIVATE specaa_trade PkgConfig::OpenImageIO GTest::gtest_main)
 target_compile_options(specaa_trade_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_trade_tests PRIVATE
   SPECAA_BINARY="$<TARGET_FILE:specaa>"
@@ -106,7 +107,7 @@ gtest_discover_tests(specaa_trade_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_EN
 # missing is a failure. Built where the viewer is (with OpenImageIO).
 add_executable(specaa_view_tests view/view_test.cpp)
 target_include_directories(specaa_view_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(specaa_view_tests PRIVATE specaa_trade GTest::gtest_main)
+target_link_libraries(specaa_view_tests PRIVATE specaa_trade PkgConfig::OpenImageIO GTest::gtest_main)
 target_compile_options(specaa_view_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_view_tests PRIVATE
   SPECAA_BINARY="$<TARGET_FILE:specaa>"
@@ -117,7 +118,7 @@ gtest_discover_tests(specaa_view_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENV
 # specaa prefilter (tests/prefilter/prefilter_test.cpp): the library's round trip and the command.
 add_executable(specaa_prefilter_tests prefilter/prefilter_test.cpp)
 target_include_directories(specaa_prefilter_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(specaa_prefilter_tests PRIVATE specaa_prefilter GTest::gtest_main)
+target_link_libraries(specaa_prefilter_tests PRIVATE specaa_prefilter PkgConfig::OpenImageIO GTest::gtest_main)
 target_compile_options(specaa_prefilter_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(specaa_prefilter_tests PRIVATE
   SPECAA_BINARY="$<TARGET_FILE:specaa>"

@@ -1,11 +1,11 @@
 // specaa prefilter's command line: options, the output folder's checks, the summary table.
 #include "prefilter/prefilter.hpp"
+#include "prefilter/image_files.hpp"
 
 #include "common/error.hpp"
 #include "specaa/model.hpp"
 
 #include <CLI/CLI.hpp>
-#include <OpenImageIO/oiioversion.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -79,8 +79,8 @@ void printHeader(const PrefilterOptions& options, const NormalMap& map, std::ost
 {
     out << "specaa prefilter: " << quoteBounded(options.input.string(), 120) << ", " << map.width << " x " << map.height << ", "
         << mipLevelCount(map.width, map.height) << " levels, green " << (options.green == "directx" ? "DirectX (y flipped)" : "OpenGL")
-        << "; " << map.steepTexels << " texels steeper than atan(" << kMaxSlopeLength << ") had their slope limited (OpenImageIO "
-        << OIIO_VERSION_STRING << ")\n";
+        << "; " << map.steepTexels << " texels steeper than atan(" << kMaxSlopeLength << ") had their slope limited ("
+        << imageFiles().version << ")\n";
     out << "level  size         mean vMF alpha2   mean LEAN alpha2 (xx+yy)/2   mean roughness\n";
 }
 

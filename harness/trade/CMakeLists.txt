@@ -19,11 +19,17 @@ target_compile_options(specaa_trade PRIVATE -Wall -Wextra -Wpedantic)
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(specaa_trade PUBLIC specaa_gpu specaa_prefilter_core nlohmann_json::nlohmann_json PRIVATE TinyGLTF::TinyGLTF glm::glm)
 if(SPECAA_TRADE_OPENIMAGEIO)
-  find_package(PkgConfig REQUIRED)
-  # OpenImageIO 2.4's CMake target lists /usr/include/opencv4, absent here: use pkg-config instead.
-  pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
-  target_link_libraries(specaa_trade PUBLIC PkgConfig::OpenImageIO specaa_prefilter)
-  target_compile_definitions(specaa_trade PRIVATE SPECAA_TRADE_OPENIMAGEIO=1)
+  # The metrics and image files through OpenImageIO, a module loaded on first use
+  # (metrics_images.hpp), self-contained as prefilter's.
+  add_library(specaa_trade_images MODULE metrics_images.cpp ${PROJECT_SOURCE_DIR}/harness/common/files.cpp)
+  target_compile_options(specaa_trade_images PRIVATE -Wall -Wextra -Wpedantic)
+  target_include_directories(specaa_trade_images PRIVATE ${PROJECT_SOURCE_DIR}/harness)
+  target_link_libraries(specaa_trade_images PRIVATE PkgConfig::OpenImageIO)
+  set_target_properties(specaa_trade_images PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  target_link_libraries(specaa_trade PUBLIC specaa_prefilter)
+  target_compile_definitions(specaa_trade PRIVATE SPECAA_TRADE_OPENIMAGEIO=1 SPECAA_TRADE_IMAGES_MODULE="$<TARGET_FILE:specaa_trade_images>")
+  add_dependencies(specaa_trade specaa_trade_images)
 else()
   target_compile_definitions(specaa_trade PRIVATE SPECAA_TRADE_OPENIMAGEIO=0)
 endif()
