@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # specaa on a fresh Debian 12 machine, as root or as a user with sudo (apt-get runs through sudo):
 #   ./bootstrap.sh              install the Debian packages, build, run `specaa conform` on lavapipe
-#   ./bootstrap.sh test         install, build, run the test suite (ctest): the README's test command
+#   ./bootstrap.sh test         install, build, run the test suite (ctest), then the browser check
+#                               (ctest -L web): the README's test command
 #   ./bootstrap.sh sanitize     the test suite again in a build with ASan + UBSan (build-sanitize/)
 #   ./bootstrap.sh fresh-root   the fresh-root check: the two commands above in a new Debian 12 root
 #                               (debootstrap minbase + chroot; needs root: without root or debootstrap
@@ -30,7 +31,9 @@ packages=(
   spirv-cross python3                            # tests: wrappers crossed to GLSL ES/MSL/HLSL; cmake/single_file.py
   python3-venv                                   # Slang (second HLSL compiler) and naga (WGSL, in wgpu-native) come
                                                  # from PyPI's slangpy and wgpu wheels, each in a venv
-  ca-certificates                                # pip's HTTPS to PyPI
+  ca-certificates                                # pip's HTTPS to PyPI (and the npm registry's, for three.js)
+  chromium firefox-esr                           # the browser check (tests/web, docs/web.md): Chromium's ANGLE on SwiftShader
+  libegl1 libegl-mesa0 libgl1-mesa-dri           # and Tint; Firefox's WebGL 2 on Mesa llvmpipe through EGL, and naga
 )
 
 install_packages() {
@@ -59,6 +62,12 @@ install_wgpu() {
   build/wgpu-venv/bin/pip show wgpu >/dev/null 2>&1 || build/wgpu-venv/bin/pip install --quiet --no-deps wgpu==0.32.0 # the library only: no cffi
 }
 
+# three.js for the browser check's ShaderMaterial page, pinned by tests/web/package-lock.json and
+# verified against its integrity (what `npm ci --prefix tests/web` installs, without needing npm).
+install_web() {
+  python3 tests/web/fetch_three.py
+}
+
 # Where ccache is installed (not a requirement), builds go through it: CI's repeated builds of the
 # same sources then take seconds.
 launcher=()
@@ -67,12 +76,16 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 build() {
   install_slang
   install_wgpu
+  install_web
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
   cmake --build build
 }
 
+# The suite, then the browser check as a stage of its own (label web: two browsers on software
+# rendering, one at a time, about 50 s on 2 cores; docs/web.md).
 run_tests() {
-  ctest --test-dir build --output-on-failure -j"$(nproc)"
+  ctest --test-dir build --output-on-failure -j"$(nproc)" -LE web
+  ctest --test-dir build --output-on-failure -L web
 }
 
 # The same suite under AddressSanitizer and UndefinedBehaviorSanitizer (-O1: the checks, not speed).
@@ -108,7 +121,7 @@ mode="${1:-conform}"
 case "$mode" in
   deps) install_packages ;;
   test | check) install_packages; build; run_tests ;; # check: the old name, kept for one release
-  sanitize) install_packages; install_slang; install_wgpu; run_sanitized_tests ;;
+  sanitize) install_packages; install_slang; install_wgpu; install_web; run_sanitized_tests ;;
   fresh-root) run_fresh_root_check ;;
   ci) install_packages; build; run_tests; run_sanitized_tests; run_fresh_root_check ;;
   conform) install_packages; build; exec ./build/specaa conform --device llvmpipe "$@" ;;

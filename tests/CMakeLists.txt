@@ -179,3 +179,13 @@ gtest_discover_tests(specaa_wgsl_tests PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENV
 add_test(NAME WgslConform
   COMMAND $<TARGET_FILE:specaa> conform --device llvmpipe --language wgsl --count 65536 --validation)
 set_tests_properties(WgslConform PROPERTIES ENVIRONMENT "${SPECAA_TEST_ENVIRONMENT}")
+
+# The browser check (docs/web.md): headless Chromium and Firefox, as nobody when run as root, load
+# the paste, the single files, the docs' WebGL examples, a three.js ShaderMaterial, the WGSL modules
+# and harness/web, and compare rendered pixels with the model; a missing browser is a failure. The
+# planted bugs (a NaN, a doubled kernel, a missing function, a non-uniform derivative) must fail it.
+# Label web: ./bootstrap.sh test runs it after the suite, one browser at a time.
+add_test(NAME Web.BrowserCheck COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/web/run_browser_check.py
+                                       --output ${PROJECT_BINARY_DIR}/test-tmp/web)
+add_test(NAME Web.PlantedBugsFail COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/planted_bugs_check.sh)
+set_tests_properties(Web.BrowserCheck Web.PlantedBugsFail PROPERTIES LABELS web RESOURCE_LOCK web-browsers TIMEOUT 180)
