@@ -65,7 +65,8 @@ add_subdirectory(harness)
 # The single-file copies (single/ in the source tree, committed for users who paste; single/web/ the
 # fp32-only ones with comments cut to the contracts): the build
 # writes them to build/single from the headers; a test requires the committed ones to be equal,
-# and `cmake --build build --target specaa_update_single_files` refreshes them.
+# and `cmake --build build --target specaa_update_single_files` refreshes them (and
+# wgsl/specaa_f16.wgsl, made the same way).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(SPECAA_SINGLE_FILES)
 foreach(file glsl/specaa.glsl glsl/specaa_fragment.glsl glsl/specaa_compute.glsl hlsl/specaa.hlsl hlsl/specaa_fragment.hlsl
@@ -84,6 +85,13 @@ add_custom_command(OUTPUT ${SPECAA_WGSL_IMPORT_MODULES}
           ${PROJECT_SOURCE_DIR}/wgsl/specaa_fragment.wgsl
   COMMENT "naga_oil forms of the WGSL files")
 list(APPEND SPECAA_SINGLE_FILES ${SPECAA_WGSL_IMPORT_MODULES})
+# wgsl/specaa_f16.wgsl is made from wgsl/specaa.wgsl (types and names renamed, two explicit
+# overrides); the build writes it to build/wgsl, a test requires the committed one to be equal.
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/wgsl/specaa_f16.wgsl
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/wgsl_f16.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/wgsl
+  DEPENDS ${PROJECT_SOURCE_DIR}/cmake/wgsl_f16.py ${PROJECT_SOURCE_DIR}/wgsl/specaa.wgsl
+  COMMENT "the f16 forms of the WGSL file")
+list(APPEND SPECAA_SINGLE_FILES ${PROJECT_BINARY_DIR}/wgsl/specaa_f16.wgsl)
 file(GLOB SPECAA_SHADER_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/glsl/* ${PROJECT_SOURCE_DIR}/hlsl/*
   ${PROJECT_SOURCE_DIR}/include/specaa/shader/*)
 add_custom_command(OUTPUT ${SPECAA_HEADER_SINGLE_FILES}
@@ -93,7 +101,8 @@ add_custom_command(OUTPUT ${SPECAA_HEADER_SINGLE_FILES}
 add_custom_target(specaa_single_files ALL DEPENDS ${SPECAA_SINGLE_FILES})
 add_custom_target(specaa_update_single_files
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/single_file.py ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/single
-  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/wgsl_import_modules.py ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/single)
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/wgsl_import_modules.py ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/single
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/wgsl_f16.py ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/wgsl)
 endif()
 
 if(SPECAA_BUILD_HARNESS AND SPECAA_BUILD_TESTS)

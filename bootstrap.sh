@@ -7,7 +7,8 @@
 #   ./bootstrap.sh fresh-root   the fresh-root check: the two commands above in a new Debian 12 root
 #                               (debootstrap minbase + chroot; needs root: without root or debootstrap
 #                               it says so in one line and passes, except under CI=true, where it fails)
-#   ./bootstrap.sh ci           everything CI runs (.ci/run): test, sanitize, fresh-root
+#   ./bootstrap.sh format       the format check: the C++ as .clang-format has it (clang-format --dry-run -Werror)
+#   ./bootstrap.sh ci           everything CI runs (.ci/run): format, test, sanitize, fresh-root
 #   ./bootstrap.sh deps         install the Debian packages only
 # Extra arguments after `conform` go to specaa conform (e.g. ./bootstrap.sh conform --count 4096).
 set -euo pipefail
@@ -34,6 +35,7 @@ packages=(
   ca-certificates                                # pip's HTTPS to PyPI (and the npm registry's, for three.js)
   chromium firefox-esr                           # the browser check (tests/web, docs/web.md): Chromium's ANGLE on SwiftShader
   libegl1 libegl-mesa0 libgl1-mesa-dri           # and Tint; Firefox's WebGL 2 on Mesa llvmpipe through EGL, and naga
+  clang-format                                   # the format check (./bootstrap.sh format, .clang-format)
 )
 
 install_packages() {
@@ -92,7 +94,7 @@ run_tests() {
 run_sanitized_tests() {
   cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DSPECAA_SANITIZE=ON "${launcher[@]}"
   cmake --build build-sanitize
-  ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)"
+  ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" -LE web # the browsers run no specaa code
 }
 
 # The check needs root and debootstrap. A developer without them gets one line and a pass; CI, which
@@ -112,6 +114,13 @@ run_fresh_root_check() {
   tests/install/fresh_root_check.sh
 }
 
+# The C++ as .clang-format has it (Debian 12's clang-format 14): every tracked .cpp and .hpp of the
+# harness, the tests and the model headers; the first file out of format fails the check.
+run_format_check() {
+  git ls-files -z 'harness/*.cpp' 'harness/*.hpp' 'tests/*.cpp' 'tests/*.hpp' 'include/specaa/*.hpp' |
+    xargs -0 clang-format --dry-run -Werror
+}
+
 # Mesa and the validation layers cache under ~/.cache otherwise.
 export MESA_SHADER_CACHE_DIR="$PWD/build/cache/mesa" XDG_CACHE_HOME="$PWD/build/cache"
 mkdir -p "$MESA_SHADER_CACHE_DIR"
@@ -123,7 +132,8 @@ case "$mode" in
   test | check) install_packages; build; run_tests ;; # check: the old name, kept for one release
   sanitize) install_packages; install_slang; install_wgpu; install_web; run_sanitized_tests ;;
   fresh-root) run_fresh_root_check ;;
-  ci) install_packages; build; run_tests; run_sanitized_tests; run_fresh_root_check ;;
+  format) install_packages; run_format_check ;;
+  ci) install_packages; run_format_check; build; run_tests; run_sanitized_tests; run_fresh_root_check ;;
   conform) install_packages; build; exec ./build/specaa conform --device llvmpipe "$@" ;;
-  *) echo "usage: $0 [conform [specaa conform options] | test | sanitize | fresh-root | ci | deps]" >&2; exit 2 ;;
+  *) echo "usage: $0 [conform [specaa conform options] | test | sanitize | fresh-root | format | ci | deps]" >&2; exit 2 ;;
 esac

@@ -2,13 +2,15 @@
 # (paths from harness/, e.g. "gpu/compiler.hpp"):
 #   main.cpp   the command line: one table of commands
 #   view/      specaa view              -> trade
-#   diagnose/  specaa diagnose: a user's port against the shipped filters, the catalogue of deviations -> conform
-#   prefilter/ specaa prefilter         -> common, the model (the chain always; images and the command with OpenImageIO)
-#   trade/     specaa trade             -> prefilter (the chain), gpu, common
-#   cost/      specaa cost              -> conform (registry, wrappers), gpu, common
-#   conform/   conform, eval, study, list: registry, inputs, wrapper, gate, fragment pass, report -> gpu, common
+#   diagnose/  specaa diagnose: a user's port against the shipped filters, the catalogue of deviations -> conform (eval), catalogue
+#   cost/      specaa cost              -> catalogue (functions, wrappers), gpu, common
+#   trade/     specaa trade, bench      -> prefilter (the chain), gpu, common
+#   conform/   conform, eval, study, list: gate, fragment and quad passes, report -> catalogue, gpu, common
+#   prefilter/ specaa prefilter         -> gpu, common, the model (the chain always; images and the command with OpenImageIO)
+#   catalogue/ every shipped function (arguments, model, contract), the conformance inputs, the compute
+#              wrapper, eval's input files -> gpu, common
 #   gpu/       device, compilers (glslang, Slang), SPIR-V walker and patches, shader tree and recipe -> common
-#   common/    errors, jobs on all cores, progress line
+#   common/    errors, files, modules, jobs on all cores, progress line
 add_library(specaa_gpu STATIC
   common/command.cpp
   common/files.cpp
@@ -32,10 +34,18 @@ target_link_libraries(specaa_gpu PUBLIC
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
   SPIRV-Tools-opt Vulkan::Vulkan CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
+# The function catalogue: every shipped function's arguments, model and contract (functions), the
+# conformance inputs (inputs), the compute wrapper that runs one on the device (wrapper) and the
+# input files of specaa eval (eval_input). What conform, cost and diagnose all stand on.
+add_library(specaa_catalogue STATIC
+  catalogue/functions.cpp
+  catalogue/inputs.cpp
+  catalogue/wrapper.cpp
+  catalogue/eval_input.cpp)
+target_compile_options(specaa_catalogue PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(specaa_catalogue PUBLIC specaa_gpu specaa_model nlohmann_json::nlohmann_json)
+
 add_library(specaa_conform STATIC
-  conform/functions.cpp
-  conform/inputs.cpp
-  conform/wrapper.cpp
   conform/gate.cpp
   conform/conform.cpp
   conform/form_pass.cpp
@@ -43,15 +53,14 @@ add_library(specaa_conform STATIC
   conform/quad_check.cpp
   conform/report.cpp
   conform/eval.cpp
-  conform/eval_input.cpp
   conform/study.cpp
   conform/commands.cpp)
 target_compile_options(specaa_conform PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(specaa_conform PUBLIC specaa_gpu specaa_model nlohmann_json::nlohmann_json)
+target_link_libraries(specaa_conform PUBLIC specaa_catalogue)
 
 add_library(specaa_cost STATIC cost/cost.cpp cost/spirv_cost.cpp)
 target_compile_options(specaa_cost PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(specaa_cost PUBLIC specaa_conform)
+target_link_libraries(specaa_cost PUBLIC specaa_catalogue)
 
 # Slang, the second HLSL compiler: the slangpy wheel's library and header, which ./bootstrap.sh
 # installs into build/slang-venv. Without it the harness builds, `--compiler slang` says how to get

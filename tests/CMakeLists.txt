@@ -136,6 +136,8 @@ add_test(NAME Install.ConsumerProjects
 # and pass the conformance run (fewer random inputs than the default: the extreme cases, the
 # fragment pass and every language and precision are the same).
 add_test(NAME SingleFiles.MatchTheBuild COMMAND diff -r ${PROJECT_SOURCE_DIR}/single ${PROJECT_BINARY_DIR}/single)
+# wgsl/specaa_f16.wgsl is cmake/wgsl_f16.py's output from wgsl/specaa.wgsl, byte for byte.
+add_test(NAME Wgsl.F16FileMatchesTheBuild COMMAND diff ${PROJECT_SOURCE_DIR}/wgsl/specaa_f16.wgsl ${PROJECT_BINARY_DIR}/wgsl/specaa_f16.wgsl)
 # docs/results-scenes.md is generated: regenerated from its measurement folder, it must be unchanged.
 add_test(NAME Docs.ResultsScenesMatchTheRun
          COMMAND sh -c "python3 harness/trade/results_tables.py --document-from docs/measurements/2026-12-24-lavapipe | diff docs/results-scenes.md -"

@@ -1,4 +1,5 @@
 // specaa: the f16 forms of specaa.wgsl (GLSL's SPECAA_ENABLE_FLOAT16 overloads, HLSL's half set).
+// Generated from specaa.wgsl by cmake/wgsl_f16.py: edit specaa.wgsl, or the f16-only text there.
 // SPDX-License-Identifier: MIT
 //
 // Every function of specaa.wgsl for f16 / vec2h / vec3h / vec4h / mat2x2h, named with the suffix

@@ -88,4 +88,18 @@ void Progress::redraw()
     drawn_ = true;
 }
 
+StatusLine::StatusLine(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO) != 0) {}
+
+StatusLine::~StatusLine()
+{
+    if (enabled_) std::fputs("\r\033[K", stderr);
+}
+
+void StatusLine::show(const std::string& text) const
+{
+    if (!enabled_) return;
+    std::fprintf(stderr, "\r\033[K%s", text.c_str());
+    std::fflush(stderr);
+}
+
 } // namespace specaa

@@ -40,4 +40,18 @@ private:
     bool drawn_ = false;
 };
 
+// A status line for work measured in phases, not counted units (specaa trade: "scene: variants,
+// frame 3/16"): on a terminal only, one line rewritten in place, cleared at the end.
+class StatusLine {
+public:
+    explicit StatusLine(bool enabled);
+    StatusLine(const StatusLine&) = delete;
+    StatusLine& operator=(const StatusLine&) = delete;
+    ~StatusLine();
+    void show(const std::string& text) const;
+
+private:
+    bool enabled_;
+};
+
 } // namespace specaa

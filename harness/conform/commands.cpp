@@ -4,7 +4,7 @@
 #include "conform/conform.hpp"
 #include "conform/eval.hpp"
 #include "conform/fragment_check.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 #include "conform/report.hpp"
 #include "conform/study.hpp"
 #include "gpu/options.hpp"

@@ -3,10 +3,10 @@
 #include "common/error.hpp"
 #include "conform/fragment_check.hpp"
 #include "conform/quad_check.hpp"
-#include "conform/inputs.hpp"
+#include "catalogue/inputs.hpp"
 #include "common/parallel.hpp"
 #include "common/progress.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 #include "gpu/spirv.hpp"
 
 #include <atomic>

@@ -4,7 +4,7 @@
 #include "conform/gate.hpp"
 #include "gpu/device.hpp"
 #include "gpu/recipe.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 
 #include <cstdint>
 #include <filesystem>

@@ -2,11 +2,11 @@
 
 #include "common/error.hpp"
 #include "common/version.hpp"
-#include "conform/eval_input.hpp"
+#include "catalogue/eval_input.hpp"
 #include "conform/gate.hpp"
 #include "common/parallel.hpp"
-#include "conform/inputs.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/inputs.hpp"
+#include "catalogue/wrapper.hpp"
 #include "gpu/compiler.hpp"
 #include "specaa/model.hpp"
 

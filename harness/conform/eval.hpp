@@ -2,7 +2,7 @@
 #pragma once
 
 #include "gpu/device.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 
 #include <cstddef>
 #include <filesystem>

@@ -4,7 +4,7 @@
 
 #include "conform/gate.hpp"
 #include "gpu/device.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 
 #include <cstddef>
 #include <string>

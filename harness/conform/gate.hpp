@@ -4,7 +4,7 @@
 #pragma once
 
 #include "gpu/compiler.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 
 #include <cmath>
 #include <cstdint>

@@ -2,7 +2,7 @@
 
 #include "common/error.hpp"
 #include "conform/form_pass.hpp"
-#include "conform/inputs.hpp"
+#include "catalogue/inputs.hpp"
 #include "specaa/model_compute.hpp"
 
 #include <array>

@@ -5,7 +5,7 @@
 
 #include "conform/gate.hpp"
 #include "gpu/device.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 
 #include <cstddef>
 #include <vector>

@@ -6,12 +6,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 #include <map>
 #include <ostream>
 
@@ -140,7 +142,13 @@ void writeJsonReport(const ConformReport& report, const std::filesystem::path& p
     json["validationEnabled"] = report.validationEnabled;
     json["precise"] = report.precise;
     json["compiledModules"] = nlohmann::json::array();
-    for (const CompiledModules& m : report.compiledModules) {
+    // In a fixed order (pass, language, generator): the compile jobs finish in any order on the cores.
+    std::vector<CompiledModules> modules = report.compiledModules;
+    auto passRank = [](const std::string& pass) { return pass == "compute" ? 0 : pass == "fragment" ? 1 : 2; };
+    std::stable_sort(modules.begin(), modules.end(), [&](const CompiledModules& a, const CompiledModules& b) {
+        return std::make_tuple(passRank(a.pass), int(a.language), a.generator) < std::make_tuple(passRank(b.pass), int(b.language), b.generator);
+    });
+    for (const CompiledModules& m : modules) {
         json["compiledModules"].push_back({{"pass", m.pass},
                                            {"language", languageName(m.language)},
                                            {"generator", m.generator},

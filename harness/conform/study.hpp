@@ -3,7 +3,7 @@
 #pragma once
 
 #include "gpu/device.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 
 #include <ostream>
 

@@ -6,11 +6,11 @@
 #include "common/files.hpp"
 #include "common/version.hpp"
 #include "gpu/instruction_classes.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 #include "common/parallel.hpp"
 #include "cost/spirv_cost.hpp"
 #include "gpu/spirv.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -159,7 +159,7 @@ void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& o
         if (targets[t].precision == Precision::Fp16) fp16Target = t;
     }
     auto unitCell = [](const InstructionClasses& c) {
-        char text[64];
+        char text[96]; // five %g fields of at most 13 characters each, four slashes and the terminator
         std::snprintf(text, sizeof text, "%g/%g/%g/%g/%g", c.fp32, c.fp16, c.special, c.alu, c.conversions);
         return std::string(text);
     };

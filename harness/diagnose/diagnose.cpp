@@ -8,7 +8,7 @@
 
 #include "common/error.hpp"
 #include "conform/eval.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 #include "gpu/device.hpp"
 #include "gpu/options.hpp"
 #include "specaa/model.hpp"

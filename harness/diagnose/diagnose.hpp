@@ -3,7 +3,7 @@
 #pragma once
 
 #include "common/command.hpp"
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 
 #include <chrono>
 #include <filesystem>

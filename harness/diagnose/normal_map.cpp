@@ -5,7 +5,7 @@
 #include "common/command.hpp"
 #include "common/error.hpp"
 #include "conform/eval.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 #include "gpu/device.hpp"
 #include "specaa/model.hpp"
 

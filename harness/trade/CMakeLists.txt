@@ -13,6 +13,7 @@ add_library(specaa_trade STATIC
   advice.cpp
   taa.cpp
   trade.cpp
+  report.cpp
   bench.cpp)
 target_compile_options(specaa_trade PRIVATE -Wall -Wextra -Wpedantic)
 # glTF assets (trade/model.cpp): Debian's tinygltf, which also decodes their PNG and JPEG images.

@@ -1,3 +1,4 @@
+// Over 600 lines for one reason: the glTF loader checks an asset as the format nests it (buffers, accessors, meshes, materials, textures), each check one line of error.
 #include "trade/model.hpp"
 
 #include "common/error.hpp"

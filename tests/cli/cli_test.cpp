@@ -1,5 +1,5 @@
 // Bad input gets one clear line on stderr and a non-zero exit, never a crash or a hang.
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 #include "common/process.hpp"
 
 #include <gtest/gtest.h>

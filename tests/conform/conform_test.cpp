@@ -2,7 +2,7 @@
 // passes on the shipped headers and fails on headers with the bugs found in the wild.
 #include "common/process.hpp"
 #include "conform/fragment_check.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 #include "conform/quad_check.hpp"
 
 #include <gtest/gtest.h>

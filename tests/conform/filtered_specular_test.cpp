@@ -3,7 +3,7 @@
 // widened (the filter's matrix above the material's) the D-only form is never below the whole-GGX
 // form with the view along the normal. One Vulkan context runs every wrapper.
 #include "conform/eval.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 #include "gpu/compiler.hpp"
 #include "gpu/options.hpp"
 #include "specaa/half.hpp"

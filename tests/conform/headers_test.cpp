@@ -6,7 +6,7 @@
 #include "common/error.hpp"
 #include "conform/fragment_check.hpp"
 #include "conform/quad_check.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 
 #include <gtest/gtest.h>
 

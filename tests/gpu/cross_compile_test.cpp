@@ -3,7 +3,7 @@
 // SPECAA_PLAIN_DERIVATIVES picks the derivatives ES has. A missing spirv-cross fails.
 #include "gpu/compiler.hpp"
 #include "conform/conform.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 
 #include <gtest/gtest.h>
 

@@ -32,6 +32,9 @@ fi
 [ -n "$mirror" ] || fail "no apt source for Debian $suite on this machine"
 
 root="$(mktemp -d /var/tmp/specaa-fresh-root.XXXXXX)"
+# mktemp makes the folder 0700; it becomes the root's /, which is 0755 on every machine (the browser
+# check runs its browsers as nobody, who must reach /usr/bin).
+chmod 755 "$root"
 cleanup() {
   for mount_point in dev/pts dev proc sys; do
     mountpoint -q "$root/$mount_point" && umount -l "$root/$mount_point"
@@ -73,8 +76,10 @@ mount --bind /dev/pts "$root/dev/pts"
 
 run_inside() {
   echo "fresh-root check: $*"
+  local began=$SECONDS
   chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 \
     /bin/bash -c "cd /specaa && $*"
+  echo "fresh-root check: $* took $((SECONDS - began)) s"
 }
 run_inside ./bootstrap.sh
 run_inside ./bootstrap.sh test

@@ -1,4 +1,4 @@
-#include "conform/eval_input.hpp"
+#include "catalogue/eval_input.hpp"
 
 #include "common/error.hpp"
 #include "common/files.hpp"

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "gpu/recipe.hpp"
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 
 #include <cstdint>
 #include <filesystem>

@@ -1,4 +1,4 @@
-#include "conform/wrapper.hpp"
+#include "catalogue/wrapper.hpp"
 
 #include "common/error.hpp"
 #include "gpu/float_controls.hpp"

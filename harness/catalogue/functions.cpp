@@ -1,4 +1,4 @@
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 
 #include "common/error.hpp"
 #include "specaa/model.hpp"

@@ -1,4 +1,4 @@
-#include "conform/inputs.hpp"
+#include "catalogue/inputs.hpp"
 
 #include "common/parallel.hpp"
 

@@ -2,7 +2,7 @@
 // inputs, all as float32 values (the target format) in the wrapper's flat layout.
 #pragma once
 
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 
 #include <cstdint>
 #include <string>

@@ -2,7 +2,7 @@
 // arguments in order (vectors as arrays of numbers; "NaN", "Inf", "-Inf" as strings).
 #pragma once
 
-#include "conform/functions.hpp"
+#include "catalogue/functions.hpp"
 
 #include <cstddef>
 #include <filesystem>
