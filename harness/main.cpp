@@ -41,9 +41,8 @@ static specaa::Command addPrefilterNotBuilt(CLI::App& app)
 {
     CLI::App* command = app.add_subcommand("prefilter", "normal-map prefiltering (not in this build: it needs OpenImageIO)");
     command->allow_extras();
-    return {command, []() -> int {
-                throw specaa::Error("specaa prefilter needs OpenImageIO: this specaa was built with SPECAA_TRADE_OPENIMAGEIO=OFF");
-            }};
+    return {command,
+            []() -> int { throw specaa::Error("specaa prefilter needs OpenImageIO: this specaa was built with SPECAA_TRADE_OPENIMAGEIO=OFF"); }};
 }
 #endif
 
@@ -72,12 +71,18 @@ int main(int argc, char** argv)
 {
     CLI::App app{"specaa: conformance harness for the specaa GLSL/HLSL specular-antialiasing headers"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", [] { return specaa::versionLine(SPECAA_SOURCE_DIR); }, "specaa's version and the default shader tree's commit");
+    app.set_version_flag(
+        "--version", [] { return specaa::versionLine(SPECAA_SOURCE_DIR); }, "specaa's version and the default shader tree's commit");
 
     using Register = specaa::Command (*)(CLI::App&);
     const Register registered[] = {
-        &specaa::addConformCommand, &specaa::addEvalCommand, &specaa::addStudyCommand,  &specaa::addListCommand,
-        &specaa::addCostCommand,    &specaa::trade::addTradeCommand, &specaa::trade::addBenchCommand,
+        &specaa::addConformCommand,
+        &specaa::addEvalCommand,
+        &specaa::addStudyCommand,
+        &specaa::addListCommand,
+        &specaa::addCostCommand,
+        &specaa::trade::addTradeCommand,
+        &specaa::trade::addBenchCommand,
 #if SPECAA_VIEW
         &specaa::view::addViewCommand,
 #endif
@@ -99,8 +104,7 @@ int main(int argc, char** argv)
         if (std::none_of(commands.begin(), commands.end(), [&](const specaa::Command& c) { return c.subcommand->get_name() == name; })) {
             std::string names;
             for (const specaa::Command& c : commands) names += (names.empty() ? "" : ", ") + c.subcommand->get_name();
-            std::cerr << "specaa: error: unknown command " << specaa::quoteBounded(name) << " (commands: " << names
-                      << "; see specaa --help)\n";
+            std::cerr << "specaa: error: unknown command " << specaa::quoteBounded(name) << " (commands: " << names << "; see specaa --help)\n";
             return specaa::kExitError;
         }
     }

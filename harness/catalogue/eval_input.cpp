@@ -34,9 +34,12 @@ public:
     {
         if (inString_) {
             if (++stringLength_ > kMaxStringChars) throw TokenTooLong{"string", kMaxStringChars};
-            if (escaped_) escaped_ = false;
-            else if (c == '\\') escaped_ = true;
-            else if (c == '"') inString_ = false;
+            if (escaped_)
+                escaped_ = false;
+            else if (c == '\\')
+                escaped_ = true;
+            else if (c == '"')
+                inString_ = false;
             return;
         }
         if (inNumber_) {
@@ -93,11 +96,10 @@ private:
 // 3 one vector argument's components; nothing deeper is read.
 class InputHandler {
 public:
-    InputHandler(const FunctionSpec& spec, const FloatFormat& format, const char* formatName, std::size_t maxInputs,
-                 const TokenWatcher& watcher, EvalInputs& out)
+    InputHandler(const FunctionSpec& spec, const FloatFormat& format, const char* formatName, std::size_t maxInputs, const TokenWatcher& watcher,
+                 EvalInputs& out)
         : spec_(spec), format_(format), formatName_(formatName), maxInputs_(maxInputs), watcher_(watcher), out_(out)
-    {
-    }
+    {}
 
     [[nodiscard]] const std::string& error() const { return error_; }
     [[nodiscard]] std::string where() const
@@ -143,7 +145,8 @@ public:
     bool start_array(std::size_t)
     {
         switch (depth_) {
-        case 0: break;
+        case 0:
+            break;
         case 1:
             if (out_.count == maxInputs_) {
                 return fail("more than " + std::to_string(maxInputs_) + " inputs, the most one evaluation takes (specaa conform runs more)");
@@ -182,11 +185,11 @@ public:
         }
         case 2:
             if (argument_ != spec_.args.size()) {
-                return fail("expected " + std::to_string(spec_.args.size()) + " arguments for " + spec_.name + ", got " +
-                            std::to_string(argument_));
+                return fail("expected " + std::to_string(spec_.args.size()) + " arguments for " + spec_.name + ", got " + std::to_string(argument_));
             }
             break;
-        default: break;
+        default:
+            break;
         }
         --depth_;
         return true;
@@ -213,8 +216,7 @@ private:
     {
         char largest[32];
         std::snprintf(largest, sizeof largest, "%g", format_.maxFinite());
-        return quoteBounded(written) + " is beyond the " + formatName_ + " range (largest finite " + largest +
-               "); write \"Inf\" for infinity";
+        return quoteBounded(written) + " is beyond the " + formatName_ + " range (largest finite " + largest + "); write \"Inf\" for infinity";
     }
 
     bool number(double written, bool underflowed)
@@ -240,8 +242,10 @@ private:
         const auto used = static_cast<float>(rounded); // exact: a value of the format, which float holds
         if (underflowed || (!std::isnan(written) && static_cast<double>(used) != written)) out_.changed.back() = true;
         out_.values.push_back(used);
-        if (depth_ == 2) ++argument_;
-        else ++component_;
+        if (depth_ == 2)
+            ++argument_;
+        else
+            ++component_;
         return true;
     }
 
@@ -259,8 +263,8 @@ private:
 
 } // namespace
 
-EvalInputs readEvalInputs(const std::filesystem::path& path, const FunctionSpec& spec, const FloatFormat& format,
-                          const char* formatName, std::size_t maxInputs)
+EvalInputs readEvalInputs(const std::filesystem::path& path, const FunctionSpec& spec, const FloatFormat& format, const char* formatName,
+                          std::size_t maxInputs)
 {
     const std::string shownPath = quoteBounded(path.string(), 120);
     std::error_code error;

@@ -12,8 +12,8 @@ namespace specaa {
 
 struct EvalInputs {
     std::size_t count = 0;
-    std::vector<float> values;  // count * inputStride(), each a value of the target format
-    std::vector<bool> changed;  // per input: some value used differs from the one written (rounded)
+    std::vector<float> values; // count * inputStride(), each a value of the target format
+    std::vector<bool> changed; // per input: some value used differs from the one written (rounded)
 };
 
 // Reads `path` as it streams (a SAX parse, no document in memory): memory is the values alone.

@@ -18,10 +18,14 @@ constexpr int storedWidth(int width) { return width == kSymmetricMatrix ? 3 : wi
 
 template <class T, int Width> auto loadArgument(const T* values)
 {
-    if constexpr (Width == kSymmetricMatrix) return model::Mat2<T>(model::Vec2<T>(values[0], values[1]), model::Vec2<T>(values[1], values[2]));
-    else if constexpr (Width == 1) return values[0];
-    else if constexpr (Width == 2) return model::Vec2<T>(values[0], values[1]);
-    else return model::Vec3<T>(values[0], values[1], values[2]);
+    if constexpr (Width == kSymmetricMatrix)
+        return model::Mat2<T>(model::Vec2<T>(values[0], values[1]), model::Vec2<T>(values[1], values[2]));
+    else if constexpr (Width == 1)
+        return values[0];
+    else if constexpr (Width == 2)
+        return model::Vec2<T>(values[0], values[1]);
+    else
+        return model::Vec3<T>(values[0], values[1], values[2]);
 }
 
 template <class T> void storeResult(const T& value, T* out) { out[0] = value; }
@@ -54,10 +58,7 @@ template <class T> void storeResult(const model::Mat2<T>& value, T* out)
 
 // Unpacks a flat argument array into the model function's typed arguments.
 template <class Model, int... Widths> struct Adapter {
-    template <class T> static void evaluate(const T* inputs, T* outputs)
-    {
-        call(inputs, outputs, std::make_index_sequence<sizeof...(Widths)>{});
-    }
+    template <class T> static void evaluate(const T* inputs, T* outputs) { call(inputs, outputs, std::make_index_sequence<sizeof...(Widths)>{}); }
     template <class T, std::size_t... Index> static void call(const T* inputs, T* outputs, std::index_sequence<Index...>)
     {
         constexpr std::array<int, sizeof...(Widths)> widths{Widths...};
@@ -113,18 +114,16 @@ std::vector<FunctionSpec> buildRegistry()
     std::vector<FunctionSpec> r;
     r.push_back(makeFunction<1>("specaaAlphaFromPerceptualRoughness", SPECAA_MODEL(alphaFromPerceptualRoughness),
                                 {{"perceptualRoughness", 1, D::UnitInterval}}, 1));
-    r.push_back(makeFunction<1>("specaaPerceptualRoughnessFromAlpha", SPECAA_MODEL(perceptualRoughnessFromAlpha),
-                                {{"alpha", 1, D::UnitInterval}}, 1));
+    r.push_back(
+        makeFunction<1>("specaaPerceptualRoughnessFromAlpha", SPECAA_MODEL(perceptualRoughnessFromAlpha), {{"alpha", 1, D::UnitInterval}}, 1));
     r.push_back(makeFunction<1>("specaaAlpha2FromAlpha", SPECAA_MODEL(alpha2FromAlpha), {{"alpha", 1, D::UnitInterval}}, 1));
     r.push_back(makeFunction<1>("specaaAlphaFromAlpha2", SPECAA_MODEL(alphaFromAlpha2), {alpha2}, 1));
     r.push_back(makeFunction<1>("specaaAlpha2FromPerceptualRoughness", SPECAA_MODEL(alpha2FromPerceptualRoughness),
                                 {{"perceptualRoughness", 1, D::UnitInterval}}, 1));
     r.push_back(makeFunction<1>("specaaPerceptualRoughnessFromAlpha2", SPECAA_MODEL(perceptualRoughnessFromAlpha2), {alpha2}, 1));
-    r.push_back(makeFunction<1>("specaaAlpha2FromSmoothness", SPECAA_MODEL(alpha2FromSmoothness),
-                                {{"smoothness", 1, D::UnitInterval}}, 1));
+    r.push_back(makeFunction<1>("specaaAlpha2FromSmoothness", SPECAA_MODEL(alpha2FromSmoothness), {{"smoothness", 1, D::UnitInterval}}, 1));
     r.push_back(makeFunction<1>("specaaSmoothnessFromAlpha2", SPECAA_MODEL(smoothnessFromAlpha2), {alpha2}, 1));
-    r.push_back(makeFunction<3>("specaaProjectedHalfvector", SPECAA_MODEL(projectedHalfvector),
-                                {{"halfvectorTS", 3, D::UnitVector}}, 2));
+    r.push_back(makeFunction<3>("specaaProjectedHalfvector", SPECAA_MODEL(projectedHalfvector), {{"halfvectorTS", 3, D::UnitVector}}, 2));
     r.push_back(makeFunction<3>("specaaSlopeHalfvector", SPECAA_MODEL(slopeHalfvector), {{"halfvectorTS", 3, D::UnitVector}}, 2));
     r.back().needsNonzeroZ = true;
     r.push_back(makeFunction<3, 3, 3, 3, 3>("specaaHalfvectorTS", SPECAA_MODEL(halfvectorTS),
@@ -135,16 +134,12 @@ std::vector<FunctionSpec> buildRegistry()
                                              {"lightWS", 3, D::Direction}},
                                             3));
     r.back().needsHalfvector = true;
-    r.push_back(makeFunction<2, 2, 2, 1>("specaaFilterAnisotropic", SPECAA_MODEL(filterAnisotropic),
-                                         {alpha2XY, deltaU, deltaV, sigma2}, 4, true));
-    r.push_back(makeFunction<2, 2, 2, 1, 1>("specaaFilterAxisAligned", SPECAA_MODEL(filterAxisAligned),
-                                            {alpha2XY, deltaU, deltaV, sigma2, kappa}, 2));
+    r.push_back(makeFunction<2, 2, 2, 1>("specaaFilterAnisotropic", SPECAA_MODEL(filterAnisotropic), {alpha2XY, deltaU, deltaV, sigma2}, 4, true));
+    r.push_back(
+        makeFunction<2, 2, 2, 1, 1>("specaaFilterAxisAligned", SPECAA_MODEL(filterAxisAligned), {alpha2XY, deltaU, deltaV, sigma2, kappa}, 2));
     r.push_back(makeFunction<2, 2, 2, 1, 1>("specaaFilterKaplanyan2016", SPECAA_MODEL(filterKaplanyan2016),
-                                            {alpha2XY, {"deltaUSlope", 2, D::Derivative}, {"deltaVSlope", 2, D::Derivative},
-                                             sigma2, kappa},
-                                            2));
-    r.push_back(makeFunction<1, 3, 3, 1, 1>("specaaFilterIsotropic", SPECAA_MODEL(filterIsotropic),
-                                            {alpha2, dndx, dndy, sigma2, kappa}, 1));
+                                            {alpha2XY, {"deltaUSlope", 2, D::Derivative}, {"deltaVSlope", 2, D::Derivative}, sigma2, kappa}, 2));
+    r.push_back(makeFunction<1, 3, 3, 1, 1>("specaaFilterIsotropic", SPECAA_MODEL(filterIsotropic), {alpha2, dndx, dndy, sigma2, kappa}, 1));
     r.push_back(makeFunction<1, 3, 3, 1, 1>("specaaFilterIsotropicMaxEigenvalue", SPECAA_MODEL(filterIsotropicMaxEigenvalue),
                                             {alpha2, dndx, dndy, sigma2, kappa}, 1));
     r.push_back(makeFunction<1, 3, 3, 1, 1>("specaaFilterIsotropicSumEigenvalues", SPECAA_MODEL(filterIsotropicSumEigenvalues),
@@ -161,8 +156,8 @@ std::vector<FunctionSpec> buildRegistry()
                                                {alpha2, dndx, dndy, averageNormalLength, sigma2, kappa}, 1));
     r.push_back(makeFunction<2, 2, 2, M, 1>("specaaFilterAnisotropicNormalMapped", SPECAA_MODEL(filterAnisotropicNormalMapped),
                                             {alpha2XY, deltaU, deltaV, {"mapAlpha2Matrix", 3, D::Alpha2Matrix}, sigma2}, 4, true));
-    r.push_back(makeFunction<2, 2, 2, 1>("specaaFilterAnisotropicStable", SPECAA_MODEL(filterAnisotropicStable),
-                                         {alpha2XY, deltaU, deltaV, sigma2}, 4, true));
+    r.push_back(makeFunction<2, 2, 2, 1>("specaaFilterAnisotropicStable", SPECAA_MODEL(filterAnisotropicStable), {alpha2XY, deltaU, deltaV, sigma2},
+                                         4, true));
     r.back().quarticDerivatives = true;
     r.push_back(makeFunction<2, 2, 2, 1, 1>("specaaFilterAxisAlignedStable", SPECAA_MODEL(filterAxisAlignedStable),
                                             {alpha2XY, deltaU, deltaV, sigma2, kappa}, 2));
@@ -196,10 +191,9 @@ std::vector<FunctionSpec> buildRegistry()
     const ArgSpec normalWS{"normalWS", 3, D::Direction};
     r.push_back(makeFunction<3, 3, 3>("specaaRayDifferentialSurfaceDelta", SPECAA_MODEL(rayDifferentialSurfaceDelta),
                                       {{"offsetWS", 3, D::Derivative}, rayDirectionWS, normalWS}, 3));
-    r.push_back(makeFunction<3, 3, 3, 1, 1>("specaaRayConeSurfaceDelta", SPECAA_MODEL(rayConeSurfaceDelta),
-                                            {{"axisWS", 3, D::Direction}, rayDirectionWS, normalWS,
-                                             {"spreadAngle", 1, D::UnitInterval}, {"hitDistance", 1, D::Derivative}},
-                                            3));
+    r.push_back(makeFunction<3, 3, 3, 1, 1>(
+        "specaaRayConeSurfaceDelta", SPECAA_MODEL(rayConeSurfaceDelta),
+        {{"axisWS", 3, D::Direction}, rayDirectionWS, normalWS, {"spreadAngle", 1, D::UnitInterval}, {"hitDistance", 1, D::Derivative}}, 3));
     r.push_back(makeFunction<3, 3, 1>("specaaRayNormalDelta", SPECAA_MODEL(rayNormalDelta),
                                       {{"positionDeltaWS", 3, D::Derivative}, normalWS, {"curvature", 1, D::Derivative}}, 3));
     return r;
@@ -210,18 +204,24 @@ std::vector<FunctionSpec> buildRegistry()
 const char* precisionName(Precision precision)
 {
     switch (precision) {
-    case Precision::Fp32: return "fp32";
-    case Precision::Fp16: return "fp16";
-    case Precision::Relaxed: return "relaxed";
+    case Precision::Fp32:
+        return "fp32";
+    case Precision::Fp16:
+        return "fp16";
+    case Precision::Relaxed:
+        return "relaxed";
     }
     return "?";
 }
 const FloatFormat& formatOf(Precision precision)
 {
     switch (precision) {
-    case Precision::Fp32: return kFloat32;
-    case Precision::Fp16: return kFloat16;
-    case Precision::Relaxed: return kRelaxed16;
+    case Precision::Fp32:
+        return kFloat32;
+    case Precision::Fp16:
+        return kFloat16;
+    case Precision::Relaxed:
+        return kRelaxed16;
     }
     return kFloat32;
 }
@@ -305,7 +305,8 @@ bool inContract(const FunctionSpec& spec, const float* input, const FloatFormat&
         case Domain::CosSin:
             if (std::fabs(double(v[0]) * v[0] + double(v[1]) * v[1] - 1.0) > 1e-2) return false;
             break;
-        case Domain::NormalLength: break; // every finite length: the function clamps it to [1/2, 1]
+        case Domain::NormalLength:
+            break; // every finite length: the function clamps it to [1/2, 1]
         }
     }
     if (spec.needsHalfvector && view && light) {

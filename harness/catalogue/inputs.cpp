@@ -48,18 +48,39 @@ std::vector<Value> scalarExtremes(Domain domain)
 {
     switch (domain) {
     case Domain::UnitInterval:
-        return {{0.0F, nullptr},   {-0.0F, nullptr},           {kDenormal, "denormal"},
-                {1e-8F, nullptr},  {0.002025F, "fp32 engine minimum"}, {0.007921F, "fp16 engine minimum"},
-                {0.5F, nullptr},   {0.70710678F, "1/sqrt(2)"}, {1.0F, nullptr},
-                {-0.25F, "out of contract"}, {1.5F, "out of contract"}, {kInf, nullptr}, {kNaN, nullptr}};
+        return {{0.0F, nullptr},
+                {-0.0F, nullptr},
+                {kDenormal, "denormal"},
+                {1e-8F, nullptr},
+                {0.002025F, "fp32 engine minimum"},
+                {0.007921F, "fp16 engine minimum"},
+                {0.5F, nullptr},
+                {0.70710678F, "1/sqrt(2)"},
+                {1.0F, nullptr},
+                {-0.25F, "out of contract"},
+                {1.5F, "out of contract"},
+                {kInf, nullptr},
+                {kNaN, nullptr}};
     case Domain::Derivative:
-        return {{0.0F, nullptr},  {-0.0F, nullptr}, {kDenormal, "denormal"}, {kSmallestNormal, "smallest normal"},
-                {1e-20F, nullptr}, {1e-8F, nullptr}, {1e-3F, nullptr},        {0.5F, nullptr},
-                {1.0F, nullptr},   {1e3F, nullptr},  {1e19F, "squared norm overflows"}, {-1e19F, "squared norm overflows"},
-                {kInf, nullptr},   {-kInf, nullptr}, {kNaN, nullptr}};
+        return {{0.0F, nullptr},
+                {-0.0F, nullptr},
+                {kDenormal, "denormal"},
+                {kSmallestNormal, "smallest normal"},
+                {1e-20F, nullptr},
+                {1e-8F, nullptr},
+                {1e-3F, nullptr},
+                {0.5F, nullptr},
+                {1.0F, nullptr},
+                {1e3F, nullptr},
+                {1e19F, "squared norm overflows"},
+                {-1e19F, "squared norm overflows"},
+                {kInf, nullptr},
+                {-kInf, nullptr},
+                {kNaN, nullptr}};
     case Domain::Sigma2:
-        return {{0.25F, "I3D 2019"}, {static_cast<float>(model::kSigma2JCGT2021), "JCGT 2021"}, {1e-3F, nullptr},
-                {1.0F, nullptr},     {0.0F, "out of contract"}, {kNaN, nullptr}};
+        return {{0.25F, "I3D 2019"},       {static_cast<float>(model::kSigma2JCGT2021), "JCGT 2021"},
+                {1e-3F, nullptr},          {1.0F, nullptr},
+                {0.0F, "out of contract"}, {kNaN, nullptr}};
     case Domain::Kappa:
         return {{0.18F, "default"}, {0.04F, "Unity/Filament t^2"}, {0.0F, nullptr}, {1.0F, nullptr}, {kNaN, nullptr}};
     case Domain::NormalLength:
@@ -149,8 +170,9 @@ std::vector<VectorValue> matrixExtremes()
 // Rotation (cos, sin) extremes: the quarter turns, an unnormalised zero and NaN.
 std::vector<VectorValue> cosSinExtremes()
 {
-    return {{1.0F, 0.0F, 0.0F, "theta=0"},        {0.0F, 1.0F, 0.0F, "theta=90"},   {-1.0F, 0.0F, 0.0F, "theta=180"},
-            {0.70710678F, -0.70710678F, 0.0F, "theta=-45"}, {0.0F, 0.0F, 0.0F, "zero"}, {kNaN, 0.0F, 0.0F, "NaN"}};
+    return {{1.0F, 0.0F, 0.0F, "theta=0"},    {0.0F, 1.0F, 0.0F, "theta=90"},
+            {-1.0F, 0.0F, 0.0F, "theta=180"}, {0.70710678F, -0.70710678F, 0.0F, "theta=-45"},
+            {0.0F, 0.0F, 0.0F, "zero"},       {kNaN, 0.0F, 0.0F, "NaN"}};
 }
 
 // Nominal in-contract values: the background against which one argument at a time goes extreme.
@@ -179,9 +201,15 @@ void nominal(const ArgSpec& arg, int argIndex, float* out)
         for (int i = 0; i < 3; ++i) out[i] = frame[argIndex % 3][i];
         break;
     }
-    case Domain::Sigma2: out[0] = static_cast<float>(model::kSigma2JCGT2021); break;
-    case Domain::NormalLength: out[0] = 0.98F; break;
-    case Domain::Kappa: out[0] = 0.18F; break;
+    case Domain::Sigma2:
+        out[0] = static_cast<float>(model::kSigma2JCGT2021);
+        break;
+    case Domain::NormalLength:
+        out[0] = 0.98F;
+        break;
+    case Domain::Kappa:
+        out[0] = 0.18F;
+        break;
     case Domain::Alpha2Matrix: {
         const VectorValue m = rotatedMatrix(0.04, 0.25, std::numbers::pi / 6.0, "");
         out[0] = m.x;
@@ -202,10 +230,14 @@ std::vector<VectorValue> vectorLikeExtremes(Domain domain)
     switch (domain) {
     case Domain::UnitVector:
     case Domain::Direction:
-    case Domain::FrameAxis: return vectorExtremes();
-    case Domain::Alpha2Matrix: return matrixExtremes();
-    case Domain::CosSin: return cosSinExtremes();
-    default: return {};
+    case Domain::FrameAxis:
+        return vectorExtremes();
+    case Domain::Alpha2Matrix:
+        return matrixExtremes();
+    case Domain::CosSin:
+        return cosSinExtremes();
+    default:
+        return {};
     }
 }
 
@@ -282,14 +314,19 @@ void randomArgument(const ArgSpec& arg, Rng& rng, float* out)
         for (int i = 0; i < arg.width; ++i) out[i] = randomDerivative(rng);
         break;
     case Domain::UnitVector:
-    case Domain::Direction: randomUnitVector(rng, out, true); break;
-    case Domain::FrameAxis: break; // drawn together in randomInputs
+    case Domain::Direction:
+        randomUnitVector(rng, out, true);
+        break;
+    case Domain::FrameAxis:
+        break; // drawn together in randomInputs
     case Domain::Sigma2: {
         auto pick = rng() % 4;
         out[0] = pick == 0 ? 0.25F : (pick == 1 ? static_cast<float>(model::kSigma2JCGT2021) : unit(rng) + 1e-4F);
         break;
     }
-    case Domain::Kappa: out[0] = (rng() % 2 == 0) ? 0.18F : unit(rng); break;
+    case Domain::Kappa:
+        out[0] = (rng() % 2 == 0) ? 0.18F : unit(rng);
+        break;
     case Domain::Alpha2Matrix: {
         // Eigenvalues log-uniform: three in four within fp16's contract [2^-6, 1], the rest down
         // to 2^-17 (just past fp32's 2^-16); one in eight exactly diagonal, one in sixteen
@@ -417,29 +454,29 @@ void randomInputs(const FunctionSpec& spec, std::uint64_t seed, std::uint64_t fi
     const std::uint64_t firstBlock = first / kBlock;
     const std::uint64_t blockCount = (first + count + kBlock - 1) / kBlock - firstBlock;
     parallelFor(static_cast<std::size_t>(blockCount) * kBlock, [&](std::size_t begin, std::size_t end) {
-    for (std::uint64_t block = firstBlock + (begin + kBlock - 1) / kBlock; block < firstBlock + (end + kBlock - 1) / kBlock; ++block) {
-        Rng mixer(seed ^ (nameHash * 0x9e3779b97f4a7c15ULL) ^ (block * 0xd1b54a32d192ed03ULL));
-        Rng rng(mixer());
-        for (std::uint64_t index = block * kBlock; index < (block + 1) * kBlock; ++index) {
-            float input[32];
-            int offset = 0;
-            int frameAxis = 0;
-            float frame[3][3];
-            if (spec.hasFrameArgs) randomFrame(rng, frame[0], frame[1], frame[2]);
-            for (const ArgSpec& arg : spec.args) {
-                if (arg.domain == Domain::FrameAxis) {
-                    for (int i = 0; i < 3; ++i) input[offset + i] = frame[frameAxis][i];
-                    ++frameAxis;
-                } else {
-                    randomArgument(arg, rng, input + offset);
+        for (std::uint64_t block = firstBlock + (begin + kBlock - 1) / kBlock; block < firstBlock + (end + kBlock - 1) / kBlock; ++block) {
+            Rng mixer(seed ^ (nameHash * 0x9e3779b97f4a7c15ULL) ^ (block * 0xd1b54a32d192ed03ULL));
+            Rng rng(mixer());
+            for (std::uint64_t index = block * kBlock; index < (block + 1) * kBlock; ++index) {
+                float input[32];
+                int offset = 0;
+                int frameAxis = 0;
+                float frame[3][3];
+                if (spec.hasFrameArgs) randomFrame(rng, frame[0], frame[1], frame[2]);
+                for (const ArgSpec& arg : spec.args) {
+                    if (arg.domain == Domain::FrameAxis) {
+                        for (int i = 0; i < 3; ++i) input[offset + i] = frame[frameAxis][i];
+                        ++frameAxis;
+                    } else {
+                        randomArgument(arg, rng, input + offset);
+                    }
+                    offset += arg.width;
                 }
-                offset += arg.width;
+                if (rng() % 64 == 0) applyRandomSpecial(spec, rng, input); // one in 64 a special value
+                if (index < first || index >= first + count) continue;
+                std::copy(input, input + stride, out + (index - first) * static_cast<std::uint64_t>(stride));
             }
-            if (rng() % 64 == 0) applyRandomSpecial(spec, rng, input); // one in 64 a special value
-            if (index < first || index >= first + count) continue;
-            std::copy(input, input + stride, out + (index - first) * static_cast<std::uint64_t>(stride));
         }
-    }
     });
 }
 

@@ -73,9 +73,12 @@ std::string wgslWrapperSource(const FunctionSpec& spec, Precision precision, Wra
     s << "    let result = " << call.str() << ";\n"
       << "    let outputBase = invocation * " << spec.resultWidth << "u;\n";
     std::vector<std::string> entries;
-    if (spec.resultIsMatrix) entries = {"result[0][0]", "result[1][0]", "result[0][1]", "result[1][1]"}; // row-major, as GLSL
-    else if (spec.resultWidth == 1) entries = {"result"};
-    else for (int i = 0; i < spec.resultWidth; ++i) entries.push_back(std::string("result.") + "xyzw"[i]);
+    if (spec.resultIsMatrix)
+        entries = {"result[0][0]", "result[1][0]", "result[0][1]", "result[1][1]"}; // row-major, as GLSL
+    else if (spec.resultWidth == 1)
+        entries = {"result"};
+    else
+        for (int i = 0; i < spec.resultWidth; ++i) entries.push_back(std::string("result.") + "xyzw"[i]);
     for (std::size_t i = 0; i < entries.size(); ++i) {
         s << "    specaaOutputs[outputBase + " << i << "u] = " << storageType << "(" << entries[i] << ");\n";
     }
@@ -118,7 +121,8 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
             // Slang has no min16float; the header computes in float there (which relaxed
             // precision allows), and the wrapper's own conversions follow.
             s << "#define SPECAA_HLSL_MIN16FLOAT 1\n"
-                 "#ifdef __SLANG__\ntypedef float min16float;\ntypedef float2 min16float2;\ntypedef float3 min16float3;\ntypedef float4 min16float4;\n#endif\n";
+                 "#ifdef __SLANG__\ntypedef float min16float;\ntypedef float2 min16float2;\ntypedef float3 min16float3;\ntypedef float4 "
+                 "min16float4;\n#endif\n";
         }
         s << "#include \"specaa.hlsl\"\n"
              "[[vk::binding(0, 0)]] StructuredBuffer<"
@@ -151,8 +155,8 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
             return all;
         }();
         for (std::size_t c = 0; c < components.size(); ++c) {
-            s << (c ? ", " : "") << (half ? scalar : "") << (half ? "(" : "") << "specaaInputs[inputBase + " << offset + components[c]
-              << "u]" << (half ? ")" : "");
+            s << (c ? ", " : "") << (half ? scalar : "") << (half ? "(" : "") << "specaaInputs[inputBase + " << offset + components[c] << "u]"
+              << (half ? ")" : "");
         }
         s << ");\n";
         offset += arg.width;
@@ -163,8 +167,7 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
     s << "    uint outputBase = invocation * " << spec.resultWidth << "u;\n";
     if (spec.resultIsMatrix) {
         // Row-major entries in both languages: GLSL indexes [column][row], HLSL [row][column].
-        const char* order = glsl ? "result[0][0] result[1][0] result[0][1] result[1][1]"
-                                 : "result[0][0] result[0][1] result[1][0] result[1][1]";
+        const char* order = glsl ? "result[0][0] result[1][0] result[0][1] result[1][1]" : "result[0][0] result[0][1] result[1][0] result[1][1]";
         std::istringstream entries(order);
         std::string entry;
         for (int i = 0; entries >> entry; ++i) s << "    specaaOutputs[outputBase + " << i << "u] = " << storageType << "(" << entry << ");\n";
@@ -180,8 +183,8 @@ std::string computeWrapperSource(const FunctionSpec& spec, Language language, Pr
     return s.str();
 }
 
-std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision,
-                                                 const CompileRecipe& recipe, bool preserveNanInf, WrapperStorage storage)
+std::vector<std::uint32_t> compileComputeWrapper(const FunctionSpec& spec, Language language, Precision precision, const CompileRecipe& recipe,
+                                                 bool preserveNanInf, WrapperStorage storage)
 {
     ShaderSource source;
     source.language = language;

@@ -14,16 +14,14 @@ namespace specaa {
 
 const CLI::Validator& nonEmpty()
 {
-    static const CLI::Validator validator(
-        [](const std::string& value) { return value.empty() ? std::string("an empty value") : std::string(); }, "NONEMPTY");
+    static const CLI::Validator validator([](const std::string& value) { return value.empty() ? std::string("an empty value") : std::string(); },
+                                          "NONEMPTY");
     return validator;
 }
 
 std::uint64_t parseWholeNumber(const std::string& option, const std::string& text, std::uint64_t maximum)
 {
-    auto refuse = [&] {
-        return Error(option + ": " + quoteBounded(text) + " is not a whole number from 0 to " + std::to_string(maximum));
-    };
+    auto refuse = [&] { return Error(option + ": " + quoteBounded(text) + " is not a whole number from 0 to " + std::to_string(maximum)); };
     std::string digits;
     long long exponent = 0; // value = digits * 10^exponent
     std::size_t i = 0;

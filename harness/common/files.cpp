@@ -21,13 +21,19 @@ std::string shown(const std::string& what, const std::filesystem::path& path) { 
 std::string reasonOf(int error)
 {
     switch (error) {
-    case ENOENT: return "no such file";
-    case ENOTDIR: return "a part of the path is not a folder";
-    case ELOOP: return "a loop of symbolic links";
+    case ENOENT:
+        return "no such file";
+    case ENOTDIR:
+        return "a part of the path is not a folder";
+    case ELOOP:
+        return "a loop of symbolic links";
     case EACCES:
-    case EPERM: return "permission denied";
-    case ENAMETOOLONG: return "the path is too long";
-    default: return std::strerror(error);
+    case EPERM:
+        return "permission denied";
+    case ENAMETOOLONG:
+        return "the path is too long";
+    default:
+        return std::strerror(error);
     }
 }
 
@@ -71,7 +77,8 @@ std::string readRegularFile(const std::string& what, const std::filesystem::path
         if (count < 0 && errno == EINTR) continue;
         if (count < 0) throw Error(shown(what, path) + ": read error: " + reasonOf(errno));
         if (count == 0) break;
-        if (text.size() + static_cast<std::size_t>(count) > maxBytes) throw Error(shown(what, path) + ": grew past " + std::to_string(maxBytes) + " bytes while read");
+        if (text.size() + static_cast<std::size_t>(count) > maxBytes)
+            throw Error(shown(what, path) + ": grew past " + std::to_string(maxBytes) + " bytes while read");
         text.append(buffer, static_cast<std::size_t>(count));
     }
     return text;

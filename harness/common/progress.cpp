@@ -15,9 +15,12 @@ constexpr double kEstimateThresholdSeconds = 60.0;
 std::string formatRate(double perSecond)
 {
     char text[32];
-    if (perSecond >= 1e6) std::snprintf(text, sizeof text, "%.1f M", perSecond / 1e6);
-    else if (perSecond >= 1e3) std::snprintf(text, sizeof text, "%.1f k", perSecond / 1e3);
-    else std::snprintf(text, sizeof text, "%.0f", perSecond);
+    if (perSecond >= 1e6)
+        std::snprintf(text, sizeof text, "%.1f M", perSecond / 1e6);
+    else if (perSecond >= 1e3)
+        std::snprintf(text, sizeof text, "%.1f k", perSecond / 1e3);
+    else
+        std::snprintf(text, sizeof text, "%.0f", perSecond);
     return text;
 }
 
@@ -27,18 +30,21 @@ std::string formatDuration(double seconds)
 {
     char text[48];
     if (!std::isfinite(seconds) || seconds > 1e9) return "longer than 30 years";
-    if (seconds < 90) std::snprintf(text, sizeof text, "%.0f s", seconds);
-    else if (seconds < 5400) std::snprintf(text, sizeof text, "%.0f min", seconds / 60);
-    else if (seconds < 3 * 86400) std::snprintf(text, sizeof text, "%.1f hours", seconds / 3600);
-    else std::snprintf(text, sizeof text, "%.0f days", seconds / 86400);
+    if (seconds < 90)
+        std::snprintf(text, sizeof text, "%.0f s", seconds);
+    else if (seconds < 5400)
+        std::snprintf(text, sizeof text, "%.0f min", seconds / 60);
+    else if (seconds < 3 * 86400)
+        std::snprintf(text, sizeof text, "%.1f hours", seconds / 3600);
+    else
+        std::snprintf(text, sizeof text, "%.0f days", seconds / 86400);
     return text;
 }
 
 Progress::Progress(std::string task, std::string unit, std::uint64_t totalWork, std::string stepUnit, std::uint64_t totalSteps)
     : task_(std::move(task)), unit_(std::move(unit)), stepUnit_(std::move(stepUnit)), totalWork_(totalWork), totalSteps_(totalSteps),
       terminal_(isatty(STDERR_FILENO) != 0)
-{
-}
+{}
 
 Progress::~Progress() { finish(); }
 

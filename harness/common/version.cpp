@@ -63,8 +63,7 @@ std::string gitCommitOf(const std::filesystem::path& root)
         while (std::getline(packed, line)) {
             if (line.size() > 41 && line.compare(41, std::string::npos, ref) == 0 && isCommit(line.substr(0, 40))) return line.substr(0, 40);
         }
-    } catch (const Error&) {
-    }
+    } catch (const Error&) {}
     return "";
 }
 

@@ -22,10 +22,7 @@ namespace {
 
 const std::vector<Language> kBothLanguages{Language::Glsl, Language::Hlsl};
 
-Language parseLanguage(const std::string& text)
-{
-    return text == "hlsl" ? Language::Hlsl : (text == "wgsl" ? Language::Wgsl : Language::Glsl);
-}
+Language parseLanguage(const std::string& text) { return text == "hlsl" ? Language::Hlsl : (text == "wgsl" ? Language::Wgsl : Language::Glsl); }
 
 // --device, --validation and the shader options (--shader-root, --compiler, --precise).
 void addRunOptions(CLI::App& command, RunOptions& run, ShaderOptions& shaders)
@@ -80,8 +77,10 @@ Command addConformCommand(CLI::App& app)
                 }
                 if (!state->json.empty()) checkReportPath("--json", state->json);
                 if (!state->junit.empty()) checkReportPath("--junit", state->junit);
-                if (state->language == "all") conform.languages = {Language::Glsl, Language::Hlsl, Language::Wgsl};
-                else if (state->language != "both") conform.languages = {parseLanguage(state->language)};
+                if (state->language == "all")
+                    conform.languages = {Language::Glsl, Language::Hlsl, Language::Wgsl};
+                else if (state->language != "both")
+                    conform.languages = {parseLanguage(state->language)};
                 if (!conform.skippedFragmentForms.empty() &&
                     std::find(conform.languages.begin(), conform.languages.end(), Language::Wgsl) != conform.languages.end()) {
                     throw Error("--skip-fragment-form: GLSL and HLSL only (WGSL has no preprocessor to stand in for a form)");
@@ -119,16 +118,14 @@ Command addEvalCommand(CLI::App& app)
         ->required()
         ->check(CLI::IsMember({"glsl", "hlsl", "wgsl"}));
     command->add_option("--precision", state->precision, "fp32 (default), fp16 or relaxed")->check(CLI::IsMember({"fp32", "fp16", "relaxed"}));
-    command->add_option("--input", state->eval.inputPath,
-                        "JSON array of inputs; each an array of the function's arguments in order, vectors as arrays")
+    command
+        ->add_option("--input", state->eval.inputPath, "JSON array of inputs; each an array of the function's arguments in order, vectors as arrays")
         ->required()
         ->check(nonEmpty());
     return {command, [state] {
                 EvalOptions& eval = state->eval;
                 eval.language = parseLanguage(state->language);
-                eval.precision = state->precision == "fp16"      ? Precision::Fp16
-                                 : state->precision == "relaxed" ? Precision::Relaxed
-                                                                 : Precision::Fp32;
+                eval.precision = state->precision == "fp16" ? Precision::Fp16 : state->precision == "relaxed" ? Precision::Relaxed : Precision::Fp32;
                 return runEval(eval, state->shaders.resolve({eval.language}), std::cout) == 0 ? kExitPassed : kExitFailed;
             }};
 }

@@ -37,7 +37,6 @@ struct CompiledFunction {
     std::map<PipelineKey, ComputePipeline> pipelines;
 };
 
-
 float roundToFormat(float value, Precision precision)
 {
     return precision == Precision::Fp32 ? value : Half::round(value); // relaxed inputs may be narrowed too
@@ -61,7 +60,6 @@ void mergeInto(CaseResult& total, CaseResult& part)
     }
     for (ExtremeOutcome& outcome : part.extremes) total.extremes.push_back(std::move(outcome));
 }
-
 
 // Runs every chunk of one function in one precision on both languages.
 // The random inputs of one function, generated once and shared by its precisions and variants
@@ -110,9 +108,8 @@ std::uint64_t randomInputsOf(std::uint64_t randomCount, Precision precision, boo
 
 namespace {
 
-template <Precision P>
-void runFunction(const VulkanContext& context, const CompiledFunction& function, const ConformOptions& options, bool preserve,
-                 RandomInputCache& cache, ModelCache& modelCache, Progress& progress, std::vector<CaseResult>& out)
+template <Precision P> void runFunction(const VulkanContext& context, const CompiledFunction& function, const ConformOptions& options, bool preserve,
+                                        RandomInputCache& cache, ModelCache& modelCache, Progress& progress, std::vector<CaseResult>& out)
 {
     using Types = PrecisionTypes<P>;
     const FunctionSpec& spec = *function.spec;
@@ -195,47 +192,48 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
                 }
             }
         }
-        if (!fromCache) parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
-            std::vector<double> inDouble(stride);
-            std::vector<typename Types::Cpu> inCpu(stride), outCpu(width);
-            std::vector<typename Types::Allowed> inAllowed(stride), outAllowed(width);
-            for (std::size_t i = begin; i < end; ++i) {
-                const float* in = inputs.data() + i * stride;
-                for (int k = 0; k < stride; ++k) {
-                    inDouble[k] = in[k];
-                    inCpu[k] = typename Types::Cpu(in[k]);
-                    inAllowed[k] = Types::Allowed::ofFormatValue(in[k]);
+        if (!fromCache)
+            parallelFor(chunkCount, [&](std::size_t begin, std::size_t end) {
+                std::vector<double> inDouble(stride);
+                std::vector<typename Types::Cpu> inCpu(stride), outCpu(width);
+                std::vector<typename Types::Allowed> inAllowed(stride), outAllowed(width);
+                for (std::size_t i = begin; i < end; ++i) {
+                    const float* in = inputs.data() + i * stride;
+                    for (int k = 0; k < stride; ++k) {
+                        inDouble[k] = in[k];
+                        inCpu[k] = typename Types::Cpu(in[k]);
+                        inAllowed[k] = Types::Allowed::ofFormatValue(in[k]);
+                    }
+                    spec.evaluateDouble(inDouble.data(), ideal.data() + i * width);
+                    Types::evaluate(spec, inCpu.data(), outCpu.data());
+                    Types::evaluate(spec, inAllowed.data(), outAllowed.data());
+                    for (int j = 0; j < width; ++j) {
+                        cpu[i * width + j] = Types::toDouble(outCpu[j]);
+                        allowed[i * width + j] = AllowedRange::of(outAllowed[j]);
+                    }
+                    // Without SignedZeroInfNanPreserve, NaN and Inf operands (inputs or intermediates) are
+                    // undefined values: the gate applies only where none can occur. With it, they follow
+                    // IEEE rules and everything is gated.
+                    // Relaxed precision promises only the range (-2^14, 2^14): an operation run in fp32
+                    // may give a finite value where the relaxed model overflows, so finite inputs whose
+                    // model leaves that range are not gated, even with SignedZeroInfNanPreserve.
+                    const bool inputsFinite = allFinite(in, stride);
+                    bool finiteThroughout = inputsFinite;
+                    bool leftTheRange = false;
+                    for (int j = 0; j < width; ++j) {
+                        const AllowedRange& range = allowed[i * width + j];
+                        finiteThroughout = finiteThroughout && !range.maybeNaN && !range.reachedInfinity;
+                        leftTheRange = leftTheRange || range.reachedInfinity;
+                    }
+                    finite[i] = finiteThroughout;
+                    const bool relaxedOverflow = P == Precision::Relaxed && inputsFinite && leftTheRange;
+                    gated[i] = (preserve && !relaxedOverflow) || finiteThroughout;
+                    contract[i] = inContract(spec, in, format);
+                    bool anyDenormal = false;
+                    for (int k = 0; k < stride; ++k) anyDenormal = anyDenormal || format.isDenormal(in[k]);
+                    denormal[i] = anyDenormal;
                 }
-                spec.evaluateDouble(inDouble.data(), ideal.data() + i * width);
-                Types::evaluate(spec, inCpu.data(), outCpu.data());
-                Types::evaluate(spec, inAllowed.data(), outAllowed.data());
-                for (int j = 0; j < width; ++j) {
-                    cpu[i * width + j] = Types::toDouble(outCpu[j]);
-                    allowed[i * width + j] = AllowedRange::of(outAllowed[j]);
-                }
-                // Without SignedZeroInfNanPreserve, NaN and Inf operands (inputs or intermediates) are
-                // undefined values: the gate applies only where none can occur. With it, they follow
-                // IEEE rules and everything is gated.
-                // Relaxed precision promises only the range (-2^14, 2^14): an operation run in fp32
-                // may give a finite value where the relaxed model overflows, so finite inputs whose
-                // model leaves that range are not gated, even with SignedZeroInfNanPreserve.
-                const bool inputsFinite = allFinite(in, stride);
-                bool finiteThroughout = inputsFinite;
-                bool leftTheRange = false;
-                for (int j = 0; j < width; ++j) {
-                    const AllowedRange& range = allowed[i * width + j];
-                    finiteThroughout = finiteThroughout && !range.maybeNaN && !range.reachedInfinity;
-                    leftTheRange = leftTheRange || range.reachedInfinity;
-                }
-                finite[i] = finiteThroughout;
-                const bool relaxedOverflow = P == Precision::Relaxed && inputsFinite && leftTheRange;
-                gated[i] = (preserve && !relaxedOverflow) || finiteThroughout;
-                contract[i] = inContract(spec, in, format);
-                bool anyDenormal = false;
-                for (int k = 0; k < stride; ++k) anyDenormal = anyDenormal || format.isDenormal(in[k]);
-                denormal[i] = anyDenormal;
-            }
-        });
+            });
         if (!preserve && chunkStart == 0) {
             modelCache.count = chunkCount;
             modelCache.ideal.assign(ideal.begin(), ideal.begin() + static_cast<std::ptrdiff_t>(chunkCount * width));
@@ -291,9 +289,8 @@ void runFunction(const VulkanContext& context, const CompiledFunction& function,
 void recordModule(std::vector<CompiledModules>& records, const std::string& pass, Language language, const std::vector<std::uint32_t>& spirv)
 {
     const std::string generator = spirv::generatorName(spirv);
-    auto record = std::find_if(records.begin(), records.end(), [&](const CompiledModules& r) {
-        return r.pass == pass && r.language == language && r.generator == generator;
-    });
+    auto record = std::find_if(records.begin(), records.end(),
+                               [&](const CompiledModules& r) { return r.pass == pass && r.language == language && r.generator == generator; });
     if (record == records.end()) record = records.insert(records.end(), CompiledModules{pass, language, generator});
     ++record->modules;
     if (spirv::noContractionCount(spirv) > 0) ++record->withNoContraction;
@@ -431,9 +428,15 @@ ConformReport runConformOnce(const ConformOptions& options, const CompileRecipe&
                 if (p == precision && q == preserve) runOptions.languages.push_back(language);
             }
             switch (precision) {
-            case Precision::Fp32: runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, modelCache, progress, computeResults); break;
-            case Precision::Fp16: runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, modelCache, progress, computeResults); break;
-            case Precision::Relaxed: runFunction<Precision::Relaxed>(context, function, runOptions, preserve, cache, modelCache, progress, computeResults); break;
+            case Precision::Fp32:
+                runFunction<Precision::Fp32>(context, function, runOptions, preserve, cache, modelCache, progress, computeResults);
+                break;
+            case Precision::Fp16:
+                runFunction<Precision::Fp16>(context, function, runOptions, preserve, cache, modelCache, progress, computeResults);
+                break;
+            case Precision::Relaxed:
+                runFunction<Precision::Relaxed>(context, function, runOptions, preserve, cache, modelCache, progress, computeResults);
+                break;
             }
         }
     }

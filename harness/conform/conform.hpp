@@ -17,13 +17,13 @@ struct ConformOptions {
     RunOptions run;
     std::uint64_t randomCount = 1ULL << 20; // random inputs per function in fp32, on top of the extreme cases (see randomInputsOf)
     std::uint64_t seed = 1;
-    std::vector<std::string> functions;      // empty: all
+    std::vector<std::string> functions; // empty: all
     std::vector<Language> languages{Language::Glsl, Language::Hlsl};
     std::vector<Precision> precisions{Precision::Fp32, Precision::Fp16, Precision::Relaxed};
     // Also run each wrapper with SignedZeroInfNanPreserve, where non-finite inputs are gated too
     // (on the extreme cases plus randomCount / 16 random inputs).
     bool preserveNanInf = true;
-    bool fragment = true;                    // also run the fragment-form pass
+    bool fragment = true; // also run the fragment-form pass
     // Fragment forms the header under test leaves out (the web paste): the pass's shader defines
     // each as a macro of zeros, so one the header still declares fails to compile, and one it
     // lacks but that is not named here fails as undeclared; either way no form is skipped unseen.

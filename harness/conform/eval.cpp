@@ -62,8 +62,8 @@ static_assert(kMaxEvalInputs == std::size_t{65535} * kWorkgroupSize);
 std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language, Precision precision,
                                     const CompileRecipe& recipe, const std::vector<float>& inputs)
 {
-    return evaluateSpirvOnDevice(context, compileComputeWrapper(spec, language, precision, recipe),
-                                 static_cast<std::size_t>(spec.inputStride()), static_cast<std::size_t>(spec.resultWidth), inputs);
+    return evaluateSpirvOnDevice(context, compileComputeWrapper(spec, language, precision, recipe), static_cast<std::size_t>(spec.inputStride()),
+                                 static_cast<std::size_t>(spec.resultWidth), inputs);
 }
 
 std::vector<float> evaluateSpirvOnDevice(const VulkanContext& context, const std::vector<std::uint32_t>& spirv, std::size_t stride,
@@ -91,15 +91,14 @@ int runEval(const EvalOptions& options, const CompileRecipe& recipe, std::ostrea
 {
     const FunctionSpec* spec = findFunction(options.function);
     if (!spec) throw Error("unknown function " + quoteBounded(options.function) + " (specaa list shows them)");
-    const EvalInputs inputs =
-        readEvalInputs(options.inputPath, *spec, formatOf(options.precision), precisionName(options.precision), kMaxEvalInputs);
+    const EvalInputs inputs = readEvalInputs(options.inputPath, *spec, formatOf(options.precision), precisionName(options.precision), kMaxEvalInputs);
 
     if (options.language == Language::Wgsl && options.precision == Precision::Relaxed) {
         throw Error("--precision relaxed: WGSL has no relaxed precision (fp32 or fp16)");
     }
     // The products' form the gate allows, as conform sets it: WGSL takes the errors with fma,
     // fused or not (either form); Slang drops precise (the direct form); glslang keeps it.
-    model::gProductsForm = options.language == Language::Wgsl ? model::ProductsForm::Either
+    model::gProductsForm = options.language == Language::Wgsl                                               ? model::ProductsForm::Either
                            : (options.language == Language::Hlsl && recipe.hlslCompiler == Compiler::Slang) ? model::ProductsForm::Direct
                                                                                                             : model::ProductsForm::ErrorFree;
     VulkanContext context({options.run.device, options.run.validation});
@@ -112,9 +111,9 @@ int runEval(const EvalOptions& options, const CompileRecipe& recipe, std::ostrea
     const auto messages = context.validationMessages();
 
     // Streamed: the results are written in chunks as they are judged, never held as one document.
-    out << "{\n  \"specaa\": " << provenanceJson(recipe.tree.root()).dump() << ",\n  \"function\": " << nlohmann::json(spec->name) << ",\n  \"language\": \"" << languageName(options.language)
-        << "\",\n  \"precision\": \"" << precisionName(options.precision) << "\",\n  \"device\": " << nlohmann::json(context.info().name)
-        << ",\n  \"results\": [";
+    out << "{\n  \"specaa\": " << provenanceJson(recipe.tree.root()).dump() << ",\n  \"function\": " << nlohmann::json(spec->name)
+        << ",\n  \"language\": \"" << languageName(options.language) << "\",\n  \"precision\": \"" << precisionName(options.precision)
+        << "\",\n  \"device\": " << nlohmann::json(context.info().name) << ",\n  \"results\": [";
     const std::size_t stride = static_cast<std::size_t>(spec->inputStride());
     const int width = spec->resultWidth;
     constexpr std::size_t kChunk = 4096;

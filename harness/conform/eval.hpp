@@ -26,11 +26,11 @@ int runEval(const EvalOptions& options, const CompileRecipe& recipe, std::ostrea
 
 // Runs one function's compute wrapper on `inputs` (inputStride() floats each, already in the target
 // format) and returns resultWidth floats per input.
-[[nodiscard]] std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language,
-                                                  Precision precision, const CompileRecipe& recipe, const std::vector<float>& inputs);
+[[nodiscard]] std::vector<float> evaluateOnDevice(const VulkanContext& context, const FunctionSpec& spec, Language language, Precision precision,
+                                                  const CompileRecipe& recipe, const std::vector<float>& inputs);
 // The same for an already compiled wrapper whose invocations read `stride` floats and write
 // `resultWidth` floats each (specaa diagnose runs a user's function through this).
-[[nodiscard]] std::vector<float> evaluateSpirvOnDevice(const VulkanContext& context, const std::vector<std::uint32_t>& spirv,
-                                                       std::size_t stride, std::size_t resultWidth, const std::vector<float>& inputs);
+[[nodiscard]] std::vector<float> evaluateSpirvOnDevice(const VulkanContext& context, const std::vector<std::uint32_t>& spirv, std::size_t stride,
+                                                       std::size_t resultWidth, const std::vector<float>& inputs);
 
 } // namespace specaa

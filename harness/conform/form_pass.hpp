@@ -42,8 +42,8 @@ struct FormCase {
 // range), kValues floats each. `contract(pixel, caseIndex)` says whether that pixel is in the case's
 // contract and whether it is gated. Returns one CaseResult per case, of `kind` in `language`.
 template <int kValues, class Model, class Contract>
-[[nodiscard]] std::vector<CaseResult> gatePixels(const float* data, int stride, int inputCount, const std::vector<FormCase>& cases,
-                                                 Language language, const char* kind, const Model& model, const Contract& contract)
+[[nodiscard]] std::vector<CaseResult> gatePixels(const float* data, int stride, int inputCount, const std::vector<FormCase>& cases, Language language,
+                                                 const char* kind, const Model& model, const Contract& contract)
 {
     std::vector<CaseResult> results(cases.size());
     for (std::size_t c = 0; c < cases.size(); ++c) {

@@ -21,16 +21,16 @@ constexpr int kNormal = 0, kTangent = 3, kBitangent = 6, kHalfvector = 9, kFragC
 constexpr int kResults = 14;
 constexpr int kModelValues = 23; // the forms' result floats, in kForms order
 const std::vector<FormCase> kForms{{{"specaaFilterAnisotropicFragment", 4},
-                                              {"specaaFilterAxisAlignedFragment", 2},
-                                              {"specaaFilterAnisotropicStableFragment", 4},
-                                              {"specaaFilterAxisAlignedStableFragment", 2},
-                                              {"specaaFilterKaplanyan2016Fragment", 2},
-                                              {"specaaFilterIsotropicFragment", 1},
-                                              {"specaaFilterIsotropicMaxEigenvalueFragment", 1},
-                                              {"specaaFilterIsotropicSumEigenvaluesFragment", 1},
-                                              {"specaaFilterKaplanyan2016DeferredFragment", 1},
-                                              {"specaaFilterIsotropicNormalMappedFragment", 1},
-                                              {"specaaFilterAnisotropicNormalMappedFragment", 4}}};
+                                    {"specaaFilterAxisAlignedFragment", 2},
+                                    {"specaaFilterAnisotropicStableFragment", 4},
+                                    {"specaaFilterAxisAlignedStableFragment", 2},
+                                    {"specaaFilterKaplanyan2016Fragment", 2},
+                                    {"specaaFilterIsotropicFragment", 1},
+                                    {"specaaFilterIsotropicMaxEigenvalueFragment", 1},
+                                    {"specaaFilterIsotropicSumEigenvaluesFragment", 1},
+                                    {"specaaFilterKaplanyan2016DeferredFragment", 1},
+                                    {"specaaFilterIsotropicNormalMappedFragment", 1},
+                                    {"specaaFilterAnisotropicNormalMappedFragment", 4}}};
 
 const char* kVertexShader = R"(#version 450
 // A triangle covering the whole viewport.
@@ -166,9 +166,9 @@ std::string wgslConstants(const char* text, int stride)
                   "const ALPHA2 = %.9g;\nconst ALPHA2X = %.9g;\nconst ALPHA2Y = %.9g;\nconst SIGMA2 = %.9g;\nconst KAPPA = %.9g;\n"
                   "const AVERAGE_NORMAL_LENGTH = %.9g;\nconst MAP_XX = %.9g;\nconst MAP_XY = %.9g;\nconst MAP_YY = %.9g;\n"
                   "const SIZE = %uu;\nconst STRIDE = %d;\n",
-                  static_cast<double>(kAlpha2), static_cast<double>(kAlpha2X), static_cast<double>(kAlpha2Y),
-                  static_cast<double>(kSigma2), static_cast<double>(kKappa), static_cast<double>(kAverageNormalLength),
-                  static_cast<double>(kMapXX), static_cast<double>(kMapXY), static_cast<double>(kMapYY), kImageSize, stride);
+                  static_cast<double>(kAlpha2), static_cast<double>(kAlpha2X), static_cast<double>(kAlpha2Y), static_cast<double>(kSigma2),
+                  static_cast<double>(kKappa), static_cast<double>(kAverageNormalLength), static_cast<double>(kMapXX), static_cast<double>(kMapXY),
+                  static_cast<double>(kMapYY), kImageSize, stride);
     return constants + std::string(text);
 }
 
@@ -210,29 +210,28 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     const model::Mat2<T> mapMatrix{Vec2<T>{T(kMapXX), T(kMapXY)}, Vec2<T>{T(kMapXY), T(kMapYY)}};
     model::Mat2<T> anisotropicNormalMapped = model::filterAnisotropicNormalMappedFragment(alpha2XY, halfvector, mapMatrix, pixel, sigma2);
     T values[kModelValues] = {anisotropic[0][0],
-                    anisotropic[1][0],
-                    anisotropic[0][1],
-                    anisotropic[1][1],
-                    axisAligned.x,
-                    axisAligned.y,
-                    anisotropicStable[0][0],
-                    anisotropicStable[1][0],
-                    anisotropicStable[0][1],
-                    anisotropicStable[1][1],
-                    axisAlignedStable.x,
-                    axisAlignedStable.y,
-                    kaplanyan.x,
-                    kaplanyan.y,
-                    model::filterIsotropicFragment(alpha2, normal, pixel, defaultSigma2, defaultKappa),
-                    model::filterIsotropicMaxEigenvalueFragment(alpha2, normal, pixel, sigma2, kappa),
-                    model::filterIsotropicSumEigenvaluesFragment(alpha2, normal, pixel, sigma2, kappa),
-                    model::filterKaplanyan2016DeferredFragment(alpha2, normal, tangent, bitangent, normal, fragCoord, pixel, sigma2,
-                                                               kappa),
-                    model::filterIsotropicNormalMappedFragment(alpha2, normal, T(kAverageNormalLength), pixel, defaultSigma2, defaultKappa),
-                    anisotropicNormalMapped[0][0],
-                    anisotropicNormalMapped[1][0],
-                    anisotropicNormalMapped[0][1],
-                    anisotropicNormalMapped[1][1]};
+                              anisotropic[1][0],
+                              anisotropic[0][1],
+                              anisotropic[1][1],
+                              axisAligned.x,
+                              axisAligned.y,
+                              anisotropicStable[0][0],
+                              anisotropicStable[1][0],
+                              anisotropicStable[0][1],
+                              anisotropicStable[1][1],
+                              axisAlignedStable.x,
+                              axisAlignedStable.y,
+                              kaplanyan.x,
+                              kaplanyan.y,
+                              model::filterIsotropicFragment(alpha2, normal, pixel, defaultSigma2, defaultKappa),
+                              model::filterIsotropicMaxEigenvalueFragment(alpha2, normal, pixel, sigma2, kappa),
+                              model::filterIsotropicSumEigenvaluesFragment(alpha2, normal, pixel, sigma2, kappa),
+                              model::filterKaplanyan2016DeferredFragment(alpha2, normal, tangent, bitangent, normal, fragCoord, pixel, sigma2, kappa),
+                              model::filterIsotropicNormalMappedFragment(alpha2, normal, T(kAverageNormalLength), pixel, defaultSigma2, defaultKappa),
+                              anisotropicNormalMapped[0][0],
+                              anisotropicNormalMapped[1][0],
+                              anisotropicNormalMapped[0][1],
+                              anisotropicNormalMapped[1][1]};
     for (int i = 0; i < kModelValues; ++i) out[i] = values[i];
 }
 
@@ -240,10 +239,7 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
 // becomes a macro of that many parameters.
 constexpr std::array<int, 11> kCallArguments{3, 4, 3, 2, 2, 2, 4, 4, 8, 3, 4};
 
-bool isSkipped(const std::vector<std::string>& skipped, const char* name)
-{
-    return std::find(skipped.begin(), skipped.end(), name) != skipped.end();
-}
+bool isSkipped(const std::vector<std::string>& skipped, const char* name) { return std::find(skipped.begin(), skipped.end(), name) != skipped.end(); }
 
 // A macro per skipped form that stands for its call with zeros of the result's type. Defined
 // before the header, it also rewrites a declaration of that name there (a compile error), so a
@@ -257,7 +253,9 @@ std::string skipDefines(const std::vector<std::string>& skipped, Language langua
         for (int a = 0; a < kCallArguments[f]; ++a) parameters += (a ? ", p" : "p") + std::to_string(a);
         const bool glsl = language == Language::Glsl;
         const int width = kForms[f].width;
-        const std::string zero = width == 1 ? "0.0" : width == 2 ? (glsl ? "vec2(0.0)" : "float2(0.0, 0.0)") : (glsl ? "mat2(0.0)" : "float2x2(0.0, 0.0, 0.0, 0.0)");
+        const std::string zero = width == 1   ? "0.0"
+                                 : width == 2 ? (glsl ? "vec2(0.0)" : "float2(0.0, 0.0)")
+                                              : (glsl ? "mat2(0.0)" : "float2x2(0.0, 0.0, 0.0, 0.0)");
         defines += std::string("#define ") + kForms[f].name + "(" + parameters + ") " + zero + "\n";
     }
     return defines;
@@ -272,7 +270,8 @@ bool isFragmentForm(const std::string& name)
 
 std::size_t fragmentCaseCount(const std::vector<std::string>& skipped)
 {
-    return static_cast<std::size_t>(std::count_if(kForms.begin(), kForms.end(), [&](const FormCase& form) { return !isSkipped(skipped, form.name); }));
+    return static_cast<std::size_t>(
+        std::count_if(kForms.begin(), kForms.end(), [&](const FormCase& form) { return !isSkipped(skipped, form.name); }));
 }
 
 std::string fragmentPassSource(Language language, const std::vector<std::string>& skipped)
@@ -294,14 +293,15 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
 
     // Both stages by the recipe the compute wrappers take, so --compiler and --precise reach this pass.
     ShaderSource vertex{Language::Glsl, Stage::Vertex, kVertexShader, "fullscreen-triangle.vert", {}};
-    ShaderSource fragment{language, Stage::Fragment, fragmentPassSource(language, skipped), std::string("fragment-forms.") + languageName(language), {}};
+    ShaderSource fragment{
+        language, Stage::Fragment, fragmentPassSource(language, skipped), std::string("fragment-forms.") + languageName(language), {}};
     FragmentPass pass;
     pass.fragmentModule = recipe.compile(fragment);
     vk::raii::ShaderModule vertexModule = context.createShaderModule(recipe.compile(vertex));
     vk::raii::ShaderModule fragmentModule = context.createShaderModule(pass.fragmentModule);
 
-    HostBuffer pixels = context.createHostBuffer(std::uint64_t{kImageSize} * kImageSize * stride * sizeof(float),
-                                                 vk::BufferUsageFlagBits::eStorageBuffer);
+    HostBuffer pixels =
+        context.createHostBuffer(std::uint64_t{kImageSize} * kImageSize * stride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
     std::memset(pixels.mapped, 0xff, pixels.size); // NaN: a pixel the draw missed cannot pass
 
     vk::DescriptorSetLayoutBinding binding(0, vk::DescriptorType::eStorageBuffer, 1, vk::ShaderStageFlagBits::eFragment);
@@ -310,9 +310,8 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
     vk::raii::PipelineLayout pipelineLayout(device, vk::PipelineLayoutCreateInfo({}, setLayoutHandle));
 
     vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics);
-    vk::SubpassDependency dependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eFragmentShader,
-                                     vk::PipelineStageFlagBits::eHost, vk::AccessFlagBits::eShaderWrite,
-                                     vk::AccessFlagBits::eHostRead);
+    vk::SubpassDependency dependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eFragmentShader, vk::PipelineStageFlagBits::eHost,
+                                     vk::AccessFlagBits::eShaderWrite, vk::AccessFlagBits::eHostRead);
     vk::raii::RenderPass renderPass(device, vk::RenderPassCreateInfo({}, {}, subpass, dependency));
     vk::FramebufferCreateInfo framebufferInfo({}, *renderPass, {}, kImageSize, kImageSize, 1);
     vk::raii::Framebuffer framebuffer(device, framebufferInfo);
@@ -329,13 +328,12 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
                                                            vk::FrontFace::eCounterClockwise, false, 0.0F, 0.0F, 0.0F, 1.0F);
     vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
     vk::PipelineColorBlendStateCreateInfo colorBlend;
-    vk::GraphicsPipelineCreateInfo pipelineInfo({}, stages, &vertexInput, &inputAssembly, nullptr, &viewportState, &rasterization,
-                                                &multisample, nullptr, &colorBlend, nullptr, *pipelineLayout, *renderPass, 0);
+    vk::GraphicsPipelineCreateInfo pipelineInfo({}, stages, &vertexInput, &inputAssembly, nullptr, &viewportState, &rasterization, &multisample,
+                                                nullptr, &colorBlend, nullptr, *pipelineLayout, *renderPass, 0);
     vk::raii::Pipeline pipeline(device, nullptr, pipelineInfo);
 
     vk::DescriptorPoolSize poolSize(vk::DescriptorType::eStorageBuffer, 1);
-    vk::raii::DescriptorPool descriptorPool(device,
-                                            vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
+    vk::raii::DescriptorPool descriptorPool(device, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 1, poolSize));
     vk::raii::DescriptorSets sets(device, vk::DescriptorSetAllocateInfo(*descriptorPool, setLayoutHandle));
     vk::DescriptorBufferInfo bufferInfo(*pixels.buffer, 0, VK_WHOLE_SIZE);
     device.updateDescriptorSets(vk::WriteDescriptorSet(*sets[0], 0, 0, vk::DescriptorType::eStorageBuffer, nullptr, bufferInfo), {});
@@ -355,7 +353,9 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
     pass.cases = gatePixels<kModelValues>(
         static_cast<const float*>(pixels.mapped), stride, kResults, kForms, language, "fragment",
         [](const float* data, std::uint32_t x, std::uint32_t y, auto* out) { evaluateModel(data, x, y, out); },
-        [](const float* pixel, std::size_t) { return std::pair{true, allFinite(pixel, kResults)}; });
+        [](const float* pixel, std::size_t) {
+            return std::pair{true, allFinite(pixel, kResults)};
+        });
     // A skipped form wrote zeros: its case is no result.
     std::vector<CaseResult> checked;
     for (std::size_t f = 0; f < kForms.size(); ++f) {

@@ -20,9 +20,15 @@ template <Precision P> void evaluateAllowedAs(const FunctionSpec& spec, const fl
 void evaluateAllowed(const FunctionSpec& spec, Precision precision, const float* input, AllowedRange* out)
 {
     switch (precision) {
-    case Precision::Fp32: evaluateAllowedAs<Precision::Fp32>(spec, input, out); break;
-    case Precision::Fp16: evaluateAllowedAs<Precision::Fp16>(spec, input, out); break;
-    case Precision::Relaxed: evaluateAllowedAs<Precision::Relaxed>(spec, input, out); break;
+    case Precision::Fp32:
+        evaluateAllowedAs<Precision::Fp32>(spec, input, out);
+        break;
+    case Precision::Fp16:
+        evaluateAllowedAs<Precision::Fp16>(spec, input, out);
+        break;
+    case Precision::Relaxed:
+        evaluateAllowedAs<Precision::Relaxed>(spec, input, out);
+        break;
     }
 }
 
@@ -82,11 +88,11 @@ bool recordOutput(CaseResult& result, const OutputCheck& check)
         // The matrix GGX's gate assumes fp32 round to nearest in its error-free products
         // (interval.hpp, differenceOfProducts): say so where it fails.
         const bool assumesNearest = result.function.rfind("specaaGgxMatrix", 0) == 0;
-        failure.reason = outside      ? (assumesNearest ? "outside the allowed interval (which assumes fp32 add/sub/mul round to nearest, "
-                                                          "as the error-free products need: a device rounding toward zero fails here)"
-                                                        : "outside the allowed interval")
-                         : nonFinite  ? "non-finite result for an in-contract input"
-                                      : "in contract, yet the model admits Inf or NaN on the way (a contract error)";
+        failure.reason = outside     ? (assumesNearest ? "outside the allowed interval (which assumes fp32 add/sub/mul round to nearest, "
+                                                         "as the error-free products need: a device rounding toward zero fails here)"
+                                                       : "outside the allowed interval")
+                         : nonFinite ? "non-finite result for an in-contract input"
+                                     : "in contract, yet the model admits Inf or NaN on the way (a contract error)";
         result.firstFailures.push_back(std::move(failure));
     }
     return false;

@@ -19,10 +19,7 @@ struct AllowedRange {
     double hi = 0.0;
     bool maybeNaN = false;
     bool reachedInfinity = false; // an operand or intermediate may be +-Inf
-    template <class I> static AllowedRange of(const I& interval)
-    {
-        return {interval.lo, interval.hi, interval.maybeNaN, interval.reachedInfinity};
-    }
+    template <class I> static AllowedRange of(const I& interval) { return {interval.lo, interval.hi, interval.maybeNaN, interval.reachedInfinity}; }
     [[nodiscard]] bool contains(double value) const { return std::isnan(value) ? maybeNaN : (lo <= value && value <= hi); }
 };
 
@@ -81,14 +78,12 @@ template <class CpuType, class AllowedType, auto EvaluateCpu, auto EvaluateAllow
     static double toDouble(Cpu value) { return static_cast<double>(value); }
 };
 template <Precision P> struct PrecisionTypes;
-template <>
-struct PrecisionTypes<Precision::Fp32>
+template <> struct PrecisionTypes<Precision::Fp32>
     : PrecisionTypesOf<float, Interval32, &FunctionSpec::evaluateFloat, &FunctionSpec::evaluateInterval32> {};
-template <>
-struct PrecisionTypes<Precision::Fp16> : PrecisionTypesOf<Half, Interval16, &FunctionSpec::evaluateHalf, &FunctionSpec::evaluateInterval16> {};
+template <> struct PrecisionTypes<Precision::Fp16>
+    : PrecisionTypesOf<Half, Interval16, &FunctionSpec::evaluateHalf, &FunctionSpec::evaluateInterval16> {};
 // Relaxed: binary16 arithmetic on the CPU, the narrower relaxed range for the gate.
-template <>
-struct PrecisionTypes<Precision::Relaxed>
+template <> struct PrecisionTypes<Precision::Relaxed>
     : PrecisionTypesOf<Half, IntervalRelaxed, &FunctionSpec::evaluateHalf, &FunctionSpec::evaluateIntervalRelaxed> {};
 
 // "fp32", "fp16", "fp32/preserve", ... or "fragment": the variant column of the reports.
@@ -100,13 +95,13 @@ struct OutputCheck {
     const std::string* label = nullptr; // extreme case name, or nullptr
     const float* inputs = nullptr;
     int inputCount = 0;
-    const float* outputs = nullptr;  // the device's
-    const double* ideal = nullptr;   // double model
-    const double* cpu = nullptr;     // the model in the target format on the CPU
+    const float* outputs = nullptr; // the device's
+    const double* ideal = nullptr;  // double model
+    const double* cpu = nullptr;    // the model in the target format on the CPU
     const AllowedRange* allowed = nullptr;
     int outputCount = 0;
-    bool gated = false;      // the interval applies (finite operands throughout, or SignedZeroInfNanPreserve)
-    bool inContract = false; // the result must also be finite, for every conforming implementation
+    bool gated = false;         // the interval applies (finite operands throughout, or SignedZeroInfNanPreserve)
+    bool inContract = false;    // the result must also be finite, for every conforming implementation
     bool denormalInput = false; // some argument is denormal in the format: left out of the error figures
 };
 

@@ -23,19 +23,19 @@ constexpr int kInputs = 14;
 constexpr int kModelValues = 31; // the cases' result floats, in kCases order
 constexpr int kStride = kInputs + kModelValues;
 const std::vector<FormCase> kCases{{{"specaaFilterAnisotropicCompute", 4},
-                                          {"specaaFilterAxisAlignedCompute", 2},
-                                          {"specaaFilterAnisotropicStableCompute", 4},
-                                          {"specaaFilterAxisAlignedStableCompute", 2},
-                                          {"specaaFilterKaplanyan2016Compute", 2},
-                                          {"specaaFilterIsotropicCompute", 1},
-                                          {"specaaFilterIsotropicMaxEigenvalueCompute", 1},
-                                          {"specaaFilterIsotropicSumEigenvaluesCompute", 1},
-                                          {"specaaFilterKaplanyan2016DeferredCompute", 1},
-                                          {"specaaFilterIsotropicNormalMappedCompute", 1},
-                                          {"specaaFilterAnisotropicNormalMappedCompute", 4},
-                                          {"specaaQuadDeltaX", 3},
-                                          {"specaaQuadDeltaY", 3},
-                                          {"specaaQuadTilePixel", 2}}};
+                                    {"specaaFilterAxisAlignedCompute", 2},
+                                    {"specaaFilterAnisotropicStableCompute", 4},
+                                    {"specaaFilterAxisAlignedStableCompute", 2},
+                                    {"specaaFilterKaplanyan2016Compute", 2},
+                                    {"specaaFilterIsotropicCompute", 1},
+                                    {"specaaFilterIsotropicMaxEigenvalueCompute", 1},
+                                    {"specaaFilterIsotropicSumEigenvaluesCompute", 1},
+                                    {"specaaFilterKaplanyan2016DeferredCompute", 1},
+                                    {"specaaFilterIsotropicNormalMappedCompute", 1},
+                                    {"specaaFilterAnisotropicNormalMappedCompute", 4},
+                                    {"specaaQuadDeltaX", 3},
+                                    {"specaaQuadDeltaY", 3},
+                                    {"specaaQuadTilePixel", 2}}};
 
 constexpr std::uint32_t kBackground = 65535; // no surface: NaN attributes, which must reach no neighbour
 
@@ -158,7 +158,9 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     using model::Quad;
     using model::Vec2;
     using model::Vec3;
-    auto quadPixel = [&](int i) { return pixelAt(pixels, (x & ~1U) + static_cast<std::uint32_t>(i & 1), (y & ~1U) + static_cast<std::uint32_t>(i >> 1)); };
+    auto quadPixel = [&](int i) {
+        return pixelAt(pixels, (x & ~1U) + static_cast<std::uint32_t>(i & 1), (y & ~1U) + static_cast<std::uint32_t>(i >> 1));
+    };
     auto load3 = [&](int offset) {
         Quad<Vec3<T>> quad;
         for (int i = 0; i < 4; ++i) {
@@ -191,39 +193,38 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     const std::uint32_t tileIndex = static_cast<std::uint32_t>(pixelAt(pixels, x, y)[kTileIndex]);
     const model::TilePixel inTile = model::quadTilePixel(tileIndex);
     const T pixelX = T(static_cast<double>((x & ~7U) + inTile.x)), pixelY = T(static_cast<double>((y & ~7U) + inTile.y));
-    const T values[kModelValues] = {anisotropic[0][0],
-                                    anisotropic[1][0],
-                                    anisotropic[0][1],
-                                    anisotropic[1][1],
-                                    axisAligned.x,
-                                    axisAligned.y,
-                                    anisotropicStable[0][0],
-                                    anisotropicStable[1][0],
-                                    anisotropicStable[0][1],
-                                    anisotropicStable[1][1],
-                                    axisAlignedStable.x,
-                                    axisAlignedStable.y,
-                                    kaplanyan.x,
-                                    kaplanyan.y,
-                                    model::filterIsotropicCompute(alpha2, normal, surfaces, pixel, defaultSigma2, defaultKappa),
-                                    model::filterIsotropicMaxEigenvalueCompute(alpha2, normal, surfaces, pixel, sigma2, kappa),
-                                    model::filterIsotropicSumEigenvaluesCompute(alpha2, normal, surfaces, pixel, sigma2, kappa),
-                                    model::filterKaplanyan2016DeferredCompute(alpha2, normal, tangent, bitangent, normal, surfaces, pixel,
-                                                                              sigma2, kappa),
-                                    model::filterIsotropicNormalMappedCompute(alpha2, normal, T(kAverageNormalLength), surfaces, pixel,
-                                                                              defaultSigma2, defaultKappa),
-                                    anisotropicNormalMapped[0][0],
-                                    anisotropicNormalMapped[1][0],
-                                    anisotropicNormalMapped[0][1],
-                                    anisotropicNormalMapped[1][1],
-                                    deltaX.x,
-                                    deltaX.y,
-                                    deltaX.z,
-                                    deltaY.x,
-                                    deltaY.y,
-                                    deltaY.z,
-                                    pixelX,
-                                    pixelY};
+    const T values[kModelValues] = {
+        anisotropic[0][0],
+        anisotropic[1][0],
+        anisotropic[0][1],
+        anisotropic[1][1],
+        axisAligned.x,
+        axisAligned.y,
+        anisotropicStable[0][0],
+        anisotropicStable[1][0],
+        anisotropicStable[0][1],
+        anisotropicStable[1][1],
+        axisAlignedStable.x,
+        axisAlignedStable.y,
+        kaplanyan.x,
+        kaplanyan.y,
+        model::filterIsotropicCompute(alpha2, normal, surfaces, pixel, defaultSigma2, defaultKappa),
+        model::filterIsotropicMaxEigenvalueCompute(alpha2, normal, surfaces, pixel, sigma2, kappa),
+        model::filterIsotropicSumEigenvaluesCompute(alpha2, normal, surfaces, pixel, sigma2, kappa),
+        model::filterKaplanyan2016DeferredCompute(alpha2, normal, tangent, bitangent, normal, surfaces, pixel, sigma2, kappa),
+        model::filterIsotropicNormalMappedCompute(alpha2, normal, T(kAverageNormalLength), surfaces, pixel, defaultSigma2, defaultKappa),
+        anisotropicNormalMapped[0][0],
+        anisotropicNormalMapped[1][0],
+        anisotropicNormalMapped[0][1],
+        anisotropicNormalMapped[1][1],
+        deltaX.x,
+        deltaX.y,
+        deltaX.z,
+        deltaY.x,
+        deltaY.y,
+        deltaY.z,
+        pixelX,
+        pixelY};
     for (int i = 0; i < kModelValues; ++i) out[i] = values[i];
 }
 
@@ -253,8 +254,8 @@ bool subgroupQuadInCompute(const VulkanContext& context)
 {
     auto properties = context.physicalDevice().getProperties2<vk::PhysicalDeviceProperties2, vk::PhysicalDeviceSubgroupProperties>();
     const auto& subgroup = properties.get<vk::PhysicalDeviceSubgroupProperties>();
-    return (subgroup.supportedStages & vk::ShaderStageFlagBits::eCompute) &&
-           (subgroup.supportedOperations & vk::SubgroupFeatureFlagBits::eQuad) && subgroup.subgroupSize >= 4;
+    return (subgroup.supportedStages & vk::ShaderStageFlagBits::eCompute) && (subgroup.supportedOperations & vk::SubgroupFeatureFlagBits::eQuad) &&
+           subgroup.subgroupSize >= 4;
 }
 
 } // namespace
@@ -264,16 +265,20 @@ std::size_t quadCaseCount() { return kCases.size(); }
 QuadPass runQuadCheck(const VulkanContext& context, const CompileRecipe& recipe, Language language)
 {
     if (!subgroupQuadInCompute(context)) {
-        throw Error("device " + context.info().name + " lacks subgroup quad operations in compute, needed by the compute-form pass (--no-fragment skips it)");
+        throw Error("device " + context.info().name +
+                    " lacks subgroup quad operations in compute, needed by the compute-form pass (--no-fragment skips it)");
     }
-    ShaderSource source{language, Stage::Compute, withConstants(language == Language::Glsl ? kGlslCompute : kHlslCompute, kStride, quadDefines()),
-                        std::string("compute-forms.") + languageName(language), {}};
+    ShaderSource source{language,
+                        Stage::Compute,
+                        withConstants(language == Language::Glsl ? kGlslCompute : kHlslCompute, kStride, quadDefines()),
+                        std::string("compute-forms.") + languageName(language),
+                        {}};
     QuadPass pass;
     pass.computeModule = recipe.compile(source);
     ComputePipeline pipeline = context.createComputePipeline(pass.computeModule, 1);
 
-    HostBuffer pixels = context.createHostBuffer(std::uint64_t{kImageSize} * kImageSize * kStride * sizeof(float),
-                                                 vk::BufferUsageFlagBits::eStorageBuffer);
+    HostBuffer pixels =
+        context.createHostBuffer(std::uint64_t{kImageSize} * kImageSize * kStride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
     std::memset(pixels.mapped, 0xff, pixels.size); // NaN: a pixel no lane wrote cannot pass
     VulkanContext::Submission submission(context);
     submission.dispatch(pipeline, {&pixels}, kTiles);

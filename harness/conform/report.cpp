@@ -42,10 +42,7 @@ std::string formatInterval(const AllowedRange& interval)
     return text;
 }
 
-std::string caseName(const CaseResult& r)
-{
-    return r.function + " " + languageName(r.language) + " " + variantName(r);
-}
+std::string caseName(const CaseResult& r) { return r.function + " " + languageName(r.language) + " " + variantName(r); }
 
 // JSON has no Inf or NaN; write those as strings.
 nlohmann::json number(double value)
@@ -57,10 +54,12 @@ nlohmann::json number(double value)
 
 nlohmann::json intervalJson(const AllowedRange& interval)
 {
-    return {{"lo", number(interval.lo)}, {"hi", number(interval.hi)}, {"loHex", hexFloat(interval.lo)}, {"hiHex", hexFloat(interval.hi)},
+    return {{"lo", number(interval.lo)},
+            {"hi", number(interval.hi)},
+            {"loHex", hexFloat(interval.lo)},
+            {"hiHex", hexFloat(interval.hi)},
             {"maybeNaN", interval.maybeNaN}};
 }
-
 
 } // namespace
 
@@ -77,29 +76,28 @@ void printReport(const ConformReport& report, std::ostream& out)
             for (float value : f.inputs) out << " " << hexFloat(value);
             out << "\n";
             for (std::size_t j = 0; j < f.outputs.size(); ++j) {
-                out << "  result[" << j << "] = " << hexFloat(f.outputs[j]) << "  allowed " << formatInterval(f.allowed[j])
-                    << "  ideal " << hexFloat(f.ideal[j]) << "\n";
+                out << "  result[" << j << "] = " << hexFloat(f.outputs[j]) << "  allowed " << formatInterval(f.allowed[j]) << "  ideal "
+                    << hexFloat(f.ideal[j]) << "\n";
             }
         }
         out << caseName(r) << ": " << r.failures << "/" << r.inputs << " inputs failed\n";
         anyFailure = true;
     }
     char line[320];
-    std::snprintf(line, sizeof line, "%-44s %-4s %-13s %9s %8s %10s %10s %10s %11s\n", "function", "lang", "variant", "inputs",
-                  "failures", "max ULP", "algo ULP", "device ULP", "max abs err");
+    std::snprintf(line, sizeof line, "%-44s %-4s %-13s %9s %8s %10s %10s %10s %11s\n", "function", "lang", "variant", "inputs", "failures", "max ULP",
+                  "algo ULP", "device ULP", "max abs err");
     out << "\n" << line;
     out << std::string(127, '-') << "\n";
     for (const CaseResult& r : report.results) {
         const std::string kind = variantName(r);
         if (r.unsupported) {
-            std::snprintf(line, sizeof line, "%-44s %-4s %-13s %9s  not run: the device lacks SignedZeroInfNanPreserve\n",
-                          r.function.c_str(), languageName(r.language), kind.c_str(), "-");
+            std::snprintf(line, sizeof line, "%-44s %-4s %-13s %9s  not run: the device lacks SignedZeroInfNanPreserve\n", r.function.c_str(),
+                          languageName(r.language), kind.c_str(), "-");
             out << line;
             continue;
         }
         std::snprintf(line, sizeof line, "%-44s %-4s %-13s %9" PRIu64 " %8" PRIu64 " %10.2f %10.2f %10.2f %11.3e\n", r.function.c_str(),
-                      languageName(r.language), kind.c_str(), r.inputs, r.failures, r.maxUlp, r.algorithmMaxUlp, r.deviceMaxUlp,
-                      r.maxAbsError);
+                      languageName(r.language), kind.c_str(), r.inputs, r.failures, r.maxUlp, r.algorithmMaxUlp, r.deviceMaxUlp, r.maxAbsError);
         out << line;
     }
     for (const std::string& message : report.validationMessages) out << "validation: " << message << "\n";
@@ -110,8 +108,8 @@ void printReport(const ConformReport& report, std::ostream& out)
     std::uint64_t failures = 0;
     for (const CaseResult& r : report.results) failures += r.failures;
     std::snprintf(line, sizeof line, "%s: %zu cases, %" PRIu64 " failures, %zu validation messages on %s (%s) in %.1f s (compile %.1f s)\n",
-                  report.passed() ? "PASS" : "FAIL", report.results.size(), failures, report.validationMessages.size(),
-                  report.device.name.c_str(), report.device.driverInfo.c_str(), report.totalSeconds, report.compileSeconds);
+                  report.passed() ? "PASS" : "FAIL", report.results.size(), failures, report.validationMessages.size(), report.device.name.c_str(),
+                  report.device.driverInfo.c_str(), report.totalSeconds, report.compileSeconds);
     out << "\n" << line;
 }
 
@@ -202,11 +200,20 @@ std::string xmlEscape(const std::string& text)
     std::string escaped;
     for (char c : text) {
         switch (c) {
-        case '&': escaped += "&amp;"; break;
-        case '<': escaped += "&lt;"; break;
-        case '>': escaped += "&gt;"; break;
-        case '"': escaped += "&quot;"; break;
-        default: escaped += c;
+        case '&':
+            escaped += "&amp;";
+            break;
+        case '<':
+            escaped += "&lt;";
+            break;
+        case '>':
+            escaped += "&gt;";
+            break;
+        case '"':
+            escaped += "&quot;";
+            break;
+        default:
+            escaped += c;
         }
     }
     return escaped;
@@ -227,21 +234,19 @@ void writeJunitReport(const ConformReport& report, const std::filesystem::path& 
     for (const CaseResult& r : report.results) failures += r.failures ? 1 : 0;
     const bool validationFailed = !report.validationMessages.empty();
     file << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    file << "<testsuites name=\"specaa conform\" tests=\"" << report.results.size() + 1 << "\" failures=\""
-         << failures + (validationFailed ? 1 : 0) << "\" time=\"" << report.totalSeconds << "\">\n";
+    file << "<testsuites name=\"specaa conform\" tests=\"" << report.results.size() + 1 << "\" failures=\"" << failures + (validationFailed ? 1 : 0)
+         << "\" time=\"" << report.totalSeconds << "\">\n";
     for (const auto& [name, cases] : suites) {
         std::size_t suiteFailures = 0;
         for (const CaseResult* r : cases) suiteFailures += r->failures ? 1 : 0;
-        file << "  <testsuite name=\"" << xmlEscape(name) << "\" tests=\"" << cases.size() << "\" failures=\"" << suiteFailures
-             << "\">\n";
+        file << "  <testsuite name=\"" << xmlEscape(name) << "\" tests=\"" << cases.size() << "\" failures=\"" << suiteFailures << "\">\n";
         for (const CaseResult* r : cases) {
             file << "    <testcase classname=\"" << xmlEscape(name) << "\" name=\"" << xmlEscape(r->function) << "\">\n";
             if (r->unsupported) file << "      <skipped message=\"the device lacks SignedZeroInfNanPreserve\"/>\n";
             if (r->failures) {
                 file << "      <failure message=\"" << r->failures << "/" << r->inputs << " inputs failed\">";
                 for (const Failure& f : r->firstFailures) {
-                    file << xmlEscape("input #" + std::to_string(f.inputIndex) + (f.label.empty() ? "" : " (" + f.label + ")") + ": " +
-                                      f.reason)
+                    file << xmlEscape("input #" + std::to_string(f.inputIndex) + (f.label.empty() ? "" : " (" + f.label + ")") + ": " + f.reason)
                          << "\n";
                 }
                 file << "</failure>\n";

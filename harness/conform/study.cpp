@@ -62,8 +62,10 @@ void grazingTable(const VulkanContext& context, const CompileRecipe& recipe, std
     }
     const auto axis = evaluateOnDevice(context, function("specaaFilterAxisAligned"), Language::Glsl, Precision::Fp32, recipe, axisInputs);
     const auto kaplanyan = evaluateOnDevice(context, function("specaaFilterKaplanyan2016"), Language::Glsl, Precision::Fp32, recipe, kaplanyanInputs);
-    const auto matrixProjected = evaluateOnDevice(context, function("specaaFilterAnisotropic"), Language::Glsl, Precision::Fp32, recipe, anisotropicProjected);
-    const auto matrixSlope = evaluateOnDevice(context, function("specaaFilterAnisotropic"), Language::Glsl, Precision::Fp32, recipe, anisotropicSlope);
+    const auto matrixProjected =
+        evaluateOnDevice(context, function("specaaFilterAnisotropic"), Language::Glsl, Precision::Fp32, recipe, anisotropicProjected);
+    const auto matrixSlope =
+        evaluateOnDevice(context, function("specaaFilterAnisotropic"), Language::Glsl, Precision::Fp32, recipe, anisotropicSlope);
 
     out << "### Slope against projected space at grazing half vectors\n\n"
         << "The half vector turns by " << kTurn << " rad per pixel; alpha = 0.01 (alpha2 = 1e-4), sigma2 = 1/(2 pi), kappa = 0.18; "
@@ -72,9 +74,9 @@ void grazingTable(const VulkanContext& context, const CompileRecipe& recipe, std
            "| anisotropic A'xx (projected) | anisotropic A'xx (slope) |\n"
         << "| --- | --- | --- | --- | --- | --- | --- |\n";
     for (std::size_t i = 0; i < std::size(heights); ++i) {
-        out << "| " << format("%g", heights[i]) << " | " << format("%.3g", projectedWidth[i]) << " | " << format("%.3g", slopeWidth[i])
-            << " | " << format("%.4g", axis[i * 2]) << " | " << format("%.4g", kaplanyan[i * 2]) << " | "
-            << format("%.4g", matrixProjected[i * 4]) << " | " << format("%.4g", matrixSlope[i * 4]) << " |\n";
+        out << "| " << format("%g", heights[i]) << " | " << format("%.3g", projectedWidth[i]) << " | " << format("%.3g", slopeWidth[i]) << " | "
+            << format("%.4g", axis[i * 2]) << " | " << format("%.4g", kaplanyan[i * 2]) << " | " << format("%.4g", matrixProjected[i * 4]) << " | "
+            << format("%.4g", matrixSlope[i * 4]) << " |\n";
     }
     out << "\n";
 }
@@ -115,8 +117,8 @@ void halfPrecisionTable(const VulkanContext& context, const CompileRecipe& recip
     out << "\n### fp16: the smallest alpha2 that survives (zero derivatives return alpha2)\n\n"
         << "| alpha2 | fp16 result |\n| --- | --- |\n";
     for (std::size_t i = 0; i < roughnessExponents.size(); ++i) {
-        out << "| 2^" << roughnessExponents[i] << " = " << format("%.3g", std::ldexp(1.0, roughnessExponents[i])) << " | "
-            << format("%.3g", kept[i]) << " |\n";
+        out << "| 2^" << roughnessExponents[i] << " = " << format("%.3g", std::ldexp(1.0, roughnessExponents[i])) << " | " << format("%.3g", kept[i])
+            << " |\n";
     }
     out << "\n";
 }

@@ -108,9 +108,8 @@ void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& o
 
     const std::vector<Target> targets = costTargets();
     std::vector<Measured> counts(selected.size() * targets.size());
-    runJobsOnAllCores(counts.size(), [&](std::size_t job) {
-        counts[job] = measure(*selected[job / targets.size()], targets[job % targets.size()], tree);
-    });
+    runJobsOnAllCores(counts.size(),
+                      [&](std::size_t job) { counts[job] = measure(*selected[job / targets.size()], targets[job % targets.size()], tree); });
 
     out << "Float operations per function in SPIR-V after spirv-opt -O (a vector operation counts once).\n"
            "fp32 columns: operations; fp16 columns: fp16 operations / fp32 operations / conversions;\n"
@@ -151,7 +150,8 @@ void runCost(const CostOptions& options, const ShaderTree& tree, std::ostream& o
     }
     // The lane operations by unit of the GLSL fp32 and fp16 targets: what specaa bench's class bound
     // reads (gpu/instruction_classes.hpp; float-valued results only).
-    out << "\nLane operations by unit (gpu/instruction_classes.hpp), GLSL fp32 | GLSL fp16: FP32 FMA / FP16 FMA (pair lanes) / special-function / ALU / conversion\n";
+    out << "\nLane operations by unit (gpu/instruction_classes.hpp), GLSL fp32 | GLSL fp16: FP32 FMA / FP16 FMA (pair lanes) / special-function / "
+           "ALU / conversion\n";
     std::size_t fp32Target = targets.size(), fp16Target = targets.size();
     for (std::size_t t = 0; t < targets.size(); ++t) {
         if (targets[t].language != Language::Glsl) continue;

@@ -14,30 +14,63 @@ namespace {
 
 std::string coreName(spv::Op opcode)
 {
-    static const std::unordered_map<spv::Op, const char*> names{
-        {spv::OpFNegate, "FNegate"}, {spv::OpFAdd, "FAdd"}, {spv::OpFSub, "FSub"}, {spv::OpFMul, "FMul"}, {spv::OpFDiv, "FDiv"},
-        {spv::OpFRem, "FRem"}, {spv::OpFMod, "FMod"}, {spv::OpVectorTimesScalar, "VectorTimesScalar"},
-        {spv::OpMatrixTimesScalar, "MatrixTimesScalar"}, {spv::OpVectorTimesMatrix, "VectorTimesMatrix"},
-        {spv::OpMatrixTimesVector, "MatrixTimesVector"}, {spv::OpMatrixTimesMatrix, "MatrixTimesMatrix"},
-        {spv::OpOuterProduct, "OuterProduct"}, {spv::OpDot, "Dot"}, {spv::OpSelect, "Select"}, {spv::OpFOrdEqual, "FOrdEqual"},
-        {spv::OpFUnordEqual, "FUnordEqual"}, {spv::OpFOrdNotEqual, "FOrdNotEqual"}, {spv::OpFUnordNotEqual, "FUnordNotEqual"},
-        {spv::OpFOrdLessThan, "FOrdLessThan"}, {spv::OpFUnordLessThan, "FUnordLessThan"}, {spv::OpFOrdGreaterThan, "FOrdGreaterThan"},
-        {spv::OpFUnordGreaterThan, "FUnordGreaterThan"}, {spv::OpFOrdLessThanEqual, "FOrdLessThanEqual"},
-        {spv::OpFUnordLessThanEqual, "FUnordLessThanEqual"}, {spv::OpFOrdGreaterThanEqual, "FOrdGreaterThanEqual"},
-        {spv::OpFUnordGreaterThanEqual, "FUnordGreaterThanEqual"}};
+    static const std::unordered_map<spv::Op, const char*> names{{spv::OpFNegate, "FNegate"},
+                                                                {spv::OpFAdd, "FAdd"},
+                                                                {spv::OpFSub, "FSub"},
+                                                                {spv::OpFMul, "FMul"},
+                                                                {spv::OpFDiv, "FDiv"},
+                                                                {spv::OpFRem, "FRem"},
+                                                                {spv::OpFMod, "FMod"},
+                                                                {spv::OpVectorTimesScalar, "VectorTimesScalar"},
+                                                                {spv::OpMatrixTimesScalar, "MatrixTimesScalar"},
+                                                                {spv::OpVectorTimesMatrix, "VectorTimesMatrix"},
+                                                                {spv::OpMatrixTimesVector, "MatrixTimesVector"},
+                                                                {spv::OpMatrixTimesMatrix, "MatrixTimesMatrix"},
+                                                                {spv::OpOuterProduct, "OuterProduct"},
+                                                                {spv::OpDot, "Dot"},
+                                                                {spv::OpSelect, "Select"},
+                                                                {spv::OpFOrdEqual, "FOrdEqual"},
+                                                                {spv::OpFUnordEqual, "FUnordEqual"},
+                                                                {spv::OpFOrdNotEqual, "FOrdNotEqual"},
+                                                                {spv::OpFUnordNotEqual, "FUnordNotEqual"},
+                                                                {spv::OpFOrdLessThan, "FOrdLessThan"},
+                                                                {spv::OpFUnordLessThan, "FUnordLessThan"},
+                                                                {spv::OpFOrdGreaterThan, "FOrdGreaterThan"},
+                                                                {spv::OpFUnordGreaterThan, "FUnordGreaterThan"},
+                                                                {spv::OpFOrdLessThanEqual, "FOrdLessThanEqual"},
+                                                                {spv::OpFUnordLessThanEqual, "FUnordLessThanEqual"},
+                                                                {spv::OpFOrdGreaterThanEqual, "FOrdGreaterThanEqual"},
+                                                                {spv::OpFUnordGreaterThanEqual, "FUnordGreaterThanEqual"}};
     auto found = names.find(opcode);
     return found != names.end() ? found->second : "Op" + std::to_string(opcode);
 }
 
 std::string glslStd450Name(std::uint32_t instruction)
 {
-    static const std::unordered_map<std::uint32_t, const char*> names{
-        {GLSLstd450FAbs, "FAbs"}, {GLSLstd450FSign, "FSign"}, {GLSLstd450Floor, "Floor"}, {GLSLstd450Ceil, "Ceil"},
-        {GLSLstd450Fract, "Fract"}, {GLSLstd450Pow, "Pow"}, {GLSLstd450Exp, "Exp"}, {GLSLstd450Log, "Log"},
-        {GLSLstd450Sqrt, "Sqrt"}, {GLSLstd450InverseSqrt, "InverseSqrt"}, {GLSLstd450FMin, "FMin"}, {GLSLstd450FMax, "FMax"},
-        {GLSLstd450FClamp, "FClamp"}, {GLSLstd450FMix, "FMix"}, {GLSLstd450Step, "Step"}, {GLSLstd450SmoothStep, "SmoothStep"},
-        {GLSLstd450Fma, "Fma"}, {GLSLstd450Length, "Length"}, {GLSLstd450Distance, "Distance"}, {GLSLstd450Cross, "Cross"},
-        {GLSLstd450Normalize, "Normalize"}, {GLSLstd450NMin, "NMin"}, {GLSLstd450NMax, "NMax"}, {GLSLstd450NClamp, "NClamp"}};
+    static const std::unordered_map<std::uint32_t, const char*> names{{GLSLstd450FAbs, "FAbs"},
+                                                                      {GLSLstd450FSign, "FSign"},
+                                                                      {GLSLstd450Floor, "Floor"},
+                                                                      {GLSLstd450Ceil, "Ceil"},
+                                                                      {GLSLstd450Fract, "Fract"},
+                                                                      {GLSLstd450Pow, "Pow"},
+                                                                      {GLSLstd450Exp, "Exp"},
+                                                                      {GLSLstd450Log, "Log"},
+                                                                      {GLSLstd450Sqrt, "Sqrt"},
+                                                                      {GLSLstd450InverseSqrt, "InverseSqrt"},
+                                                                      {GLSLstd450FMin, "FMin"},
+                                                                      {GLSLstd450FMax, "FMax"},
+                                                                      {GLSLstd450FClamp, "FClamp"},
+                                                                      {GLSLstd450FMix, "FMix"},
+                                                                      {GLSLstd450Step, "Step"},
+                                                                      {GLSLstd450SmoothStep, "SmoothStep"},
+                                                                      {GLSLstd450Fma, "Fma"},
+                                                                      {GLSLstd450Length, "Length"},
+                                                                      {GLSLstd450Distance, "Distance"},
+                                                                      {GLSLstd450Cross, "Cross"},
+                                                                      {GLSLstd450Normalize, "Normalize"},
+                                                                      {GLSLstd450NMin, "NMin"},
+                                                                      {GLSLstd450NMax, "NMax"},
+                                                                      {GLSLstd450NClamp, "NClamp"}};
     auto found = names.find(instruction);
     return found != names.end() ? found->second : "GLSL.std.450 #" + std::to_string(instruction);
 }

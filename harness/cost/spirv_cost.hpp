@@ -15,11 +15,11 @@ struct FloatOperationCounts {
     // (a comparison by its operands' width). A vector operation counts once.
     int fp16 = 0;
     int fp32 = 0;
-    int conversions = 0;                 // OpFConvert of a computed value, either way
+    int conversions = 0; // OpFConvert of a computed value, either way
     // OpFConvert of a constant: a driver folds it, but the SPIRV-Tools of Debian 12 (2023.1) does
     // not, so it is counted apart.
     int constantConversions = 0;
-    int relaxed = 0;                     // of the fp32 ones, those decorated RelaxedPrecision
+    int relaxed = 0;                       // of the fp32 ones, those decorated RelaxedPrecision
     std::map<std::string, int> fp32ByName; // "Sqrt": 2, "FMul": 1, ...: which operations ran in fp32
     std::map<std::string, int> fp16ByName;
 };

@@ -32,7 +32,9 @@ using namespace diagnosis;
 
 const char* shippedName(PortKind kind)
 {
-    return kind == PortKind::Isotropic ? "specaaFilterIsotropic" : kind == PortKind::AxisAligned ? "specaaFilterAxisAligned" : "specaaFilterAnisotropic";
+    return kind == PortKind::Isotropic     ? "specaaFilterIsotropic"
+           : kind == PortKind::AxisAligned ? "specaaFilterAxisAligned"
+                                           : "specaaFilterAnisotropic";
 }
 
 // One input as a user reads it: the roughness in the port's domain and the derivatives.
@@ -44,8 +46,8 @@ std::string describeInput(const DiagnoseOptions& o, const Sample& s)
         t << in << " " << number(s.portInputs[0]) << ", |dndx| " << number(std::sqrt(dot3(s.du, s.du))) << ", |dndy| "
           << number(std::sqrt(dot3(s.dv, s.dv)));
     } else {
-        t << in << " (" << number(s.portInputs[0]) << ", " << number(s.portInputs[1]) << "), deltaU (" << number(s.du[0]) << ", "
-          << number(s.du[1]) << "), deltaV (" << number(s.dv[0]) << ", " << number(s.dv[1]) << ")";
+        t << in << " (" << number(s.portInputs[0]) << ", " << number(s.portInputs[1]) << "), deltaU (" << number(s.du[0]) << ", " << number(s.du[1])
+          << "), deltaV (" << number(s.dv[0]) << ", " << number(s.dv[1]) << ")";
     }
     return t.str();
 }
@@ -65,7 +67,8 @@ bool sameOutput(PortKind kind, const PortOutput& a, const PortOutput& b, const T
     const double matrixScale = std::max({std::abs(a.alpha2[0]), std::abs(a.alpha2[2]), std::abs(b.alpha2[0]), std::abs(b.alpha2[2])});
     for (int e = 0; e < n; ++e) {
         // A result that cancels below its input keeps the input's rounding: the scale is at least the input's.
-        const double scale = std::max(kind == PortKind::Anisotropic ? matrixScale : std::max(std::abs(a.alpha2[e]), std::abs(b.alpha2[e])), inputScale);
+        const double scale =
+            std::max(kind == PortKind::Anisotropic ? matrixScale : std::max(std::abs(a.alpha2[e]), std::abs(b.alpha2[e])), inputScale);
         if (std::abs(a.alpha2[e] - b.alpha2[e]) > t.relative * scale + t.floor) return false;
     }
     return true;
@@ -75,7 +78,7 @@ bool sameOutput(PortKind kind, const PortOutput& a, const PortOutput& b, const T
 bool unchanged(PortKind kind, const Sample& s, const PortOutput& y, const Tolerance& t)
 {
     PortOutput input;
-    input.alpha2 = kind == PortKind::Isotropic ? std::array<double, 3>{s.alpha2[0], 0, 0}
+    input.alpha2 = kind == PortKind::Isotropic     ? std::array<double, 3>{s.alpha2[0], 0, 0}
                    : kind == PortKind::AxisAligned ? std::array<double, 3>{s.alpha2[0], s.alpha2[1], 0}
                                                    : std::array<double, 3>{s.alpha2[0], 0, s.alpha2[1]};
     return sameOutput(kind, input, y, t);
@@ -123,11 +126,13 @@ std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std:
         std::string example;
     };
     const char* pair = o.kind == PortKind::Isotropic ? "dndx and dndy" : "deltaU and deltaV";
-    Clause identity{"changes the roughness where both derivatives are zero (a filter returns its input there: a floor, a bias or a cap is not a kernel)"};
+    Clause identity{
+        "changes the roughness where both derivatives are zero (a filter returns its input there: a floor, a bias or a cap is not a kernel)"};
     Clause widens{"returns less than its input roughness (a filter only widens the lobe: a cap, a clamp on the sum or a sign error narrows it)"};
     Clause symmetric{std::string("is not symmetric in ") + pair + " (swapping them changes the output; the pixel's two axes are alike)"};
-    Clause rotation{o.kind == PortKind::Isotropic ? "is not invariant under rotating both derivative vectors (an isotropic kernel depends on their lengths only)"
-                                                  : "is not invariant under rotating the screen axes (mixing deltaU and deltaV by a rotation keeps dU dU^T + dV dV^T)"};
+    Clause rotation{o.kind == PortKind::Isotropic
+                        ? "is not invariant under rotating both derivative vectors (an isotropic kernel depends on their lengths only)"
+                        : "is not invariant under rotating the screen axes (mixing deltaU and deltaV by a rotation keeps dU dU^T + dV dV^T)"};
     Clause monotone{"is not monotone in the derivatives: doubling them lowers the output (a wider spread of normals never narrows the lobe)"};
     auto record = [&](Clause& c, bool violated, const std::string& example) {
         ++c.of;
@@ -173,7 +178,8 @@ std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std:
     std::vector<std::string> words;
     for (const Clause* c : {&identity, &widens, &symmetric, &rotation, &monotone}) {
         if (c->count) {
-            words.push_back("[contract] " + c->words + ": on " + std::to_string(c->count) + " of " + std::to_string(c->of) + " inputs, e.g. " + c->example);
+            words.push_back("[contract] " + c->words + ": on " + std::to_string(c->count) + " of " + std::to_string(c->of) + " inputs, e.g. " +
+                            c->example);
         }
     }
     return words;
@@ -185,8 +191,8 @@ std::vector<std::string> contractViolations(const DiagnoseOptions& o, const std:
 // the filters' contract.
 std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypothesis& h, const Hypothesis& shipped)
 {
-    if (h.shape != Shape::Correct || h.domain != RoughnessDomain::Alpha2 || h.clampOnSum || h.saturate != shipped.saturate || h.form != KernelForm::Quadratic ||
-        h.maxCombine || h.floor) {
+    if (h.shape != Shape::Correct || h.domain != RoughnessDomain::Alpha2 || h.clampOnSum || h.saturate != shipped.saturate ||
+        h.form != KernelForm::Quadratic || h.maxCombine || h.floor) {
         return {};
     }
     if (h.coefficientWords.empty() && h.clampWords.empty()) return {};
@@ -198,8 +204,14 @@ std::vector<std::string> matchingConstants(const DiagnoseOptions& o, const Hypot
     if (o.kind != PortKind::Anisotropic) constants += " --kappa " + number(*matchingKappa);
     const char* kind = kindName(o.kind);
     std::string command = "specaa diagnose " + o.file.string() + " --entry " + o.entry + " --kind " + kind + " " + constants;
-    if (o.domainIn != RoughnessDomain::Alpha2) command += std::string(" --roughness-in ") + (o.domainIn == RoughnessDomain::Alpha ? "alpha" : o.domainIn == RoughnessDomain::Smoothness ? "smoothness" : "perceptual-roughness");
-    if (o.domainOut != RoughnessDomain::Alpha2) command += std::string(" --roughness-out ") + (o.domainOut == RoughnessDomain::Alpha ? "alpha" : o.domainOut == RoughnessDomain::Smoothness ? "smoothness" : "perceptual-roughness");
+    if (o.domainIn != RoughnessDomain::Alpha2)
+        command += std::string(" --roughness-in ") + (o.domainIn == RoughnessDomain::Alpha        ? "alpha"
+                                                      : o.domainIn == RoughnessDomain::Smoothness ? "smoothness"
+                                                                                                  : "perceptual-roughness");
+    if (o.domainOut != RoughnessDomain::Alpha2)
+        command += std::string(" --roughness-out ") + (o.domainOut == RoughnessDomain::Alpha        ? "alpha"
+                                                       : o.domainOut == RoughnessDomain::Smoothness ? "smoothness"
+                                                                                                    : "perceptual-roughness");
     if (o.precision == Precision::Fp16) command += " --precision fp16";
     return {"it is " + std::string(shippedName(o.kind)) + " at " + constants + ": confirm with `" + command + "`"};
 }
@@ -215,10 +227,12 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     if (o.kind == PortKind::Anisotropic && (o.domainIn != RoughnessDomain::Alpha2 || o.domainOut != RoughnessDomain::Alpha2)) {
         throw Error("an anisotropic port takes and returns alpha2 (its result is a matrix in alpha2): --roughness-in and --roughness-out alpha2");
     }
-    if (o.kind == PortKind::NormalMap && o.takesParameters) throw Error("--parameters is for the derivative kinds: a normal-map port takes (roughness, averageNormalLength)");
+    if (o.kind == PortKind::NormalMap && o.takesParameters)
+        throw Error("--parameters is for the derivative kinds: a normal-map port takes (roughness, averageNormalLength)");
     if (o.kind == PortKind::LeanMap) {
         if (o.takesParameters || o.sigma2 || o.kappa) {
-            throw Error("--parameters, --sigma2 and --kappa are for the derivative kinds: a LEAN term has no constant to set (lean-map ports take (meanSlope, secondMoments))");
+            throw Error("--parameters, --sigma2 and --kappa are for the derivative kinds: a LEAN term has no constant to set (lean-map ports take "
+                        "(meanSlope, secondMoments))");
         }
         if (o.domainIn != RoughnessDomain::Alpha2 || o.domainOut != RoughnessDomain::Alpha2) {
             throw Error("a lean-map port takes slope moments and returns the alpha2 matrix: --roughness-in and --roughness-out do not apply");
@@ -291,12 +305,12 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
         }
     }
 
-    const auto bases = static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [](const Sample& s) { return s.probe == Probe::None; }));
-    out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " ("
-        << kindName(o.kind) << ", "
-        << domainName(o.domainIn) << " -> " << domainName(o.domainOut) << ", " << languageName(o.language) << " " << precisionName(o.precision)
-        << ") against " << shipped->name << " (sigma2 " << number(sigma2) << (o.kind == PortKind::Anisotropic ? "" : ", kappa " + number(kappa))
-        << ") on " << context.info().name << ", " << bases << " inputs and " << samples.size() - bases << " contract probes\n";
+    const auto bases =
+        static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [](const Sample& s) { return s.probe == Probe::None; }));
+    out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " (" << kindName(o.kind) << ", " << domainName(o.domainIn) << " -> "
+        << domainName(o.domainOut) << ", " << languageName(o.language) << " " << precisionName(o.precision) << ") against " << shipped->name
+        << " (sigma2 " << number(sigma2) << (o.kind == PortKind::Anisotropic ? "" : ", kappa " + number(kappa)) << ") on " << context.info().name
+        << ", " << bases << " inputs and " << samples.size() - bases << " contract probes\n";
 
     const Tolerance tolerance = toleranceOf(o.precision);
     const Candidates candidates = makeCandidates(o, sigma2, kappa, samples, outputs);
@@ -305,14 +319,16 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     std::vector<std::size_t> nonFinite, negative;
     for (std::size_t i = 0; i < samples.size(); ++i) {
         if (samples[i].probe != Probe::None) continue;
-        if (!outputs[i].finite) nonFinite.push_back(i);
-        else ++finiteCount;
+        if (!outputs[i].finite)
+            nonFinite.push_back(i);
+        else
+            ++finiteCount;
         if (outputs[i].negative) negative.push_back(i);
     }
     std::vector<std::string> words;
     if (!nonFinite.empty()) {
-        words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite.size()) + " of " + std::to_string(finiteCount + nonFinite.size()) +
-                        " inputs inside the contract (the shipped filter is finite on all of them)");
+        words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite.size()) + " of " +
+                        std::to_string(finiteCount + nonFinite.size()) + " inputs inside the contract (the shipped filter is finite on all of them)");
     }
     if (!negative.empty()) words.push_back("[range] negative outputs on " + std::to_string(negative.size()) + " inputs");
 
@@ -321,7 +337,7 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     std::vector<PortOutput> shippedAlpha2(samples.size());
     for (std::size_t i = 0; i < samples.size(); ++i) {
         const float* z = shippedOutputs.data() + i * width;
-        shippedAlpha2[i].alpha2 = o.kind == PortKind::Anisotropic ? std::array<double, 3>{z[0], z[1], z[3]}
+        shippedAlpha2[i].alpha2 = o.kind == PortKind::Anisotropic   ? std::array<double, 3>{z[0], z[1], z[3]}
                                   : o.kind == PortKind::AxisAligned ? std::array<double, 3>{z[0], z[1], 0}
                                                                     : std::array<double, 3>{z[0], 0, 0};
         for (std::size_t e = 0; e < width; ++e) shippedAlpha2[i].finite = shippedAlpha2[i].finite && std::isfinite(z[e]);
@@ -373,7 +389,8 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
                 }
             }
             const int deviations = deviationsOf(h);
-            const bool better = !best || explainedInformative > bestInformative || (explainedInformative == bestInformative && deviations < bestDeviations);
+            const bool better =
+                !best || explainedInformative > bestInformative || (explainedInformative == bestInformative && deviations < bestDeviations);
             if (better) {
                 best = &h;
                 bestExplained = explained;
@@ -387,7 +404,8 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     std::vector<std::string> matching; // the constants at which a port that differs only in them matches
     if (best) {
         for (std::size_t i = 0; i < samples.size(); ++i) {
-            if (samples[i].probe == Probe::None && outputs[i].finite && !explains(o.kind, predict(o.kind, *best, samples[i]), outputs[i], tolerance, samples[i])) {
+            if (samples[i].probe == Probe::None && outputs[i].finite &&
+                !explains(o.kind, predict(o.kind, *best, samples[i]), outputs[i], tolerance, samples[i])) {
                 unexplained.push_back(i);
             }
         }
@@ -402,15 +420,17 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
                             std::to_string(finiteCount) + " inputs, where its output is off by more than 2^-5 relative");
         } else {
             words.push_back("[unexplained] no known deviation explains every output: the closest explains " + std::to_string(bestInformative) +
-                            " of the " + std::to_string(informativeCount) + " informative inputs (a derivative, a changed and unsaturated output) and " +
-                            std::to_string(bestExplained) + " of all " + std::to_string(finiteCount));
+                            " of the " + std::to_string(informativeCount) +
+                            " informative inputs (a derivative, a changed and unsaturated output) and " + std::to_string(bestExplained) + " of all " +
+                            std::to_string(finiteCount));
             closest = bugs.empty() ? std::vector<std::string>{"the shipped filter"} : bugs;
         }
         if (o.precision == Precision::Fp16 && !nonFinite.empty() && bugs.empty() && explainedAll) {
             words.insert(words.begin(), "[fp16] fp16 failure: NaN or Inf where fp32 arithmetic would be finite");
         }
     }
-    if (!messages.empty()) words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
+    if (!messages.empty())
+        words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
 
     if (words.empty()) {
         out << "matches within " << static_cast<long long>(std::ceil(portUlp)) << " ulp of the double-precision model of " << shipped->name
@@ -429,8 +449,8 @@ int runDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, std::ostr
     auto departure = [&](std::size_t i) {
         if (!outputs[i].finite) return HUGE_VAL;
         const std::array<double, 4>& m = model[i];
-        const std::array<double, 3> shippedAlpha2 = o.kind == PortKind::Anisotropic ? std::array<double, 3>{m[0], m[1], m[3]}
-                                                                                      : std::array<double, 3>{m[0], m[1], 0};
+        const std::array<double, 3> shippedAlpha2 =
+            o.kind == PortKind::Anisotropic ? std::array<double, 3>{m[0], m[1], m[3]} : std::array<double, 3>{m[0], m[1], 0};
         double worst = 0;
         const double scale = o.kind == PortKind::Anisotropic ? std::max(std::abs(m[0]), std::abs(m[3])) : 0;
         for (int e = 0; e < 3; ++e) {
@@ -474,39 +494,49 @@ Command addDiagnoseCommand(CLI::App& app)
     };
     auto state = std::make_shared<State>();
     CLI::App* command = app.add_subcommand(
-        "diagnose",
-        "run your port of a specaa filter beside the shipped one and name how it deviates (docs/porting.md). Signatures (GLSL; HLSL "
-        "float3/float2/float2x2, fp16 f16vec/half types): isotropic float NAME(float roughness, vec3 dndx, vec3 dndy); axis-aligned "
-        "vec2 NAME(vec2 roughnessXY, vec2 deltaU, vec2 deltaV); anisotropic mat2 NAME(vec2 alpha2XY, vec2 deltaU, vec2 deltaV) "
-        "returning the alpha2 matrix; with --parameters each ends in (float sigma2, float kappa) (anisotropic: sigma2 only); normal-map "
-        "float NAME(float roughness, float averageNormalLength), the roughness with a map term on the filtered normal's length added; "
-        "lean-map mat2 NAME(vec2 meanSlope, vec3 secondMoments), the alpha2 matrix a LEAN map adds");
-    command->add_flag_callback(
-               "--classes", [] {
-                   std::cout << deviationClassesTable();
-                   throw CLI::Success();
-               },
-               "print the classes of deviation it can name (tag, ports, meaning, fixture) and exit")
+        "diagnose", "run your port of a specaa filter beside the shipped one and name how it deviates (docs/porting.md). Signatures (GLSL; HLSL "
+                    "float3/float2/float2x2, fp16 f16vec/half types): isotropic float NAME(float roughness, vec3 dndx, vec3 dndy); axis-aligned "
+                    "vec2 NAME(vec2 roughnessXY, vec2 deltaU, vec2 deltaV); anisotropic mat2 NAME(vec2 alpha2XY, vec2 deltaU, vec2 deltaV) "
+                    "returning the alpha2 matrix; with --parameters each ends in (float sigma2, float kappa) (anisotropic: sigma2 only); normal-map "
+                    "float NAME(float roughness, float averageNormalLength), the roughness with a map term on the filtered normal's length added; "
+                    "lean-map mat2 NAME(vec2 meanSlope, vec3 secondMoments), the alpha2 matrix a LEAN map adds");
+    command
+        ->add_flag_callback(
+            "--classes",
+            [] {
+                std::cout << deviationClassesTable();
+                throw CLI::Success();
+            },
+            "print the classes of deviation it can name (tag, ports, meaning, fixture) and exit")
         ->trigger_on_parse();
     command->add_option("--device", state->diagnose.run.device, "Vulkan device: index or part of its name (default: the first)")->check(nonEmpty());
     command->add_flag("--validation", state->diagnose.run.validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
     addShaderOptions(*command, state->shaders);
-    command->add_option("file", state->diagnose.file, "the GLSL (.glsl) or HLSL (.hlsl) file holding the function (and what it calls; no main; a #version line is ignored)")
+    command
+        ->add_option("file", state->diagnose.file,
+                     "the GLSL (.glsl) or HLSL (.hlsl) file holding the function (and what it calls; no main; a #version line is ignored)")
         ->required()
         ->check(nonEmpty());
     command->add_option("--entry", state->diagnose.entry, "the function's name")->required()->check(nonEmpty());
-    command->add_option("--kind", state->kind,
-                        "isotropic, axis-aligned, anisotropic, normal-map (a map term on the filtered normal's length) or lean-map (a LEAN "
-                        "map's term on the slope moments)")
+    command
+        ->add_option("--kind", state->kind,
+                     "isotropic, axis-aligned, anisotropic, normal-map (a map term on the filtered normal's length) or lean-map (a LEAN "
+                     "map's term on the slope moments)")
         ->required()
         ->check(CLI::IsMember({"isotropic", "axis-aligned", "anisotropic", "normal-map", "lean-map"}));
-    command->add_option("--time-limit", state->timeLimitSeconds,
-                        "seconds the device may take to compile and run the port (default 60): past it, one line and exit 2")
+    command
+        ->add_option("--time-limit", state->timeLimitSeconds,
+                     "seconds the device may take to compile and run the port (default 60): past it, one line and exit 2")
         ->check(CLI::Range(1, 3600));
     const auto domains = CLI::IsMember({"alpha2", "alpha", "perceptual-roughness", "smoothness"});
-    command->add_option("--roughness-in", state->domainIn, "the roughness it takes: alpha2 (default), alpha, perceptual-roughness or smoothness (1 - perceptual roughness)")->check(domains);
-    command->add_option("--roughness-out", state->domainOut, "the roughness it returns: alpha2 (default), alpha, perceptual-roughness or smoothness")->check(domains);
-    command->add_option("--sigma2", state->sigma2, "the pixel-filter variance the port means, in [1/256, 1] (default 1/(2 pi), SPECAA_DEFAULT_SIGMA2)");
+    command
+        ->add_option("--roughness-in", state->domainIn,
+                     "the roughness it takes: alpha2 (default), alpha, perceptual-roughness or smoothness (1 - perceptual roughness)")
+        ->check(domains);
+    command->add_option("--roughness-out", state->domainOut, "the roughness it returns: alpha2 (default), alpha, perceptual-roughness or smoothness")
+        ->check(domains);
+    command->add_option("--sigma2", state->sigma2,
+                        "the pixel-filter variance the port means, in [1/256, 1] (default 1/(2 pi), SPECAA_DEFAULT_SIGMA2)");
     command->add_option("--kappa", state->kappa, "the clamp on the kernel's alpha2 the port means, in (0, 1] (default 0.18)");
     command->add_flag("--parameters", state->diagnose.takesParameters, "the function takes sigma2 and kappa as its last arguments");
     command->add_option("--language", state->language, "glsl or hlsl (default: from the file's extension)")->check(CLI::IsMember({"glsl", "hlsl"}));

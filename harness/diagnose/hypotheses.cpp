@@ -25,10 +25,14 @@ double addKernel(const Hypothesis& h, double alpha2, double kernel, bool saturat
 double kernelMeasure(KernelForm form, double exponent, double q, const Sample& s)
 {
     switch (form) {
-    case KernelForm::Quadratic: return q;
-    case KernelForm::PowerOfSum: return std::pow(dot3(s.du, s.du) + dot3(s.dv, s.dv), exponent);
-    case KernelForm::PowerOfLarger: return std::pow(std::max(dot3(s.du, s.du), dot3(s.dv, s.dv)), exponent);
-    case KernelForm::Length: return std::sqrt(dot3(s.du, s.du) + dot3(s.dv, s.dv));
+    case KernelForm::Quadratic:
+        return q;
+    case KernelForm::PowerOfSum:
+        return std::pow(dot3(s.du, s.du) + dot3(s.dv, s.dv), exponent);
+    case KernelForm::PowerOfLarger:
+        return std::pow(std::max(dot3(s.du, s.du), dot3(s.dv, s.dv)), exponent);
+    case KernelForm::Length:
+        return std::sqrt(dot3(s.du, s.du) + dot3(s.dv, s.dv));
     case KernelForm::ComponentMax: {
         double m = 0;
         for (int c = 0; c < 3; ++c) m = std::max({m, std::abs(s.du[c]), std::abs(s.dv[c])});
@@ -49,7 +53,9 @@ std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& 
     const auto& du = s.du;
     const auto& dv = s.dv;
     if (kind == PortKind::Isotropic) {
-        const double q = h.shape == Shape::FirstTwice ? 2 * dot3(du, du) : h.shape == Shape::SecondTwice ? 2 * dot3(dv, dv) : dot3(du, du) + dot3(dv, dv);
+        const double q = h.shape == Shape::FirstTwice    ? 2 * dot3(du, du)
+                         : h.shape == Shape::SecondTwice ? 2 * dot3(dv, dv)
+                                                         : dot3(du, du) + dot3(dv, dv);
         return {addKernel(h, s.alpha2[0], h.coefficient * kernelMeasure(h.form, h.exponent, q, s), h.saturate), 0, 0};
     }
     if (kind == PortKind::AxisAligned) {
@@ -59,9 +65,12 @@ std::array<double, 3> predict(PortKind kind, const Hypothesis& h, const Sample& 
         if (h.shape == Shape::MissingAbs) r = {du[0] + dv[0], du[1] + dv[1]};
         // The bound's form: quadratic (shipped), a power law of its square, or linear in it.
         auto measure = [&](double bound) {
-            return h.form == KernelForm::PowerOfSum ? std::pow(bound * bound, h.exponent) : h.form == KernelForm::Length ? std::abs(bound) : bound * bound;
+            return h.form == KernelForm::PowerOfSum ? std::pow(bound * bound, h.exponent)
+                   : h.form == KernelForm::Length   ? std::abs(bound)
+                                                    : bound * bound;
         };
-        return {addKernel(h, s.alpha2[0], h.coefficient * measure(r[0]), h.saturate), addKernel(h, s.alpha2[1], h.coefficient * measure(r[1]), h.saturate), 0};
+        return {addKernel(h, s.alpha2[0], h.coefficient * measure(r[0]), h.saturate),
+                addKernel(h, s.alpha2[1], h.coefficient * measure(r[1]), h.saturate), 0};
     }
     std::array<double, 3> m{du[0] * du[0] + dv[0] * dv[0], du[0] * du[1] + dv[0] * dv[1], du[1] * du[1] + dv[1] * dv[1]};
     if (h.shape == Shape::Transposed) m = {du[0] * du[0] + du[1] * du[1], du[0] * dv[0] + du[1] * dv[1], dv[0] * dv[0] + dv[1] * dv[1]};
@@ -179,8 +188,9 @@ void addOtherKernelForms(PortKind kind, const std::vector<Sample>& samples, cons
         return form == KernelForm::Length ? bound : bound * bound;
     };
     // Linear before the power laws: a power law at exponent 1/2 is the linear form, named as such.
-    const std::vector<KernelForm> forms = axis ? std::vector<KernelForm>{KernelForm::Length, KernelForm::PowerOfSum}
-                                               : std::vector<KernelForm>{KernelForm::Length, KernelForm::ComponentMax, KernelForm::PowerOfSum, KernelForm::PowerOfLarger};
+    const std::vector<KernelForm> forms =
+        axis ? std::vector<KernelForm>{KernelForm::Length, KernelForm::PowerOfSum}
+             : std::vector<KernelForm>{KernelForm::Length, KernelForm::ComponentMax, KernelForm::PowerOfSum, KernelForm::PowerOfLarger};
     for (RoughnessDomain domain : {RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness}) {
         // A floor: the output where the roughness is 0 and nothing varies, if it is above 0.
         std::optional<double> floor;
@@ -283,13 +293,15 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         double value;
         std::string words;
     };
-    std::vector<Tagged> coefficients{{shippedCoefficient, ""},
-                                     {2 * shippedCoefficient, "2x " + kernelName + (iso ? ": the sum-of-eigenvalues kernel, a factor 2 (min(2 * variance, ...)) on top of sigma2" : "")},
-                                     {0.5 * shippedCoefficient, "1/2 " + kernelName},
-                                     {4 * shippedCoefficient, "4x " + kernelName},
-                                     {0.25 * shippedCoefficient, "1/4 " + kernelName},
-                                     {0, "no kernel: the roughness comes back unchanged, whatever the derivatives"},
-                                     {-shippedCoefficient, "negative kernel: " + kernelName + " is subtracted (a sign error), so the lobe narrows as the normal varies"}};
+    std::vector<Tagged> coefficients{
+        {shippedCoefficient, ""},
+        {2 * shippedCoefficient,
+         "2x " + kernelName + (iso ? ": the sum-of-eigenvalues kernel, a factor 2 (min(2 * variance, ...)) on top of sigma2" : "")},
+        {0.5 * shippedCoefficient, "1/2 " + kernelName},
+        {4 * shippedCoefficient, "4x " + kernelName},
+        {0.25 * shippedCoefficient, "1/4 " + kernelName},
+        {0, "no kernel: the roughness comes back unchanged, whatever the derivatives"},
+        {-shippedCoefficient, "negative kernel: " + kernelName + " is subtracted (a sign error), so the lobe narrows as the normal varies"}};
     std::vector<std::optional<double>> clampValues;
     std::vector<std::string> clampWords;
     if (!aniso) {
@@ -297,8 +309,8 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         clampWords = {"",
                       "threshold squared: the kernel is clamped at kappa^2 = " + number(kappa * kappa) + ", not at kappa = " + number(kappa) +
                           " (a threshold on alpha is squared once; kappa is already the clamp on alpha2)",
-                      "threshold not squared: the kernel is clamped at sqrt(kappa) = " + number(std::sqrt(kappa)) + ", not at kappa = " +
-                          number(kappa) + " (a threshold on alpha used as the clamp on alpha2 without squaring it)",
+                      "threshold not squared: the kernel is clamped at sqrt(kappa) = " + number(std::sqrt(kappa)) +
+                          ", not at kappa = " + number(kappa) + " (a threshold on alpha used as the clamp on alpha2 without squaring it)",
                       "misplaced clamp: the kernel is clamped at 2 kappa = " + number(2 * kappa) + " (the clamp applied before the factor 2)",
                       "misplaced clamp: the kernel is clamped at kappa/2 = " + number(0.5 * kappa),
                       "missing clamp: no clamp on the kernel, which grows with the derivatives until alpha2 saturates at 1"};
@@ -316,11 +328,11 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         for (std::size_t i = 0; i < samples.size(); ++i) {
             const Sample& s = samples[i];
             if (s.probe != Probe::None || !outputs[i].finite || (!aniso && s.alpha2[0] != 0)) continue; // the x axis alone for axis-aligned ports
-            const double q = iso ? dot3(s.du, s.du) + dot3(s.dv, s.dv)
-                                 : aniso ? (s.du[0] * s.du[0] + s.dv[0] * s.dv[0] + s.du[1] * s.du[1] + s.dv[1] * s.dv[1])
-                                         : std::pow(std::abs(s.du[0]) + std::abs(s.dv[0]), 2);
-            const double added = aniso ? outputs[i].alpha2[0] + outputs[i].alpha2[2] - s.alpha2[0] - s.alpha2[1]
-                                       : fromAlpha2(domain, outputs[i].alpha2[0]);
+            const double q = iso     ? dot3(s.du, s.du) + dot3(s.dv, s.dv)
+                             : aniso ? (s.du[0] * s.du[0] + s.dv[0] * s.dv[0] + s.du[1] * s.du[1] + s.dv[1] * s.dv[1])
+                                     : std::pow(std::abs(s.du[0]) + std::abs(s.dv[0]), 2);
+            const double added =
+                aniso ? outputs[i].alpha2[0] + outputs[i].alpha2[2] - s.alpha2[0] - s.alpha2[1] : fromAlpha2(domain, outputs[i].alpha2[0]);
             if (q > 0) kernelByQuantity.emplace_back(q, added);
         }
         if (kernelByQuantity.size() < 3) continue;
@@ -330,7 +342,9 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
             ratios.push_back(kernelByQuantity[i].second / kernelByQuantity[i].first);
         }
         const double fitted = upperMedian(std::move(ratios));
-        if (std::isfinite(fitted) && fitted > 0) fittedCoefficients.push_back({fitted, "coefficient " + number(fitted) + " on |d|^2 where the shipped filter has " + number(shippedCoefficient)});
+        if (std::isfinite(fitted) && fitted > 0)
+            fittedCoefficients.push_back(
+                {fitted, "coefficient " + number(fitted) + " on |d|^2 where the shipped filter has " + number(shippedCoefficient)});
         const double plateau = kernelByQuantity.back().second;
         if (!aniso && std::isfinite(plateau) && plateau > 0 && plateau < 0.999) {
             fittedClamps.push_back({plateau, "clamp: the kernel is clamped at " + number(plateau) + ", not at kappa = " + number(kappa)});
@@ -342,7 +356,8 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
         }
     }
     for (const Tagged& t : fittedClamps) {
-        if (std::none_of(clampValues.begin(), clampValues.end(), [&](const std::optional<double>& c) { return c && std::abs(*c - t.value) <= 1e-3 * *c; })) {
+        if (std::none_of(clampValues.begin(), clampValues.end(),
+                         [&](const std::optional<double>& c) { return c && std::abs(*c - t.value) <= 1e-3 * *c; })) {
             clampValues.push_back(t.value);
             clampWords.push_back(t.words);
         }
@@ -352,12 +367,13 @@ Candidates makeCandidates(const DiagnoseOptions& o, double sigma2, double kappa,
     result.shipped.coefficient = shippedCoefficient;
     result.shipped.clamp = aniso ? std::nullopt : std::optional<double>(kappa);
     result.shipped.saturate = !aniso;
-    const std::vector<RoughnessDomain> domains =
-        aniso ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Projected}
-              : std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha, RoughnessDomain::PerceptualRoughness, RoughnessDomain::Projected};
-    const std::vector<Shape> shapes = iso ? std::vector<Shape>{Shape::Correct, Shape::FirstTwice, Shape::SecondTwice}
-                                          : aniso ? std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed}
-                                                  : std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed, Shape::MissingAbs};
+    const std::vector<RoughnessDomain> domains = aniso
+                                                     ? std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Projected}
+                                                     : std::vector<RoughnessDomain>{RoughnessDomain::Alpha2, RoughnessDomain::Alpha,
+                                                                                    RoughnessDomain::PerceptualRoughness, RoughnessDomain::Projected};
+    const std::vector<Shape> shapes = iso     ? std::vector<Shape>{Shape::Correct, Shape::FirstTwice, Shape::SecondTwice}
+                                      : aniso ? std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed}
+                                              : std::vector<Shape>{Shape::Correct, Shape::SwappedAxes, Shape::Transposed, Shape::MissingAbs};
     for (RoughnessDomain domain : domains) {
         for (const Tagged& c : coefficients) {
             for (std::size_t k = 0; k < clampValues.size(); ++k) {
@@ -390,16 +406,18 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
 {
     std::vector<std::string> words;
     if (h.domain == RoughnessDomain::Alpha) {
-        words.push_back(h.maxCombine ? "[domain] kernel taken in alpha (GGX roughness), not in alpha2: alpha' = max(alpha, k)"
-                                     : "[domain] kernel added to alpha (GGX roughness), not to alpha2: alpha' = alpha + k, so alpha2' = (sqrt(alpha2) + k)^2");
+        words.push_back(h.maxCombine
+                            ? "[domain] kernel taken in alpha (GGX roughness), not in alpha2: alpha' = max(alpha, k)"
+                            : "[domain] kernel added to alpha (GGX roughness), not to alpha2: alpha' = alpha + k, so alpha2' = (sqrt(alpha2) + k)^2");
     }
     if (h.domain == RoughnessDomain::Projected) {
-        words.push_back(kind == PortKind::Anisotropic
-                            ? std::string("[domain] kernel added in projected space, P' = P + K with P = A (I - A)^-1 and A' = P' (I + P')^-1 (the stable "
-                                          "form of Tokuyoshi and Kaplanyan 2021: specaaFilterAnisotropicStable's, not specaaFilterAnisotropic's)")
-                            : std::string("[domain] kernel added in projected space, p' = p + k with p = alpha2 / (1 - alpha2) (the stable form of "
-                                          "Tokuyoshi and Kaplanyan 2021)") +
-                                  (h.saturate ? ", and the saturate on p: alpha2' never exceeds 1/2" : ""));
+        words.push_back(
+            kind == PortKind::Anisotropic
+                ? std::string("[domain] kernel added in projected space, P' = P + K with P = A (I - A)^-1 and A' = P' (I + P')^-1 (the stable "
+                              "form of Tokuyoshi and Kaplanyan 2021: specaaFilterAnisotropicStable's, not specaaFilterAnisotropic's)")
+                : std::string("[domain] kernel added in projected space, p' = p + k with p = alpha2 / (1 - alpha2) (the stable form of "
+                              "Tokuyoshi and Kaplanyan 2021)") +
+                      (h.saturate ? ", and the saturate on p: alpha2' never exceeds 1/2" : ""));
     }
     if (h.domain == RoughnessDomain::PerceptualRoughness) {
         words.push_back(h.maxCombine ? "[domain] kernel taken in perceptual roughness, not in alpha2: r' = max(r, k)"
@@ -418,9 +436,11 @@ std::vector<std::string> deviationWords(PortKind kind, const Hypothesis& h, bool
         std::string form = h.formWords;
         // max() commutes with the domains' monotone conversions: the same law in the port's own roughness.
         const bool power = h.form == KernelForm::PowerOfSum || h.form == KernelForm::PowerOfLarger;
-        if (power && h.maxCombine && h.domain == RoughnessDomain::Alpha2 && (portDomain == RoughnessDomain::Alpha || portDomain == RoughnessDomain::PerceptualRoughness)) {
+        if (power && h.maxCombine && h.domain == RoughnessDomain::Alpha2 &&
+            (portDomain == RoughnessDomain::Alpha || portDomain == RoughnessDomain::PerceptualRoughness)) {
             const double root = portDomain == RoughnessDomain::Alpha ? 0.5 : 0.25;
-            form += "; in the port's " + std::string(domainName(portDomain)) + ": k = " + number(std::pow(h.coefficient, root)) + " m^" + number(h.exponent * root);
+            form += "; in the port's " + std::string(domainName(portDomain)) + ": k = " + number(std::pow(h.coefficient, root)) + " m^" +
+                    number(h.exponent * root);
         }
         words.push_back("[kernel] " + form);
     }

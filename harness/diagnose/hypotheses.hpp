@@ -30,11 +30,11 @@ struct Hypothesis {
     bool saturate = true;
     Shape shape = Shape::Correct;
     KernelForm form = KernelForm::Quadratic;
-    double exponent = 1;                              // a power law's p
-    std::string formWords;                            // empty: the quadratic kernel
-    bool maxCombine = false;                          // max(roughness, kernel) in the domain, not the sum
-    std::optional<double> floor;                      // a minimum roughness in the domain (fitted)
-    bool floorOnInput = false;                        // raised before the kernel is added, or the result after
+    double exponent = 1;         // a power law's p
+    std::string formWords;       // empty: the quadratic kernel
+    bool maxCombine = false;     // max(roughness, kernel) in the domain, not the sum
+    std::optional<double> floor; // a minimum roughness in the domain (fitted)
+    bool floorOnInput = false;   // raised before the kernel is added, or the result after
 
     [[nodiscard]] int deviations() const
     {

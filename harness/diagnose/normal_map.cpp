@@ -32,14 +32,15 @@ enum class MapTerm { VonMisesFisher, Toksvig };
 struct MapHypothesis {
     RoughnessDomain domain = RoughnessDomain::Alpha2;
     MapTerm term = MapTerm::VonMisesFisher;
-    double constant = 2;                 // the shipped vMF term is 2 (1 - r^2) / (r (3 - r^2))
+    double constant = 2; // the shipped vMF term is 2 (1 - r^2) / (r (3 - r^2))
     std::optional<double> clamp;
     std::string clampWords;
     bool saturate = true;
 
     [[nodiscard]] int deviations() const
     {
-        return (domain != RoughnessDomain::Alpha2) + (term != MapTerm::VonMisesFisher) + (std::abs(constant - 2) > 1e-9) + clamp.has_value() + !saturate;
+        return (domain != RoughnessDomain::Alpha2) + (term != MapTerm::VonMisesFisher) + (std::abs(constant - 2) > 1e-9) + clamp.has_value() +
+               !saturate;
     }
 };
 
@@ -66,12 +67,16 @@ std::vector<std::string> mapDeviationWords(const MapHypothesis& h)
     if (h.domain == RoughnessDomain::Alpha) words.push_back("[domain] map term added to alpha (GGX roughness), not to alpha2");
     if (h.domain == RoughnessDomain::PerceptualRoughness) words.push_back("[domain] map term added to perceptual roughness, not to alpha2");
     if (h.term == MapTerm::Toksvig) {
-        words.push_back("[term] Toksvig's (1 - r) / r, not the vMF fit (1 - r^2) / (r (3 - r^2)) (equal to first order in 1 - r at twice the constant)");
+        words.push_back(
+            "[term] Toksvig's (1 - r) / r, not the vMF fit (1 - r^2) / (r (3 - r^2)) (equal to first order in 1 - r at twice the constant)");
     }
     // The constant against the shipped term's (2 on the vMF shape; on Toksvig's, 2 is its first-order equal).
     const double ratio = h.constant / 2;
     if (std::abs(ratio - 1) > 1e-9) {
-        const char* named = std::abs(ratio - 0.25) < 1e-9 ? " (a quarter)" : std::abs(ratio - 0.5) < 1e-9 ? " (a half)" : std::abs(ratio - 2) < 1e-9 ? " (twice)" : "";
+        const char* named = std::abs(ratio - 0.25) < 1e-9  ? " (a quarter)"
+                            : std::abs(ratio - 0.5) < 1e-9 ? " (a half)"
+                            : std::abs(ratio - 2) < 1e-9   ? " (twice)"
+                                                           : "";
         words.push_back("[constant] the term's constant is " + number(h.constant) + ", " + number(ratio) + " times the shipped " + "2" + named);
     }
     if (h.clamp) words.push_back("[clamp] " + h.clampWords + " (the shipped map term is not clamped: kappa bounds only the geometric kernel)");
@@ -81,8 +86,8 @@ std::vector<std::string> mapDeviationWords(const MapHypothesis& h)
 
 } // namespace
 
-int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::vector<std::uint32_t>& portSpirv, double sigma2, double kappa,
-                         std::ostream& out)
+int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::vector<std::uint32_t>& portSpirv, double sigma2,
+                         double kappa, std::ostream& out)
 {
     const FunctionSpec* shipped = findFunction("specaaFilterIsotropicNormalMapped");
     if (!shipped) throw Error("internal: no specaaFilterIsotropicNormalMapped");
@@ -131,22 +136,25 @@ int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, 
         model[i] = ideal[0];
         const double expected = fromAlpha2(o.domainOut, ideal[0]);
         if (finite[i]) portUlp = std::max(portUlp, std::abs(y - expected) / format.ulp(std::abs(expected)));
-        double shippedIn[10] = {double(shippedInputs[10 * i]), 0, 0, 0, 0, 0, 0, double(shippedInputs[10 * i + 7]), sigma2, kappa}, shippedIdeal[4] = {};
+        double shippedIn[10] = {double(shippedInputs[10 * i]), 0, 0, 0, 0, 0, 0, double(shippedInputs[10 * i + 7]), sigma2, kappa},
+               shippedIdeal[4] = {};
         shipped->evaluateDouble(shippedIn, shippedIdeal);
-        if (std::isfinite(shippedOutputs[i])) shippedUlp = std::max(shippedUlp, std::abs(shippedOutputs[i] - shippedIdeal[0]) / format.ulp(std::abs(shippedIdeal[0])));
+        if (std::isfinite(shippedOutputs[i]))
+            shippedUlp = std::max(shippedUlp, std::abs(shippedOutputs[i] - shippedIdeal[0]) / format.ulp(std::abs(shippedIdeal[0])));
     }
     auto close = [&](double a, double b, double scale) { return std::abs(a - b) <= t.relative * scale + t.floor; };
     auto describe = [&](std::size_t i) {
         return std::string(domainName(o.domainIn)) + " " + number(samples[i].roughnessIn) + ", r " + number(samples[i].rIn);
     };
 
-    out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " (normal-map, " << domainName(o.domainIn) << " -> " << domainName(o.domainOut)
-        << ", " << languageName(o.language) << " " << precisionName(o.precision) << ") against saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)) on "
-        << context.info().name << ", " << samples.size() << " inputs\n";
+    out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " (normal-map, " << domainName(o.domainIn) << " -> "
+        << domainName(o.domainOut) << ", " << languageName(o.language) << " " << precisionName(o.precision)
+        << ") against saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)) on " << context.info().name << ", " << samples.size() << " inputs\n";
 
     std::vector<std::string> words;
     std::size_t nonFinite = std::count(finite.begin(), finite.end(), 0);
-    if (nonFinite) words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite) + " of " + std::to_string(samples.size()) + " inputs");
+    if (nonFinite)
+        words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite) + " of " + std::to_string(samples.size()) + " inputs");
     // The contract: a flat map (r >= 1) leaves the roughness alone; the term never narrows; a shorter
     // average normal (more spread) never lowers the output.
     struct Clause {
@@ -192,9 +200,10 @@ int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, 
             std::vector<double> constants{2, 1, 0.5, 4};
             const double fitted = upperMedian(std::move(ratios));
             if (std::isfinite(fitted) && fitted > 0) constants.push_back(fitted);
-            std::vector<std::pair<std::optional<double>, std::string>> clamps{{std::nullopt, ""},
-                                                                              {kappa, "the term is clamped at kappa = " + number(kappa)},
-                                                                              {kappa * kappa, "the term is clamped at kappa^2 = " + number(kappa * kappa)}};
+            std::vector<std::pair<std::optional<double>, std::string>> clamps{
+                {std::nullopt, ""},
+                {kappa, "the term is clamped at kappa = " + number(kappa)},
+                {kappa * kappa, "the term is clamped at kappa^2 = " + number(kappa * kappa)}};
             if (plateau > 0 && plateau < 0.999) clamps.push_back({plateau, "the term is clamped at " + number(plateau) + " (fitted)"});
             for (double constant : constants) {
                 for (const auto& [clamp, clampWords] : clamps) {
@@ -233,10 +242,12 @@ int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, 
         words.push_back("[unexplained] no known map term explains every output: the closest explains " + std::to_string(bestExplained) + " of " +
                         std::to_string(finiteCount));
     }
-    if (!messages.empty()) words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
+    if (!messages.empty())
+        words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
     if (words.empty()) {
-        out << "matches within " << static_cast<long long>(std::ceil(portUlp)) << " ulp of the double-precision model (the shipped function on this device: "
-            << static_cast<long long>(std::ceil(shippedUlp)) << " ulp)\n";
+        out << "matches within " << static_cast<long long>(std::ceil(portUlp))
+            << " ulp of the double-precision model (the shipped function on this device: " << static_cast<long long>(std::ceil(shippedUlp))
+            << " ulp)\n";
         return kExitPassed;
     }
     requireCatalogued(words);
@@ -277,10 +288,10 @@ namespace {
 
 struct LeanHypothesis {
     double constant = 2;
-    bool centred = true;          // E[b b^T] - E[b] E[b]^T, not E[b b^T]
-    bool varianceClamp = true;    // variances at least 0
-    bool covarianceClamp = true;  // |covariance| at most sqrt(varianceX varianceY)
-    int covarianceSign = 1;       // 1 kept, 0 dropped, -1 of the other sign
+    bool centred = true;         // E[b b^T] - E[b] E[b]^T, not E[b b^T]
+    bool varianceClamp = true;   // variances at least 0
+    bool covarianceClamp = true; // |covariance| at most sqrt(varianceX varianceY)
+    int covarianceSign = 1;      // 1 kept, 0 dropped, -1 of the other sign
     bool swapped = false;
 
     [[nodiscard]] int deviations() const
@@ -323,7 +334,7 @@ std::vector<std::string> leanDeviationWords(const LeanHypothesis& h)
     if (h.swapped) words.push_back("[term] swapped axes: x gets the variance of the slopes' y and y that of x");
     const double ratio = h.constant / 2;
     if (std::abs(ratio - 1) > 1e-9) {
-        const char* named = std::abs(ratio - 0.5) < 1e-9   ? " (a half: the slope covariance itself, where alpha2 is twice it)"
+        const char* named = std::abs(ratio - 0.5) < 1e-9    ? " (a half: the slope covariance itself, where alpha2 is twice it)"
                             : std::abs(ratio - 0.25) < 1e-9 ? " (a quarter)"
                             : std::abs(ratio - 2) < 1e-9    ? " (twice)"
                                                             : "";
@@ -431,11 +442,13 @@ int runLeanMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, co
     };
 
     out << "specaa diagnose: " << o.file.filename().string() << " " << o.entry << " (lean-map, " << languageName(o.language) << " "
-        << precisionName(o.precision) << ") against specaaNormalMapCovarianceAlpha2 on " << context.info().name << ", " << samples.size() << " inputs\n";
+        << precisionName(o.precision) << ") against specaaNormalMapCovarianceAlpha2 on " << context.info().name << ", " << samples.size()
+        << " inputs\n";
 
     std::vector<std::string> words;
     const std::size_t nonFinite = std::count(finite.begin(), finite.end(), 0);
-    if (nonFinite) words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite) + " of " + std::to_string(samples.size()) + " inputs");
+    if (nonFinite)
+        words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite) + " of " + std::to_string(samples.size()) + " inputs");
     // The contract: a flat map (no spread) adds nothing; the term is a symmetric matrix, and positive
     // semidefinite on every input, the rounded moments included (else it narrows the lobe somewhere).
     struct Clause {
@@ -472,7 +485,8 @@ int runLeanMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, co
     }
     std::vector<double> constants{2, 1, 0.5, 4};
     const double fitted = upperMedian(std::move(ratios));
-    if (std::isfinite(fitted) && fitted > 0 && std::none_of(constants.begin(), constants.end(), [&](double c) { return std::abs(c - fitted) < 1e-3 * c; })) {
+    if (std::isfinite(fitted) && fitted > 0 &&
+        std::none_of(constants.begin(), constants.end(), [&](double c) { return std::abs(c - fitted) < 1e-3 * c; })) {
         constants.push_back(fitted);
     }
     std::vector<LeanHypothesis> hypotheses;
@@ -508,7 +522,8 @@ int runLeanMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, co
         words.push_back("[unexplained] no known LEAN term explains every output: the closest explains " + std::to_string(bestExplained) + " of " +
                         std::to_string(finiteCount));
     }
-    if (!messages.empty()) words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
+    if (!messages.empty())
+        words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
     if (words.empty()) {
         out << "matches within " << static_cast<long long>(std::ceil(portUlp)) << " ulp of the second moments' size, against the double-precision "
             << "model (the shipped function on this device: " << static_cast<long long>(std::ceil(shippedUlp)) << " ulp)\n";

@@ -12,8 +12,8 @@
 namespace specaa::diagnosis {
 
 // Each returns 0 when the port matches, 1 when it deviates (the words say how).
-int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::vector<std::uint32_t>& portSpirv, double sigma2, double kappa,
-                         std::ostream& out);
+int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::vector<std::uint32_t>& portSpirv, double sigma2,
+                         double kappa, std::ostream& out);
 int runLeanMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, const std::vector<std::uint32_t>& portSpirv, std::ostream& out);
 
 } // namespace specaa::diagnosis

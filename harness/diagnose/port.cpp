@@ -19,7 +19,8 @@ std::string readPortFile(const std::filesystem::path& path)
     std::error_code error;
     if (!std::filesystem::exists(path, error)) throw Error("cannot read " + quoteBounded(path.string(), 200) + ": no such file");
     if (!std::filesystem::is_regular_file(path, error)) throw Error("cannot read " + quoteBounded(path.string(), 200) + ": not a file");
-    if (std::filesystem::file_size(path, error) > (std::uintmax_t{1} << 20)) throw Error(quoteBounded(path.string(), 200) + " is over 1 MiB: not a shader function");
+    if (std::filesystem::file_size(path, error) > (std::uintmax_t{1} << 20))
+        throw Error(quoteBounded(path.string(), 200) + " is over 1 MiB: not a shader function");
     std::ifstream file(path, std::ios::binary);
     std::ostringstream text;
     text << file.rdbuf();
@@ -122,7 +123,8 @@ std::string mapWrapperLines(std::string message, const std::string& portText)
 void refuseReservedEntry(const DiagnoseOptions& o, const FunctionSpec& spec)
 {
     const std::string shown = quoteBounded(o.entry);
-    if (o.entry.rfind("gl_", 0) == 0 && o.language == Language::Glsl) throw Error(shown + ": names beginning gl_ are reserved in GLSL: rename the function");
+    if (o.entry.rfind("gl_", 0) == 0 && o.language == Language::Glsl)
+        throw Error(shown + ": names beginning gl_ are reserved in GLSL: rename the function");
     if (o.entry.rfind("__", 0) == 0) throw Error(shown + ": names beginning with two underscores are reserved: rename the function");
     FunctionSpec placeholder = spec;
     placeholder.name = "specaaDiagnosePortEntry";
@@ -159,8 +161,8 @@ void refusePortResources(const DiagnoseOptions& o, const std::vector<std::uint32
     });
     if (bindings > 2 || foreignBinding || foreignSet || pushConstant) {
         throw PortRefused(quoteBounded(o.file.string(), 200) + " declares resources of its own (" +
-                            (pushConstant ? std::string("push constants") : std::to_string(bindings - 2) + " more binding(s)") +
-                            "): a filter port takes its inputs as arguments and binds nothing, or it could change the harness's buffers");
+                          (pushConstant ? std::string("push constants") : std::to_string(bindings - 2) + " more binding(s)") +
+                          "): a filter port takes its inputs as arguments and binds nothing, or it could change the harness's buffers");
     }
 }
 
@@ -174,7 +176,10 @@ void refuseLargeLocalStorage(const DiagnoseOptions& o, const std::vector<std::ui
     std::map<std::uint32_t, std::uint64_t> constants, scalars; // id -> value; type id -> scalars it holds
     std::map<std::uint32_t, std::uint32_t> pointee;            // pointer type id -> pointee type id
     std::uint64_t total = 0;
-    auto scalarsOf = [&](std::uint32_t type) { const auto found = scalars.find(type); return found == scalars.end() ? std::uint64_t{1} : found->second; };
+    auto scalarsOf = [&](std::uint32_t type) {
+        const auto found = scalars.find(type);
+        return found == scalars.end() ? std::uint64_t{1} : found->second;
+    };
     spirv::forEachInstruction(module, [&](const spirv::Instruction& in) {
         const std::uint32_t* w = in.words;
         switch (in.opcode) {
@@ -202,12 +207,14 @@ void refuseLargeLocalStorage(const DiagnoseOptions& o, const std::vector<std::ui
                 total = std::min(total + scalarsOf(pointee[w[1]]), std::uint64_t{1} << 40);
             }
             break;
-        default: break;
+        default:
+            break;
         }
     });
     if (total > kMaxPortLocalScalars) {
         throw PortRefused(quoteBounded(o.file.string(), 200) + " holds " + std::to_string(total) + " scalars of local storage (more than " +
-                    std::to_string(kMaxPortLocalScalars) + "): a filter port needs a handful, and a driver may not finish compiling such a shader");
+                          std::to_string(kMaxPortLocalScalars) +
+                          "): a filter port needs a handful, and a driver may not finish compiling such a shader");
     }
 }
 
@@ -269,8 +276,9 @@ std::vector<std::uint32_t> compilePort(const DiagnoseOptions& o, const CompileRe
             while (digits != std::string::npos && digits < reason.size() && std::isdigit(static_cast<unsigned char>(reason[digits]))) ++digits;
             if (colon != std::string::npos && digits > colon + 1 && reason.compare(digits, 2, ": ") == 0) reason.erase(0, digits + 2);
         }
-        throw Error(quoteBounded(o.entry) + " does not have the signature of " + (o.kind == PortKind::NormalMap || o.kind == PortKind::LeanMap ? "a " : "an ") +
-                    std::string(kindName(o.kind)) + " port, " + signatureText(o) + " (" + boundedLine(reason, 300) + ")");
+        throw Error(quoteBounded(o.entry) + " does not have the signature of " +
+                    (o.kind == PortKind::NormalMap || o.kind == PortKind::LeanMap ? "a " : "an ") + std::string(kindName(o.kind)) + " port, " +
+                    signatureText(o) + " (" + boundedLine(reason, 300) + ")");
     }
 }
 
@@ -280,8 +288,7 @@ Deadline::Deadline(const DiagnoseOptions& o, std::size_t inputs)
                std::to_string(inputs) + " inputs within " + std::to_string(o.timeLimit.count()) +
                " s (--time-limit; a loop without end, or a shader its compiler cannot finish)"),
       thread_([this] { watch(); })
-{
-}
+{}
 
 Deadline::~Deadline()
 {

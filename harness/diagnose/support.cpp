@@ -15,11 +15,16 @@ namespace specaa::diagnosis {
 const char* domainName(RoughnessDomain domain)
 {
     switch (domain) {
-    case RoughnessDomain::Alpha2: return "alpha2";
-    case RoughnessDomain::Alpha: return "alpha";
-    case RoughnessDomain::PerceptualRoughness: return "perceptual roughness";
-    case RoughnessDomain::Smoothness: return "smoothness";
-    case RoughnessDomain::Projected: return "projected alpha2";
+    case RoughnessDomain::Alpha2:
+        return "alpha2";
+    case RoughnessDomain::Alpha:
+        return "alpha";
+    case RoughnessDomain::PerceptualRoughness:
+        return "perceptual roughness";
+    case RoughnessDomain::Smoothness:
+        return "smoothness";
+    case RoughnessDomain::Projected:
+        return "projected alpha2";
     }
     return "?";
 }
@@ -27,11 +32,16 @@ const char* domainName(RoughnessDomain domain)
 const char* kindName(PortKind kind)
 {
     switch (kind) {
-    case PortKind::Isotropic: return "isotropic";
-    case PortKind::AxisAligned: return "axis-aligned";
-    case PortKind::Anisotropic: return "anisotropic";
-    case PortKind::NormalMap: return "normal-map";
-    case PortKind::LeanMap: return "lean-map";
+    case PortKind::Isotropic:
+        return "isotropic";
+    case PortKind::AxisAligned:
+        return "axis-aligned";
+    case PortKind::Anisotropic:
+        return "anisotropic";
+    case PortKind::NormalMap:
+        return "normal-map";
+    case PortKind::LeanMap:
+        return "lean-map";
     }
     return "?";
 }
@@ -39,11 +49,16 @@ const char* kindName(PortKind kind)
 double toAlpha2(RoughnessDomain domain, double x)
 {
     switch (domain) {
-    case RoughnessDomain::Alpha2: return x;
-    case RoughnessDomain::Alpha: return x * x;
-    case RoughnessDomain::PerceptualRoughness: return (x * x) * (x * x);
-    case RoughnessDomain::Smoothness: return ((1 - x) * (1 - x)) * ((1 - x) * (1 - x));
-    case RoughnessDomain::Projected: return x / (1 + x);
+    case RoughnessDomain::Alpha2:
+        return x;
+    case RoughnessDomain::Alpha:
+        return x * x;
+    case RoughnessDomain::PerceptualRoughness:
+        return (x * x) * (x * x);
+    case RoughnessDomain::Smoothness:
+        return ((1 - x) * (1 - x)) * ((1 - x) * (1 - x));
+    case RoughnessDomain::Projected:
+        return x / (1 + x);
     }
     return x;
 }
@@ -52,11 +67,16 @@ double fromAlpha2(RoughnessDomain domain, double alpha2)
 {
     const double a = std::max(alpha2, 0.0);
     switch (domain) {
-    case RoughnessDomain::Alpha2: return alpha2;
-    case RoughnessDomain::Alpha: return std::sqrt(a);
-    case RoughnessDomain::PerceptualRoughness: return std::sqrt(std::sqrt(a));
-    case RoughnessDomain::Smoothness: return 1 - std::sqrt(std::sqrt(a));
-    case RoughnessDomain::Projected: return a < 1 ? a / (1 - a) : HUGE_VAL;
+    case RoughnessDomain::Alpha2:
+        return alpha2;
+    case RoughnessDomain::Alpha:
+        return std::sqrt(a);
+    case RoughnessDomain::PerceptualRoughness:
+        return std::sqrt(std::sqrt(a));
+    case RoughnessDomain::Smoothness:
+        return 1 - std::sqrt(std::sqrt(a));
+    case RoughnessDomain::Projected:
+        return a < 1 ? a / (1 - a) : HUGE_VAL;
     }
     return alpha2;
 }
@@ -76,10 +96,7 @@ double roundTo(Precision precision, double x)
 // alpha2 from smooth to fully rough; 0 shows a kernel alone, which tells the domains apart.
 const std::vector<double> kAlpha2Sweep{0, 1e-6, 1e-4, 1e-3, 0.01, 0.04, 0.1, 0.2, 0.3, 0.5, 0.8, 1};
 
-Tolerance toleranceOf(Precision precision)
-{
-    return precision == Precision::Fp16 ? Tolerance{0x1p-5, 0x1p-12} : Tolerance{0x1p-12, 0x1p-100};
-}
+Tolerance toleranceOf(Precision precision) { return precision == Precision::Fp16 ? Tolerance{0x1p-5, 0x1p-12} : Tolerance{0x1p-12, 0x1p-100}; }
 
 std::string number(double x)
 {

@@ -51,7 +51,8 @@ std::vector<Sample> withProbes(const DiagnoseOptions& o, std::vector<Sample> sam
         add(b, Probe::Swapped, dv, du);
         if (o.kind == PortKind::Isotropic) add(b, Probe::Rotated, rotated(du), rotated(dv));
         if (o.kind == PortKind::Anisotropic) {
-            add(b, Probe::Rotated, {0.6 * du[0] + 0.8 * dv[0], 0.6 * du[1] + 0.8 * dv[1], 0}, {-0.8 * du[0] + 0.6 * dv[0], -0.8 * du[1] + 0.6 * dv[1], 0});
+            add(b, Probe::Rotated, {0.6 * du[0] + 0.8 * dv[0], 0.6 * du[1] + 0.8 * dv[1], 0},
+                {-0.8 * du[0] + 0.6 * dv[0], -0.8 * du[1] + 0.6 * dv[1], 0});
         }
         double largest = 0;
         for (int c = 0; c < 3; ++c) largest = std::max({largest, std::abs(du[c]), std::abs(dv[c])});
@@ -93,12 +94,8 @@ std::vector<Sample> makeSweep(const DiagnoseOptions& o, double sigma2, double ka
     };
     if (o.kind == PortKind::Isotropic) {
         // Unit directions away from the axes (3-4-5 and 12-16-20 triangles: exact in binary).
-        const std::array<std::array<double, 3>, 6> directions{{{0.6, 0.8, 0},
-                                                               {0, 0.6, -0.8},
-                                                               {0.48, -0.6, 0.64},
-                                                               {-0.36, 0.48, 0.8},
-                                                               {1, 0, 0},
-                                                               {0, 0, 1}}};
+        const std::array<std::array<double, 3>, 6> directions{
+            {{0.6, 0.8, 0}, {0, 0.6, -0.8}, {0.48, -0.6, 0.64}, {-0.36, 0.48, 0.8}, {1, 0, 0}, {0, 0, 1}}};
         for (double alpha2 : kAlpha2Sweep) {
             for (double m : kMagnitudes) {
                 for (std::size_t i = 0; i < directions.size(); ++i) {

@@ -24,10 +24,7 @@ struct Sample {
     Probe probe = Probe::None;        // a contract probe of base sample `base`, never fitted
     std::size_t base = 0;
 
-    [[nodiscard]] bool zeroDerivatives() const
-    {
-        return du == std::array<double, 3>{} && dv == std::array<double, 3>{};
-    }
+    [[nodiscard]] bool zeroDerivatives() const { return du == std::array<double, 3>{} && dv == std::array<double, 3>{}; }
 };
 
 struct PortOutput {

@@ -14,10 +14,7 @@
 
 namespace specaa {
 
-const char* languageName(Language language)
-{
-    return language == Language::Glsl ? "glsl" : (language == Language::Hlsl ? "hlsl" : "wgsl");
-}
+const char* languageName(Language language) { return language == Language::Glsl ? "glsl" : (language == Language::Hlsl ? "hlsl" : "wgsl"); }
 const char* compilerName(Compiler compiler) { return compiler == Compiler::Glslang ? "glslang" : "slang"; }
 
 namespace {
@@ -34,10 +31,14 @@ void initializeGlslangOnce()
 EShLanguage toGlslang(Stage stage)
 {
     switch (stage) {
-    case Stage::Compute: return EShLangCompute;
-    case Stage::Vertex: return EShLangVertex;
-    case Stage::Fragment: return EShLangFragment;
-    case Stage::ClosestHit: return EShLangClosestHit;
+    case Stage::Compute:
+        return EShLangCompute;
+    case Stage::Vertex:
+        return EShLangVertex;
+    case Stage::Fragment:
+        return EShLangFragment;
+    case Stage::ClosestHit:
+        return EShLangClosestHit;
     }
     return EShLangCompute;
 }

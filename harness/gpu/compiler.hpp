@@ -8,7 +8,7 @@
 
 namespace specaa {
 
-enum class Language { Glsl, Hlsl, Wgsl }; // Wgsl: through naga (wgpu-native), harness/gpu/wgsl_compiler.cpp
+enum class Language { Glsl, Hlsl, Wgsl };                   // Wgsl: through naga (wgpu-native), harness/gpu/wgsl_compiler.cpp
 enum class Stage { Compute, Vertex, Fragment, ClosestHit }; // ClosestHit: GL_EXT_ray_tracing, Vulkan 1.2 / SPIR-V 1.4
 
 [[nodiscard]] const char* languageName(Language language);
@@ -22,10 +22,10 @@ struct ShaderSource {
     Language language = Language::Glsl;
     Stage stage = Stage::Compute;
     std::string text;
-    std::string name;                                // shown in diagnostics, e.g. "wrapper:specaaFilterIsotropic"
-    std::vector<std::filesystem::path> includeDirs;  // searched for #include "..."
-    bool enable16BitTypes = false;                   // HLSL: real half (glslang's -enable-16bit-types)
-    Compiler compiler = Compiler::Glslang;           // HLSL only
+    std::string name;                               // shown in diagnostics, e.g. "wrapper:specaaFilterIsotropic"
+    std::vector<std::filesystem::path> includeDirs; // searched for #include "..."
+    bool enable16BitTypes = false;                  // HLSL: real half (glslang's -enable-16bit-types)
+    Compiler compiler = Compiler::Glslang;          // HLSL only
 };
 
 // Returns SPIR-V words; throws specaa::Error whose message starts with the first diagnostic

@@ -50,8 +50,7 @@ std::string formatApiVersion(std::uint32_t version)
            std::to_string(VK_API_VERSION_PATCH(version));
 }
 
-VKAPI_ATTR VkBool32 VKAPI_CALL VulkanContext::onDebugMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                             VkDebugUtilsMessageTypeFlagsEXT,
+VKAPI_ATTR VkBool32 VKAPI_CALL VulkanContext::onDebugMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
                                                              const VkDebugUtilsMessengerCallbackDataEXT* data, void* user)
 {
     auto* self = static_cast<VulkanContext*>(user);
@@ -80,8 +79,7 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
         bool found = std::any_of(available.begin(), available.end(),
                                  [](const vk::LayerProperties& p) { return std::strcmp(p.layerName, kValidationLayer) == 0; });
         if (!found) {
-            throw Error(std::string("--validation: ") + kValidationLayer +
-                        " is not installed (Debian: apt-get install vulkan-validationlayers)");
+            throw Error(std::string("--validation: ") + kValidationLayer + " is not installed (Debian: apt-get install vulkan-validationlayers)");
         }
         layers.push_back(kValidationLayer);
         extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
@@ -167,8 +165,8 @@ VulkanContext::VulkanContext(const Options& options) : validation_(options.valid
     info_.signedZeroInfNanPreserve16 = v12.shaderSignedZeroInfNanPreserveFloat16;
     info_.signedZeroInfNanPreserve32 = v12.shaderSignedZeroInfNanPreserveFloat32;
 
-    auto features = physicalDevice_.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features,
-                                                 vk::PhysicalDeviceVulkan12Features>();
+    auto features =
+        physicalDevice_.getFeatures2<vk::PhysicalDeviceFeatures2, vk::PhysicalDeviceVulkan11Features, vk::PhysicalDeviceVulkan12Features>();
     const auto& core = features.get<vk::PhysicalDeviceFeatures2>().features;
     info_.fragmentStoresAndAtomics = core.fragmentStoresAndAtomics;
     info_.samplerAnisotropy = core.samplerAnisotropy;
@@ -249,8 +247,7 @@ HostBuffer VulkanContext::createHostBuffer(vk::DeviceSize size, vk::BufferUsageF
     result.size = std::max<vk::DeviceSize>(size, 16);
     result.buffer = vk::raii::Buffer(device_, vk::BufferCreateInfo({}, result.size, usage, vk::SharingMode::eExclusive));
     auto requirements = result.buffer.getMemoryRequirements();
-    auto type = findMemoryType(requirements.memoryTypeBits,
-                               vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent);
+    auto type = findMemoryType(requirements.memoryTypeBits, vk::MemoryPropertyFlagBits::eHostVisible | vk::MemoryPropertyFlagBits::eHostCoherent);
     result.memory = vk::raii::DeviceMemory(device_, vk::MemoryAllocateInfo(requirements.size, type));
     result.buffer.bindMemory(*result.memory, 0);
     result.mapped = result.memory.mapMemory(0, result.size);
@@ -288,14 +285,13 @@ VulkanContext::Submission::Submission(const VulkanContext& context) : context_(c
     commandBuffer_.begin(vk::CommandBufferBeginInfo(vk::CommandBufferUsageFlagBits::eOneTimeSubmit));
 }
 
-void VulkanContext::Submission::dispatch(const ComputePipeline& pipeline, const std::vector<const HostBuffer*>& buffers,
-                                         std::uint32_t groupCountX)
+void VulkanContext::Submission::dispatch(const ComputePipeline& pipeline, const std::vector<const HostBuffer*>& buffers, std::uint32_t groupCountX)
 {
     if (buffers.size() != pipeline.storageBufferCount) throw Error("internal: buffer count does not match the pipeline");
     if (!*descriptorPool_) {
         vk::DescriptorPoolSize size(vk::DescriptorType::eStorageBuffer, 64);
-        descriptorPool_ = vk::raii::DescriptorPool(
-            context_.device_, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 16, size));
+        descriptorPool_ =
+            vk::raii::DescriptorPool(context_.device_, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 16, size));
     }
     vk::DescriptorSetLayout layout = *pipeline.setLayout;
     vk::raii::DescriptorSets allocated(context_.device_, vk::DescriptorSetAllocateInfo(*descriptorPool_, layout));

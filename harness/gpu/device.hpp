@@ -29,7 +29,7 @@ struct DeviceInfo {
     bool shaderFloat16 = false;
     bool storageBuffer16BitAccess = false;
     bool fragmentStoresAndAtomics = false;
-    bool samplerAnisotropy = false;      // enabled when present (specaa trade's normal maps)
+    bool samplerAnisotropy = false; // enabled when present (specaa trade's normal maps)
     float maxSamplerAnisotropy = 1;
     // Timing (specaa trade): timestamps on the chosen queue, and pipeline statistics when enabled.
     std::uint32_t timestampValidBits = 0;
@@ -57,8 +57,8 @@ struct ComputePipeline {
 class VulkanContext {
 public:
     struct Options {
-        std::string device;      // empty: the first device; digits: an index; else part of its name
-        bool validation = false; // VK_LAYER_KHRONOS_validation; every message is recorded
+        std::string device;              // empty: the first device; digits: an index; else part of its name
+        bool validation = false;         // VK_LAYER_KHRONOS_validation; every message is recorded
         bool pipelineStatistics = false; // enable VK_KHR_pipeline_executable_properties where present
         // A window (specaa view): instance extensions for its surface (GLFW names them) and
         // VK_KHR_swapchain; a device or instance without them is an error naming them.
@@ -82,8 +82,7 @@ public:
 
     [[nodiscard]] HostBuffer createHostBuffer(vk::DeviceSize size, vk::BufferUsageFlags usage) const;
     // A compute pipeline whose set 0 holds `storageBufferCount` storage buffers at bindings 0..n-1.
-    [[nodiscard]] ComputePipeline createComputePipeline(const std::vector<std::uint32_t>& spirv,
-                                                        std::uint32_t storageBufferCount) const;
+    [[nodiscard]] ComputePipeline createComputePipeline(const std::vector<std::uint32_t>& spirv, std::uint32_t storageBufferCount) const;
     [[nodiscard]] vk::raii::ShaderModule createShaderModule(const std::vector<std::uint32_t>& spirv) const;
 
     // Records work into one command buffer, submits it, and waits for it on wait().
@@ -108,8 +107,7 @@ public:
 
 private:
     friend class Submission;
-    static VKAPI_ATTR VkBool32 VKAPI_CALL onDebugMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                         VkDebugUtilsMessageTypeFlagsEXT types,
+    static VKAPI_ATTR VkBool32 VKAPI_CALL onDebugMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT types,
                                                          const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
     [[nodiscard]] std::uint32_t findMemoryType(std::uint32_t typeBits, vk::MemoryPropertyFlags flags) const;
 

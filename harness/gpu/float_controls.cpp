@@ -60,9 +60,19 @@ std::vector<std::uint32_t> withNoContraction(const std::vector<std::uint32_t>& m
 {
     // The float arithmetic a compiler could fuse or rearrange.
     auto isArithmetic = [](spv::Op opcode) {
-        constexpr spv::Op kOpcodes[] = {spv::OpFNegate, spv::OpFAdd, spv::OpFSub, spv::OpFMul, spv::OpFDiv, spv::OpFRem, spv::OpFMod,
-                                        spv::OpVectorTimesScalar, spv::OpMatrixTimesScalar, spv::OpVectorTimesMatrix,
-                                        spv::OpMatrixTimesVector, spv::OpMatrixTimesMatrix, spv::OpDot};
+        constexpr spv::Op kOpcodes[] = {spv::OpFNegate,
+                                        spv::OpFAdd,
+                                        spv::OpFSub,
+                                        spv::OpFMul,
+                                        spv::OpFDiv,
+                                        spv::OpFRem,
+                                        spv::OpFMod,
+                                        spv::OpVectorTimesScalar,
+                                        spv::OpMatrixTimesScalar,
+                                        spv::OpVectorTimesMatrix,
+                                        spv::OpMatrixTimesVector,
+                                        spv::OpMatrixTimesMatrix,
+                                        spv::OpDot};
         return std::find(std::begin(kOpcodes), std::end(kOpcodes), opcode) != std::end(kOpcodes);
     };
     std::size_t afterAnnotations = 0;

@@ -11,7 +11,7 @@ namespace specaa {
 // Adds OpCapability SignedZeroInfNanPreserve, OpExtension "SPV_KHR_float_controls" and, for every
 // entry point, OpExecutionMode SignedZeroInfNanPreserve for each float width in `widths`.
 [[nodiscard]] std::vector<std::uint32_t> withSignedZeroInfNanPreserve(const std::vector<std::uint32_t>& spirv,
-                                                                       const std::vector<std::uint32_t>& widths);
+                                                                      const std::vector<std::uint32_t>& widths);
 
 // Decorates the result of every floating-point arithmetic instruction NoContraction, which in
 // Vulkan forbids both fusion and rearrangement (associativity, distributivity) of that operation.

@@ -83,8 +83,11 @@ InstructionClasses classifyInstructions(const std::vector<std::uint32_t>& optimi
         case spv::OpFSub:
         case spv::OpFMul:
         case spv::OpVectorTimesScalar:
-        case spv::OpMatrixTimesScalar: fma(lanes, result.floatWidth); break;
-        case spv::OpFNegate: break; // a source modifier
+        case spv::OpMatrixTimesScalar:
+            fma(lanes, result.floatWidth);
+            break;
+        case spv::OpFNegate:
+            break;        // a source modifier
         case spv::OpFDiv: // a reciprocal and a multiply per lane
             c.special += lanes;
             fma(lanes, result.floatWidth);
@@ -109,15 +112,22 @@ InstructionClasses classifyInstructions(const std::vector<std::uint32_t>& optimi
         case spv::OpConvertFToU:
         case spv::OpConvertFToS:
         case spv::OpConvertSToF:
-        case spv::OpConvertUToF: c.conversions += lanes; break;
+        case spv::OpConvertUToF:
+            c.conversions += lanes;
+            break;
         case spv::OpBitcast:
         case spv::OpCompositeConstruct:
         case spv::OpCompositeExtract:
         case spv::OpCompositeInsert:
-        case spv::OpVectorShuffle: break; // register moves
-        case spv::OpSelect: c.alu += lanes; break;
+        case spv::OpVectorShuffle:
+            break; // register moves
+        case spv::OpSelect:
+            c.alu += lanes;
+            break;
         case spv::OpGroupNonUniformQuadBroadcast:
-        case spv::OpGroupNonUniformQuadSwap: c.shuffles += lanes; break;
+        case spv::OpGroupNonUniformQuadSwap:
+            c.shuffles += lanes;
+            break;
         default:
             if (within(opcode, spv::OpDPdx, spv::OpFwidthCoarse)) {
                 c.shuffles += lanes;
@@ -131,14 +141,20 @@ InstructionClasses classifyInstructions(const std::vector<std::uint32_t>& optimi
         if (opcode == spv::OpExtInst && w[3] == glslExtension) {
             const int width = result.floatWidth;
             switch (static_cast<GLSLstd450>(w[4])) {
-            case GLSLstd450Fma: fma(lanes, width); break;
-            case GLSLstd450FMix: fma(2 * lanes, width); break;
+            case GLSLstd450Fma:
+                fma(lanes, width);
+                break;
+            case GLSLstd450FMix:
+                fma(2 * lanes, width);
+                break;
             case GLSLstd450InverseSqrt:
             case GLSLstd450Sqrt:
             case GLSLstd450Exp2:
             case GLSLstd450Log2:
             case GLSLstd450Sin:
-            case GLSLstd450Cos: c.special += lanes; break;
+            case GLSLstd450Cos:
+                c.special += lanes;
+                break;
             case GLSLstd450Exp:
             case GLSLstd450Log:
                 c.special += lanes;
@@ -158,7 +174,9 @@ InstructionClasses classifyInstructions(const std::vector<std::uint32_t>& optimi
                 fma(2 * lanes, width);
                 c.special += 1;
                 break;
-            case GLSLstd450Cross: fma(6, width); break;
+            case GLSLstd450Cross:
+                fma(6, width);
+                break;
             case GLSLstd450FMin:
             case GLSLstd450FMax:
             case GLSLstd450UMin:
@@ -166,20 +184,28 @@ InstructionClasses classifyInstructions(const std::vector<std::uint32_t>& optimi
             case GLSLstd450SMin:
             case GLSLstd450SMax:
             case GLSLstd450FAbs:
-            case GLSLstd450FSign: c.alu += lanes; break;
+            case GLSLstd450FSign:
+                c.alu += lanes;
+                break;
             case GLSLstd450FClamp:
             case GLSLstd450UClamp:
-            case GLSLstd450SClamp: c.alu += 2 * lanes; break;
+            case GLSLstd450SClamp:
+                c.alu += 2 * lanes;
+                break;
             case GLSLstd450Floor:
             case GLSLstd450Ceil:
             case GLSLstd450Round:
             case GLSLstd450RoundEven:
-            case GLSLstd450Trunc: c.conversions += lanes; break;
+            case GLSLstd450Trunc:
+                c.conversions += lanes;
+                break;
             case GLSLstd450Fract:
                 c.conversions += lanes;
                 fma(lanes, width);
                 break;
-            default: fma(lanes, width); break; // anything else: one lane operation, the least it can be
+            default:
+                fma(lanes, width);
+                break; // anything else: one lane operation, the least it can be
             }
         }
     });

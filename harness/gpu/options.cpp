@@ -13,10 +13,10 @@ CompileRecipe ShaderOptions::resolve(const std::vector<Language>& languages) con
 
 void addShaderRootOption(CLI::App& command, std::filesystem::path& root, const std::string& holds)
 {
-    command.add_option("--shader-root,--source-root", root,
-                       "folder holding " + holds + " (default: this source tree); --source-root is its old name, kept for one release")
-        ->check(CLI::Validator([](const std::string& value) { return value.empty() ? std::string("an empty value") : std::string(); },
-                               "NONEMPTY"));
+    command
+        .add_option("--shader-root,--source-root", root,
+                    "folder holding " + holds + " (default: this source tree); --source-root is its old name, kept for one release")
+        ->check(CLI::Validator([](const std::string& value) { return value.empty() ? std::string("an empty value") : std::string(); }, "NONEMPTY"));
 }
 
 void addShaderOptions(CLI::App& command, ShaderOptions& options)

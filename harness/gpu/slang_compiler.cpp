@@ -87,10 +87,14 @@ void clearSourceLanguage(std::vector<std::uint32_t>& module)
 SlangStage toSlang(Stage stage)
 {
     switch (stage) {
-    case Stage::Compute: return SLANG_STAGE_COMPUTE;
-    case Stage::Vertex: return SLANG_STAGE_VERTEX;
-    case Stage::Fragment: return SLANG_STAGE_FRAGMENT;
-    case Stage::ClosestHit: return SLANG_STAGE_CLOSEST_HIT;
+    case Stage::Compute:
+        return SLANG_STAGE_COMPUTE;
+    case Stage::Vertex:
+        return SLANG_STAGE_VERTEX;
+    case Stage::Fragment:
+        return SLANG_STAGE_FRAGMENT;
+    case Stage::ClosestHit:
+        return SLANG_STAGE_CLOSEST_HIT;
     }
     return SLANG_STAGE_COMPUTE;
 }
@@ -119,8 +123,8 @@ std::string compileWithSlang(const ShaderSource& source, SlangCompileTarget form
 
     SlangRef<slang::IBlob> diagnostics;
     // The .hlsl path makes Slang read the text as HLSL.
-    slang::IModule* module = session->loadModuleFromSourceString("specaa_shader", (source.name + ".hlsl").c_str(), source.text.c_str(),
-                                                                  diagnostics.write());
+    slang::IModule* module =
+        session->loadModuleFromSourceString("specaa_shader", (source.name + ".hlsl").c_str(), source.text.c_str(), diagnostics.write());
     if (!module) throw Error("shader compile error (Slang): " + firstError(blobText(diagnostics.object)));
     SlangRef<slang::IEntryPoint> entryPoint;
     SlangRef<slang::IBlob> entryDiagnostics;
@@ -141,7 +145,8 @@ std::string compileWithSlang(const ShaderSource& source, SlangCompileTarget form
     SlangRef<slang::IBlob> code;
     SlangRef<slang::IBlob> codeDiagnostics;
     if (SLANG_FAILED(linked->getEntryPointCode(0, 0, code.write(), codeDiagnostics.write())) || !code.object) {
-        throw Error(std::string(format == SLANG_SPIRV ? "SPIR-V" : "code") + " generation failed (Slang) for " + source.name + ": " + firstError(blobText(codeDiagnostics.object)));
+        throw Error(std::string(format == SLANG_SPIRV ? "SPIR-V" : "code") + " generation failed (Slang) for " + source.name + ": " +
+                    firstError(blobText(codeDiagnostics.object)));
     }
     return std::string(static_cast<const char*>(code->getBufferPointer()), code->getBufferSize());
 }

@@ -54,14 +54,21 @@ DerivativeCounts countDerivatives(const std::vector<std::uint32_t>& module)
         switch (instruction.opcode) {
         case spv::OpDPdxFine:
         case spv::OpDPdyFine:
-        case spv::OpFwidthFine: ++counts.fine; break;
+        case spv::OpFwidthFine:
+            ++counts.fine;
+            break;
         case spv::OpDPdxCoarse:
         case spv::OpDPdyCoarse:
-        case spv::OpFwidthCoarse: ++counts.coarse; break;
+        case spv::OpFwidthCoarse:
+            ++counts.coarse;
+            break;
         case spv::OpDPdx:
         case spv::OpDPdy:
-        case spv::OpFwidth: ++counts.plain; break;
-        default: break;
+        case spv::OpFwidth:
+            ++counts.plain;
+            break;
+        default:
+            break;
         }
     });
     return counts;

@@ -55,9 +55,11 @@ VKAPI_ATTR VkResult VKAPI_CALL captureCreateInstance(const VkInstanceCreateInfo*
         InstanceEntry entry;
         entry.nextGetInstanceProcAddr = next;
         entry.nextGetPhysicalDeviceProperties = reinterpret_cast<PFN_vkGetPhysicalDeviceProperties>(next(*instance, "vkGetPhysicalDeviceProperties"));
-        entry.nextGetPhysicalDeviceProperties2 = reinterpret_cast<PFN_vkGetPhysicalDeviceProperties2>(next(*instance, "vkGetPhysicalDeviceProperties2"));
+        entry.nextGetPhysicalDeviceProperties2 =
+            reinterpret_cast<PFN_vkGetPhysicalDeviceProperties2>(next(*instance, "vkGetPhysicalDeviceProperties2"));
         if (!entry.nextGetPhysicalDeviceProperties2) {
-            entry.nextGetPhysicalDeviceProperties2 = reinterpret_cast<PFN_vkGetPhysicalDeviceProperties2>(next(*instance, "vkGetPhysicalDeviceProperties2KHR"));
+            entry.nextGetPhysicalDeviceProperties2 =
+                reinterpret_cast<PFN_vkGetPhysicalDeviceProperties2>(next(*instance, "vkGetPhysicalDeviceProperties2KHR"));
         }
         gInstances[dispatchKey(*instance)] = entry;
     }

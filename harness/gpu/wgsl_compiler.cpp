@@ -272,8 +272,10 @@ Wgpu& wgpuOnce()
             adapterCallback.mode = WGPUCallbackMode_AllowSpontaneous;
             adapterCallback.callback = [](WGPURequestAdapterStatus status, WGPUAdapter adapter, WGPUStringView message, void* user, void*) {
                 auto* r = static_cast<Request*>(user);
-                if (status == WGPURequestAdapterStatus_Success) r->adapter = adapter;
-                else r->message = viewText(message);
+                if (status == WGPURequestAdapterStatus_Success)
+                    r->adapter = adapter;
+                else
+                    r->message = viewText(message);
                 r->done = true;
             };
             adapterCallback.userdata1 = &request;
@@ -282,11 +284,16 @@ Wgpu& wgpuOnce()
                 processEventsUntil(wgpu, request.done, "its adapter request");
             }
             if (quietWayland) unsetenv("WAYLAND_DISPLAY");
-            if (oldAdd) setenv("VK_ADD_LAYER_PATH", savedAdd.c_str(), 1);
-            else unsetenv("VK_ADD_LAYER_PATH");
-            if (oldLayers) setenv("VK_INSTANCE_LAYERS", savedLayers.c_str(), 1);
-            else unsetenv("VK_INSTANCE_LAYERS");
-            if (!request.adapter) throw Error("the WGSL compiler (wgpu-native) found no Vulkan adapter" + (request.message.empty() ? "" : ": " + request.message));
+            if (oldAdd)
+                setenv("VK_ADD_LAYER_PATH", savedAdd.c_str(), 1);
+            else
+                unsetenv("VK_ADD_LAYER_PATH");
+            if (oldLayers)
+                setenv("VK_INSTANCE_LAYERS", savedLayers.c_str(), 1);
+            else
+                unsetenv("VK_INSTANCE_LAYERS");
+            if (!request.adapter)
+                throw Error("the WGSL compiler (wgpu-native) found no Vulkan adapter" + (request.message.empty() ? "" : ": " + request.message));
             wgpu.adapter = request.adapter;
 #if defined(__SANITIZE_ADDRESS__)
             pinLibrariesLoadedByWgpu();
@@ -305,8 +312,10 @@ Wgpu& wgpuOnce()
             deviceCallback.mode = WGPUCallbackMode_AllowSpontaneous;
             deviceCallback.callback = [](WGPURequestDeviceStatus status, WGPUDevice device, WGPUStringView message, void* user, void*) {
                 auto* r = static_cast<Request*>(user);
-                if (status == WGPURequestDeviceStatus_Success) r->device = device;
-                else r->message = viewText(message);
+                if (status == WGPURequestDeviceStatus_Success)
+                    r->device = device;
+                else
+                    r->message = viewText(message);
                 r->done = true;
             };
             deviceCallback.userdata1 = &request;
@@ -343,8 +352,10 @@ std::string popErrorScope(const Wgpu& wgpu)
     callback.mode = WGPUCallbackMode_AllowSpontaneous;
     callback.callback = [](WGPUPopErrorScopeStatus status, WGPUErrorType type, WGPUStringView message, void* user, void*) {
         auto* p = static_cast<Popped*>(user);
-        if (status != WGPUPopErrorScopeStatus_Success) p->message = "error scope lost";
-        else if (type != WGPUErrorType_NoError) p->message = viewText(message).empty() ? "unknown wgpu error" : viewText(message);
+        if (status != WGPUPopErrorScopeStatus_Success)
+            p->message = "error scope lost";
+        else if (type != WGPUErrorType_NoError)
+            p->message = viewText(message).empty() ? "unknown wgpu error" : viewText(message);
         p->done = true;
     };
     callback.userdata1 = &popped;
@@ -363,7 +374,8 @@ std::string compileErrorLine(const PastedSource& pasted, const std::string& erro
     const std::size_t at = error.find("wgsl:");
     if (at != std::string::npos) {
         std::size_t line = 0, i = at + 5;
-        while (i < error.size() && error[i] >= '0' && error[i] <= '9' && line < 100000000) line = line * 10 + static_cast<std::size_t>(error[i++] - '0');
+        while (i < error.size() && error[i] >= '0' && error[i] <= '9' && line < 100000000)
+            line = line * 10 + static_cast<std::size_t>(error[i++] - '0');
         if (line > 0) where = pasted.locate(line) + ": ";
     }
     // The message proper: up to the excerpt (the box-drawing location line).
@@ -481,8 +493,8 @@ std::vector<std::uint32_t> compileWgslWithNaga(const ShaderSource& source)
     for (const std::vector<std::uint32_t>& words : captured) {
         if (executionModel(words) == wanted) return words;
     }
-    throw Error("the WGSL compiler wrote no " + std::string(source.stage == Stage::Compute ? "compute" : "fragment") +
-                " SPIR-V module for " + source.name + " (is the capture layer " SPECAA_CAPTURE_LAYER_DIR " loaded?)");
+    throw Error("the WGSL compiler wrote no " + std::string(source.stage == Stage::Compute ? "compute" : "fragment") + " SPIR-V module for " +
+                source.name + " (is the capture layer " SPECAA_CAPTURE_LAYER_DIR " loaded?)");
 }
 
 void checkWgslWithNaga(const ShaderSource& source)

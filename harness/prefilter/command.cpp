@@ -26,8 +26,8 @@ struct PrefilterOptions {
     std::filesystem::path roughnessMap;
     int roughnessChannel = 0;
     double alpha = 0.0;
-    bool alphaGiven = false; // --alpha named
-    bool force = false;      // --force: replace an earlier run's files in --output
+    bool alphaGiven = false;       // --alpha named
+    bool force = false;            // --force: replace an earlier run's files in --output
     std::vector<std::string> what; // empty: mips, lean, and roughness when a base is given
 };
 
@@ -54,17 +54,18 @@ OutputFolder checkOutputFolder(const std::filesystem::path& directory, bool forc
         }
         std::sort(folder.earlierOutputs.begin(), folder.earlierOutputs.end());
         if (!folder.earlierOutputs.empty() && !force) {
-            throw Error("--output " + shownPath + " holds " + std::to_string(folder.earlierOutputs.size()) +
-                        " files of an earlier run (" + folder.earlierOutputs.front().filename().string() +
-                        "): pass --force to replace them, or choose another folder");
+            throw Error("--output " + shownPath + " holds " + std::to_string(folder.earlierOutputs.size()) + " files of an earlier run (" +
+                        folder.earlierOutputs.front().filename().string() + "): pass --force to replace them, or choose another folder");
         }
         return folder;
     }
     std::filesystem::path parent = std::filesystem::absolute(directory, error).parent_path();
     while (!parent.empty() && !std::filesystem::exists(parent, error)) parent = parent.parent_path();
     if (parent.empty()) throw Error("--output " + shownPath + ": cannot be made");
-    if (!std::filesystem::is_directory(parent, error)) throw Error("--output " + shownPath + ": cannot be made: " + quoteBounded(parent.string(), 120) + " is a file");
-    if (access(parent.c_str(), W_OK | X_OK) != 0) throw Error("--output " + shownPath + ": cannot be made in " + quoteBounded(parent.string(), 120) + " (not writable)");
+    if (!std::filesystem::is_directory(parent, error))
+        throw Error("--output " + shownPath + ": cannot be made: " + quoteBounded(parent.string(), 120) + " is a file");
+    if (access(parent.c_str(), W_OK | X_OK) != 0)
+        throw Error("--output " + shownPath + ": cannot be made in " + quoteBounded(parent.string(), 120) + " (not writable)");
     return folder;
 }
 
@@ -78,9 +79,8 @@ double mean(const std::vector<float>& values, std::size_t stride, std::size_t of
 void printHeader(const PrefilterOptions& options, const NormalMap& map, std::ostream& out)
 {
     out << "specaa prefilter: " << quoteBounded(options.input.string(), 120) << ", " << map.width << " x " << map.height << ", "
-        << mipLevelCount(map.width, map.height) << " levels, green " << (options.green == "directx" ? "DirectX (y flipped)" : "OpenGL")
-        << "; " << map.steepTexels << " texels steeper than atan(" << kMaxSlopeLength << ") had their slope limited ("
-        << imageFiles().version << ")\n";
+        << mipLevelCount(map.width, map.height) << " levels, green " << (options.green == "directx" ? "DirectX (y flipped)" : "OpenGL") << "; "
+        << map.steepTexels << " texels steeper than atan(" << kMaxSlopeLength << ") had their slope limited (" << imageFiles().version << ")\n";
     out << "level  size         mean vMF alpha2   mean LEAN alpha2 (xx+yy)/2   mean roughness\n";
 }
 
@@ -100,8 +100,7 @@ void printLevel(std::size_t k, const MipLevel& level, const std::vector<float>* 
     char line[160];
     const std::string size = std::to_string(level.width) + "x" + std::to_string(level.height);
     if (roughness != nullptr) {
-        std::snprintf(line, sizeof line, "%-6zu %-12s %-17.6g %-28.6g %.6g\n", k, size.c_str(), vmf / texels, lean / texels,
-                      mean(*roughness, 1, 0));
+        std::snprintf(line, sizeof line, "%-6zu %-12s %-17.6g %-28.6g %.6g\n", k, size.c_str(), vmf / texels, lean / texels, mean(*roughness, 1, 0));
     } else {
         std::snprintf(line, sizeof line, "%-6zu %-12s %-17.6g %-28.6g -\n", k, size.c_str(), vmf / texels, lean / texels);
     }
@@ -161,7 +160,8 @@ int runPrefilter(const PrefilterOptions& options)
         });
     } catch (...) {
         for (const auto& file : written) {
-            if (std::find(folder.earlierOutputs.begin(), folder.earlierOutputs.end(), file) == folder.earlierOutputs.end()) std::filesystem::remove(file, error);
+            if (std::find(folder.earlierOutputs.begin(), folder.earlierOutputs.end(), file) == folder.earlierOutputs.end())
+                std::filesystem::remove(file, error);
         }
         if (!folder.existed) std::filesystem::remove(options.outputDirectory, error); // only if empty
         throw;
@@ -171,8 +171,7 @@ int runPrefilter(const PrefilterOptions& options)
     for (const auto& file : folder.earlierOutputs) {
         if (std::find(written.begin(), written.end(), file) == written.end() && std::filesystem::remove(file, error)) ++removed;
     }
-    std::cout << "wrote " << written.size() << " files (OpenEXR, float, one per level) to "
-              << quoteBounded(options.outputDirectory.string(), 120);
+    std::cout << "wrote " << written.size() << " files (OpenEXR, float, one per level) to " << quoteBounded(options.outputDirectory.string(), 120);
     if (removed > 0) std::cout << "; removed " << removed << " files of the earlier run that this one does not write";
     std::cout << "\n";
     return kExitPassed;
@@ -183,9 +182,9 @@ int runPrefilter(const PrefilterOptions& options)
 Command addPrefilterCommand(CLI::App& app)
 {
     auto options = std::make_shared<PrefilterOptions>();
-    CLI::App* command = app.add_subcommand(
-        "prefilter", "a normal map's mip chain of unnormalised averages, its LEAN moments and a roughness per mip with the "
-                     "map's variance baked in (OpenEXR files; docs/prefilter.md)");
+    CLI::App* command =
+        app.add_subcommand("prefilter", "a normal map's mip chain of unnormalised averages, its LEAN moments and a roughness per mip with the "
+                                        "map's variance baked in (OpenEXR files; docs/prefilter.md)");
     command->add_option("input", options->input, "the normal map: any file OpenImageIO reads; 2, 3 or 4 channels; power-of-two sides")
         ->required()
         ->check(nonEmpty());
@@ -195,14 +194,16 @@ Command addPrefilterCommand(CLI::App& app)
         ->check(CLI::IsMember({"opengl", "directx"}));
     CLI::Option* roughness =
         command->add_option("--roughness", options->roughnessMap, "base perceptual roughness map, the normal map's size")->check(nonEmpty());
-    command->add_option("--roughness-channel", options->roughnessChannel,
-                        "the --roughness file's channel, from 0 (default 0; glTF's metallicRoughness texture: 1)")
+    command
+        ->add_option("--roughness-channel", options->roughnessChannel,
+                     "the --roughness file's channel, from 0 (default 0; glTF's metallicRoughness texture: 1)")
         ->check(CLI::Range(0, 3))
         ->needs(roughness);
     CLI::Option* alpha =
         command->add_option("--alpha", options->alpha, "constant base alpha in [0, 1] (perceptual roughness sqrt(alpha))")->excludes(roughness);
-    command->add_option("--what", options->what,
-                        "outputs, comma-separated: mips, lean, roughness (default mips,lean and roughness when a base is given)")
+    command
+        ->add_option("--what", options->what,
+                     "outputs, comma-separated: mips, lean, roughness (default mips,lean and roughness when a base is given)")
         ->delimiter(',')
         ->check(CLI::IsMember({"mips", "lean", "roughness"}));
     return {command, [options, alpha] {

@@ -86,8 +86,8 @@ RawImage readImage(const std::filesystem::path& path, const std::string& what, i
                     std::to_string(kMaxSide) + " per side this tool accepts");
     }
     if (spec.nchannels < minChannels || spec.nchannels > 4) {
-        throw Error(named + ": " + std::to_string(spec.nchannels) + (spec.nchannels == 1 ? " channel" : " channels") + " (a " + what +
-                    " has " + channelsWanted + ")");
+        throw Error(named + ": " + std::to_string(spec.nchannels) + (spec.nchannels == 1 ? " channel" : " channels") + " (a " + what + " has " +
+                    channelsWanted + ")");
     }
     const std::size_t count = static_cast<std::size_t>(raw.width) * raw.height * raw.channels;
     bool ok = false;
@@ -137,7 +137,6 @@ void writeExr(const std::filesystem::path& file, int width, int height, const st
 
 extern "C" __attribute__((visibility("default"))) const specaa::prefilter::ImageFiles* specaaPrefilterImageFiles()
 {
-    static const specaa::prefilter::ImageFiles table{&specaa::prefilter::readImage, &specaa::prefilter::writeExr,
-                                                     "OpenImageIO " OIIO_VERSION_STRING};
+    static const specaa::prefilter::ImageFiles table{&specaa::prefilter::readImage, &specaa::prefilter::writeExr, "OpenImageIO " OIIO_VERSION_STRING};
     return &table;
 }

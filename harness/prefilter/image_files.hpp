@@ -14,10 +14,10 @@ struct RawImage {
     int width = 0;
     int height = 0;
     int channels = 0;
-    double maxCode = 0.0;                 // 255 or 65535 for unorm channels, 0 for float ones
-    std::vector<std::uint8_t> codes8;     // 8-bit unorm: the stored integers
-    std::vector<std::uint16_t> codes16;   // 16-bit unorm
-    std::vector<float> values;            // float: the stored values (half and float exactly)
+    double maxCode = 0.0;               // 255 or 65535 for unorm channels, 0 for float ones
+    std::vector<std::uint8_t> codes8;   // 8-bit unorm: the stored integers
+    std::vector<std::uint16_t> codes16; // 16-bit unorm
+    std::vector<float> values;          // float: the stored values (half and float exactly)
 };
 
 struct ImageFiles {

@@ -33,16 +33,17 @@ double channelValue(const RawImage& raw, std::size_t texel, int channel)
 
 const ImageFiles& imageFiles()
 {
-    static const ImageFiles* table = static_cast<const ImageFiles*>(
-        loadModuleTable("libspecaa_prefilter_images.so", SPECAA_PREFILTER_IMAGES_MODULE, "specaaPrefilterImageFiles"));
+    static const ImageFiles* table =
+        static_cast<const ImageFiles*>(loadModuleTable("libspecaa_prefilter_images.so", SPECAA_PREFILTER_IMAGES_MODULE, "specaaPrefilterImageFiles"));
     return *table;
 }
 
 NormalMap loadNormalMap(const std::filesystem::path& path, GreenConvention green)
 {
     const RawImage raw = imageFiles().read(path, "normal map", 2, "2, 3 or 4: x, y[, z[, ignored]]");
-    return normalMapFromValues(raw.width, raw.height, raw.channels, raw.maxCode > 0.0,
-                               [&](std::size_t texel, int channel) { return channelValue(raw, texel, channel); }, green, "normal map " + shown(path));
+    return normalMapFromValues(
+        raw.width, raw.height, raw.channels, raw.maxCode > 0.0, [&](std::size_t texel, int channel) { return channelValue(raw, texel, channel); },
+        green, "normal map " + shown(path));
 }
 
 RoughnessMap loadRoughnessMap(const std::filesystem::path& path, int channel)
@@ -50,8 +51,7 @@ RoughnessMap loadRoughnessMap(const std::filesystem::path& path, int channel)
     const RawImage raw = imageFiles().read(path, "roughness map", 1, "1 to 4");
     const int channels = raw.channels;
     if (channel < 0 || channel >= channels) {
-        throw Error("roughness map " + shown(path) + ": channel " + std::to_string(channel) + " asked for, the file has " +
-                    std::to_string(channels));
+        throw Error("roughness map " + shown(path) + ": channel " + std::to_string(channel) + " asked for, the file has " + std::to_string(channels));
     }
     RoughnessMap map;
     map.width = raw.width;
@@ -61,8 +61,7 @@ RoughnessMap loadRoughnessMap(const std::filesystem::path& path, int channel)
     for (std::size_t t = 0; t < texels; ++t) {
         const double v = channelValue(raw, t, channel);
         if (!(v >= 0.0 && v <= 1.0)) {
-            throw Error("roughness map " + shown(path) + ": " + texelName(t, raw.width) + " is " + std::to_string(v) +
-                        ", outside [0, 1]");
+            throw Error("roughness map " + shown(path) + ": " + texelName(t, raw.width) + " is " + std::to_string(v) + ", outside [0, 1]");
         }
         map.perceptualRoughness[t] = static_cast<float>(v);
     }
@@ -75,8 +74,8 @@ bool isOutputFileName(const std::string& name)
     return std::regex_match(name, pattern);
 }
 
-std::vector<std::filesystem::path> writeLevel(const std::filesystem::path& directory, const Outputs& outputs, std::size_t level,
-                                              const MipLevel& mip, const std::vector<float>* roughness)
+std::vector<std::filesystem::path> writeLevel(const std::filesystem::path& directory, const Outputs& outputs, std::size_t level, const MipLevel& mip,
+                                              const std::vector<float>* roughness)
 {
     std::vector<std::filesystem::path> written;
     const auto write = [&](const std::string& stem, const std::vector<std::string>& channels, const float* data) {

@@ -14,8 +14,7 @@ namespace specaa::prefilter {
 
 std::string texelName(std::size_t index, int width)
 {
-    return "texel (" + std::to_string(index % static_cast<std::size_t>(width)) + ", " +
-           std::to_string(index / static_cast<std::size_t>(width)) + ")";
+    return "texel (" + std::to_string(index % static_cast<std::size_t>(width)) + ", " + std::to_string(index / static_cast<std::size_t>(width)) + ")";
 }
 
 namespace {
@@ -43,7 +42,8 @@ NormalMap normalMapFromValues(int width, int height, int channels, bool unorm, c
                               GreenConvention green, const std::string& source, double scale)
 {
     if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide) {
-        throw Error(source + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels (1 to " + std::to_string(kMaxSide) + " a side)");
+        throw Error(source + ": " + std::to_string(width) + " x " + std::to_string(height) + " texels (1 to " + std::to_string(kMaxSide) +
+                    " a side)");
     }
     if (channels < 2 || channels > 4) throw Error(source + ": " + std::to_string(channels) + " channels (2, 3 or 4: x, y[, z[, ignored]])");
     NormalMap map;
@@ -191,7 +191,7 @@ std::vector<double> halveSums(const std::vector<double>& sums, int width, int he
 std::vector<double> levelOneSums(const NormalMap& map)
 {
     return halve<kSums>(map.width, map.height,
-                 [&](int x, int y, double* out) { texelSums(&map.normalsTS[(static_cast<std::size_t>(y) * map.width + x) * 3], out); });
+                        [&](int x, int y, double* out) { texelSums(&map.normalsTS[(static_cast<std::size_t>(y) * map.width + x) * 3], out); });
 }
 
 } // namespace
@@ -235,8 +235,7 @@ std::vector<MipLevel> buildMipChain(const NormalMap& map)
     return chain;
 }
 
-RoughnessBake::RoughnessBake(const RoughnessMap& base)
-    : width_(base.width), height_(base.height), alpha2_(base.perceptualRoughness.size())
+RoughnessBake::RoughnessBake(const RoughnessMap& base) : width_(base.width), height_(base.height), alpha2_(base.perceptualRoughness.size())
 {
     for (std::size_t t = 0; t < alpha2_.size(); ++t) {
         const double squared = static_cast<double>(base.perceptualRoughness[t]) * base.perceptualRoughness[t]; // alpha, exact

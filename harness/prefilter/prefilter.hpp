@@ -153,8 +153,8 @@ struct Outputs {
 // Writes level `level`'s chosen outputs (and `roughness`, when Outputs::roughness) into `directory`,
 // each file complete or not there at all; returns the files written. Throws specaa::Error on a
 // failed write (OpenImageIO builds only).
-std::vector<std::filesystem::path> writeLevel(const std::filesystem::path& directory, const Outputs& outputs, std::size_t level,
-                                              const MipLevel& mip, const std::vector<float>* roughness);
+std::vector<std::filesystem::path> writeLevel(const std::filesystem::path& directory, const Outputs& outputs, std::size_t level, const MipLevel& mip,
+                                              const std::vector<float>* roughness);
 // True for the name of a file writeLevel writes (any level): what an earlier run left in a folder.
 [[nodiscard]] bool isOutputFileName(const std::string& name);
 

@@ -36,11 +36,11 @@ struct MarginShortfalls {
 };
 
 struct AdviceChoice {
-    std::size_t chosen = 0;                            // index into the candidates
-    bool withinMargins = false;                        // false: none was; chosen is the least outside
-    double shortfall = 0;                              // chosen's worst figure outside its margin, in margins (<= 0 inside)
+    std::size_t chosen = 0;     // index into the candidates
+    bool withinMargins = false; // false: none was; chosen is the least outside
+    double shortfall = 0;       // chosen's worst figure outside its margin, in margins (<= 0 inside)
     std::size_t bestRmse = 0, bestFlicker = 0, bestBias = 0;
-    std::vector<MarginShortfalls> shortfalls;          // per candidate, against the margins the candidates set
+    std::vector<MarginShortfalls> shortfalls; // per candidate, against the margins the candidates set
 };
 
 // The margins the candidates set (the best RMSE, the closest flicker and bias), as the rule below

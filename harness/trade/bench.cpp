@@ -48,9 +48,9 @@ constexpr double kComputeRelativeTolerance = 1e-3;
 constexpr double kComputeRelativeToleranceFp16 = 1e-2;
 
 struct BenchVariant {
-    Variant variant;         // a row of the trade table, or an fp16 twin of one
-    std::string defines;     // extra shader defines (fp16)
-    std::string fp32Twin;    // for an fp16 twin: the id of its fp32 variant
+    Variant variant;      // a row of the trade table, or an fp16 twin of one
+    std::string defines;  // extra shader defines (fp16)
+    std::string fp32Twin; // for an fp16 twin: the id of its fp32 variant
 };
 
 // The defines of pixel.glsl's light loop: the cone's axis (the scene's light) and two vectors
@@ -221,8 +221,8 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
         out << "  class bound (" << rates->name << ", " << rates->multiprocessors << " SMs x " << options.clockMhz
             << " MHz): the filter's lane operations by unit (gpu/instruction_classes.hpp), the slowest unit's clocks per pixel x pixels / SMs; "
                "per SM and clock: FP32 "
-            << rates->fp32 << ", FP16 " << rates->fp16 << ", special-function " << rates->special << ", integer/ALU " << rates->alu
-            << ", conversion " << rates->conversions << ", shuffle " << rates->shuffles
+            << rates->fp32 << ", FP16 " << rates->fp16 << ", special-function " << rates->special << ", integer/ALU " << rates->alu << ", conversion "
+            << rates->conversions << ", shuffle " << rates->shuffles
             << " (CUDA C++ Programming Guide, throughput of native arithmetic instructions, compute capability 9.0)\n";
     }
 
@@ -290,34 +290,35 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
             const bool half = !row.variant->fp32Twin.empty();
             worstCheck = std::max(worstCheck, row.check.maxRelative);
             fewestCompared = std::min(fewestCompared, row.check.compared);
-            checkPassed = checkPassed && row.check.compared > 0 &&
-                          row.check.maxRelative <= (half ? kComputeRelativeToleranceFp16 : kComputeRelativeTolerance);
+            checkPassed =
+                checkPassed && row.check.compared > 0 && row.check.maxRelative <= (half ? kComputeRelativeToleranceFp16 : kComputeRelativeTolerance);
         }
         out << "compute pass against fragment pass at " << options.checkSize << "x" << options.checkSize << ": largest relative difference "
             << worstCheck << " over at least " << fewestCompared << " of " << options.checkSize * options.checkSize
-            << " pixels (those of whole quads on the surface; bound " << kComputeRelativeTolerance << ", fp16 rows "
-            << kComputeRelativeToleranceFp16 << "): " << (checkPassed ? "same pixels" : "DIFFERENT: the timings below do not measure the same shading")
-            << "\n";
+            << " pixels (those of whole quads on the surface; bound " << kComputeRelativeTolerance << ", fp16 rows " << kComputeRelativeToleranceFp16
+            << "): " << (checkPassed ? "same pixels" : "DIFFERENT: the timings below do not measure the same shading") << "\n";
         failed = failed || !checkPassed;
 
         const Row& none = rows.front();
         for (std::size_t s = 0; s < sizes.size(); ++s) {
             const auto [width, height] = sizes[s];
             const double pixels = double(width) * height;
-            out << "\n" << width << "x" << height << ": no filtering takes " << formatNumber(none.fragmentNs[s] / 1e6, 3) << " ms (fragment), "
+            out << "\n"
+                << width << "x" << height << ": no filtering takes " << formatNumber(none.fragmentNs[s] / 1e6, 3) << " ms (fragment), "
                 << formatNumber(none.computeNs[s] / 1e6, 3) << " ms (compute)\n\n";
             out << "| variant | fragment +µs | fragment ns/px | compute +µs | compute ns/px | ALU/px |"
                 << (bound ? " bound µs | compute / bound |" : "") << (rates ? " class bound µs | limited by | compute / class bound |" : "") << "\n";
             out << "| --- | --- | --- | --- | --- | --- |" << (bound ? " --- | --- |" : "") << (rates ? " --- | --- | --- |" : "") << "\n";
             for (const Row& row : rows) {
                 if (&row == &none) continue;
-                const double fragmentAdded = (row.fragmentNs[s] - none.fragmentNs[s]) / 1e3, computeAdded = (row.computeNs[s] - none.computeNs[s]) / 1e3;
+                const double fragmentAdded = (row.fragmentNs[s] - none.fragmentNs[s]) / 1e3,
+                             computeAdded = (row.computeNs[s] - none.computeNs[s]) / 1e3;
                 // Supersampling loops over its samples: its static count is not its work per pixel.
                 const bool straightLine = row.variant->variant.family != Family::Supersampling;
                 const int alu = arithmeticOf(row.computeCounts) - arithmeticOf(none.computeCounts);
-                out << "| `" << row.variant->variant.id << "` | " << formatNumber(fragmentAdded, 1) << " | " << formatNumber(fragmentAdded * 1e3 / pixels, 4)
-                    << " | " << formatNumber(computeAdded, 1) << " | " << formatNumber(computeAdded * 1e3 / pixels, 4) << " | "
-                    << (straightLine ? std::to_string(alu) : "loop") << " |";
+                out << "| `" << row.variant->variant.id << "` | " << formatNumber(fragmentAdded, 1) << " | "
+                    << formatNumber(fragmentAdded * 1e3 / pixels, 4) << " | " << formatNumber(computeAdded, 1) << " | "
+                    << formatNumber(computeAdded * 1e3 / pixels, 4) << " | " << (straightLine ? std::to_string(alu) : "loop") << " |";
                 if (bound && !straightLine) {
                     out << " - | - |";
                 } else if (bound) {
@@ -342,11 +343,16 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
             json entry = {{"id", row.variant->variant.id},
                           {"fp32Twin", row.variant->fp32Twin},
                           {"spirvFragment", {{"arithmetic", row.fragmentCounts.arithmetic}, {"derivatives", row.fragmentCounts.derivatives}}},
-                          {"spirvCompute", {{"arithmetic", row.computeCounts.arithmetic}, {"quad", row.computeCounts.quad},
-                                            {"classes", {{"fp32", row.computeCounts.classes.fp32}, {"fp16", row.computeCounts.classes.fp16},
-                                                         {"special", row.computeCounts.classes.special}, {"alu", row.computeCounts.classes.alu},
-                                                         {"conversions", row.computeCounts.classes.conversions},
-                                                         {"shuffles", row.computeCounts.classes.shuffles}}}}},
+                          {"spirvCompute",
+                           {{"arithmetic", row.computeCounts.arithmetic},
+                            {"quad", row.computeCounts.quad},
+                            {"classes",
+                             {{"fp32", row.computeCounts.classes.fp32},
+                              {"fp16", row.computeCounts.classes.fp16},
+                              {"special", row.computeCounts.classes.special},
+                              {"alu", row.computeCounts.classes.alu},
+                              {"conversions", row.computeCounts.classes.conversions},
+                              {"shuffles", row.computeCounts.classes.shuffles}}}}},
                           {"binaryBytesFragment", binaryBytes(Renderer::fragmentStatistics(*row.fragment))},
                           {"binaryBytesCompute", binaryBytes(Renderer::fragmentStatistics(*row.compute))},
                           {"check", {{"maxRelative", row.check.maxRelative}, {"comparedPixels", row.check.compared}, {"pixels", row.check.pixels}}},
@@ -383,7 +389,7 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
                 const Renderer::Pipeline* fragment;
                 const Renderer::Pipeline* compute;
                 int alu;
-                ComparedPasses check; // as the variant rows: the compute pass shades what the fragment pass shades
+                ComparedPasses check;     // as the variant rows: the compute pass shades what the fragment pass shades
                 std::vector<float> image; // the fragment pass at the check size
             };
             std::vector<LightRow> lightRows;
@@ -398,7 +404,8 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
                         compileVariantComputeShader(recipe, computeText, scene, v, Renderer::Target::Readback, defines), Renderer::Target::Readback);
                     const FrameConstants frame = cameraFrame(1, 4);
                     std::vector<float> image = renderer.render(fragmentCheck, options.checkSize, options.checkSize, frame);
-                    const ComparedPasses check = comparePasses(image, renderer.render(computeCheck, options.checkSize, options.checkSize, frame), options.checkSize);
+                    const ComparedPasses check =
+                        comparePasses(image, renderer.render(computeCheck, options.checkSize, options.checkSize, frame), options.checkSize);
                     lightRows.push_back({count, &lv, &renderer.createPipeline(fragmentSpirv, Renderer::Target::Timing),
                                          &renderer.createComputePipeline(computeSpirv, Renderer::Target::Timing),
                                          arithmeticOf(countOptimizedInstructions(computeSpirv)), check, std::move(image)});
@@ -411,8 +418,8 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
                 lightCheckPassed = lightCheckPassed && row.check.compared > 0 && row.check.maxRelative <= kComputeRelativeTolerance;
             }
             out << "\nlight rows: compute pass against fragment pass at " << options.checkSize << "x" << options.checkSize
-                << ": largest relative difference " << worstLightCheck << " (bound " << kComputeRelativeTolerance << "): "
-                << (lightCheckPassed ? "same pixels" : "DIFFERENT: the light timings below do not measure the same shading") << "\n";
+                << ": largest relative difference " << worstLightCheck << " (bound " << kComputeRelativeTolerance
+                << "): " << (lightCheckPassed ? "same pixels" : "DIFFERENT: the light timings below do not measure the same shading") << "\n";
             failed = failed || !lightCheckPassed;
             std::vector<const Renderer::Pipeline*> timed;
             for (const LightRow& row : lightRows) timed.push_back(row.fragment);
@@ -431,10 +438,12 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
                 json lightsJson = {{"lights", lightRows[i].lights}, {"width", width}, {"height", height}, {"rows", json::array()}};
                 for (std::size_t k = 0; k < group; ++k) {
                     const LightRow& row = lightRows[i + k];
-                    const double fragmentAdded = medianOf(ns[i + k]) - fragmentBase, computeAdded = medianOf(ns[lightRows.size() + i + k]) - computeBase;
+                    const double fragmentAdded = medianOf(ns[i + k]) - fragmentBase,
+                                 computeAdded = medianOf(ns[lightRows.size() + i + k]) - computeBase;
                     const double error = relativeRmse(row.image, exact.image);
                     auto cell = [&](double added, double base) {
-                        return k == 0 ? formatNumber(base / 1e6, 3) + " ms" : formatNumber(added / 1e3, 1) + " (" + formatNumber(added / pixels, 4) + ")";
+                        return k == 0 ? formatNumber(base / 1e6, 3) + " ms"
+                                      : formatNumber(added / 1e3, 1) + " (" + formatNumber(added / pixels, 4) + ")";
                     };
                     out << "| " << row.lights << " | " << row.variant->words << " | " << cell(fragmentAdded, fragmentBase) << " | "
                         << cell(computeAdded, computeBase) << " | "
@@ -471,23 +480,30 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
 Command addBenchCommand(CLI::App& app)
 {
     auto options = std::make_shared<BenchOptions>();
-    CLI::App* command = app.add_subcommand("bench", "time the filters in the trade's shading pass as fragment and compute passes, against the arithmetic bound");
+    CLI::App* command =
+        app.add_subcommand("bench", "time the filters in the trade's shading pass as fragment and compute passes, against the arithmetic bound");
     command->add_option("--device", options->device, "Vulkan device: index or part of its name (default: the first)");
     command->add_flag("--validation", options->validation, "enable VK_LAYER_KHRONOS_validation; any message fails the run");
     command->add_option("--scene", options->scenes, "built-in scenes or scene files (repeatable; default sparkle)");
     command->add_option("--size", options->sizes, "time at WIDTHxHEIGHT (repeatable, at most 4; default 3840x2160 7680x4320)");
-    command->add_option("--lights", options->lightCounts, "forward shading with these light counts at the first size (default 1 8 64; each in [1, 256])");
+    command->add_option("--lights", options->lightCounts,
+                        "forward shading with these light counts at the first size (default 1 8 64; each in [1, 256])");
     command->add_option("--frames", options->frames, "timed frames per pass, median, [1, 1000] (default 20)")->check(CLI::Range(1U, 1000U));
-    command->add_option("--check-size", options->checkSize, "the compute pass is checked against the fragment pass at SIZE x SIZE, even, [16, 512] (default 64)")
+    command
+        ->add_option("--check-size", options->checkSize,
+                     "the compute pass is checked against the fragment pass at SIZE x SIZE, even, [16, 512] (default 64)")
         ->check(CLI::Range(16U, 512U));
-    command->add_option("--fp32-lanes", options->fp32LanesPerClock,
-                        "the arithmetic bound: FP32 lanes of the whole device (e.g. H100 SXM5: 132 SMs x 128 = 16896)")
+    command
+        ->add_option("--fp32-lanes", options->fp32LanesPerClock,
+                     "the arithmetic bound: FP32 lanes of the whole device (e.g. H100 SXM5: 132 SMs x 128 = 16896)")
         ->check(CLI::Range(1.0, 1e7));
     command->add_option("--clock-mhz", options->clockMhz, "the bounds: the shader clock while timing, MHz")->check(CLI::Range(1.0, 1e5));
     command->add_option("--gpu", options->gpu, "the class bound: the device's per-SM rates by name (" + classRateNames() + "; needs --clock-mhz)");
     command->add_option("--json", options->jsonPath, "also write the machine-readable report to this file")->check(nonEmpty());
     addShaderRootOption(*command, options->shaderRoot, "glsl/ and harness/trade/ (shaders, scenes), read at run time");
-    return {command, [options] { return runBench(*options, ShaderOptions{options->shaderRoot}.resolve({Language::Glsl}), std::cout) == 0 ? kExitPassed : kExitFailed; }};
+    return {command, [options] {
+                return runBench(*options, ShaderOptions{options->shaderRoot}.resolve({Language::Glsl}), std::cout) == 0 ? kExitPassed : kExitFailed;
+            }};
 }
 
 } // namespace specaa::trade

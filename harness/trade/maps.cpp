@@ -87,7 +87,8 @@ HeightField brushed(int side)
             const double row = y + bend;
             const int row0 = int(std::floor(row));
             const double t = row - row0;
-            const double h = (1 - t) * profile[std::size_t(((row0 % side) + side) % side)] + t * profile[std::size_t(((row0 + 1) % side + side) % side)];
+            const double h =
+                (1 - t) * profile[std::size_t(((row0 % side) + side) % side)] + t * profile[std::size_t(((row0 + 1) % side + side) % side)];
             field.at(x, y) = h * (0.75 + 0.25 * std::cos(2 * kPi * x / side + phase[std::size_t(y)]));
         }
     }
@@ -175,13 +176,14 @@ prefilter::NormalMap loadSource(const NormalMapSource& source)
         return prefilter::loadNormalMap(source.file, source.greenDown ? prefilter::GreenConvention::DirectX : prefilter::GreenConvention::OpenGL);
     }
     if (!std::filesystem::exists(file)) {
-        throw Error("built-in normal map " + source.builtin + " is read from Debian's assimp-testmodels (apt-get install assimp-testmodels): " +
-                    file + " is missing");
+        throw Error("built-in normal map " + source.builtin +
+                    " is read from Debian's assimp-testmodels (apt-get install assimp-testmodels): " + file + " is missing");
     }
     return prefilter::loadNormalMap(file, prefilter::GreenConvention::OpenGL); // glTF's convention
 #else
     // readsImageFiles() refuses such scenes before any device work; this is the last guard.
-    throw Error("normal map " + (file.empty() ? source.file.string() : file) + ": image files need OpenImageIO (this specaa was built with SPECAA_TRADE_OPENIMAGEIO=OFF)");
+    throw Error("normal map " + (file.empty() ? source.file.string() : file) +
+                ": image files need OpenImageIO (this specaa was built with SPECAA_TRADE_OPENIMAGEIO=OFF)");
 #endif
 }
 
@@ -233,17 +235,20 @@ std::vector<TextureLevels> sceneTextures(const Scene& scene)
         std::vector<std::vector<float>> base, baked;
         if (material.roughnessTexels) {
             baked = prefilter::bakeRoughness(mips, *material.roughnessTexels);
-            base = averagedLevels(material.roughnessTexels->perceptualRoughness, material.roughnessTexels->width, material.roughnessTexels->height, mips.size());
+            base = averagedLevels(material.roughnessTexels->perceptualRoughness, material.roughnessTexels->width, material.roughnessTexels->height,
+                                  mips.size());
         } else if (!material.roughnessMap.empty()) {
 #if SPECAA_TRADE_OPENIMAGEIO
             if (!std::filesystem::exists(material.roughnessMap)) {
-                throw Error("roughness map " + material.roughnessMap.string() + " is missing (the built-in one comes with Debian's assimp-testmodels)");
+                throw Error("roughness map " + material.roughnessMap.string() +
+                            " is missing (the built-in one comes with Debian's assimp-testmodels)");
             }
             const prefilter::RoughnessMap roughness = prefilter::loadRoughnessMap(material.roughnessMap, material.roughnessMapChannel);
             baked = prefilter::bakeRoughness(mips, roughness);
             base = averagedLevels(roughness.perceptualRoughness, roughness.width, roughness.height, mips.size());
 #else
-            throw Error("roughness map " + material.roughnessMap.string() + ": image files need OpenImageIO (this specaa was built with SPECAA_TRADE_OPENIMAGEIO=OFF)");
+            throw Error("roughness map " + material.roughnessMap.string() +
+                        ": image files need OpenImageIO (this specaa was built with SPECAA_TRADE_OPENIMAGEIO=OFF)");
 #endif
         } else {
             baked = prefilter::bakeRoughness(mips, engineAlpha);
@@ -281,7 +286,8 @@ bool imageFilesSupported() { return SPECAA_TRADE_OPENIMAGEIO != 0; }
 void requireImageFilesSupported(const Scene& scene)
 {
     if (!imageFilesSupported() && readsImageFiles(scene)) {
-        throw Error("scene " + scene.name + " reads image files (its normal or roughness map): this specaa was built without OpenImageIO "
+        throw Error("scene " + scene.name +
+                    " reads image files (its normal or roughness map): this specaa was built without OpenImageIO "
                     "(SPECAA_TRADE_OPENIMAGEIO=OFF), which runs the analytic scenes and the procedural maps only");
     }
 }

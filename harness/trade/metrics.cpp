@@ -22,7 +22,6 @@ void requireSameSize(const Image& a, const Image& b)
     if (a.width != b.width || a.height != b.height || a.rgb.size() != b.rgb.size()) throw Error("internal: images of different sizes");
 }
 
-
 // Pixels in the mask, and the factor that turns a mean over every pixel of a masked image into
 // the mean over the mask's pixels.
 std::size_t maskedCount(const PixelMask& mask, const Image& image)
@@ -55,8 +54,8 @@ Image toneMapped(const Image& linear, double exposure)
 
 const MetricsImages& metricsImages()
 {
-    static const MetricsImages* table = static_cast<const MetricsImages*>(
-        loadModuleTable("libspecaa_trade_images.so", SPECAA_TRADE_IMAGES_MODULE, "specaaTradeMetricsImages"));
+    static const MetricsImages* table =
+        static_cast<const MetricsImages*>(loadModuleTable("libspecaa_trade_images.so", SPECAA_TRADE_IMAGES_MODULE, "specaaTradeMetricsImages"));
     return *table;
 }
 
@@ -163,7 +162,10 @@ Image displayEncoded(const Image&) { throw Error("this specaa was built without 
 Image errorHeatMap(const Image&, const Image&, double) { throw Error("this specaa was built without OpenImageIO"); }
 std::vector<unsigned char> displayBytes(const Image&) { throw Error("this specaa was built without OpenImageIO"); }
 void writeDisplayImage(const std::filesystem::path&, const Image&) { throw Error("this specaa was built without OpenImageIO"); }
-void checkImageOutputPath(const std::string& option, const std::filesystem::path&) { throw Error(option + ": this specaa was built without OpenImageIO"); }
+void checkImageOutputPath(const std::string& option, const std::filesystem::path&)
+{
+    throw Error(option + ": this specaa was built without OpenImageIO");
+}
 void writeLinearExr(const std::filesystem::path&, const Image&) { throw Error("this specaa was built without OpenImageIO"); }
 
 #endif

@@ -59,8 +59,7 @@ double rmse(const Image& a, const Image& b, const PixelMask& mask, std::size_t c
         result = OIIO::ImageBufAlgo::compare(view(a), view(b), kNoThreshold, kNoThreshold);
     } else {
         const OIIO::ImageBuf m = maskImage(mask, a.width, a.height);
-        result = OIIO::ImageBufAlgo::compare(OIIO::ImageBufAlgo::mul(view(a), m), OIIO::ImageBufAlgo::mul(view(b), m), kNoThreshold,
-                                             kNoThreshold);
+        result = OIIO::ImageBufAlgo::compare(OIIO::ImageBufAlgo::mul(view(a), m), OIIO::ImageBufAlgo::mul(view(b), m), kNoThreshold, kNoThreshold);
     }
     if (result.error) throw Error("OpenImageIO: compare failed: " + OIIO::geterror());
     // Outside the mask both products are 0: the mean square over every pixel is the masked one
@@ -70,10 +69,9 @@ double rmse(const Image& a, const Image& b, const PixelMask& mask, std::size_t c
 
 double meanValue(const Image& image, const PixelMask& mask, std::size_t count)
 {
-    OIIO::ImageBufAlgo::PixelStats stats = mask.empty()
-                                               ? OIIO::ImageBufAlgo::computePixelStats(view(image))
-                                               : OIIO::ImageBufAlgo::computePixelStats(
-                                                     OIIO::ImageBufAlgo::mul(view(image), maskImage(mask, image.width, image.height)));
+    OIIO::ImageBufAlgo::PixelStats stats =
+        mask.empty() ? OIIO::ImageBufAlgo::computePixelStats(view(image))
+                     : OIIO::ImageBufAlgo::computePixelStats(OIIO::ImageBufAlgo::mul(view(image), maskImage(mask, image.width, image.height)));
     double sum = 0;
     for (float average : stats.avg) sum += average;
     const double scale = double(image.width) * image.height / double(count);
@@ -102,10 +100,7 @@ Image fromBuf(const OIIO::ImageBuf& buf, const char* what)
     return image;
 }
 
-Image displayEncoded(const Image& toneMappedImage)
-{
-    return fromBuf(OIIO::ImageBufAlgo::pow(view(toneMappedImage), 1.0F / 2.2F), "pow");
-}
+Image displayEncoded(const Image& toneMappedImage) { return fromBuf(OIIO::ImageBufAlgo::pow(view(toneMappedImage), 1.0F / 2.2F), "pow"); }
 
 Image errorHeatMap(const Image& a, const Image& b, double fullScale)
 {
@@ -155,8 +150,16 @@ bool hasImageFormat(const std::filesystem::path& path)
 extern "C" __attribute__((visibility("default"))) const specaa::trade::MetricsImages* specaaTradeMetricsImages()
 {
     using namespace specaa::trade::openimageio;
-    static const specaa::trade::MetricsImages table{&blackenNonFinite, &rmse,           &meanValue,         &writeImages,    &displayEncoded, &errorHeatMap,
-                                     &displayBytes,     &writeDisplayImage, &writeLinearExr, &hasImageFormat,
-                                     "OpenImageIO " OIIO_VERSION_STRING " (ImageBufAlgo::compare)"};
+    static const specaa::trade::MetricsImages table{&blackenNonFinite,
+                                                    &rmse,
+                                                    &meanValue,
+                                                    &writeImages,
+                                                    &displayEncoded,
+                                                    &errorHeatMap,
+                                                    &displayBytes,
+                                                    &writeDisplayImage,
+                                                    &writeLinearExr,
+                                                    &hasImageFormat,
+                                                    "OpenImageIO " OIIO_VERSION_STRING " (ImageBufAlgo::compare)"};
     return &table;
 }

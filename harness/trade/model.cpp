@@ -63,7 +63,8 @@ void checkDocument(const std::string& bytes, const Failure& failure)
         failure.fail("no asset.version: not a glTF 2.0 file");
     }
     const std::string version = (*asset)["version"];
-    if (version.rfind("2.", 0) != 0) failure.fail("glTF " + quoteBounded(version, 12) + ": only glTF 2.0 is read (convert older assets, e.g. with gltf-pipeline)");
+    if (version.rfind("2.", 0) != 0)
+        failure.fail("glTF " + quoteBounded(version, 12) + ": only glTF 2.0 is read (convert older assets, e.g. with gltf-pipeline)");
     const auto required = document.find("extensionsRequired");
     if (required != document.end() && required->is_array()) {
         for (const auto& extension : *required) {
@@ -118,7 +119,7 @@ tinygltf::Model readAsset(const std::filesystem::path& file, const Failure& fail
     std::error_code ignored;
     const std::string folder = std::filesystem::absolute(file, ignored).parent_path().string();
     const bool ok = isGlb(bytes) ? loader.LoadBinaryFromMemory(&model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                                static_cast<unsigned>(bytes.size()), folder)
+                                                               static_cast<unsigned>(bytes.size()), folder)
                                  : loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(), static_cast<unsigned>(bytes.size()), folder);
     if (!ok) failure.fail(boundedLine(error.empty() ? warning : error, 200));
     return model;
@@ -136,21 +137,33 @@ struct AccessorName {
 std::vector<double> readAccessor(const tinygltf::Model& model, int index, int components, bool integerAllowed, const AccessorName& name,
                                  const Failure& failure)
 {
-    const std::string what = "accessor " + std::to_string(index) + " (" + name.attribute + " of mesh " + std::to_string(name.mesh) +
-                             " primitive " + std::to_string(name.primitive) + ")";
+    const std::string what = "accessor " + std::to_string(index) + " (" + name.attribute + " of mesh " + std::to_string(name.mesh) + " primitive " +
+                             std::to_string(name.primitive) + ")";
     if (index < 0 || std::size_t(index) >= model.accessors.size()) failure.fail(what + ": no such accessor");
     const tinygltf::Accessor& accessor = model.accessors[std::size_t(index)];
     if (accessor.sparse.isSparse) failure.fail(what + ": sparse accessors are not read");
-    const int type = accessor.type == TINYGLTF_TYPE_SCALAR ? 1 : accessor.type == TINYGLTF_TYPE_VEC2 ? 2 : accessor.type == TINYGLTF_TYPE_VEC3 ? 3
-                   : accessor.type == TINYGLTF_TYPE_VEC4 ? 4 : 0;
+    const int type = accessor.type == TINYGLTF_TYPE_SCALAR ? 1
+                     : accessor.type == TINYGLTF_TYPE_VEC2 ? 2
+                     : accessor.type == TINYGLTF_TYPE_VEC3 ? 3
+                     : accessor.type == TINYGLTF_TYPE_VEC4 ? 4
+                                                           : 0;
     if (type != components) failure.fail(what + ": " + std::to_string(components) + " components expected");
     std::size_t componentBytes = 0;
     switch (accessor.componentType) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: componentBytes = 4; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: componentBytes = 1; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: componentBytes = 2; break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: componentBytes = 4; break;
-    default: failure.fail(what + ": component type " + std::to_string(accessor.componentType) + " (read: float, unsigned byte, short or int)");
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        componentBytes = 4;
+        break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        componentBytes = 1;
+        break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        componentBytes = 2;
+        break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        componentBytes = 4;
+        break;
+    default:
+        failure.fail(what + ": component type " + std::to_string(accessor.componentType) + " (read: float, unsigned byte, short or int)");
     }
     const bool isFloat = accessor.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
     if (!isFloat && !integerAllowed && !accessor.normalized) failure.fail(what + ": must be float or normalised");
@@ -161,13 +174,15 @@ std::vector<double> readAccessor(const tinygltf::Model& model, int index, int co
         values.assign(count * std::size_t(components), 0.0);
         return values;
     }
-    if (std::size_t(accessor.bufferView) >= model.bufferViews.size()) failure.fail(what + ": buffer view " + std::to_string(accessor.bufferView) + " does not exist");
+    if (std::size_t(accessor.bufferView) >= model.bufferViews.size())
+        failure.fail(what + ": buffer view " + std::to_string(accessor.bufferView) + " does not exist");
     const tinygltf::BufferView& view = model.bufferViews[std::size_t(accessor.bufferView)];
     if (view.buffer < 0 || std::size_t(view.buffer) >= model.buffers.size()) failure.fail(what + ": its buffer view names no buffer");
     const std::vector<unsigned char>& buffer = model.buffers[std::size_t(view.buffer)].data;
     const std::uint64_t elementBytes = componentBytes * std::uint64_t(components);
     const std::uint64_t stride = view.byteStride ? view.byteStride : elementBytes;
-    if (stride < elementBytes) failure.fail(what + ": byte stride " + std::to_string(stride) + " is below its element's " + std::to_string(elementBytes));
+    if (stride < elementBytes)
+        failure.fail(what + ": byte stride " + std::to_string(stride) + " is below its element's " + std::to_string(elementBytes));
     const std::uint64_t viewEnd = std::uint64_t(view.byteOffset) + view.byteLength;
     if (viewEnd > buffer.size()) {
         failure.fail(what + ": its buffer view ends at byte " + std::to_string(viewEnd) + " of a " + std::to_string(buffer.size()) + "-byte buffer");
@@ -192,9 +207,14 @@ std::vector<double> readAccessor(const tinygltf::Model& model, int index, int co
                 v = f;
             } else {
                 std::uint32_t k = 0;
-                if (componentBytes == 1) k = at[0];
-                else if (componentBytes == 2) { std::uint16_t s = 0; std::memcpy(&s, at, 2); k = s; }
-                else std::memcpy(&k, at, 4);
+                if (componentBytes == 1)
+                    k = at[0];
+                else if (componentBytes == 2) {
+                    std::uint16_t s = 0;
+                    std::memcpy(&s, at, 2);
+                    k = s;
+                } else
+                    std::memcpy(&k, at, 4);
                 v = accessor.normalized ? k / maxCode : double(k);
             }
             values[std::size_t(i) * std::size_t(components) + std::size_t(c)] = v;
@@ -225,7 +245,10 @@ bool imageSize(const std::vector<unsigned char>& bytes, int& width, int& height)
         while (at + 9 < bytes.size()) {
             if (bytes[at] != 0xFF) return false;
             const unsigned marker = bytes[at + 1];
-            if (marker == 0xFF) { ++at; continue; }
+            if (marker == 0xFF) {
+                ++at;
+                continue;
+            }
             const std::size_t length = be(at + 2, 2);
             const bool frame = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
             if (frame) {
@@ -322,7 +345,8 @@ TextureReference referenceOf(const tinygltf::Value& object, const char* key)
     const tinygltf::Value& info = object.Get(key);
     reference.index = info.Has("index") && info.Get("index").IsNumber() ? info.Get("index").GetNumberAsInt() : -1;
     reference.texCoord = info.Has("texCoord") && info.Get("texCoord").IsNumber() ? info.Get("texCoord").GetNumberAsInt() : 0;
-    if (info.Has("extensions") && info.Get("extensions").Has("KHR_texture_transform") && info.Get("extensions").Get("KHR_texture_transform").IsObject()) {
+    if (info.Has("extensions") && info.Get("extensions").Has("KHR_texture_transform") &&
+        info.Get("extensions").Get("KHR_texture_transform").IsObject()) {
         reference.transform = &info.Get("extensions").Get("KHR_texture_transform");
     }
     return reference;
@@ -337,17 +361,20 @@ ModelTexture textureOf(const tinygltf::Model& model, TextureReference reference,
                        const Failure& failure)
 {
     if (reference.index < 0 || std::size_t(reference.index) >= model.textures.size()) {
-        failure.fail(where + ": texture " + std::to_string(reference.index) + " does not exist (the asset has " + std::to_string(model.textures.size()) + ")");
+        failure.fail(where + ": texture " + std::to_string(reference.index) + " does not exist (the asset has " +
+                     std::to_string(model.textures.size()) + ")");
     }
     if (reference.texCoord != 0) failure.fail(where + ": texCoord " + std::to_string(reference.texCoord) + " (only TEXCOORD_0 is read)");
     const tinygltf::Texture& texture = model.textures[std::size_t(reference.index)];
-    if (texture.source < 0 || std::size_t(texture.source) >= model.images.size()) failure.fail(where + ": texture " + std::to_string(reference.index) + " has no image");
+    if (texture.source < 0 || std::size_t(texture.source) >= model.images.size())
+        failure.fail(where + ": texture " + std::to_string(reference.index) + " has no image");
     ModelTexture result;
     result.image = texture.source;
     result.name = imageName(model, texture.source);
     if (texture.sampler >= 0 && std::size_t(texture.sampler) < model.samplers.size()) {
         const tinygltf::Sampler& sampler = model.samplers[std::size_t(texture.sampler)];
-        if ((sampler.wrapS != -1 && sampler.wrapS != TINYGLTF_TEXTURE_WRAP_REPEAT) || (sampler.wrapT != -1 && sampler.wrapT != TINYGLTF_TEXTURE_WRAP_REPEAT)) {
+        if ((sampler.wrapS != -1 && sampler.wrapS != TINYGLTF_TEXTURE_WRAP_REPEAT) ||
+            (sampler.wrapT != -1 && sampler.wrapT != TINYGLTF_TEXTURE_WRAP_REPEAT)) {
             notes.push_back(where + ": its sampler's clamp or mirror wrap is read as REPEAT (the study's sampler)");
         }
     }
@@ -362,7 +389,8 @@ ModelTexture textureOf(const tinygltf::Model& model, TextureReference reference,
         const double rotation = numberOr(*transform, "rotation", 0.0);
         if (transform->Has("texCoord")) failure.fail(where + ": KHR_texture_transform's texCoord (only TEXCOORD_0 is read)");
         for (double x : {offset[0], offset[1], scale[0], scale[1], rotation}) {
-            if (!std::isfinite(x) || std::fabs(x) > 1e6) failure.fail(where + ": KHR_texture_transform holds a value that is not finite or above 1e6");
+            if (!std::isfinite(x) || std::fabs(x) > 1e6)
+                failure.fail(where + ": KHR_texture_transform holds a value that is not finite or above 1e6");
         }
         // uv' = T R S uv, R's columns (cos, sin) and (-sin, cos) (the extension's definition).
         const double c = std::cos(rotation), s = std::sin(rotation);
@@ -410,7 +438,8 @@ ModelMaterial readMaterial(const tinygltf::Model& model, int index, std::set<std
     const tinygltf::PbrMetallicRoughness& pbr = source.pbrMetallicRoughness;
     const double metallic = std::clamp(pbr.metallicFactor, 0.0, 1.0);
     double luminance = 1.0;
-    if (pbr.baseColorFactor.size() == 4) luminance = 0.2126 * pbr.baseColorFactor[0] + 0.7152 * pbr.baseColorFactor[1] + 0.0722 * pbr.baseColorFactor[2];
+    if (pbr.baseColorFactor.size() == 4)
+        luminance = 0.2126 * pbr.baseColorFactor[0] + 0.7152 * pbr.baseColorFactor[1] + 0.0722 * pbr.baseColorFactor[2];
     if (!std::isfinite(luminance) || !std::isfinite(pbr.roughnessFactor)) failure.fail(where + ": a factor is not finite");
     luminance = std::clamp(luminance, 0.0, 1.0);
     m.f0 = 0.04 * (1.0 - metallic) + luminance * metallic;
@@ -421,11 +450,13 @@ ModelMaterial readMaterial(const tinygltf::Model& model, int index, std::set<std
         m.perceptualRoughness = kMinPerceptualRoughness;
     }
     if (pbr.baseColorTexture.index >= 0) notes.push_back(where + ": baseColorTexture ignored (the study shades baseColorFactor's luminance)");
-    if (source.emissiveTexture.index >= 0 || (source.emissiveFactor.size() == 3 && source.emissiveFactor[0] + source.emissiveFactor[1] + source.emissiveFactor[2] > 0)) {
+    if (source.emissiveTexture.index >= 0 ||
+        (source.emissiveFactor.size() == 3 && source.emissiveFactor[0] + source.emissiveFactor[1] + source.emissiveFactor[2] > 0)) {
         notes.push_back(where + ": emission ignored (it does not alias with the specular lobe)");
     }
     if (source.occlusionTexture.index >= 0) notes.push_back(where + ": occlusionTexture ignored (one directional light, no ambient term)");
-    if (source.alphaMode != "OPAQUE" && !source.alphaMode.empty()) notes.push_back(where + ": alphaMode " + boundedLine(source.alphaMode, 8) + " rendered as OPAQUE");
+    if (source.alphaMode != "OPAQUE" && !source.alphaMode.empty())
+        notes.push_back(where + ": alphaMode " + boundedLine(source.alphaMode, 8) + " rendered as OPAQUE");
     if (pbr.metallicRoughnessTexture.index >= 0) {
         m.roughnessTexture = textureOf(model, referenceOf(pbr.metallicRoughnessTexture), where + " metallicRoughnessTexture", notes, failure);
     }
@@ -458,7 +489,8 @@ ModelMaterial readMaterial(const tinygltf::Model& model, int index, std::set<std
                 notes.push_back(coatWhere + ": clearcoatTexture ignored (the coat is shaded at clearcoatFactor everywhere)");
             }
             const TextureReference roughnessReference = referenceOf(*coat, "clearcoatRoughnessTexture");
-            if (roughnessReference.index >= 0) lobe.roughnessTexture = textureOf(model, roughnessReference, coatWhere + " clearcoatRoughnessTexture", notes, failure);
+            if (roughnessReference.index >= 0)
+                lobe.roughnessTexture = textureOf(model, roughnessReference, coatWhere + " clearcoatRoughnessTexture", notes, failure);
             const TextureReference normalReference = referenceOf(*coat, "clearcoatNormalTexture");
             if (normalReference.index >= 0) {
                 lobe.normalTexture = textureOf(model, normalReference, coatWhere + " clearcoatNormalTexture", notes, failure);
@@ -478,8 +510,8 @@ ModelMaterial readMaterial(const tinygltf::Model& model, int index, std::set<std
 
 // Decoded maps shared between materials that read the same image the same way.
 struct MapCache {
-    std::map<std::pair<int, double>, std::shared_ptr<const prefilter::NormalMap>> normals;          // (image, scale)
-    std::map<std::pair<int, int>, std::shared_ptr<const prefilter::NormalMap>> flats;              // (width, height)
+    std::map<std::pair<int, double>, std::shared_ptr<const prefilter::NormalMap>> normals;                 // (image, scale)
+    std::map<std::pair<int, int>, std::shared_ptr<const prefilter::NormalMap>> flats;                      // (width, height)
     std::map<std::tuple<int, double, int, int>, std::shared_ptr<const prefilter::RoughnessMap>> roughness; // (image, factor, size)
 };
 
@@ -505,7 +537,9 @@ void decodeMaps(const tinygltf::Model& model, ModelMaterial& m, MapCache& cache,
         auto& shared = cache.normals[{m.normalTexture->image, m.normalScale}];
         if (!shared) {
             const Decoded image = decodeImage(model, m.normalTexture->image, failure);
-            if (image.channels < 3) failure.fail(where + " normalTexture: " + m.normalTexture->name + " has " + std::to_string(image.channels) + " channels (RGB expected)");
+            if (image.channels < 3)
+                failure.fail(where + " normalTexture: " + m.normalTexture->name + " has " + std::to_string(image.channels) +
+                             " channels (RGB expected)");
             shared = std::make_shared<prefilter::NormalMap>(prefilter::normalMapFromValues(
                 image.width, image.height, 3, true, [&](std::size_t t, int c) { return image.value(t, c); }, prefilter::GreenConvention::OpenGL,
                 failure.prefix() + m.normalTexture->name, m.normalScale));
@@ -551,8 +585,11 @@ glm::dmat4 localTransform(const tinygltf::Node& node, const Failure& failure, in
     }
     glm::dmat4 t(1.0), r(1.0), s(1.0);
     if (node.translation.size() == 3) t[3] = glm::dvec4(node.translation[0], node.translation[1], node.translation[2], 1.0);
-    if (node.rotation.size() == 4) r = glm::mat4_cast(glm::normalize(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2])));
-    if (node.scale.size() == 3) s = glm::dmat4(glm::dvec4(node.scale[0], 0, 0, 0), glm::dvec4(0, node.scale[1], 0, 0), glm::dvec4(0, 0, node.scale[2], 0), glm::dvec4(0, 0, 0, 1));
+    if (node.rotation.size() == 4)
+        r = glm::mat4_cast(glm::normalize(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2])));
+    if (node.scale.size() == 3)
+        s = glm::dmat4(glm::dvec4(node.scale[0], 0, 0, 0), glm::dvec4(0, node.scale[1], 0, 0), glm::dvec4(0, 0, node.scale[2], 0),
+                       glm::dvec4(0, 0, 0, 1));
     return t * r * s;
 }
 
@@ -632,7 +669,8 @@ struct Builder {
         std::vector<double> normals, tangents, uvs;
         if (attribute("NORMAL") >= 0) normals = readAccessor(gltf, attribute("NORMAL"), 3, false, {"NORMAL", meshIndex, primitiveIndex}, failure);
         if (attribute("TANGENT") >= 0) tangents = readAccessor(gltf, attribute("TANGENT"), 4, false, {"TANGENT", meshIndex, primitiveIndex}, failure);
-        if (attribute("TEXCOORD_0") >= 0) uvs = readAccessor(gltf, attribute("TEXCOORD_0"), 2, false, {"TEXCOORD_0", meshIndex, primitiveIndex}, failure);
+        if (attribute("TEXCOORD_0") >= 0)
+            uvs = readAccessor(gltf, attribute("TEXCOORD_0"), 2, false, {"TEXCOORD_0", meshIndex, primitiveIndex}, failure);
         for (const auto* values : {&normals, &tangents, &uvs}) {
             if (!values->empty() && values->size() / (values == &tangents ? 4 : values == &uvs ? 2 : 3) != count) {
                 failure.fail(where + ": its attributes have different counts");
@@ -644,7 +682,8 @@ struct Builder {
             corners.reserve(read.size());
             for (std::size_t i = 0; i < read.size(); ++i) {
                 if (read[i] >= double(count)) {
-                    failure.fail(where + ": index " + std::to_string(i) + " is " + std::to_string(std::uint64_t(read[i])) + ", past its " + std::to_string(count) + " vertices");
+                    failure.fail(where + ": index " + std::to_string(i) + " is " + std::to_string(std::uint64_t(read[i])) + ", past its " +
+                                 std::to_string(count) + " vertices");
                 }
                 corners.push_back(std::uint32_t(read[i]));
             }
@@ -656,9 +695,12 @@ struct Builder {
             list.assign(corners.begin(), corners.begin() + std::ptrdiff_t(corners.size() / 3 * 3));
         } else {
             for (std::size_t i = 2; i < corners.size(); ++i) {
-                if (mode == TINYGLTF_MODE_TRIANGLE_FAN) list.insert(list.end(), {corners[0], corners[i - 1], corners[i]});
-                else if (i % 2 == 0) list.insert(list.end(), {corners[i - 2], corners[i - 1], corners[i]});
-                else list.insert(list.end(), {corners[i - 1], corners[i - 2], corners[i]});
+                if (mode == TINYGLTF_MODE_TRIANGLE_FAN)
+                    list.insert(list.end(), {corners[0], corners[i - 1], corners[i]});
+                else if (i % 2 == 0)
+                    list.insert(list.end(), {corners[i - 2], corners[i - 1], corners[i]});
+                else
+                    list.insert(list.end(), {corners[i - 1], corners[i - 2], corners[i]});
             }
         }
         triangles += list.size() / 3;
@@ -666,7 +708,8 @@ struct Builder {
 
         std::uint32_t material = 0;
         if (primitive.material >= 0) {
-            if (std::size_t(primitive.material) >= gltf.materials.size()) failure.fail(where + ": material " + std::to_string(primitive.material) + " does not exist");
+            if (std::size_t(primitive.material) >= gltf.materials.size())
+                failure.fail(where + ": material " + std::to_string(primitive.material) + " does not exist");
             material = std::uint32_t(primitive.material);
         } else {
             material = std::uint32_t(gltf.materials.size()); // the default material, appended
@@ -689,7 +732,8 @@ struct Builder {
                 const glm::dvec3 n0(normals[3 * k], normals[3 * k + 1], normals[3 * k + 2]);
                 const double length = glm::length(n0);
                 if (!(std::fabs(length - 1.0) <= 0.01)) {
-                    failure.fail(where + ": NORMAL of vertex " + std::to_string(k) + " has length " + std::to_string(length) + " (glTF requires unit normals)");
+                    failure.fail(where + ": NORMAL of vertex " + std::to_string(k) + " has length " + std::to_string(length) +
+                                 " (glTF requires unit normals)");
                 }
                 const glm::dvec3 n = glm::normalize(normalMatrix * n0);
                 for (int c = 0; c < 3; ++c) v.normal[c] = float(n[c]);
@@ -753,7 +797,8 @@ struct Builder {
     void visit(int index, const glm::dmat4& parent, std::vector<int>& path)
     {
         if (index < 0 || std::size_t(index) >= gltf.nodes.size()) failure.fail("node " + std::to_string(index) + " does not exist");
-        if (std::find(path.begin(), path.end(), index) != path.end()) failure.fail("node " + std::to_string(index) + " is its own ancestor (recursive nodes)");
+        if (std::find(path.begin(), path.end(), index) != path.end())
+            failure.fail("node " + std::to_string(index) + " is its own ancestor (recursive nodes)");
         if (path.size() >= kMaxModelNodeDepth) failure.fail("nodes nested deeper than " + std::to_string(kMaxModelNodeDepth));
         const tinygltf::Node& node = gltf.nodes[std::size_t(index)];
         const glm::dmat4 world = parent * localTransform(node, failure, index);
@@ -762,7 +807,8 @@ struct Builder {
             const tinygltf::Camera& camera = gltf.cameras[std::size_t(node.camera)];
             if (camera.type == "perspective" && camera.perspective.yfov > 0 && camera.perspective.yfov < 3.1) {
                 ModelCamera c;
-                const glm::dvec3 position(world * glm::dvec4(0, 0, 0, 1)), forward(world * glm::dvec4(0, 0, -1, 0)), up(world * glm::dvec4(0, 1, 0, 0));
+                const glm::dvec3 position(world * glm::dvec4(0, 0, 0, 1)), forward(world * glm::dvec4(0, 0, -1, 0)),
+                    up(world * glm::dvec4(0, 1, 0, 0));
                 c.position = {position.x, position.y, position.z};
                 c.target = {position.x + forward.x, position.y + forward.y, position.z + forward.z};
                 c.up = {up.x, up.y, up.z};
@@ -773,7 +819,8 @@ struct Builder {
             }
         }
         if (node.mesh >= 0) {
-            if (std::size_t(node.mesh) >= gltf.meshes.size()) failure.fail("node " + std::to_string(index) + ": mesh " + std::to_string(node.mesh) + " does not exist");
+            if (std::size_t(node.mesh) >= gltf.meshes.size())
+                failure.fail("node " + std::to_string(index) + ": mesh " + std::to_string(node.mesh) + " does not exist");
             for (std::size_t p = 0; p < gltf.meshes[std::size_t(node.mesh)].primitives.size(); ++p) addPrimitive(world, node.mesh, int(p));
         }
         path.push_back(index);
@@ -792,13 +839,15 @@ Model loadModel(const std::filesystem::path& file)
     model.file = file;
     model.name = file.stem().string();
     for (const std::string& extension : gltf.extensionsRequired) {
-        if (!kReadExtensions.count(extension)) failure.fail("it requires extension " + quoteBounded(extension, 48) + ", which the study does not read");
+        if (!kReadExtensions.count(extension))
+            failure.fail("it requires extension " + quoteBounded(extension, 48) + ", which the study does not read");
     }
     for (const std::string& extension : gltf.extensionsUsed) {
         if (!kReadExtensions.count(extension)) model.notes.push_back("extension " + quoteBounded(extension, 48) + " ignored");
     }
     if (gltf.scenes.empty()) failure.fail("no scene (its scenes array is empty or absent: nothing to draw)");
-    if (gltf.materials.size() + 1 > kMaxModelMaterials) failure.fail(std::to_string(gltf.materials.size()) + " materials (the study reads up to " + std::to_string(kMaxModelMaterials - 1) + ")");
+    if (gltf.materials.size() + 1 > kMaxModelMaterials)
+        failure.fail(std::to_string(gltf.materials.size()) + " materials (the study reads up to " + std::to_string(kMaxModelMaterials - 1) + ")");
     std::set<std::string> names;
     for (std::size_t i = 0; i < gltf.materials.size(); ++i) model.materials.push_back(readMaterial(gltf, int(i), names, model.notes, failure));
     ModelMaterial fallback; // glTF's default material: metallic 1, roughness 1, white
@@ -808,7 +857,8 @@ Model loadModel(const std::filesystem::path& file)
     model.materials.push_back(fallback);
 
     Builder builder{gltf, failure, model, {}, {}, 0};
-    for (const ModelMaterial& m : model.materials) builder.materialNeedsTangents.push_back(m.normalTexture.has_value() || m.roughnessTexture.has_value());
+    for (const ModelMaterial& m : model.materials)
+        builder.materialNeedsTangents.push_back(m.normalTexture.has_value() || m.roughnessTexture.has_value());
     const int sceneIndex = gltf.defaultScene >= 0 ? gltf.defaultScene : 0;
     if (std::size_t(sceneIndex) >= gltf.scenes.size()) failure.fail("scene " + std::to_string(sceneIndex) + " does not exist");
     std::vector<int> path;
@@ -849,8 +899,9 @@ Model loadModel(const std::filesystem::path& file)
     model.boundsMax = {hi.x, hi.y, hi.z};
     if (!(glm::length(hi - lo) > 0)) failure.fail("its triangles have no extent");
     if (model.generatedTangentVertices > 0) {
-        model.notes.push_back(std::to_string(model.generatedTangentVertices) +
-                              " vertices without TANGENT got per-vertex tangents from their UVs (docs/trade.md says how they differ from MikkTSpace)");
+        model.notes.push_back(
+            std::to_string(model.generatedTangentVertices) +
+            " vertices without TANGENT got per-vertex tangents from their UVs (docs/trade.md says how they differ from MikkTSpace)");
     }
     return model;
 }
@@ -911,7 +962,8 @@ Scene sceneFromModel(const std::shared_ptr<const Model>& model, const ModelView&
         camera.up = {0, 1, 0};
         if (!(v[6] >= 1 && v[6] <= 150)) throw Error("--camera: the field of view must be in [1, 150] degrees");
     }
-    const glm::dvec3 position(camera.position[0], camera.position[1], camera.position[2]), target(camera.target[0], camera.target[1], camera.target[2]);
+    const glm::dvec3 position(camera.position[0], camera.position[1], camera.position[2]),
+        target(camera.target[0], camera.target[1], camera.target[2]);
     glm::dvec3 forward = target - position;
     if (!(glm::length(forward) > 0)) throw Error("--camera: the position and the target are the same point");
     forward = glm::normalize(forward);
@@ -923,7 +975,8 @@ Scene sceneFromModel(const std::shared_ptr<const Model>& model, const ModelView&
     scene.fovYDegrees = camera.fovYDegrees;
     // The depth range: the bounding sphere along the view axis, the near plane no closer than
     // 1/10000 of the far one (24 bits of depth stay meaningful).
-    const glm::dvec3 lo(model->boundsMin[0], model->boundsMin[1], model->boundsMin[2]), hi(model->boundsMax[0], model->boundsMax[1], model->boundsMax[2]);
+    const glm::dvec3 lo(model->boundsMin[0], model->boundsMin[1], model->boundsMin[2]),
+        hi(model->boundsMax[0], model->boundsMax[1], model->boundsMax[2]);
     const double radius = 0.5 * glm::length(hi - lo), along = glm::dot(0.5 * (lo + hi) - position, forward);
     scene.farDistance = along + 1.01 * radius;
     if (!(scene.farDistance > 0)) throw Error("--camera: the asset is behind the camera");
@@ -948,11 +1001,14 @@ Scene sceneFromModel(const std::shared_ptr<const Model>& model, const ModelView&
         material.mapTexels = m.normalTexels;
         material.mapTexelsAreNormals = m.normalTexture.has_value();
         material.roughnessTexels = m.roughnessTexels;
-        if (m.normalTexture) material.uvTransform = m.normalTexture->uvTransform;
-        else if (m.roughnessTexture) material.uvTransform = m.roughnessTexture->uvTransform;
+        if (m.normalTexture)
+            material.uvTransform = m.normalTexture->uvTransform;
+        else if (m.roughnessTexture)
+            material.uvTransform = m.roughnessTexture->uvTransform;
         return material;
     };
-    for (const ModelMaterial& m : model->materials) scene.materials.push_back(sceneMaterial(m, view.roughness > 0 ? view.roughness : m.perceptualRoughness));
+    for (const ModelMaterial& m : model->materials)
+        scene.materials.push_back(sceneMaterial(m, view.roughness > 0 ? view.roughness : m.perceptualRoughness));
     // Coat lobes after every base material, so that a pixel's material index is its glTF one's; the
     // what-if roughness is the base's, a coat keeps its own.
     for (std::size_t i = 0; i < model->materials.size(); ++i) {
@@ -967,8 +1023,8 @@ Scene sceneFromModel(const std::shared_ptr<const Model>& model, const ModelView&
     const std::vector<int> slots = materialMapSlots(scene);
     const int used = 1 + *std::max_element(slots.begin(), slots.end());
     if (std::uint32_t(used) * 3 > kMaxTextures) {
-        throw Error("model " + shown(model->file) + ": " + std::to_string(used) + " distinct normal or roughness maps (the study has texture slots for " +
-                    std::to_string(kMaxTextures / 3) + ")");
+        throw Error("model " + shown(model->file) + ": " + std::to_string(used) +
+                    " distinct normal or roughness maps (the study has texture slots for " + std::to_string(kMaxTextures / 3) + ")");
     }
     return scene;
 }

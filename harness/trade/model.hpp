@@ -22,23 +22,23 @@
 namespace specaa::trade {
 
 // What the loader accepts, so that every input ends in bounded time and memory.
-inline constexpr std::uintmax_t kMaxModelFileBytes = std::uintmax_t{1} << 30;   // the .gltf/.glb and each file it names
-inline constexpr std::size_t kMaxModelTriangles = std::size_t{1} << 24;          // after instancing by nodes
+inline constexpr std::uintmax_t kMaxModelFileBytes = std::uintmax_t{1} << 30; // the .gltf/.glb and each file it names
+inline constexpr std::size_t kMaxModelTriangles = std::size_t{1} << 24;       // after instancing by nodes
 inline constexpr std::size_t kMaxModelNodeDepth = 64;
 inline constexpr std::size_t kMaxModelMaterials = 64;
 
 // One glTF texture a material reads: the decoded image as the study's prefilter wants it.
 struct ModelTexture {
-    int image = -1;                     // glTF image index (for names and sharing)
-    std::string name;                   // "image 3 'RibsNormal'"
+    int image = -1;                                      // glTF image index (for names and sharing)
+    std::string name;                                    // "image 3 'RibsNormal'"
     std::array<double, 6> uvTransform{1, 0, 0, 0, 1, 0}; // KHR_texture_transform: uv' = (m0 u + m1 v + m2, m3 u + m4 v + m5)
 };
 
 // A glTF material as the study shades it (or, as ModelMaterial::coat, its clear-coat lobe).
 struct ModelMaterial {
-    std::string name;                   // the glTF name (made unique), or "material N"
-    double perceptualRoughness = 1;     // roughnessFactor
-    double f0 = 0.04, diffuse = 0;      // from baseColorFactor's luminance and metallicFactor
+    std::string name;                             // the glTF name (made unique), or "material N"
+    double perceptualRoughness = 1;               // roughnessFactor
+    double f0 = 0.04, diffuse = 0;                // from baseColorFactor's luminance and metallicFactor
     std::optional<ModelTexture> roughnessTexture; // metallicRoughnessTexture, channel G
     std::optional<ModelTexture> normalTexture;
     double normalScale = 1;
@@ -48,7 +48,7 @@ struct ModelMaterial {
     // (f0 1 and no diffuse term: the layering's Fresnel weight is applied in the shader), with
     // clearcoatRoughnessFactor and clearcoatRoughnessTexture as its roughness and
     // clearcoatNormalTexture as its normal map (none: the vertex normal, as the extension says).
-    double clearcoat = 0;               // clearcoatFactor
+    double clearcoat = 0; // clearcoatFactor
     std::shared_ptr<const ModelMaterial> coat;
 };
 
@@ -63,10 +63,10 @@ struct Model {
     std::vector<MeshVertex> vertices;   // world space, material index per vertex
     std::vector<std::uint32_t> indices; // triangle list, counter-clockwise front faces
     std::vector<ModelMaterial> materials;
-    std::optional<ModelCamera> camera;  // the scene's first camera node, if any
+    std::optional<ModelCamera> camera; // the scene's first camera node, if any
     std::array<double, 3> boundsMin{0, 0, 0}, boundsMax{0, 0, 0};
     std::size_t generatedTangentVertices = 0, generatedNormalVertices = 0;
-    std::vector<std::string> notes;     // what was ignored or constructed, one line each, once
+    std::vector<std::string> notes; // what was ignored or constructed, one line each, once
 };
 
 // Reads and checks the asset. Throws specaa::Error with one line naming the file and the cause
@@ -85,7 +85,8 @@ struct Model {
 struct ModelView {
     std::string camera; // "PX,PY,PZ,TX,TY,TZ,FOV" (world units, degrees); empty: the asset's first camera, else framingCamera
     std::string light;  // "X,Y,Z" towards the light; empty: from over the camera's right shoulder
-    double roughness = 0; // > 0: a what-if, every material's perceptual roughness (those with a roughness texture keep it, a clear coat keeps its own)
+    double roughness =
+        0; // > 0: a what-if, every material's perceptual roughness (those with a roughness texture keep it, a clear coat keeps its own)
 };
 
 // The study's scene of an asset: its materials as the scene's (alpha = roughness^2), the camera

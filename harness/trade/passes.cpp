@@ -104,8 +104,8 @@ std::string variantModeDefines(const Scene& scene, const Variant& variant)
 
 } // namespace
 
-std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText,
-                                                const Scene& scene, const Variant& variant, const std::string& extraDefines)
+std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText, const Scene& scene,
+                                                const Variant& variant, const std::string& extraDefines)
 {
     return compileTradeShader(recipe, shaderText, Stage::Fragment, scene, variantModeDefines(scene, variant) + extraDefines, variant.id);
 }
@@ -118,8 +118,8 @@ std::vector<std::uint32_t> compileVariantComputeShader(const CompileRecipe& reci
                               variant.id + ":compute");
 }
 
-std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText,
-                                                  const Scene& scene, std::uint32_t strata)
+std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText, const Scene& scene,
+                                                  std::uint32_t strata)
 {
     const std::string mode = "#define TRADE_MODE 2\n#define TRADE_STRATA " + std::to_string(strata) + "\n";
     return compileTradeShader(recipe, shaderText, Stage::Fragment, scene, mode, "reference");
@@ -142,7 +142,8 @@ std::vector<std::vector<MeshSample>> meshSupersampleSamples(const Variant& varia
     std::vector<MeshSample> samples;
     for (int j = 0; j < k; ++j) {
         for (int i = 0; i < k; ++i) {
-            samples.push_back({{float(gaussianQuantile((i + 0.5) / k, sigma2)), float(gaussianQuantile((j + 0.5) / k, sigma2))}, float(1.0 / (k * k))});
+            samples.push_back(
+                {{float(gaussianQuantile((i + 0.5) / k, sigma2)), float(gaussianQuantile((j + 0.5) / k, sigma2))}, float(1.0 / (k * k))});
         }
     }
     return {samples};
@@ -159,8 +160,8 @@ std::vector<std::vector<MeshSample>> meshReferenceSamples(std::uint32_t strata, 
     for (std::uint32_t j = 0; j < strata; ++j) {
         for (std::uint32_t i = 0; i < strata; ++i) {
             const double jx = (stream() + 0.5) * 0x1.0p-32, jy = (stream() + 0.5) * 0x1.0p-32;
-            halves[(i + j) & 1].push_back({{float(gaussianQuantile((i + jx) / k, sigma2)), float(gaussianQuantile((j + jy) / k, sigma2))},
-                                           float(2.0 / (k * k))});
+            halves[(i + j) & 1].push_back(
+                {{float(gaussianQuantile((i + jx) / k, sigma2)), float(gaussianQuantile((j + jy) / k, sigma2))}, float(2.0 / (k * k))});
         }
     }
     return halves;

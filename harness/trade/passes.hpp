@@ -29,16 +29,15 @@ namespace specaa::trade {
 // Fragment SPIR-V of one variant (mode 0 or, for supersampling, 1) of one scene, by `recipe`
 // (whose tree holds harness/trade/shaders too). extraDefines follow the scene's and the mode's
 // (the benchmark's lights and fp16, bench.hpp).
-[[nodiscard]] std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText,
-                                                              const Scene& scene, const Variant& variant,
-                                                              const std::string& extraDefines = {});
+[[nodiscard]] std::vector<std::uint32_t> compileVariantShader(const CompileRecipe& recipe, const std::string& shaderText, const Scene& scene,
+                                                              const Variant& variant, const std::string& extraDefines = {});
 // The same variant as compute SPIR-V (trade.comp's text) writing the target's format.
-[[nodiscard]] std::vector<std::uint32_t> compileVariantComputeShader(const CompileRecipe& recipe, const std::string& computeText,
-                                                                     const Scene& scene, const Variant& variant, Renderer::Target target,
+[[nodiscard]] std::vector<std::uint32_t> compileVariantComputeShader(const CompileRecipe& recipe, const std::string& computeText, const Scene& scene,
+                                                                     const Variant& variant, Renderer::Target target,
                                                                      const std::string& extraDefines = {});
 // Fragment SPIR-V of the reference (mode 2) with strata x strata samples per pixel (strata even).
-[[nodiscard]] std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText,
-                                                                const Scene& scene, std::uint32_t strata);
+[[nodiscard]] std::vector<std::uint32_t> compileReferenceShader(const CompileRecipe& recipe, const std::string& shaderText, const Scene& scene,
+                                                                std::uint32_t strata);
 
 // A mesh scene's vertex shader (harness/trade/shaders/trade_model.vert) with the scene's constants.
 [[nodiscard]] std::vector<std::uint32_t> compileModelVertexShader(const CompileRecipe& recipe, const std::filesystem::path& sourceRoot,
@@ -65,7 +64,7 @@ struct ReferencePixels {
     std::vector<float> halves[2];
     std::vector<float> full;
 };
-[[nodiscard]] ReferencePixels renderReference(Renderer& renderer, const Renderer::Pipeline& reference, std::uint32_t width,
-                                              std::uint32_t height, FrameConstants frame);
+[[nodiscard]] ReferencePixels renderReference(Renderer& renderer, const Renderer::Pipeline& reference, std::uint32_t width, std::uint32_t height,
+                                              FrameConstants frame);
 
 } // namespace specaa::trade

@@ -52,10 +52,18 @@ std::vector<PipelineStatistic> executableStatistics(const VulkanContext& context
             PipelineStatistic entry;
             entry.name = statistic.name.data();
             switch (statistic.format) {
-            case vk::PipelineExecutableStatisticFormatKHR::eBool32: entry.value = statistic.value.b32; break;
-            case vk::PipelineExecutableStatisticFormatKHR::eInt64: entry.value = static_cast<double>(statistic.value.i64); break;
-            case vk::PipelineExecutableStatisticFormatKHR::eUint64: entry.value = static_cast<double>(statistic.value.u64); break;
-            case vk::PipelineExecutableStatisticFormatKHR::eFloat64: entry.value = statistic.value.f64; break;
+            case vk::PipelineExecutableStatisticFormatKHR::eBool32:
+                entry.value = statistic.value.b32;
+                break;
+            case vk::PipelineExecutableStatisticFormatKHR::eInt64:
+                entry.value = static_cast<double>(statistic.value.i64);
+                break;
+            case vk::PipelineExecutableStatisticFormatKHR::eUint64:
+                entry.value = static_cast<double>(statistic.value.u64);
+                break;
+            case vk::PipelineExecutableStatisticFormatKHR::eFloat64:
+                entry.value = statistic.value.f64;
+                break;
             }
             statistics.push_back(entry);
         }
@@ -104,8 +112,7 @@ struct Renderer::Target2D {
     vk::raii::DescriptorSet descriptorSet = nullptr;
 };
 
-Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, float maxAnisotropy)
-    : context_(context), maxAnisotropy_(maxAnisotropy)
+Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, float maxAnisotropy) : context_(context), maxAnisotropy_(maxAnisotropy)
 {
     const vk::raii::Device& device = context_.device();
     vertexModule_ = context_.createShaderModule(recipe.compile({Language::Glsl, Stage::Vertex, kVertexShader, "trade-fullscreen.vert", {}}));
@@ -113,7 +120,8 @@ Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, fl
     vk::PushConstantRange pushConstants(vk::ShaderStageFlagBits::eVertex | vk::ShaderStageFlagBits::eFragment, 0, sizeof(FrameConstants));
     const auto& limits = context_.physicalDevice().getProperties().limits;
     if (limits.maxPerStageDescriptorSamplers < kMaxTextures || limits.maxPerStageDescriptorSampledImages < kMaxTextures) {
-        throw Error("device " + context_.info().name + " allows fewer than " + std::to_string(kMaxTextures) + " sampled images per stage (" + std::to_string(limits.maxPerStageDescriptorSamplers) + ")");
+        throw Error("device " + context_.info().name + " allows fewer than " + std::to_string(kMaxTextures) + " sampled images per stage (" +
+                    std::to_string(limits.maxPerStageDescriptorSamplers) + ")");
     }
     vk::DescriptorSetLayoutBinding textures(0, vk::DescriptorType::eCombinedImageSampler, kMaxTextures,
                                             vk::ShaderStageFlagBits::eFragment | vk::ShaderStageFlagBits::eCompute);
@@ -131,16 +139,16 @@ Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, fl
     const bool anisotropic = maxAnisotropy_ > 1;
     sampler_ = vk::raii::Sampler(device, vk::SamplerCreateInfo({}, vk::Filter::eLinear, vk::Filter::eLinear, vk::SamplerMipmapMode::eLinear,
                                                                vk::SamplerAddressMode::eRepeat, vk::SamplerAddressMode::eRepeat,
-                                                               vk::SamplerAddressMode::eRepeat, 0.0F, anisotropic,
-                                                               maxAnisotropy_, false, vk::CompareOp::eNever, 0.0F,
-                                                               VK_LOD_CLAMP_NONE));
+                                                               vk::SamplerAddressMode::eRepeat, 0.0F, anisotropic, maxAnisotropy_, false,
+                                                               vk::CompareOp::eNever, 0.0F, VK_LOD_CLAMP_NONE));
     layout_ = vk::raii::PipelineLayout(device, vk::PipelineLayoutCreateInfo({}, setLayout, pushConstants));
     // The compute pass: the same textures, and its target as a storage image (one set per target:
     // at most one per kind is alive).
     vk::DescriptorSetLayoutBinding storageImage(0, vk::DescriptorType::eStorageImage, 1, vk::ShaderStageFlagBits::eCompute);
     storageSetLayout_ = vk::raii::DescriptorSetLayout(device, vk::DescriptorSetLayoutCreateInfo({}, storageImage));
     vk::DescriptorPoolSize storagePoolSize(vk::DescriptorType::eStorageImage, 2);
-    storagePool_ = vk::raii::DescriptorPool(device, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 2, storagePoolSize));
+    storagePool_ =
+        vk::raii::DescriptorPool(device, vk::DescriptorPoolCreateInfo(vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, 2, storagePoolSize));
     std::array<vk::DescriptorSetLayout, 2> computeSets{setLayout, *storageSetLayout_};
     vk::PushConstantRange computePushConstants(vk::ShaderStageFlagBits::eCompute, 0, sizeof(FrameConstants));
     computeLayout_ = vk::raii::PipelineLayout(device, vk::PipelineLayoutCreateInfo({}, computeSets, computePushConstants));
@@ -148,21 +156,18 @@ Renderer::Renderer(const VulkanContext& context, const CompileRecipe& recipe, fl
     for (Target target : {Target::Readback, Target::Timing}) {
         // Contents are discarded on load (the triangle covers every pixel) and left ready for a copy.
         vk::AttachmentDescription attachment({}, formatOf(target), vk::SampleCountFlagBits::e1, vk::AttachmentLoadOp::eDontCare,
-                                             vk::AttachmentStoreOp::eStore, vk::AttachmentLoadOp::eDontCare,
-                                             vk::AttachmentStoreOp::eDontCare, vk::ImageLayout::eUndefined,
-                                             vk::ImageLayout::eTransferSrcOptimal);
+                                             vk::AttachmentStoreOp::eStore, vk::AttachmentLoadOp::eDontCare, vk::AttachmentStoreOp::eDontCare,
+                                             vk::ImageLayout::eUndefined, vk::ImageLayout::eTransferSrcOptimal);
         vk::AttachmentReference colour(0, vk::ImageLayout::eColorAttachmentOptimal);
         vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, colour);
         // Orders consecutive passes on one target (write after write, and after the copy's read),
         // and the copy after the pass.
         std::array<vk::SubpassDependency, 2> dependencies{
-            vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0,
-                                  vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer,
-                                  vk::PipelineStageFlagBits::eColorAttachmentOutput,
-                                  vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eColorAttachmentWrite),
-            vk::SubpassDependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eColorAttachmentOutput,
-                                  vk::PipelineStageFlagBits::eTransfer, vk::AccessFlagBits::eColorAttachmentWrite,
-                                  vk::AccessFlagBits::eTransferRead)};
+            vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0, vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer,
+                                  vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::AccessFlagBits::eColorAttachmentWrite,
+                                  vk::AccessFlagBits::eColorAttachmentWrite),
+            vk::SubpassDependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eColorAttachmentOutput, vk::PipelineStageFlagBits::eTransfer,
+                                  vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead)};
         renderPasses_.emplace(target, vk::raii::RenderPass(device, vk::RenderPassCreateInfo({}, attachment, subpass, dependencies)));
     }
 }
@@ -208,7 +213,8 @@ void Renderer::setTextures(const std::vector<TextureLevels>& requested)
                                                                      vk::SampleCountFlagBits::e1, vk::ImageTiling::eOptimal,
                                                                      vk::ImageUsageFlagBits::eSampled | vk::ImageUsageFlagBits::eTransferDst));
         auto requirements = texture->image.getMemoryRequirements();
-        texture->memory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(requirements.size, deviceLocalType(context_, requirements.memoryTypeBits)));
+        texture->memory =
+            vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(requirements.size, deviceLocalType(context_, requirements.memoryTypeBits)));
         texture->image.bindMemory(*texture->memory, 0);
         const vk::ImageSubresourceRange range(vk::ImageAspectFlagBits::eColor, 0, levels, 0, 1);
         vk::ImageMemoryBarrier toTransfer({}, vk::AccessFlagBits::eTransferWrite, vk::ImageLayout::eUndefined, vk::ImageLayout::eTransferDstOptimal,
@@ -222,8 +228,8 @@ void Renderer::setTextures(const std::vector<TextureLevels>& requested)
             offset += t.levels[k].size();
         }
         vk::ImageMemoryBarrier toShader(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eShaderRead, vk::ImageLayout::eTransferDstOptimal,
-                                        vk::ImageLayout::eShaderReadOnlyOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED,
-                                        *texture->image, range);
+                                        vk::ImageLayout::eShaderReadOnlyOptimal, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, *texture->image,
+                                        range);
         commands.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer,
                                  vk::PipelineStageFlagBits::eFragmentShader | vk::PipelineStageFlagBits::eComputeShader, {}, {}, {}, toShader);
         texture->view = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *texture->image, vk::ImageViewType::e2D, kFormat, {}, range));
@@ -253,8 +259,8 @@ vk::raii::Pipeline graphicsPipeline(const VulkanContext& context, const std::arr
     vk::PipelineMultisampleStateCreateInfo multisample({}, vk::SampleCountFlagBits::e1);
     vk::PipelineDepthStencilStateCreateInfo depthStencil({}, true, true, vk::CompareOp::eLess);
     vk::PipelineColorBlendAttachmentState blend;
-    blend.colorWriteMask = vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB |
-                           vk::ColorComponentFlagBits::eA;
+    blend.colorWriteMask =
+        vk::ColorComponentFlagBits::eR | vk::ColorComponentFlagBits::eG | vk::ColorComponentFlagBits::eB | vk::ColorComponentFlagBits::eA;
     vk::PipelineColorBlendStateCreateInfo colorBlend({}, false, vk::LogicOp::eCopy, blend);
     std::array<vk::DynamicState, 2> dynamicStates{vk::DynamicState::eViewport, vk::DynamicState::eScissor};
     vk::PipelineDynamicStateCreateInfo dynamic({}, dynamicStates);
@@ -297,15 +303,18 @@ const vk::raii::RenderPass& Renderer::meshRenderPass(Target target)
     vk::SubpassDescription subpass({}, vk::PipelineBindPoint::eGraphics, {}, colour, {}, &depth);
     const auto fragmentTests = vk::PipelineStageFlagBits::eEarlyFragmentTests | vk::PipelineStageFlagBits::eLateFragmentTests;
     std::array<vk::SubpassDependency, 2> dependencies{
-        vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0, vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer | fragmentTests,
+        vk::SubpassDependency(VK_SUBPASS_EXTERNAL, 0,
+                              vk::PipelineStageFlagBits::eColorAttachmentOutput | vk::PipelineStageFlagBits::eTransfer | fragmentTests,
                               vk::PipelineStageFlagBits::eColorAttachmentOutput | fragmentTests,
                               vk::AccessFlagBits::eColorAttachmentWrite | vk::AccessFlagBits::eDepthStencilAttachmentWrite,
                               vk::AccessFlagBits::eColorAttachmentRead | vk::AccessFlagBits::eColorAttachmentWrite |
                                   vk::AccessFlagBits::eDepthStencilAttachmentRead | vk::AccessFlagBits::eDepthStencilAttachmentWrite),
         vk::SubpassDependency(0, VK_SUBPASS_EXTERNAL, vk::PipelineStageFlagBits::eColorAttachmentOutput,
                               vk::PipelineStageFlagBits::eTransfer | vk::PipelineStageFlagBits::eColorAttachmentOutput,
-                              vk::AccessFlagBits::eColorAttachmentWrite, vk::AccessFlagBits::eTransferRead | vk::AccessFlagBits::eColorAttachmentRead)};
-    return meshRenderPasses_.emplace(target, vk::raii::RenderPass(context_.device(), vk::RenderPassCreateInfo({}, attachments, subpass, dependencies)))
+                              vk::AccessFlagBits::eColorAttachmentWrite,
+                              vk::AccessFlagBits::eTransferRead | vk::AccessFlagBits::eColorAttachmentRead)};
+    return meshRenderPasses_
+        .emplace(target, vk::raii::RenderPass(context_.device(), vk::RenderPassCreateInfo({}, attachments, subpass, dependencies)))
         .first->second;
 }
 
@@ -387,11 +396,12 @@ Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t w
     const Target kind = pipeline.target;
     const bool storage = pipeline.compute, mesh = pipeline.mesh;
     for (auto& target : targets_) {
-        if (target->storage == storage && target->mesh == mesh && target->kind == kind && target->width == width && target->height == height) return *target;
+        if (target->storage == storage && target->mesh == mesh && target->kind == kind && target->width == width && target->height == height)
+            return *target;
     }
-    targets_.erase(std::remove_if(targets_.begin(), targets_.end(),
-                                  [&](const auto& t) { return t->storage == storage && t->mesh == mesh && t->kind == kind; }),
-                   targets_.end());
+    targets_.erase(
+        std::remove_if(targets_.begin(), targets_.end(), [&](const auto& t) { return t->storage == storage && t->mesh == mesh && t->kind == kind; }),
+        targets_.end());
     const vk::raii::Device& device = context_.device();
     auto target = std::make_unique<Target2D>();
     target->kind = kind;
@@ -399,13 +409,14 @@ Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t w
     target->mesh = mesh;
     target->width = width;
     target->height = height;
-    const vk::ImageUsageFlags usage = (storage ? vk::ImageUsageFlagBits::eStorage : vk::ImageUsageFlagBits::eColorAttachment) |
-                                      vk::ImageUsageFlagBits::eTransferSrc;
+    const vk::ImageUsageFlags usage =
+        (storage ? vk::ImageUsageFlagBits::eStorage : vk::ImageUsageFlagBits::eColorAttachment) | vk::ImageUsageFlagBits::eTransferSrc;
     vk::ImageCreateInfo imageInfo({}, vk::ImageType::e2D, formatOf(kind), vk::Extent3D(width, height, 1), 1, 1, vk::SampleCountFlagBits::e1,
                                   vk::ImageTiling::eOptimal, usage);
     target->image = vk::raii::Image(device, imageInfo);
     auto requirements = target->image.getMemoryRequirements();
-    target->memory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(requirements.size, deviceLocalType(context_, requirements.memoryTypeBits)));
+    target->memory =
+        vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(requirements.size, deviceLocalType(context_, requirements.memoryTypeBits)));
     target->image.bindMemory(*target->memory, 0);
     target->view = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *target->image, vk::ImageViewType::e2D, formatOf(kind), {},
                                                                        vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eColor, 0, 1, 0, 1)));
@@ -419,10 +430,12 @@ Renderer::Target2D& Renderer::targetOf(const Pipeline& pipeline, std::uint32_t w
                                       vk::ImageTiling::eOptimal, vk::ImageUsageFlagBits::eDepthStencilAttachment);
         target->depthImage = vk::raii::Image(device, depthInfo);
         auto depthRequirements = target->depthImage.getMemoryRequirements();
-        target->depthMemory = vk::raii::DeviceMemory(device, vk::MemoryAllocateInfo(depthRequirements.size, deviceLocalType(context_, depthRequirements.memoryTypeBits)));
+        target->depthMemory = vk::raii::DeviceMemory(
+            device, vk::MemoryAllocateInfo(depthRequirements.size, deviceLocalType(context_, depthRequirements.memoryTypeBits)));
         target->depthImage.bindMemory(*target->depthMemory, 0);
-        target->depthView = vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *target->depthImage, vk::ImageViewType::e2D, kDepthFormat, {},
-                                                                                vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eDepth, 0, 1, 0, 1)));
+        target->depthView =
+            vk::raii::ImageView(device, vk::ImageViewCreateInfo({}, *target->depthImage, vk::ImageViewType::e2D, kDepthFormat, {},
+                                                                vk::ImageSubresourceRange(vk::ImageAspectFlagBits::eDepth, 0, 1, 0, 1)));
         std::array<vk::ImageView, 2> views{*target->view, *target->depthView};
         target->framebuffer = vk::raii::Framebuffer(device, vk::FramebufferCreateInfo({}, *meshRenderPass(kind), views, width, height, 1));
     } else {
@@ -463,8 +476,10 @@ void Renderer::recordPass(const vk::raii::CommandBuffer& commands, const Pipelin
         // accumulate samples (render()) or time their passes (time()).
         if (!mesh_) throw Error("internal: a mesh pipeline drawn before setMesh");
         const float background = pipeline.samples.empty() ? -1.0F : 0.0F;
-        std::array<vk::ClearValue, 2> clears{vk::ClearColorValue(std::array<float, 4>{0.0F, 0.0F, 0.0F, background}), vk::ClearDepthStencilValue(1.0F, 0)};
-        commands.beginRenderPass(vk::RenderPassBeginInfo(*meshRenderPass(target.kind), *target.framebuffer, area, clears), vk::SubpassContents::eInline);
+        std::array<vk::ClearValue, 2> clears{vk::ClearColorValue(std::array<float, 4>{0.0F, 0.0F, 0.0F, background}),
+                                             vk::ClearDepthStencilValue(1.0F, 0)};
+        commands.beginRenderPass(vk::RenderPassBeginInfo(*meshRenderPass(target.kind), *target.framebuffer, area, clears),
+                                 vk::SubpassContents::eInline);
         commands.bindPipeline(vk::PipelineBindPoint::eGraphics, *pipeline.pipeline);
         commands.setViewport(0, vk::Viewport(0.0F, 0.0F, static_cast<float>(target.width), static_cast<float>(target.height), 0.0F, 1.0F));
         commands.setScissor(0, area);
@@ -491,7 +506,8 @@ std::vector<float> Renderer::render(const Pipeline& pipeline, std::uint32_t widt
     if (pipeline.target != Target::Readback) throw Error("internal: render() needs a readback pipeline");
     Target2D& target = targetOf(pipeline, width, height);
     const std::size_t floats = std::size_t{width} * height * 4;
-    const vk::BufferImageCopy whole(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0}, vk::Extent3D(width, height, 1));
+    const vk::BufferImageCopy whole(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0},
+                                    vk::Extent3D(width, height, 1));
     const vk::MemoryBarrier toHost(vk::AccessFlagBits::eTransferWrite, vk::AccessFlagBits::eHostRead);
     if (!pipeline.mesh || pipeline.samples.empty()) {
         HostBuffer readback = context_.createHostBuffer(floats * sizeof(float), vk::BufferUsageFlagBits::eTransferDst);
@@ -560,9 +576,9 @@ std::vector<std::vector<double>> Renderer::time(const std::vector<const Pipeline
             Target2D& target = targetOf(*pipelines[i], width, height);
             // Each pass starts after the previous one ends (a fragment pass and a compute pass have no
             // stage in common to order them otherwise), so that no two timed passes overlap.
-            commands.pipelineBarrier(vk::PipelineStageFlagBits::eAllCommands, vk::PipelineStageFlagBits::eAllCommands, {},
-                                     vk::MemoryBarrier(vk::AccessFlagBits::eMemoryWrite, vk::AccessFlagBits::eMemoryRead | vk::AccessFlagBits::eMemoryWrite),
-                                     {}, {});
+            commands.pipelineBarrier(
+                vk::PipelineStageFlagBits::eAllCommands, vk::PipelineStageFlagBits::eAllCommands, {},
+                vk::MemoryBarrier(vk::AccessFlagBits::eMemoryWrite, vk::AccessFlagBits::eMemoryRead | vk::AccessFlagBits::eMemoryWrite), {}, {});
             commands.writeTimestamp(vk::PipelineStageFlagBits::eTopOfPipe, *queries, 2 * i);
             recordPass(commands, *pipelines[i], target, FrameConstants{});
             commands.writeTimestamp(vk::PipelineStageFlagBits::eBottomOfPipe, *queries, 2 * i + 1);

@@ -25,7 +25,7 @@ struct FrameConstants {
 struct MeshVertex {
     float position[3];
     float normal[3];
-    float tangent[4];   // xyz unit, w = +-1: bitangent = w cross(normal, tangent)
+    float tangent[4]; // xyz unit, w = +-1: bitangent = w cross(normal, tangent)
     float uv[2];
     std::uint32_t material;
 };
@@ -102,8 +102,8 @@ public:
     // Times `rounds` frames of each pipeline at width x height, interleaved round by round after one
     // untimed warm-up round; returns nanoseconds per frame, [pipeline][round]. Throws when the
     // queue has no timestamps.
-    [[nodiscard]] std::vector<std::vector<double>> time(const std::vector<const Pipeline*>& pipelines, std::uint32_t width,
-                                                        std::uint32_t height, std::uint32_t rounds);
+    [[nodiscard]] std::vector<std::vector<double>> time(const std::vector<const Pipeline*>& pipelines, std::uint32_t width, std::uint32_t height,
+                                                        std::uint32_t rounds);
 
 private:
     struct Target2D;

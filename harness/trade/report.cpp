@@ -35,11 +35,14 @@ std::string standingsText(const std::vector<Standing>& standings)
     return text.str();
 }
 
-
 json standingJson(const Standing& s)
 {
-    return {{"variant", s.variant}, {"cost", s.cost}, {"rmseMargins", s.shortfalls.rmse}, {"flickerMargins", s.shortfalls.flicker},
-            {"biasMargins", s.shortfalls.bias}, {"within", s.shortfalls.within()}};
+    return {{"variant", s.variant},
+            {"cost", s.cost},
+            {"rmseMargins", s.shortfalls.rmse},
+            {"flickerMargins", s.shortfalls.flicker},
+            {"biasMargins", s.shortfalls.bias},
+            {"within", s.shortfalls.within()}};
 }
 
 json adviceJson(const Advice& a)
@@ -48,8 +51,11 @@ json adviceJson(const Advice& a)
     for (const Standing& s : a.withinMargins) within.push_back(standingJson(s));
     json measured = json::array();
     for (const Standing& s : a.measured) measured.push_back(standingJson(s));
-    return {{"variant", a.variant}, {"reason", a.reason}, {"withinMargins", within},
-            {"bestShippedFilter", a.bestShipped ? standingJson(*a.bestShipped) : json(nullptr)}, {"measuredOnly", measured}};
+    return {{"variant", a.variant},
+            {"reason", a.reason},
+            {"withinMargins", within},
+            {"bestShippedFilter", a.bestShipped ? standingJson(*a.bestShipped) : json(nullptr)},
+            {"measuredOnly", measured}};
 }
 
 // The fragment executable's register and instruction counts, where the driver names them so
@@ -78,12 +84,8 @@ json figuresJson(const Figures& f, const ReferenceFigures& reference)
 
 json referenceJson(const ReferenceFigures& r)
 {
-    return {{"noiseToneMapped", r.noiseToneMapped},
-            {"noiseLinear", r.noiseLinear},
-            {"flicker", r.flicker},
-            {"flickerWithNoise", r.flickerWithNoise},
-            {"meanLinear", r.meanLinear},
-            {"meanLinearFirstFrame", r.meanLinearFirstFrame}};
+    return {{"noiseToneMapped", r.noiseToneMapped},   {"noiseLinear", r.noiseLinear}, {"flicker", r.flicker},
+            {"flickerWithNoise", r.flickerWithNoise}, {"meanLinear", r.meanLinear},   {"meanLinearFirstFrame", r.meanLinearFirstFrame}};
 }
 
 // The Python that draws the plot: SPECAA_PYTHON, else Debian's, else the first on PATH.
@@ -129,16 +131,16 @@ void printScene(const SceneResult& result, const TradeOptions& options, std::ost
             << result.accuracySeconds << " s\n";
     }
     out << std::setprecision(4);
-    out << "  reference " << options.referenceSamples << " spp, noise of one half (RMSE of two half-sample estimates / sqrt 2): "
-        << reference.noiseToneMapped << " tone-mapped, " << reference.noiseLinear << " linear; flicker " << reference.flicker
-        << " without its noise (" << reference.flickerWithNoise << " measured)\n";
+    out << "  reference " << options.referenceSamples
+        << " spp, noise of one half (RMSE of two half-sample estimates / sqrt 2): " << reference.noiseToneMapped << " tone-mapped, "
+        << reference.noiseLinear << " linear; flicker " << reference.flicker << " without its noise (" << reference.flickerWithNoise
+        << " measured)\n";
     out << "  over all " << options.frames << " frames: RMSE tm: tone-mapped x/(1+x); RMSE lin: linear radiance; flicker: mean temporal std"
         << " (tone-mapped); excess = variant - reference; bias: mean / reference mean (linear);\n"
         << "  NaN px: NaN/Inf pixels over all frames, set black before the metrics\n";
     const auto& timings = baseline(result).timings;
-    out << "  " << std::left << std::setw(32) << "variant" << std::right << std::setw(9) << "RMSE tm" << std::setw(11) << "RMSE lin"
-        << std::setw(9) << "flicker" << std::setw(9) << "excess" << std::setw(7) << "bias" << std::setw(8) << "SPIR-V"
-        << std::setw(7) << "NaN px";
+    out << "  " << std::left << std::setw(32) << "variant" << std::right << std::setw(9) << "RMSE tm" << std::setw(11) << "RMSE lin" << std::setw(9)
+        << "flicker" << std::setw(9) << "excess" << std::setw(7) << "bias" << std::setw(8) << "SPIR-V" << std::setw(7) << "NaN px";
     for (const Timing& t : timings) out << std::setw(12) << ("t " + std::to_string(t.width) + "x" + std::to_string(t.height));
     const bool statistics = !baseline(result).statistics.empty();
     if (statistics) out << std::setw(7) << "regs" << std::setw(8) << "instr";
@@ -147,8 +149,8 @@ void printScene(const SceneResult& result, const TradeOptions& options, std::ost
         if (v.variant->family == Family::Calibration) continue; // the calibration's own table follows the run
         const Figures& f = v.regions.front();
         char line[256];
-        std::snprintf(line, sizeof line, "  %-32s%9.4f%11.4g%9.4f%+9.4f%7.3f%+8d%7d", v.variant->label.c_str(), f.rmseToneMapped,
-                      f.rmseLinear, f.flicker, f.flicker - reference.flicker, f.bias, filterArithmetic(result, v), v.nonFinitePixels);
+        std::snprintf(line, sizeof line, "  %-32s%9.4f%11.4g%9.4f%+9.4f%7.3f%+8d%7d", v.variant->label.c_str(), f.rmseToneMapped, f.rmseLinear,
+                      f.flicker, f.flicker - reference.flicker, f.bias, filterArithmetic(result, v), v.nonFinitePixels);
         out << line;
         for (const Timing& t : v.timings) {
             std::snprintf(line, sizeof line, "%11.3fx", t.ratio);
@@ -166,7 +168,8 @@ void printScene(const SceneResult& result, const TradeOptions& options, std::ost
         for (const Timing& t : timings) out << t.width << "x" << t.height << ": " << t.medianNs / 1e6 << " ms ";
         out << "unfiltered); SPIR-V: arithmetic instructions of the filter after spirv-opt -O (variant - unfiltered)\n";
     }
-    if (statistics) out << "  regs, instr: the fragment executable's register and instruction counts (VK_KHR_pipeline_executable_properties; -1: not reported)\n";
+    if (statistics)
+        out << "  regs, instr: the fragment executable's register and instruction counts (VK_KHR_pipeline_executable_properties; -1: not reported)\n";
     bool anyTaa = false;
     for (const VariantResult& v : result.variants) anyTaa = anyTaa || v.taa.has_value();
     if (anyTaa) {
@@ -177,8 +180,8 @@ void printScene(const SceneResult& result, const TradeOptions& options, std::ost
             const Figures& f = v.regions.front();
             char line[256];
             std::snprintf(line, sizeof line, "  %-32s RMSE tm %.4f / %.4f  flicker %.4f / %.4f  excess %+.4f / %+.4f  bias %.3f / %.3f\n",
-                          v.variant->label.c_str(), f.rmseToneMapped, v.taa->rmseToneMapped, f.flicker, v.taa->flicker,
-                          f.flicker - reference.flicker, v.taa->flicker - reference.flicker, f.bias, v.taa->bias);
+                          v.variant->label.c_str(), f.rmseToneMapped, v.taa->rmseToneMapped, f.flicker, v.taa->flicker, f.flicker - reference.flicker,
+                          v.taa->flicker - reference.flicker, f.bias, v.taa->bias);
             out << line;
         }
     }
@@ -213,12 +216,13 @@ json toJson(const SceneResult& result)
         json materials = json::array();
         for (std::size_t r = 1; r < result.regions.size(); ++r) {
             const Material& m = result.scene.materials[result.regions[r].material];
-            materials.push_back({{"name", result.regions[r].name},
-                                 {"anisotropic", m.anisotropic()},
-                                 {"normalMapped", m.hasNormalMap()},
-                                 {"pixels", std::count_if(result.regions[r].mask.begin(), result.regions[r].mask.end(), [](unsigned char x) { return x != 0; })},
-                                 {"reference", referenceJson(result.reference[r])},
-                                 {"advice", adviceJson(result.advice[r])}});
+            materials.push_back(
+                {{"name", result.regions[r].name},
+                 {"anisotropic", m.anisotropic()},
+                 {"normalMapped", m.hasNormalMap()},
+                 {"pixels", std::count_if(result.regions[r].mask.begin(), result.regions[r].mask.end(), [](unsigned char x) { return x != 0; })},
+                 {"reference", referenceJson(result.reference[r])},
+                 {"advice", adviceJson(result.advice[r])}});
         }
         scene["materials"] = materials;
     }

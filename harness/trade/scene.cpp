@@ -215,22 +215,11 @@ const std::vector<std::string>& builtinNormalMapNames()
 
 const std::vector<std::string>& builtinSceneNames()
 {
-    static const std::vector<std::string> names{"sparkle",
-                                                "horizon",
-                                                "brushed",
-                                                "distant-curvature",
-                                                "broken-tangents",
-                                                "map-hammered-near",
-                                                "map-hammered-far",
-                                                "map-brushed-near",
-                                                "map-brushed-far",
-                                                "map-scratches-near",
-                                                "map-scratches-far",
-                                                "map-ribs-near",
-                                                "map-ribs-far",
-                                                "map-plastic-wrap-near",
-                                                "map-plastic-wrap-far",
-                                                "materials"};
+    static const std::vector<std::string> names{
+        "sparkle",           "horizon",          "brushed",          "distant-curvature",     "broken-tangents",
+        "map-hammered-near", "map-hammered-far", "map-brushed-near", "map-brushed-far",       "map-scratches-near",
+        "map-scratches-far", "map-ribs-near",    "map-ribs-far",     "map-plastic-wrap-near", "map-plastic-wrap-far",
+        "materials"};
     return names;
 }
 
@@ -376,7 +365,8 @@ std::vector<int> materialMapSlots(const Scene& scene)
             continue;
         }
         const Key key{m.mapTexels.get(), m.roughnessTexels.get(), m.roughnessTexels ? 0.0 : 0.5 * (m.alphaX + m.alphaY)};
-        const auto found = std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.map == key.map && k.roughness == key.roughness && k.alpha == key.alpha; });
+        const auto found = std::find_if(keys.begin(), keys.end(),
+                                        [&](const Key& k) { return k.map == key.map && k.roughness == key.roughness && k.alpha == key.alpha; });
         slots.push_back(int(found - keys.begin()));
         if (found == keys.end()) keys.push_back(key);
     }

@@ -28,17 +28,17 @@ constexpr std::size_t kMaxMaterials = 4;
 
 // A tangent-space normal map laid over the surface's (u, v) coordinates.
 struct NormalMapSource {
-    std::string builtin;            // a built-in map (builtinNormalMapNames()), or empty
-    std::filesystem::path file;     // otherwise an image file (a relative path is taken from the scene file's folder)
-    double tilesPerUnit = 1;        // map repeats per world unit of u and v
-    bool greenDown = false;         // DirectX convention: green is -v (OpenGL's, the default, is +v)
+    std::string builtin;        // a built-in map (builtinNormalMapNames()), or empty
+    std::filesystem::path file; // otherwise an image file (a relative path is taken from the scene file's folder)
+    double tilesPerUnit = 1;    // map repeats per world unit of u and v
+    bool greenDown = false;     // DirectX convention: green is -v (OpenGL's, the default, is +v)
 };
 
 struct Material {
     std::string name = "material";
     double alphaX = 0.1, alphaY = 0.1; // GGX alpha (not perceptual, not squared) along t and b
     double f0 = 0.04;
-    double diffuse = 0;                // Lambert albedo
+    double diffuse = 0; // Lambert albedo
     std::optional<NormalMapSource> normalMap;
     std::filesystem::path roughnessMap; // perceptual roughness, same tiling and size as the normal map;
                                         // replaces alphaX = alphaY (isotropic materials only); empty: none
@@ -66,29 +66,29 @@ struct Material {
 
 struct Scene {
     std::string name;
-    std::string about;                 // why the scene exists (which filter family is at stake)
+    std::string about; // why the scene exists (which filter family is at stake)
     Vec3 cameraPosition{0, -4, 3};
     Vec3 cameraTarget{0, 0, 0};
     Vec3 cameraUp{0, 0, 1};
     double fovYDegrees = 40;
-    Vec3 lightDirection{0, 1, 1};      // towards the light (normalised by the shader)
+    Vec3 lightDirection{0, 1, 1}; // towards the light (normalised by the shader)
     Vec3 lightIrradiance{1, 1, 1};
     Shape shape = Shape::Plane;
-    double planeHeight = 0;            // plane z = planeHeight, normal +z
+    double planeHeight = 0; // plane z = planeHeight, normal +z
     Vec3 sphereCenter{0, 0, 0};
     double sphereRadius = 1;
     Perturbation perturbation = Perturbation::None;
-    double amplitude = 0;              // world units
-    double frequency = 0;              // radians per world unit
-    double tangentAngleDegrees = 0;    // turns the surface's tangent in its plane
-    bool tangentBroken = false;        // a random extra angle per cell
+    double amplitude = 0;           // world units
+    double frequency = 0;           // radians per world unit
+    double tangentAngleDegrees = 0; // turns the surface's tangent in its plane
+    bool tangentBroken = false;     // a random extra angle per cell
     double tangentCellsPerUnit = 1;
-    std::vector<Material> materials{Material{}}; // one, or up to kMaxMaterials in stripes
-    double stripeWidth = 1;            // world units of u per material stripe (material i covers stripes i, i + n, ...)
-    double exposure = 1;               // the tone map is x e / (1 + x e) per channel
-    std::shared_ptr<const Model> model; // Shape::Model: the asset (its materials are `materials`, in order)
+    std::vector<Material> materials{Material{}};    // one, or up to kMaxMaterials in stripes
+    double stripeWidth = 1;                         // world units of u per material stripe (material i covers stripes i, i + n, ...)
+    double exposure = 1;                            // the tone map is x e / (1 + x e) per channel
+    std::shared_ptr<const Model> model;             // Shape::Model: the asset (its materials are `materials`, in order)
     double nearDistance = 0.01, farDistance = 1000; // Shape::Model: the depth range along the camera's forward axis
-    double sigma2 = 0.159154943091895336; // Gaussian pixel filter of the reference and the filters, px^2
+    double sigma2 = 0.159154943091895336;           // Gaussian pixel filter of the reference and the filters, px^2
     double kappa = 0.18;
 
     [[nodiscard]] bool anisotropic() const

@@ -46,7 +46,7 @@ struct VariantResult {
     InstructionCounts spirv;
     std::vector<Timing> timings;
     std::vector<PipelineStatistic> statistics;
-    std::size_t passes = 1;       // a mesh scene's k x k supersampling draws k^2 passes, each one shading
+    std::size_t passes = 1; // a mesh scene's k x k supersampling draws k^2 passes, each one shading
 };
 
 // The reference over one set of pixels.
@@ -77,8 +77,8 @@ struct Advice {
 // A set of pixels the figures and the advice are given for.
 struct Region {
     std::string name;         // "all", or the material's name
-    PixelMask mask;             // empty: every pixel
-    std::size_t material = 0;   // index of these pixels' material in the scene; for "all", the first
+    PixelMask mask;           // empty: every pixel
+    std::size_t material = 0; // index of these pixels' material in the scene; for "all", the first
 };
 
 struct SceneResult {
@@ -86,7 +86,7 @@ struct SceneResult {
     std::vector<Region> regions;
     std::vector<ReferenceFigures> reference; // per region
     std::vector<VariantResult> variants;
-    std::vector<Advice> advice;              // per region
+    std::vector<Advice> advice;                 // per region
     double mapSeconds = 0, accuracySeconds = 0; // the maps' prefilter and upload; the accuracy passes (reference, variants, TAA)
 };
 

@@ -17,8 +17,8 @@ InstructionCounts countOptimizedInstructions(const std::vector<std::uint32_t>& m
     spirv::forEachInstruction(optimized, [&](const spirv::Instruction& instruction) {
         const spv::Op opcode = instruction.opcode;
         ++counts.total;
-        if (opcode == spv::OpExtInst || within(opcode, spv::OpConvertFToU, spv::OpBitcast) ||
-            within(opcode, spv::OpSNegate, spv::OpSMulExtended) || within(opcode, spv::OpLogicalEqual, spv::OpFUnordGreaterThanEqual)) {
+        if (opcode == spv::OpExtInst || within(opcode, spv::OpConvertFToU, spv::OpBitcast) || within(opcode, spv::OpSNegate, spv::OpSMulExtended) ||
+            within(opcode, spv::OpLogicalEqual, spv::OpFUnordGreaterThanEqual)) {
             ++counts.arithmetic;
         }
         if (within(opcode, spv::OpDPdx, spv::OpFwidthCoarse)) ++counts.derivatives;

@@ -8,17 +8,17 @@
 
 namespace specaa::trade {
 
-using specaa::ClassRates;
 using specaa::classClocksPerPixel;
 using specaa::classRateNames;
+using specaa::ClassRates;
 using specaa::classRatesByName;
 using specaa::InstructionClasses;
 
 struct InstructionCounts {
-    int arithmetic = 0;  // float/int arithmetic, GLSL.std.450 calls, comparisons and selects, conversions and bitcasts
-    int derivatives = 0; // OpDPdx ... OpFwidthCoarse
-    int quad = 0;        // OpGroupNonUniformQuadBroadcast, OpGroupNonUniformQuadSwap (the compute pass's differences)
-    int total = 0;       // every instruction of the optimised module
+    int arithmetic = 0;         // float/int arithmetic, GLSL.std.450 calls, comparisons and selects, conversions and bitcasts
+    int derivatives = 0;        // OpDPdx ... OpFwidthCoarse
+    int quad = 0;               // OpGroupNonUniformQuadBroadcast, OpGroupNonUniformQuadSwap (the compute pass's differences)
+    int total = 0;              // every instruction of the optimised module
     InstructionClasses classes; // by unit (gpu/instruction_classes.hpp)
 };
 

@@ -18,10 +18,7 @@ double halton(std::uint32_t index, std::uint32_t base)
 
 using Rgb = std::array<double, 3>;
 
-Rgb toYCoCg(const Rgb& c)
-{
-    return {0.25 * c[0] + 0.5 * c[1] + 0.25 * c[2], 0.5 * c[0] - 0.5 * c[2], -0.25 * c[0] + 0.5 * c[1] - 0.25 * c[2]};
-}
+Rgb toYCoCg(const Rgb& c) { return {0.25 * c[0] + 0.5 * c[1] + 0.25 * c[2], 0.5 * c[0] - 0.5 * c[2], -0.25 * c[0] + 0.5 * c[1] - 0.25 * c[2]}; }
 Rgb fromYCoCg(const Rgb& y) { return {y[0] + y[1] - y[2], y[0] + y[2], y[0] - y[1] - y[2]}; }
 
 Rgb pixel(const Image& image, int x, int y)

@@ -112,10 +112,9 @@ Advice advise(const SceneResult& result, std::size_t region, double margin)
     const Figures& f = figures(*chosen);
     std::ostringstream why;
     why << fallback << std::setprecision(3) << "RMSE " << noiseFreeRmse(f, reference) << " without the reference's noise (best "
-        << noiseFreeRmse(figures(*bestRmse), reference) << ", " << bestRmse->variant->id << "), flicker " << f.flicker
-        << " against the reference's " << reference.flicker << " (closest " << figures(*bestFlicker).flicker << ", "
-        << bestFlicker->variant->id << "), bias " << f.bias << " (closest " << figures(*bestBias).bias << ", " << bestBias->variant->id
-        << "), cost " << costOf(result, *chosen) << "x";
+        << noiseFreeRmse(figures(*bestRmse), reference) << ", " << bestRmse->variant->id << "), flicker " << f.flicker << " against the reference's "
+        << reference.flicker << " (closest " << figures(*bestFlicker).flicker << ", " << bestFlicker->variant->id << "), bias " << f.bias
+        << " (closest " << figures(*bestBias).bias << ", " << bestBias->variant->id << "), cost " << costOf(result, *chosen) << "x";
     why << (chosen->timings.empty() ? " (SPIR-V)" : " of the unfiltered pass") << ". ";
     const bool mapped = material.hasNormalMap();
     const bool mapTerm = mapped && c.usesMapVariance;
@@ -207,7 +206,9 @@ std::vector<Scene> loadScenes(const TradeOptions& options, const std::filesystem
     }
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         for (std::size_t j = 0; j < i; ++j) {
-            if (scenes[i].name == scenes[j].name) throw Error("scenes " + quoteBounded(requested[j]) + " and " + quoteBounded(requested[i]) + " are both named " + scenes[i].name + " (each scene writes into a folder of its name)");
+            if (scenes[i].name == scenes[j].name)
+                throw Error("scenes " + quoteBounded(requested[j]) + " and " + quoteBounded(requested[i]) + " are both named " + scenes[i].name +
+                            " (each scene writes into a folder of its name)");
         }
     }
     if (!notRun.empty()) std::cout << "not run (they read image files; this build has no OpenImageIO): " << notRun << "\n";
@@ -243,7 +244,8 @@ void sayWhereNamedVariantsDoNotRun(const TradeOptions& options, const std::vecto
             ++skipped;
         }
         if (skipped == 0) continue;
-        const std::string why = v.needsNormalMap ? "it reads a normal map, which these scenes have none of" : "it is for the analytic scenes without maps, not meshes";
+        const std::string why =
+            v.needsNormalMap ? "it reads a normal map, which these scenes have none of" : "it is for the analytic scenes without maps, not meshes";
         if (skipped == scenes.size()) throw Error("--variant " + id + " runs on none of the scenes (" + why + ")");
         out << "variant " << id << " is not run on " << notRun << " (" << why << ")\n";
     }
@@ -257,7 +259,7 @@ struct Study {
     const CompileRecipe& recipe;
     std::string shaderText; // trade.frag
     std::vector<const Variant*> variants;
-    std::uint32_t strata;   // the reference's K (K x K samples per pixel)
+    std::uint32_t strata; // the reference's K (K x K samples per pixel)
     std::vector<std::pair<std::uint32_t, std::uint32_t>> timingSizes;
 };
 
@@ -287,9 +289,12 @@ ScenePipelines buildPipelines(const Study& study, const Scene& scene, SceneResul
     ScenePipelines pipelines;
     // A mesh scene rasterises its triangles; its supersampling and reference accumulate passes.
     const bool mesh = scene.shape == Shape::Model;
-    const std::vector<std::uint32_t> vertexSpirv = mesh ? compileModelVertexShader(study.recipe, study.recipe.tree.root(), scene) : std::vector<std::uint32_t>{};
-    auto create = [&](const std::vector<std::uint32_t>& spirv, Renderer::Target target, std::vector<std::vector<MeshSample>> samples) -> const Renderer::Pipeline& {
-        return mesh ? study.renderer.createMeshPipeline(vertexSpirv, spirv, target, std::move(samples)) : study.renderer.createPipeline(spirv, target);
+    const std::vector<std::uint32_t> vertexSpirv =
+        mesh ? compileModelVertexShader(study.recipe, study.recipe.tree.root(), scene) : std::vector<std::uint32_t>{};
+    auto create = [&](const std::vector<std::uint32_t>& spirv, Renderer::Target target,
+                      std::vector<std::vector<MeshSample>> samples) -> const Renderer::Pipeline& {
+        return mesh ? study.renderer.createMeshPipeline(vertexSpirv, spirv, target, std::move(samples))
+                    : study.renderer.createPipeline(spirv, target);
     };
     for (const Variant* v : variantsFor(study, scene)) {
         const std::vector<std::uint32_t> spirv = compileVariantShader(study.recipe, study.shaderText, scene, *v);
@@ -317,7 +322,8 @@ std::vector<Region> regionsOf(const Study& study, const Scene& scene, const Scen
 {
     std::vector<Region> regions{{"all", {}, 0}};
     if (scene.materials.size() == 1) return regions;
-    const std::vector<float> pixels = study.renderer.render(*pipelines.readback.front(), study.options.size, study.options.size, cameraFrame(0, study.options.frames));
+    const std::vector<float> pixels =
+        study.renderer.render(*pipelines.readback.front(), study.options.size, study.options.size, cameraFrame(0, study.options.frames));
     for (std::size_t m = 0; m < scene.materials.size(); ++m) {
         Region region{scene.materials[m].name, PixelMask(pixels.size() / 4, 0), m};
         std::size_t covered = 0;
@@ -396,7 +402,8 @@ Stills measureAccuracy(const Study& study, const Scene& scene, const ScenePipeli
             std::filesystem::create_directories(frameFolder);
             writeLinearExr(frameFolder / (std::string("reference") + frameName), linear);
         }
-        const Image halfA = linearImage(reference.halves[0], int(width), int(height)), halfB = linearImage(reference.halves[1], int(width), int(height));
+        const Image halfA = linearImage(reference.halves[0], int(width), int(height)),
+                    halfB = linearImage(reference.halves[1], int(width), int(height));
         const Image mappedA = toneMapped(halfA, scene.exposure), mappedB = toneMapped(halfB, scene.exposure);
         referenceTemporal.add(mapped);
         referenceTemporal.addNoise(mappedA, mappedB);
@@ -549,16 +556,16 @@ void addTradeOptions(CLI::App& command, TradeOptions& options)
                        "the models' camera: PX,PY,PZ,TX,TY,TZ,FOV (position, target, vertical degrees; default the asset's first camera, "
                        "else one framing its bounds)");
     command.add_option("--light", options.light, "the models' light: X,Y,Z towards it (default: over the camera's right shoulder)");
-    command.add_option("--model-roughness", options.modelRoughness,
-                       "a what-if: every model material's perceptual roughness set to R, [0.0316, 1] (those with a roughness texture keep it, "
-                       "a clear coat keeps its own); "
-                       "said in the report")
+    command
+        .add_option("--model-roughness", options.modelRoughness,
+                    "a what-if: every model material's perceptual roughness set to R, [0.0316, 1] (those with a roughness texture keep it, "
+                    "a clear coat keeps its own); "
+                    "said in the report")
         ->check(CLI::Range(0.0316, 1.0));
     command.add_option("--variant", options.variants, "only these variant ids (repeatable; none always runs; default all)");
     command.add_option("--size", options.size, "accuracy images are SIZE x SIZE pixels, even, [16, 1024] (default 128)")
         ->check(CLI::Range(16U, 1024U));
-    command.add_option("--reference-samples", options.referenceSamples,
-                       "reference samples per pixel: K*K for an even K, [4, 65536] (default 4096)")
+    command.add_option("--reference-samples", options.referenceSamples, "reference samples per pixel: K*K for an even K, [4, 65536] (default 4096)")
         ->check(CLI::Range(4U, 65536U));
     command.add_option("--frames", options.frames, "frames of sub-pixel camera motion for flicker, [2, 256] (default 16)")
         ->check(CLI::Range(2U, 256U));
@@ -572,8 +579,9 @@ void addTradeOptions(CLI::App& command, TradeOptions& options)
     command.add_option("--taa-blend", options.taaBlend, "TAA: the current frame's weight, [0.001, 1] (default 0.1; needs --taa)")
         ->check(CLI::Range(1e-3, 1.0))
         ->needs(taa);
-    command.add_option("--max-anisotropy", options.maxAnisotropy,
-                       "normal maps in the variants: 1 trilinear (default), up to the device's limit (16) anisotropic filtering")
+    command
+        .add_option("--max-anisotropy", options.maxAnisotropy,
+                    "normal maps in the variants: 1 trilinear (default), up to the device's limit (16) anisotropic filtering")
         ->check(CLI::Range(1.0F, 16.0F));
     command.add_flag("--calibrate", options.calibrate,
                      "also run the isotropic kernel on a grid of sigma2 (0.5 to 3 x the pixel filter's) and kappa (0.02 to 1) under the three "
@@ -644,23 +652,25 @@ int runTrade(const TradeOptions& options, const CompileRecipe& recipe, std::ostr
         printScene(results.back(), options, out);
     }
 
-    json report = {{"specaa", provenanceJson(root)},
-                   {"device", context.info().name},
-                   {"textureFilter", renderer.textureFilter()},
-                   {"driver", context.info().driverName + " " + context.info().driverInfo},
-                   {"deviceType", context.info().deviceType},
-                   {"pipelineStatistics", context.info().pipelineExecutableInfo},
-                   {"size", options.size},
-                   {"referenceSamples", options.referenceSamples},
-                   {"frames", options.frames},
-                   {"timingFrames", options.timingFrames},
-                   {"margin", options.margin},
-                   {"taa", options.taa ? json{{"blend", options.taaBlend}, {"jitterPeriod", kTaaJitterPeriod}, {"warmupFrames", kTaaWarmupFrames},
-                                              {"variants", kTaaVariantIds}}
-                                       : json(nullptr)},
-                   {"toneMap", "x e / (1 + x e) per channel, e = scene exposure"},
-                   {"metrics", metricsBackend()},
-                   {"scenes", json::array()}};
+    json report = {
+        {"specaa", provenanceJson(root)},
+        {"device", context.info().name},
+        {"textureFilter", renderer.textureFilter()},
+        {"driver", context.info().driverName + " " + context.info().driverInfo},
+        {"deviceType", context.info().deviceType},
+        {"pipelineStatistics", context.info().pipelineExecutableInfo},
+        {"size", options.size},
+        {"referenceSamples", options.referenceSamples},
+        {"frames", options.frames},
+        {"timingFrames", options.timingFrames},
+        {"margin", options.margin},
+        {"taa",
+         options.taa
+             ? json{{"blend", options.taaBlend}, {"jitterPeriod", kTaaJitterPeriod}, {"warmupFrames", kTaaWarmupFrames}, {"variants", kTaaVariantIds}}
+             : json(nullptr)},
+        {"toneMap", "x e / (1 + x e) per channel, e = scene exposure"},
+        {"metrics", metricsBackend()},
+        {"scenes", json::array()}};
     for (const SceneResult& r : results) report["scenes"].push_back(toJson(r));
     // What users want to know first: in how many scenes a shipped filter (not supersampling, not
     // a peer) is within all three margins, and how far outside the closest one is elsewhere.
@@ -699,7 +709,9 @@ Command addTradeCommand(CLI::App& app)
     auto options = std::make_shared<TradeOptions>();
     CLI::App* command = app.add_subcommand("trade", "render analytic scenes with every filter against a supersampled reference; time each");
     addTradeOptions(*command, *options);
-    return {command, [options] { return runTrade(*options, ShaderOptions{options->shaderRoot}.resolve({Language::Glsl}), std::cout) == 0 ? kExitPassed : kExitFailed; }};
+    return {command, [options] {
+                return runTrade(*options, ShaderOptions{options->shaderRoot}.resolve({Language::Glsl}), std::cout) == 0 ? kExitPassed : kExitFailed;
+            }};
 }
 
 } // namespace specaa::trade

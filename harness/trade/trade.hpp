@@ -34,18 +34,18 @@ struct TradeOptions {
     std::uint32_t timingFrames = 20;           // timed frames per variant and size (median)
     std::vector<std::string> timingSizes;      // "WxH"; empty: the accuracy size
     bool timing = true;
-    bool taa = false;                          // also resolve none, isotropic, anisotropic and 2x2 SS through TAA
-    double taaBlend = 0.1;                     // TAA: the current frame's weight
-    float maxAnisotropy = 1;                   // normal maps: 1 trilinear, up to 16 anisotropic (slow on lavapipe)
-    double margin = 0.10;                      // advice: within (1 + margin) of the best RMSE and flicker
-    bool calibrate = false;                    // also the isotropic kernel on a grid of sigma2 and kappa
+    bool taa = false;        // also resolve none, isotropic, anisotropic and 2x2 SS through TAA
+    double taaBlend = 0.1;   // TAA: the current frame's weight
+    float maxAnisotropy = 1; // normal maps: 1 trilinear, up to 16 anisotropic (slow on lavapipe)
+    double margin = 0.10;    // advice: within (1 + margin) of the best RMSE and flicker
+    bool calibrate = false;  // also the isotropic kernel on a grid of sigma2 and kappa
     std::filesystem::path outputDirectory = "trade-out";
     bool images = true;
-    bool frameImages = false;                  // every frame's linear EXR of the reference and each variant
-    std::filesystem::path jsonPath;            // also written to outputDirectory/trade.json
-    bool plot = false;                         // run harness/trade/plot_trade.py on the JSON
-    bool progress = true;                      // on a terminal only
-    std::filesystem::path shaderRoot;          // holds glsl/ and harness/trade/; empty: this source tree
+    bool frameImages = false;         // every frame's linear EXR of the reference and each variant
+    std::filesystem::path jsonPath;   // also written to outputDirectory/trade.json
+    bool plot = false;                // run harness/trade/plot_trade.py on the JSON
+    bool progress = true;             // on a terminal only
+    std::filesystem::path shaderRoot; // holds glsl/ and harness/trade/; empty: this source tree
 };
 
 // Adds the trade command's options to `command` (used by main.cpp).

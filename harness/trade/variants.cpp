@@ -7,12 +7,18 @@ namespace specaa::trade {
 const char* familyName(Family family)
 {
     switch (family) {
-    case Family::None: return "none";
-    case Family::Supersampling: return "supersampling";
-    case Family::Shipped: return "shipped";
-    case Family::Comparison: return "comparison";
-    case Family::Peer: return "peer";
-    case Family::Calibration: return "calibration";
+    case Family::None:
+        return "none";
+    case Family::Supersampling:
+        return "supersampling";
+    case Family::Shipped:
+        return "shipped";
+    case Family::Comparison:
+        return "comparison";
+    case Family::Peer:
+        return "peer";
+    case Family::Calibration:
+        return "calibration";
     }
     return "?";
 }
@@ -63,24 +69,24 @@ const std::vector<Variant>& variantTable()
          "tradeShadeAlbedoRenormalised"},
         {"isotropic-exact-derivatives", "isotropic, exact derivatives", Family::Comparison, "variantIsotropicExactDerivatives", 0, false, false,
          "tradeShade", kGeometric, kNoMap, kAnyScene, kAnalyticOnly, kMeasuredOnly},
-        {"isotropic-exact-mixture", "isotropic exact derivs, mixture", Family::Comparison, "variantIsotropicExactDerivatives", 0, false,
-         false, mixture, kGeometric, kNoMap, kAnyScene, kAnalyticOnly, kMeasuredOnly},
+        {"isotropic-exact-mixture", "isotropic exact derivs, mixture", Family::Comparison, "variantIsotropicExactDerivatives", 0, false, false,
+         mixture, kGeometric, kNoMap, kAnyScene, kAnalyticOnly, kMeasuredOnly},
         {"map-variance", "map variance only (vMF)", Family::Shipped, "variantMapVariance", 0, false, false, "tradeShade", kNoGeometric, kMap,
          kMapOnly},
-        {"map-and-geometric", "map variance + isotropic kernel", Family::Shipped, "variantMapAndGeometric", 0, false, false, "tradeShade",
-         kGeometric, kMap, kMapOnly},
-        {"lean-anisotropic", "LEAN + anisotropic kernel", Family::Shipped, "variantLeanAnisotropic", 0, true, true, "tradeShade", kGeometric,
+        {"map-and-geometric", "map variance + isotropic kernel", Family::Shipped, "variantMapAndGeometric", 0, false, false, "tradeShade", kGeometric,
          kMap, kMapOnly},
-        {"map-and-geometric-d-only", "map + isotropic, D only", Family::Shipped, "variantMapAndGeometric", 0, false, false, dOnly, kGeometric,
+        {"lean-anisotropic", "LEAN + anisotropic kernel", Family::Shipped, "variantLeanAnisotropic", 0, true, true, "tradeShade", kGeometric, kMap,
+         kMapOnly},
+        {"map-and-geometric-d-only", "map + isotropic, D only", Family::Shipped, "variantMapAndGeometric", 0, false, false, dOnly, kGeometric, kMap,
+         kMapOnly},
+        {"map-and-geometric-mixture", "map + isotropic, mixture", Family::Shipped, "variantMapAndGeometric", 0, false, false, mixture, kGeometric,
          kMap, kMapOnly},
-        {"map-and-geometric-mixture", "map + isotropic, mixture", Family::Shipped, "variantMapAndGeometric", 0, false, false, mixture,
-         kGeometric, kMap, kMapOnly},
-        {"lean-anisotropic-d-only", "LEAN + anisotropic, D only", Family::Shipped, "variantLeanAnisotropic", 0, true, true, dOnly, kGeometric,
+        {"lean-anisotropic-d-only", "LEAN + anisotropic, D only", Family::Shipped, "variantLeanAnisotropic", 0, true, true, dOnly, kGeometric, kMap,
+         kMapOnly},
+        {"lean-anisotropic-mixture", "LEAN + anisotropic, mixture", Family::Shipped, "variantLeanAnisotropic", 0, true, true, mixture, kGeometric,
          kMap, kMapOnly},
-        {"lean-anisotropic-mixture", "LEAN + anisotropic, mixture", Family::Shipped, "variantLeanAnisotropic", 0, true, true, mixture,
-         kGeometric, kMap, kMapOnly},
-        {"baked-roughness", "baked roughness mips", Family::Shipped, "variantBakedRoughness", 0, false, false, "tradeShade", kNoGeometric,
-         kMap, kMapOnly},
+        {"baked-roughness", "baked roughness mips", Family::Shipped, "variantBakedRoughness", 0, false, false, "tradeShade", kNoGeometric, kMap,
+         kMapOnly},
         {"peer-unity-hdrp", "peer: Unity HDRP", Family::Peer, "variantPeerUnityHdrp", 0, false, false, "tradeShade", kGeometric, kMap},
         {"peer-filament", "peer: Filament", Family::Peer, "variantPeerFilament", 0, false, false, "tradeShade", kGeometric, kMap},
         {"peer-godot4", "peer: Godot 4", Family::Peer, "variantPeerGodot4", 0, false, false},

@@ -18,22 +18,22 @@ enum class Family {
 };
 
 struct Variant {
-    std::string id;           // file and JSON name, e.g. "isotropic-jcgt"
-    std::string label;        // table label
+    std::string id;    // file and JSON name, e.g. "isotropic-jcgt"
+    std::string label; // table label
     Family family = Family::Shipped;
-    std::string glslFunction; // harness/trade/shaders/variants.glsl function (mode 0); empty for supersampling
-    int supersample = 0;      // k for k x k supersampling (mode 1)
-    bool needsTangentFrame = false; // uses the tangent frame (frame-based filters)
-    bool anisotropicCapable = false; // can widen a footprint differently per direction
+    std::string glslFunction;             // harness/trade/shaders/variants.glsl function (mode 0); empty for supersampling
+    int supersample = 0;                  // k for k x k supersampling (mode 1)
+    bool needsTangentFrame = false;       // uses the tangent frame (frame-based filters)
+    bool anisotropicCapable = false;      // can widen a footprint differently per direction
     std::string glslShade = "tradeShade"; // shading.glsl function: the matrix GGX, or through the eigen split
-    bool usesGeometricKernel = true;  // widens by the normal's change across the pixel quad
-    bool usesMapVariance = false;     // widens by the normal map's variance under the pixel (mips)
-    bool needsNormalMap = false;      // runs only on scenes with a normal-mapped material
-    bool analyticOnly = false;        // runs only on scenes without a normal map (it reads the analytic surface)
-    bool measuredOnly = false;        // a diagnosis no engine can run as it is: reported and set against the
-                                      // margins, never advised, and never one that sets a margin
-    double calibrationSigma2Scale = 0; // Calibration: the kernel's sigma2 over the scene's
-    double calibrationKappa = 0;       // Calibration: the kernel's kappa
+    bool usesGeometricKernel = true;      // widens by the normal's change across the pixel quad
+    bool usesMapVariance = false;         // widens by the normal map's variance under the pixel (mips)
+    bool needsNormalMap = false;          // runs only on scenes with a normal-mapped material
+    bool analyticOnly = false;            // runs only on scenes without a normal map (it reads the analytic surface)
+    bool measuredOnly = false;            // a diagnosis no engine can run as it is: reported and set against the
+                                          // margins, never advised, and never one that sets a margin
+    double calibrationSigma2Scale = 0;    // Calibration: the kernel's sigma2 over the scene's
+    double calibrationKappa = 0;          // Calibration: the kernel's kappa
 };
 
 [[nodiscard]] const char* familyName(Family family);

@@ -59,17 +59,14 @@ struct Parameters {
     bool operator==(const Parameters&) const = default;
 };
 // The alpha keys move the first material's alpha (a scene of stripes keeps the others').
-Parameters parametersOf(const Scene& scene)
-{
-    return {scene.materials.front().alphaX, scene.materials.front().alphaY, scene.sigma2, scene.kappa};
-}
+Parameters parametersOf(const Scene& scene) { return {scene.materials.front().alphaX, scene.materials.front().alphaY, scene.sigma2, scene.kappa}; }
 
 std::pair<int, int> parseWindowSize(const std::string& text)
 {
     unsigned width = 0, height = 0;
     char tail = 0;
-    if (text.size() > 11 || std::sscanf(text.c_str(), "%ux%u%c", &width, &height, &tail) != 2 || width < 16 || height < 16 ||
-        width > 4096 || height > 4096) {
+    if (text.size() > 11 || std::sscanf(text.c_str(), "%ux%u%c", &width, &height, &tail) != 2 || width < 16 || height < 16 || width > 4096 ||
+        height > 4096) {
         throw Error("--size " + quoteBounded(text, 20) + ": expected WIDTHxHEIGHT, each in [16, 4096], e.g. 640x360");
     }
     return {int(width), int(height)};
@@ -129,9 +126,8 @@ class Viewer {
 public:
     Viewer(const ViewOptions& options, const CompileRecipe& recipe, Renderer& renderer, Window& window, std::vector<Scene> scenes,
            std::size_t sceneIndex, std::size_t variantIndex, nlohmann::json report)
-        : options_(options), renderer_(renderer), window_(window),
-          recipe_(recipe), shaderText_(trade::readTradeShader(recipe.tree.root())), scenes_(std::move(scenes)), report_(std::move(report)),
-          sceneIndex_(sceneIndex), variantIndex_(variantIndex), paused_(options.paused),
+        : options_(options), renderer_(renderer), window_(window), recipe_(recipe), shaderText_(trade::readTradeShader(recipe.tree.root())),
+          scenes_(std::move(scenes)), report_(std::move(report)), sceneIndex_(sceneIndex), variantIndex_(variantIndex), paused_(options.paused),
           strata_(static_cast<std::uint32_t>(std::lround(std::sqrt(double(options.referenceSamples)))))
     {
         parameters_ = parametersOf(scenes_[sceneIndex_]);
@@ -198,11 +194,11 @@ private:
         if (found != pipelines_.end()) return *found->second;
         const std::vector<std::uint32_t> spirv = variant ? trade::compileVariantShader(recipe_, shaderText_, scene, *variant)
                                                          : trade::compileReferenceShader(recipe_, shaderText_, scene, strata_);
-        const Renderer::Pipeline& created =
-            scene.shape != trade::Shape::Model
-                ? renderer_.createPipeline(spirv, Renderer::Target::Readback)
-                : renderer_.createMeshPipeline(vertexShader(scene), spirv, Renderer::Target::Readback,
-                                               variant ? trade::meshSupersampleSamples(*variant, scene.sigma2) : trade::meshReferenceSamples(strata_, scene.sigma2));
+        const Renderer::Pipeline& created = scene.shape != trade::Shape::Model
+                                                ? renderer_.createPipeline(spirv, Renderer::Target::Readback)
+                                                : renderer_.createMeshPipeline(vertexShader(scene), spirv, Renderer::Target::Readback,
+                                                                               variant ? trade::meshSupersampleSamples(*variant, scene.sigma2)
+                                                                                       : trade::meshReferenceSamples(strata_, scene.sigma2));
         pipelines_.emplace(key, &created);
         return created;
     }
@@ -212,7 +208,8 @@ private:
     const std::vector<std::uint32_t>& vertexShader(const Scene& scene)
     {
         auto found = vertexShaders_.find(scene.name);
-        if (found == vertexShaders_.end()) found = vertexShaders_.emplace(scene.name, trade::compileModelVertexShader(recipe_, recipe_.tree.root(), scene)).first;
+        if (found == vertexShaders_.end())
+            found = vertexShaders_.emplace(scene.name, trade::compileModelVertexShader(recipe_, recipe_.tree.root(), scene)).first;
         return found->second;
     }
 
@@ -292,9 +289,8 @@ private:
         char text[600];
         std::snprintf(text, sizeof text, "%s | %s (%s: %s) | alpha %.4g x %.4g, sigma2 %.4g, kappa %.3g | %s | %ux%u px, %s%s",
                       scenes_[sceneIndex_].name.c_str(), v.id.c_str(), trade::familyName(v.family), v.label.c_str(), parameters_.alphaX,
-                      parameters_.alphaY, parameters_.sigma2, parameters_.kappa, measured().c_str(),
-                      lastExtent_.width, lastExtent_.height, displayName(display_),
-                      paused_ ? " | paused" : "");
+                      parameters_.alphaY, parameters_.sigma2, parameters_.kappa, measured().c_str(), lastExtent_.width, lastExtent_.height,
+                      displayName(display_), paused_ ? " | paused" : "");
         std::string line = text;
         if (liveRmse_ >= 0) {
             std::snprintf(text, sizeof text, " | live RMSE %.4f against a %u-spp reference", liveRmse_, options_.referenceSamples);
@@ -319,17 +315,27 @@ private:
         auto scale = [](double value, double factor, double low, double high) { return std::clamp(value * factor, low, high); };
         switch (key) {
         case GLFW_KEY_RIGHT:
-        case GLFW_KEY_N: stepVariant(1); break;
+        case GLFW_KEY_N:
+            stepVariant(1);
+            break;
         case GLFW_KEY_LEFT:
-        case GLFW_KEY_B: stepVariant(variants - 1); break;
+        case GLFW_KEY_B:
+            stepVariant(variants - 1);
+            break;
         case GLFW_KEY_TAB:
             sceneIndex_ = (mods & GLFW_MOD_SHIFT) ? (sceneIndex_ + scenes - 1) % scenes : (sceneIndex_ + 1) % scenes;
             parameters_ = parametersOf(scenes_[sceneIndex_]);
             if (!trade::variantRunsOn(trade::variantTable()[variantIndex_], scenes_[sceneIndex_])) stepVariant(1);
             break;
-        case GLFW_KEY_R: display_ = display_ == Display::Split ? Display::Variant : Display::Split; break;
-        case GLFW_KEY_H: display_ = display_ == Display::Heat ? Display::Variant : Display::Heat; break;
-        case GLFW_KEY_SPACE: paused_ = !paused_; break;
+        case GLFW_KEY_R:
+            display_ = display_ == Display::Split ? Display::Variant : Display::Split;
+            break;
+        case GLFW_KEY_H:
+            display_ = display_ == Display::Heat ? Display::Variant : Display::Heat;
+            break;
+        case GLFW_KEY_SPACE:
+            paused_ = !paused_;
+            break;
         case GLFW_KEY_Q:
         case GLFW_KEY_A: {
             // Both axes by the same factor, so an anisotropic material keeps its ratio.
@@ -340,15 +346,32 @@ private:
             parameters_.alphaY *= bounded;
             break;
         }
-        case GLFW_KEY_W: parameters_.sigma2 = scale(parameters_.sigma2, kParameterStep, 1.0 / 256, 1.0); break;
-        case GLFW_KEY_S: parameters_.sigma2 = scale(parameters_.sigma2, 1.0 / kParameterStep, 1.0 / 256, 1.0); break;
-        case GLFW_KEY_E: parameters_.kappa = std::clamp(parameters_.kappa + kKappaStep, 0.0, 1.0); break;
-        case GLFW_KEY_D: parameters_.kappa = std::clamp(parameters_.kappa - kKappaStep, 0.0, 1.0); break;
-        case GLFW_KEY_0: parameters_ = parametersOf(scenes_[sceneIndex_]); break;
-        case GLFW_KEY_P: std::cout << "specaa view: " << stateLine() << std::endl; return;
-        case GLFW_KEY_K: std::cout << keyList() << std::flush; return;
-        case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE); return;
-        default: return;
+        case GLFW_KEY_W:
+            parameters_.sigma2 = scale(parameters_.sigma2, kParameterStep, 1.0 / 256, 1.0);
+            break;
+        case GLFW_KEY_S:
+            parameters_.sigma2 = scale(parameters_.sigma2, 1.0 / kParameterStep, 1.0 / 256, 1.0);
+            break;
+        case GLFW_KEY_E:
+            parameters_.kappa = std::clamp(parameters_.kappa + kKappaStep, 0.0, 1.0);
+            break;
+        case GLFW_KEY_D:
+            parameters_.kappa = std::clamp(parameters_.kappa - kKappaStep, 0.0, 1.0);
+            break;
+        case GLFW_KEY_0:
+            parameters_ = parametersOf(scenes_[sceneIndex_]);
+            break;
+        case GLFW_KEY_P:
+            std::cout << "specaa view: " << stateLine() << std::endl;
+            return;
+        case GLFW_KEY_K:
+            std::cout << keyList() << std::flush;
+            return;
+        case GLFW_KEY_ESCAPE:
+            glfwSetWindowShouldClose(window_.handle(), GLFW_TRUE);
+            return;
+        default:
+            return;
         }
         changed_ = true;
     }
@@ -372,7 +395,7 @@ private:
     vk::Extent2D lastExtent_{0, 0};
     std::map<std::string, const Renderer::Pipeline*> pipelines_;
     std::map<std::string, std::vector<std::uint32_t>> vertexShaders_; // by scene name
-    std::size_t texturedScene_ = SIZE_MAX; // whose maps the renderer holds
+    std::size_t texturedScene_ = SIZE_MAX;                            // whose maps the renderer holds
 };
 
 } // namespace
@@ -403,8 +426,9 @@ void addViewOptions(CLI::App& command, ViewOptions& options)
     command.add_option("--device", options.device, "Vulkan device: index or part of its name (default: the first)");
     command.add_flag("--validation", options.validation, "enable VK_LAYER_KHRONOS_validation; any message makes the exit status 1");
     command.add_option("--size", options.size, "the window's first size, WIDTHxHEIGHT, each in [16, 4096] (default 640x360)");
-    command.add_option("--reference-samples", options.referenceSamples,
-                       "samples per pixel of the shown reference: K*K for an even K, [4, 4096] (default 64)")
+    command
+        .add_option("--reference-samples", options.referenceSamples,
+                    "samples per pixel of the shown reference: K*K for an even K, [4, 4096] (default 64)")
         ->check(CLI::Range(4U, 4096U));
     command.add_option("--frames", options.frames, "render this many frames, then exit (default 0: until the window is closed)");
     command.add_option("--screenshot", options.screenshot, "at exit, write the last frame shown to this image file (PNG, EXR, ...: OpenImageIO)");
@@ -490,7 +514,8 @@ Command addViewCommand(CLI::App& app)
     auto options = std::make_shared<ViewOptions>();
     CLI::App* command = app.add_subcommand("view", "a live window over the trade scenes: switch variants, see the reference and the error");
     addViewOptions(*command, *options);
-    return {command, [options] { return runView(*options, ShaderOptions{options->shaderRoot}.resolve({Language::Glsl})) == 0 ? kExitPassed : kExitFailed; }};
+    return {command,
+            [options] { return runView(*options, ShaderOptions{options->shaderRoot}.resolve({Language::Glsl})) == 0 ? kExitPassed : kExitFailed; }};
 }
 
 } // namespace specaa::view

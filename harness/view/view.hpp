@@ -22,18 +22,18 @@ namespace specaa::view {
 struct ViewOptions {
     std::string device;
     bool validation = false;
-    std::string scene = "sparkle";          // built-in name or scene file
-    std::string variant = "none";           // the variant shown first
-    std::string size = "640x360";           // the window's first size, WIDTHxHEIGHT
-    std::uint32_t referenceSamples = 64;    // per pixel, K*K for an even K
-    std::uint32_t frames = 0;               // render this many frames, then exit (0: until closed)
-    std::filesystem::path screenshot;       // written at exit: the last frame shown
-    std::string show = "variant";           // first view mode: variant, split or heat
-    bool paused = false;                    // start with the camera still
-    std::filesystem::path tradeJson;        // a `specaa trade --json` report: RMSE and cost per variant
-    std::filesystem::path shaderRoot;       // holds glsl/ and harness/trade/; empty: this source tree
+    std::string scene = "sparkle";             // built-in name or scene file
+    std::string variant = "none";              // the variant shown first
+    std::string size = "640x360";              // the window's first size, WIDTHxHEIGHT
+    std::uint32_t referenceSamples = 64;       // per pixel, K*K for an even K
+    std::uint32_t frames = 0;                  // render this many frames, then exit (0: until closed)
+    std::filesystem::path screenshot;          // written at exit: the last frame shown
+    std::string show = "variant";              // first view mode: variant, split or heat
+    bool paused = false;                       // start with the camera still
+    std::filesystem::path tradeJson;           // a `specaa trade --json` report: RMSE and cost per variant
+    std::filesystem::path shaderRoot;          // holds glsl/ and harness/trade/; empty: this source tree
     std::vector<std::filesystem::path> models; // glTF 2.0 assets, shown first (specaa trade --model)
-    std::string camera, light;              // the models' view (specaa trade --camera, --light)
+    std::string camera, light;                 // the models' view (specaa trade --camera, --light)
 };
 
 // The key list, as printed by --help and the K key.

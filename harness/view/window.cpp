@@ -113,8 +113,8 @@ void Window::createSwapchain(vk::Extent2D framebuffer)
                                                     ? vk::CompositeAlphaFlagBitsKHR::eOpaque
                                                     : vk::CompositeAlphaFlagBitsKHR::eInherit;
     vk::SwapchainCreateInfoKHR info({}, *surface_, imageCount, format_, colourSpace, extent_, 1, vk::ImageUsageFlagBits::eTransferDst,
-                                    vk::SharingMode::eExclusive, {}, capabilities.currentTransform, alpha, vk::PresentModeKHR::eFifo,
-                                    VK_TRUE, *swapchain_);
+                                    vk::SharingMode::eExclusive, {}, capabilities.currentTransform, alpha, vk::PresentModeKHR::eFifo, VK_TRUE,
+                                    *swapchain_);
     vk::raii::SwapchainKHR replacement(context_.device(), info);
     swapchain_ = std::move(replacement);
     images_ = swapchain_.getImages();
@@ -183,8 +183,8 @@ bool Window::present(const std::vector<unsigned char>& rgb, vk::Extent2D extent)
     vk::BufferImageCopy region(0, 0, 0, vk::ImageSubresourceLayers(vk::ImageAspectFlagBits::eColor, 0, 0, 1), {0, 0, 0},
                                vk::Extent3D(extent.width, extent.height, 1));
     commands_.copyBufferToImage(*staging_.buffer, image, vk::ImageLayout::eTransferDstOptimal, region);
-    vk::ImageMemoryBarrier toPresent(vk::AccessFlagBits::eTransferWrite, {}, vk::ImageLayout::eTransferDstOptimal,
-                                     vk::ImageLayout::ePresentSrcKHR, VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, image, whole);
+    vk::ImageMemoryBarrier toPresent(vk::AccessFlagBits::eTransferWrite, {}, vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::ePresentSrcKHR,
+                                     VK_QUEUE_FAMILY_IGNORED, VK_QUEUE_FAMILY_IGNORED, image, whole);
     commands_.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eBottomOfPipe, {}, {}, {}, toPresent);
     commands_.end();
 

@@ -58,7 +58,7 @@ private:
     std::vector<vk::Image> images_;
     vk::Format format_ = vk::Format::eUndefined;
     vk::Extent2D extent_{0, 0};
-    bool stale_ = true;       // the swapchain must be recreated before the next frame
+    bool stale_ = true; // the swapchain must be recreated before the next frame
     bool surfaceLost_ = false;
     vk::raii::CommandPool pool_ = nullptr;
     vk::raii::CommandBuffer commands_ = nullptr;

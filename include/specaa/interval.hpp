@@ -337,8 +337,7 @@ public:
         // products are exact in double.
         auto productRange = [](const Interval& a, const Interval& b) {
             const double corners[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
-            return std::pair{std::min({corners[0], corners[1], corners[2], corners[3]}),
-                             std::max({corners[0], corners[1], corners[2], corners[3]})};
+            return std::pair{std::min({corners[0], corners[1], corners[2], corners[3]}), std::max({corners[0], corners[1], corners[2], corners[3]})};
         };
         const auto [product1Lo, product1Hi] = productRange(x1, y1);
         const auto [product2Lo, product2Hi] = productRange(x2, y2);
@@ -360,18 +359,14 @@ public:
     }
 
     // Any association order of a + b + c (a compiler may reassociate a dot product).
-    friend Interval sum3(const Interval& a, const Interval& b, const Interval& c)
-    {
-        return ((a + b) + c).hull((a + c) + b).hull((b + c) + a);
-    }
+    friend Interval sum3(const Interval& a, const Interval& b, const Interval& c) { return ((a + b) + c).hull((a + c) + b).hull((b + c) + a); }
     // v / length(v) as the specification defines it, or v * inverseSqrt(dot(v, v)) as GPUs run it.
     friend model::Vec3<Interval> normalize(const model::Vec3<Interval>& v)
     {
         Interval squaredLength = model::dotSelf(v);
         Interval length = sqrt(squaredLength);
         Interval inverseLength = inverseSqrt(squaredLength);
-        return {(v.x / length).hull(v.x * inverseLength), (v.y / length).hull(v.y * inverseLength),
-                (v.z / length).hull(v.z * inverseLength)};
+        return {(v.x / length).hull(v.x * inverseLength), (v.y / length).hull(v.y * inverseLength), (v.z / length).hull(v.z * inverseLength)};
     }
 
 private:

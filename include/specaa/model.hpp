@@ -35,8 +35,8 @@ inline constexpr double kKappaDefault = 0.18;
 inline constexpr double kDefaultSigma2 = kSigma2JCGT2021;
 inline constexpr double kDefaultKappa = kKappaDefault;
 inline constexpr double kInvPi = std::numbers::inv_pi; // SPECAA_INV_PI
-inline constexpr double kTiny = 0x1p-14;                 // SPECAA_TINY, the smallest normal binary16 value
-inline constexpr double kMixtureMinCos2 = 0x1p-6;        // SPECAA_MIXTURE_MIN_COS2
+inline constexpr double kTiny = 0x1p-14;               // SPECAA_TINY, the smallest normal binary16 value
+inline constexpr double kMixtureMinCos2 = 0x1p-6;      // SPECAA_MIXTURE_MIN_COS2
 
 // ---- scalar primitives for built-in floating-point types (GLSL/HLSL semantics) -------------------
 template <std::floating_point T> T sqrt(T x) { return std::sqrt(x); }
@@ -47,10 +47,7 @@ template <std::floating_point T> T max(T a, T b) { return a < b ? b : a; }
 template <std::floating_point T> T floor(T x) { return std::floor(x); }
 template <std::floating_point T> T exp(T x) { return std::exp(x); }
 // x >= threshold ? ifTrue : ifFalse (a select: both sides are evaluated, as on the GPU).
-template <std::floating_point T> T selectIfGreaterEqual(T x, T threshold, T ifTrue, T ifFalse)
-{
-    return x >= threshold ? ifTrue : ifFalse;
-}
+template <std::floating_point T> T selectIfGreaterEqual(T x, T threshold, T ifTrue, T ifFalse) { return x >= threshold ? ifTrue : ifFalse; }
 // The summation order of a three-term sum (dot) is the compiler's choice; floats use this one.
 template <std::floating_point T> T sum3(T a, T b, T c) { return (a + b) + c; }
 
@@ -95,8 +92,7 @@ template <class T> Vec2<T> slopeHalfvector(Vec3<T> halfvectorTS)
     T z = abs(halfvectorTS.z);
     return {halfvectorTS.x / z, halfvectorTS.y / z};
 }
-template <class T>
-Vec3<T> halfvectorTS(Vec3<T> tangentWS, Vec3<T> bitangentWS, Vec3<T> normalWS, Vec3<T> viewWS, Vec3<T> lightWS)
+template <class T> Vec3<T> halfvectorTS(Vec3<T> tangentWS, Vec3<T> bitangentWS, Vec3<T> normalWS, Vec3<T> viewWS, Vec3<T> lightWS)
 {
     Vec3<T> halfvectorWS = normalize(viewWS + lightWS);
     return {dot(tangentWS, halfvectorWS), dot(bitangentWS, halfvectorWS), dot(normalWS, halfvectorWS)};
@@ -117,8 +113,7 @@ template <class T> Vec2<T> filterAxisAligned(Vec2<T> alpha2XY, Vec2<T> deltaU, V
 {
     Vec2<T> boundingRectangle = abs(deltaU) + abs(deltaV);
     T twoSigma2 = T(2) * sigma2;
-    Vec2<T> kernelAlpha2 = min(Vec2<T>(twoSigma2 * square(boundingRectangle.x), twoSigma2 * square(boundingRectangle.y)),
-                               Vec2<T>(kappa, kappa));
+    Vec2<T> kernelAlpha2 = min(Vec2<T>(twoSigma2 * square(boundingRectangle.x), twoSigma2 * square(boundingRectangle.y)), Vec2<T>(kappa, kappa));
     return saturate(alpha2XY + kernelAlpha2);
 }
 
@@ -189,8 +184,7 @@ template <class T> T filterIsotropicNormalMapped(T alpha2, Vec3<T> dndx, Vec3<T>
     return filterIsotropic(alpha2 + mapAlpha2, dndx, dndy, sigma2, kappa);
 }
 
-template <class T>
-Mat2<T> filterAnisotropicNormalMapped(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, Mat2<T> mapAlpha2Matrix, T sigma2)
+template <class T> Mat2<T> filterAnisotropicNormalMapped(Vec2<T> alpha2XY, Vec2<T> deltaU, Vec2<T> deltaV, Mat2<T> mapAlpha2Matrix, T sigma2)
 {
     Mat2<T> filtered = filterAnisotropic(alpha2XY, deltaU, deltaV, sigma2);
     T alpha2XX = filtered[0][0] + mapAlpha2Matrix[0][0];
@@ -224,8 +218,7 @@ template <class T> Vec2<T> filterAxisAlignedStable(Vec2<T> alpha2XY, Vec2<T> del
 {
     Vec2<T> boundingRectangle = abs(deltaU) + abs(deltaV);
     T twoSigma2 = T(2) * sigma2;
-    Vec2<T> kernelProjected = min(Vec2<T>(twoSigma2 * square(boundingRectangle.x), twoSigma2 * square(boundingRectangle.y)),
-                                  Vec2<T>(kappa, kappa));
+    Vec2<T> kernelProjected = min(Vec2<T>(twoSigma2 * square(boundingRectangle.x), twoSigma2 * square(boundingRectangle.y)), Vec2<T>(kappa, kappa));
     Vec2<T> kernelScaled(kernelProjected.x * (T(1) - alpha2XY.x), kernelProjected.y * (T(1) - alpha2XY.y));
     return {(alpha2XY.x + kernelScaled.x) / (T(1) + kernelScaled.x), (alpha2XY.y + kernelScaled.y) / (T(1) + kernelScaled.y)};
 }
@@ -318,8 +311,7 @@ template <class T> T ggxMatrixG2(Mat2<T> alpha2Matrix, Vec3<T> viewTS, Vec3<T> l
     return (T(2) * (viewRatio * lightRatio)) / max(viewRatio + lightRatio, T(kTiny));
 }
 
-template <class T>
-T ggxMatrixSpecularFiltered(Mat2<T> filteredAlpha2Matrix, Mat2<T> materialAlpha2Matrix, Vec3<T> viewTS, Vec3<T> lightTS)
+template <class T> T ggxMatrixSpecularFiltered(Mat2<T> filteredAlpha2Matrix, Mat2<T> materialAlpha2Matrix, Vec3<T> viewTS, Vec3<T> lightTS)
 {
     T distribution = ggxMatrixD(filteredAlpha2Matrix, normalize(viewTS + lightTS));
     T viewCosine = max(viewTS.z, T(0));
@@ -359,8 +351,7 @@ template <class T> T ggxMatrixMixtureD(Mat2<T> filteredAlpha2Matrix, Mat2<T> mat
     return ggx * ggxMatrixMixtureFactor(filteredAlpha2Matrix, materialAlpha2Matrix, microNormalTS);
 }
 
-template <class T>
-T ggxMatrixSpecularFilteredMixture(Mat2<T> filteredAlpha2Matrix, Mat2<T> materialAlpha2Matrix, Vec3<T> viewTS, Vec3<T> lightTS)
+template <class T> T ggxMatrixSpecularFilteredMixture(Mat2<T> filteredAlpha2Matrix, Mat2<T> materialAlpha2Matrix, Vec3<T> viewTS, Vec3<T> lightTS)
 {
     T specular = ggxMatrixSpecularFiltered(filteredAlpha2Matrix, materialAlpha2Matrix, viewTS, lightTS);
     return specular * ggxMatrixMixtureFactor(filteredAlpha2Matrix, materialAlpha2Matrix, normalize(viewTS + lightTS));

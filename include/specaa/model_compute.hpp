@@ -56,40 +56,32 @@ Mat2<T> filterAnisotropicCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvect
     return filterAnisotropic(alpha2XY, quadDeltaX(halfvector2D, surfaceId, pixel), quadDeltaY(halfvector2D, surfaceId, pixel), sigma2);
 }
 
-template <class T>
-Vec2<T> filterAxisAlignedCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, const QuadSurfaces& surfaceId, QuadPixel pixel,
-                                 T sigma2, T kappa)
+template <class T> Vec2<T> filterAxisAlignedCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, const QuadSurfaces& surfaceId,
+                                                    QuadPixel pixel, T sigma2, T kappa)
 {
     auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
-    return filterAxisAligned(alpha2XY, quadDeltaX(halfvector2D, surfaceId, pixel), quadDeltaY(halfvector2D, surfaceId, pixel), sigma2,
-                             kappa);
+    return filterAxisAligned(alpha2XY, quadDeltaX(halfvector2D, surfaceId, pixel), quadDeltaY(halfvector2D, surfaceId, pixel), sigma2, kappa);
 }
 
 template <class T>
-Mat2<T> filterAnisotropicStableCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, const QuadSurfaces& surfaceId,
-                                       QuadPixel pixel, T sigma2)
+Mat2<T> filterAnisotropicStableCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, const QuadSurfaces& surfaceId, QuadPixel pixel, T sigma2)
 {
     auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
-    return filterAnisotropicStable(alpha2XY, quadDeltaX(halfvector2D, surfaceId, pixel), quadDeltaY(halfvector2D, surfaceId, pixel),
-                                   sigma2);
+    return filterAnisotropicStable(alpha2XY, quadDeltaX(halfvector2D, surfaceId, pixel), quadDeltaY(halfvector2D, surfaceId, pixel), sigma2);
 }
 
-template <class T>
-Vec2<T> filterAxisAlignedStableCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, const QuadSurfaces& surfaceId,
-                                       QuadPixel pixel, T sigma2, T kappa)
+template <class T> Vec2<T> filterAxisAlignedStableCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, const QuadSurfaces& surfaceId,
+                                                          QuadPixel pixel, T sigma2, T kappa)
 {
     auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
-    return filterAxisAlignedStable(alpha2XY, quadDeltaX(halfvector2D, surfaceId, pixel), quadDeltaY(halfvector2D, surfaceId, pixel),
-                                   sigma2, kappa);
+    return filterAxisAlignedStable(alpha2XY, quadDeltaX(halfvector2D, surfaceId, pixel), quadDeltaY(halfvector2D, surfaceId, pixel), sigma2, kappa);
 }
 
-template <class T>
-Vec2<T> filterKaplanyan2016Compute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, const QuadSurfaces& surfaceId, QuadPixel pixel,
-                                   T sigma2, T kappa)
+template <class T> Vec2<T> filterKaplanyan2016Compute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, const QuadSurfaces& surfaceId,
+                                                      QuadPixel pixel, T sigma2, T kappa)
 {
     auto halfvectorSlope = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return slopeHalfvector(h); });
-    return filterKaplanyan2016(alpha2XY, quadDeltaX(halfvectorSlope, surfaceId, pixel), quadDeltaY(halfvectorSlope, surfaceId, pixel),
-                               sigma2, kappa);
+    return filterKaplanyan2016(alpha2XY, quadDeltaX(halfvectorSlope, surfaceId, pixel), quadDeltaY(halfvectorSlope, surfaceId, pixel), sigma2, kappa);
 }
 
 template <class T>
@@ -99,42 +91,35 @@ T filterIsotropicCompute(T alpha2, const Quad<Vec3<T>>& normalWS, const QuadSurf
 }
 
 template <class T>
-T filterIsotropicMaxEigenvalueCompute(T alpha2, const Quad<Vec3<T>>& normalWS, const QuadSurfaces& surfaceId, QuadPixel pixel, T sigma2,
-                                      T kappa)
+T filterIsotropicMaxEigenvalueCompute(T alpha2, const Quad<Vec3<T>>& normalWS, const QuadSurfaces& surfaceId, QuadPixel pixel, T sigma2, T kappa)
 {
-    return filterIsotropicMaxEigenvalue(alpha2, quadDeltaX(normalWS, surfaceId, pixel), quadDeltaY(normalWS, surfaceId, pixel), sigma2,
-                                        kappa);
+    return filterIsotropicMaxEigenvalue(alpha2, quadDeltaX(normalWS, surfaceId, pixel), quadDeltaY(normalWS, surfaceId, pixel), sigma2, kappa);
 }
 
 template <class T>
-T filterIsotropicSumEigenvaluesCompute(T alpha2, const Quad<Vec3<T>>& normalWS, const QuadSurfaces& surfaceId, QuadPixel pixel, T sigma2,
-                                       T kappa)
+T filterIsotropicSumEigenvaluesCompute(T alpha2, const Quad<Vec3<T>>& normalWS, const QuadSurfaces& surfaceId, QuadPixel pixel, T sigma2, T kappa)
 {
-    return filterIsotropicSumEigenvalues(alpha2, quadDeltaX(normalWS, surfaceId, pixel), quadDeltaY(normalWS, surfaceId, pixel), sigma2,
-                                         kappa);
+    return filterIsotropicSumEigenvalues(alpha2, quadDeltaX(normalWS, surfaceId, pixel), quadDeltaY(normalWS, surfaceId, pixel), sigma2, kappa);
 }
 
-template <class T>
-T filterIsotropicNormalMappedCompute(T alpha2, const Quad<Vec3<T>>& normalWS, T averageNormalLength, const QuadSurfaces& surfaceId,
-                                     QuadPixel pixel, T sigma2, T kappa)
+template <class T> T filterIsotropicNormalMappedCompute(T alpha2, const Quad<Vec3<T>>& normalWS, T averageNormalLength, const QuadSurfaces& surfaceId,
+                                                        QuadPixel pixel, T sigma2, T kappa)
 {
-    return filterIsotropicNormalMapped(alpha2, quadDeltaX(normalWS, surfaceId, pixel), quadDeltaY(normalWS, surfaceId, pixel),
-                                       averageNormalLength, sigma2, kappa);
+    return filterIsotropicNormalMapped(alpha2, quadDeltaX(normalWS, surfaceId, pixel), quadDeltaY(normalWS, surfaceId, pixel), averageNormalLength,
+                                       sigma2, kappa);
 }
 
-template <class T>
-Mat2<T> filterAnisotropicNormalMappedCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, Mat2<T> mapAlpha2Matrix,
-                                             const QuadSurfaces& surfaceId, QuadPixel pixel, T sigma2)
+template <class T> Mat2<T> filterAnisotropicNormalMappedCompute(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, Mat2<T> mapAlpha2Matrix,
+                                                                const QuadSurfaces& surfaceId, QuadPixel pixel, T sigma2)
 {
     auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
     return filterAnisotropicNormalMapped(alpha2XY, quadDeltaX(halfvector2D, surfaceId, pixel), quadDeltaY(halfvector2D, surfaceId, pixel),
                                          mapAlpha2Matrix, sigma2);
 }
 
-template <class T>
-T filterKaplanyan2016DeferredCompute(T alpha2, const Quad<Vec3<T>>& normalWS, const Quad<Vec3<T>>& tangentWS,
-                                     const Quad<Vec3<T>>& bitangentWS, const Quad<Vec3<T>>& frameNormalWS, const QuadSurfaces& surfaceId,
-                                     QuadPixel pixel, T sigma2, T kappa)
+template <class T> T filterKaplanyan2016DeferredCompute(T alpha2, const Quad<Vec3<T>>& normalWS, const Quad<Vec3<T>>& tangentWS,
+                                                        const Quad<Vec3<T>>& bitangentWS, const Quad<Vec3<T>>& frameNormalWS,
+                                                        const QuadSurfaces& surfaceId, QuadPixel pixel, T sigma2, T kappa)
 {
     Quad<Vec2<T>> quadAverageNormalSlope;
     for (int row = 0; row < 2; ++row) {

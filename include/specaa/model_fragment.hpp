@@ -35,29 +35,25 @@ template <class T> Mat2<T> filterAnisotropicFragment(Vec2<T> alpha2XY, const Qua
     return filterAnisotropic(alpha2XY, ddxFine(halfvector2D, pixel), ddyFine(halfvector2D, pixel), sigma2);
 }
 
-template <class T>
-Vec2<T> filterAxisAlignedFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2, T kappa)
+template <class T> Vec2<T> filterAxisAlignedFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2, T kappa)
 {
     auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
     return filterAxisAligned(alpha2XY, ddxFine(halfvector2D, pixel), ddyFine(halfvector2D, pixel), sigma2, kappa);
 }
 
-template <class T>
-Mat2<T> filterAnisotropicStableFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2)
+template <class T> Mat2<T> filterAnisotropicStableFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2)
 {
     auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
     return filterAnisotropicStable(alpha2XY, ddxFine(halfvector2D, pixel), ddyFine(halfvector2D, pixel), sigma2);
 }
 
-template <class T>
-Vec2<T> filterAxisAlignedStableFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2, T kappa)
+template <class T> Vec2<T> filterAxisAlignedStableFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2, T kappa)
 {
     auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
     return filterAxisAlignedStable(alpha2XY, ddxFine(halfvector2D, pixel), ddyFine(halfvector2D, pixel), sigma2, kappa);
 }
 
-template <class T>
-Vec2<T> filterKaplanyan2016Fragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2, T kappa)
+template <class T> Vec2<T> filterKaplanyan2016Fragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, QuadPixel pixel, T sigma2, T kappa)
 {
     auto halfvectorSlope = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return slopeHalfvector(h); });
     return filterKaplanyan2016(alpha2XY, ddxFine(halfvectorSlope, pixel), ddyFine(halfvectorSlope, pixel), sigma2, kappa);
@@ -68,14 +64,12 @@ template <class T> T filterIsotropicFragment(T alpha2, const Quad<Vec3<T>>& norm
     return filterIsotropic(alpha2, ddxFine(normalWS, pixel), ddyFine(normalWS, pixel), sigma2, kappa);
 }
 
-template <class T>
-T filterIsotropicMaxEigenvalueFragment(T alpha2, const Quad<Vec3<T>>& normalWS, QuadPixel pixel, T sigma2, T kappa)
+template <class T> T filterIsotropicMaxEigenvalueFragment(T alpha2, const Quad<Vec3<T>>& normalWS, QuadPixel pixel, T sigma2, T kappa)
 {
     return filterIsotropicMaxEigenvalue(alpha2, ddxFine(normalWS, pixel), ddyFine(normalWS, pixel), sigma2, kappa);
 }
 
-template <class T>
-T filterIsotropicSumEigenvaluesFragment(T alpha2, const Quad<Vec3<T>>& normalWS, QuadPixel pixel, T sigma2, T kappa)
+template <class T> T filterIsotropicSumEigenvaluesFragment(T alpha2, const Quad<Vec3<T>>& normalWS, QuadPixel pixel, T sigma2, T kappa)
 {
     return filterIsotropicSumEigenvalues(alpha2, ddxFine(normalWS, pixel), ddyFine(normalWS, pixel), sigma2, kappa);
 }
@@ -87,18 +81,16 @@ T filterIsotropicNormalMappedFragment(T alpha2, const Quad<Vec3<T>>& normalWS, T
 }
 
 template <class T>
-Mat2<T> filterAnisotropicNormalMappedFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, Mat2<T> mapAlpha2Matrix, QuadPixel pixel,
-                                              T sigma2)
+Mat2<T> filterAnisotropicNormalMappedFragment(Vec2<T> alpha2XY, const Quad<Vec3<T>>& halfvectorTS, Mat2<T> mapAlpha2Matrix, QuadPixel pixel, T sigma2)
 {
     auto halfvector2D = mapQuad(halfvectorTS, [](const Vec3<T>& h) { return projectedHalfvector(h); });
     return filterAnisotropicNormalMapped(alpha2XY, ddxFine(halfvector2D, pixel), ddyFine(halfvector2D, pixel), mapAlpha2Matrix, sigma2);
 }
 
 // fragCoord holds each quad pixel's gl_FragCoord.xy / SV_Position.xy.
-template <class T>
-T filterKaplanyan2016DeferredFragment(T alpha2, const Quad<Vec3<T>>& normalWS, const Quad<Vec3<T>>& tangentWS,
-                                      const Quad<Vec3<T>>& bitangentWS, const Quad<Vec3<T>>& frameNormalWS,
-                                      const Quad<Vec2<T>>& fragCoord, QuadPixel pixel, T sigma2, T kappa)
+template <class T> T filterKaplanyan2016DeferredFragment(T alpha2, const Quad<Vec3<T>>& normalWS, const Quad<Vec3<T>>& tangentWS,
+                                                         const Quad<Vec3<T>>& bitangentWS, const Quad<Vec3<T>>& frameNormalWS,
+                                                         const Quad<Vec2<T>>& fragCoord, QuadPixel pixel, T sigma2, T kappa)
 {
     Quad<Vec2<T>> quadAverageNormalSlope;
     for (int row = 0; row < 2; ++row) {
@@ -115,8 +107,7 @@ T filterKaplanyan2016DeferredFragment(T alpha2, const Quad<Vec3<T>>& normalWS, c
             quadAverageNormalSlope[i] = Vec2<T>(averageTS.x / z, averageTS.y / z);
         }
     }
-    return filterKaplanyan2016Deferred(alpha2, ddxFine(quadAverageNormalSlope, pixel), ddyFine(quadAverageNormalSlope, pixel),
-                                       sigma2, kappa);
+    return filterKaplanyan2016Deferred(alpha2, ddxFine(quadAverageNormalSlope, pixel), ddyFine(quadAverageNormalSlope, pixel), sigma2, kappa);
 }
 
 } // namespace specaa::model

@@ -14,15 +14,14 @@
 namespace {
 
 using specaa::test::copyOfHeaders;
-using specaa::test::sharedBody;
 using specaa::test::expectOneLineError;
 using specaa::test::lineCount;
 using specaa::test::readFile;
 using specaa::test::runSpecaa;
 using specaa::test::scratchDirectory;
+using specaa::test::sharedBody;
 
 constexpr int kConformanceFailure = 1;
-
 
 std::string evalCommand(const std::string& function, const std::filesystem::path& input, const std::string& extra = "")
 {
@@ -351,8 +350,9 @@ TEST(BadInput, SkippedFragmentFormMustBeOneTheHeaderLacks)
     expectOneLineError(runSpecaa("conform --skip-fragment-form specaaFilterIsotropic"), "is not a fragment form");
     expectOneLineError(runSpecaa("conform --skip-fragment-form specaaFilterIsotropicFragment --skip-fragment-form specaaFilterIsotropicFragment"),
                        "given twice");
-    expectOneLineError(runSpecaa("conform --language glsl --precision fp32 --count 16 --no-preserve --skip-fragment-form specaaFilterIsotropicFragment"),
-                       "Too many args in macro specaaFilterIsotropicFragment");
+    expectOneLineError(
+        runSpecaa("conform --language glsl --precision fp32 --count 16 --no-preserve --skip-fragment-form specaaFilterIsotropicFragment"),
+        "Too many args in macro specaaFilterIsotropicFragment");
 }
 
 // ---- 8. long runs -------------------------------------------------------------------------------
@@ -363,8 +363,8 @@ TEST(BadInput, LongRunShowsProgressOnATerminalAndAnEstimate)
     // on screen (after at most 60 s, however loaded the machine: the estimate needs 1 s of work).
     const auto dir = scratchDirectory("progress");
     const std::string log = (dir / "terminal.log").string();
-    const std::string run = std::string(SPECAA_BINARY) +
-                            " conform --count 1e12 --language glsl --precision fp32 --no-preserve --function specaaFilterIsotropic";
+    const std::string run =
+        std::string(SPECAA_BINARY) + " conform --count 1e12 --language glsl --precision fp32 --no-preserve --function specaaFilterIsotropic";
     const std::string command = "script -qfec '" + run + "' " + log + " >/dev/null 2>&1 & pid=$!; " +
                                 "for i in $(seq 600); do grep -q 'inputs to go at' " + log + " 2>/dev/null && grep -q ' left' " + log +
                                 " && break; sleep 0.1; done; kill $pid; wait $pid";

@@ -12,36 +12,24 @@
 
 namespace {
 
-using specaa::test::lineCount;
-using specaa::test::runSpecaa;
 using specaa::test::copyOfHeaders;
 using specaa::test::expectOneLineError;
+using specaa::test::lineCount;
+using specaa::test::runSpecaa;
 using specaa::test::scratchDirectory;
 
+TEST(Cli, UnknownOption) { expectOneLineError(runSpecaa("conform --no-such-option"), "no-such-option"); }
 
+TEST(Cli, BadOptionValue) { expectOneLineError(runSpecaa("conform --count many"), "--count"); }
 
-TEST(Cli, UnknownOption)
-{
-    expectOneLineError(runSpecaa("conform --no-such-option"), "no-such-option");
-}
-
-TEST(Cli, BadOptionValue)
-{
-    expectOneLineError(runSpecaa("conform --count many"), "--count");
-}
-
-TEST(Cli, MissingSubcommand)
-{
-    expectOneLineError(runSpecaa(""), "subcommand");
-}
+TEST(Cli, MissingSubcommand) { expectOneLineError(runSpecaa(""), "subcommand"); }
 
 TEST(Cli, UnknownFunction)
 {
     expectOneLineError(runSpecaa("conform --function specaaNoSuchFilter"), "unknown function 'specaaNoSuchFilter'");
     const auto dir = scratchDirectory("unknown-function");
     std::ofstream(dir / "in.json") << "[]";
-    expectOneLineError(runSpecaa("eval --function specaaNoSuchFilter --language glsl --input " + (dir / "in.json").string()),
-                       "unknown function");
+    expectOneLineError(runSpecaa("eval --function specaaNoSuchFilter --language glsl --input " + (dir / "in.json").string()), "unknown function");
     expectOneLineError(runSpecaa("cost --function specaaNoSuchFilter"), "unknown function 'specaaNoSuchFilter'");
     expectOneLineError(runSpecaa("cost --function specaaFilterIsotropic --function specaaFilterIsotropic"), "given twice");
     expectOneLineError(runSpecaa("cost --shader-root /nonexistent"), "shader header not found");
@@ -61,8 +49,7 @@ TEST(Cli, MalformedInputs)
     expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --language glsl --input " + (dir / "bad.json").string()),
                        "argument dndx: expected an array of 3 numbers");
     std::ofstream(dir / "broken.json") << "[[0.5,";
-    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --language glsl --input " + (dir / "broken.json").string()),
-                       "invalid JSON");
+    expectOneLineError(runSpecaa("eval --function specaaFilterIsotropic --language glsl --input " + (dir / "broken.json").string()), "invalid JSON");
 }
 
 TEST(Cli, MissingShaderRoot)
@@ -88,8 +75,8 @@ TEST(Cli, ShaderCompileErrorNamesFileAndLine)
 TEST(Cli, OneShaderTreeOptionInEveryCommandAndItsOldSpelling)
 {
     // --shader-root names the tree in every command; trade and view's old --source-root still works.
-    for (const char* command : {"conform", "eval --function specaaFilterIsotropic --language glsl --input x.json", "study", "cost",
-                                "trade", "view"}) {
+    for (const char* command :
+         {"conform", "eval --function specaaFilterIsotropic --language glsl --input x.json", "study", "cost", "trade", "view"}) {
         expectOneLineError(runSpecaa(std::string(command) + " --shader-root /nonexistent/specaa"), "shader header not found");
     }
     expectOneLineError(runSpecaa("trade --source-root /nonexistent/specaa"), "shader header not found");
@@ -99,14 +86,12 @@ TEST(Cli, OneShaderTreeOptionInEveryCommandAndItsOldSpelling)
 TEST(Cli, NoVulkanDevice)
 {
     // The loader finds no driver at all: a clear error, not a crash or a silent pass.
-    expectOneLineError(runSpecaa("conform --function specaaFilterIsotropic", "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json"),
-                       "no Vulkan device");
+    expectOneLineError(
+        runSpecaa("conform --function specaaFilterIsotropic", "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json"),
+        "no Vulkan device");
 }
 
-TEST(Cli, DeviceIndexOutOfRange)
-{
-    expectOneLineError(runSpecaa("conform --device 99 --function specaaFilterIsotropic"), "--device '99'");
-}
+TEST(Cli, DeviceIndexOutOfRange) { expectOneLineError(runSpecaa("conform --device 99 --function specaaFilterIsotropic"), "--device '99'"); }
 
 TEST(Cli, EvalPrintsDeviceOutputsAsJson)
 {

@@ -71,8 +71,8 @@ inline ProcessResult runSpecaa(const std::string& arguments, const std::string& 
     static int counter = 0;
     const std::string stem = (dir / ("process-" + std::to_string(getpid()) + "-" + std::to_string(++counter))).string();
     const std::string command = shellPrefix + "timeout -k 5 " + std::to_string(kProcessTimeoutSeconds) + " " +
-                                (environment.empty() ? "" : "env " + environment + " ") + std::string(SPECAA_BINARY) + " " + arguments +
-                                " >" + stem + ".out 2>" + stem + ".err </dev/null";
+                                (environment.empty() ? "" : "env " + environment + " ") + std::string(SPECAA_BINARY) + " " + arguments + " >" + stem +
+                                ".out 2>" + stem + ".err </dev/null";
     const int status = std::system(command.c_str());
     ProcessResult result;
     result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

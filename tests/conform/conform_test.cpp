@@ -13,9 +13,9 @@
 
 namespace {
 
+using specaa::test::copyOfHeaders;
 using specaa::test::readFile;
 using specaa::test::runSpecaa;
-using specaa::test::copyOfHeaders;
 using specaa::test::scratchDirectory;
 using specaa::test::sharedBody;
 
@@ -162,8 +162,7 @@ TEST(Conform, CatchesAStableFilterThatDropsTheKernelDeterminant)
 {
     // det P expanded without det K: right for parallel derivatives (rank-one K), wrong otherwise.
     const auto root = copyOfHeaders("mutant-stable-determinant");
-    ASSERT_TRUE(replaceInFile(sharedBody(root), "oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y)",
-                              "oneMinusAlpha2X * kernelXX"));
+    ASSERT_TRUE(replaceInFile(sharedBody(root), "oneMinusAlpha2X * (kernelXX + kernelDeterminant * oneMinusAlpha2Y)", "oneMinusAlpha2X * kernelXX"));
     const auto result = runSpecaa("conform --no-fragment --count 4096 --function specaaFilterAnisotropicStable --shader-root " + root.string());
     EXPECT_EQ(result.exitCode, 1) << result.out << result.err;
     EXPECT_NE(result.out.find("FAIL specaaFilterAnisotropicStable glsl fp32"), std::string::npos) << result.out;
@@ -204,7 +203,8 @@ TEST(Conform, CatchesAQuadDifferenceOfTheWrongSign)
 TEST(Conform, CatchesAQuadDifferenceAcrossTwoSurfaces)
 {
     // The surface test dropped: differences across triangle edges, and the NaN background leaks in.
-    expectQuadFailure("mutant-quad-surface", "    SPECAA_T3 fallback = otherRowSame ? otherRowDelta : SPECAA_T3(0.0, 0.0, 0.0);\n    return rowSame ? rowDelta : fallback;",
+    expectQuadFailure("mutant-quad-surface",
+                      "    SPECAA_T3 fallback = otherRowSame ? otherRowDelta : SPECAA_T3(0.0, 0.0, 0.0);\n    return rowSame ? rowDelta : fallback;",
                       "    return rowDelta;", "specaaFilterIsotropicCompute");
 }
 

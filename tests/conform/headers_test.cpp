@@ -91,9 +91,9 @@ TEST(Headers, HlslCoreCompilesOverMin16float)
 
 TEST(Headers, HlslFragmentCompilesAlone)
 {
-    EXPECT_FALSE(compile(Language::Hlsl, Stage::Fragment,
-                         "#include \"specaa_fragment.hlsl\"\nfloat4 main(float4 p : SV_Position) : SV_Target { return p; }\n")
-                     .empty());
+    EXPECT_FALSE(
+        compile(Language::Hlsl, Stage::Fragment, "#include \"specaa_fragment.hlsl\"\nfloat4 main(float4 p : SV_Position) : SV_Target { return p; }\n")
+            .empty());
 }
 
 TEST(Headers, FragmentFormsRefuseToCompileInCompute)
@@ -125,7 +125,7 @@ TEST(Headers, WrapperPatchesAddFloatControlsAndNoContraction)
     const auto preserve = specaa::compileComputeWrapper(*spec, Language::Glsl, specaa::Precision::Fp16, options, true);
     options.precise = true;
     const auto precise = specaa::compileComputeWrapper(*spec, Language::Hlsl, specaa::Precision::Fp32, options, false);
-    EXPECT_EQ(countInstructions(plain, 17, 1, 4466), 0);    // OpCapability SignedZeroInfNanPreserve
+    EXPECT_EQ(countInstructions(plain, 17, 1, 4466), 0); // OpCapability SignedZeroInfNanPreserve
     EXPECT_EQ(countInstructions(preserve, 17, 1, 4466), 1);
     EXPECT_EQ(countInstructions(preserve, 16, 2, 4461), 2); // OpExecutionMode ... SignedZeroInfNanPreserve, widths 32 and 16
     EXPECT_EQ(countInstructions(plain, 71, 2, 42), 0);      // OpDecorate ... NoContraction

@@ -38,8 +38,7 @@ const nlohmann::json& costs()
 }
 
 // The targets of one language, compiler and precision, one per function.
-std::vector<std::pair<std::string, nlohmann::json>> targetsOf(const std::string& language, const std::string& compiler,
-                                                              const std::string& precision)
+std::vector<std::pair<std::string, nlohmann::json>> targetsOf(const std::string& language, const std::string& compiler, const std::string& precision)
 {
     std::vector<std::pair<std::string, nlohmann::json>> found;
     for (const auto& function : costs()["functions"]) {
@@ -102,10 +101,7 @@ TEST(Cost, MediumpDecoratesTheArithmeticRelaxed)
 
 // The matrix GGX functions take det A and their quadratic forms from
 // specaaDifferenceOfProducts, whose error-free products run in fp32 in every precision.
-bool usesErrorFreeProducts(const std::string& name)
-{
-    return name.rfind("specaaGgxMatrix", 0) == 0;
-}
+bool usesErrorFreeProducts(const std::string& name) { return name.rfind("specaaGgxMatrix", 0) == 0; }
 
 TEST(Cost, Fp32BuildsHaveNoHalfAndNoConversions)
 {
@@ -134,7 +130,7 @@ TEST(Cost, GlslAndSlangRunTheHalfPathEntirelyInHalf)
                 continue;
             }
             EXPECT_EQ(target["fp32Operations"], 0) << name << " " << language << " " << compiler << " " << target.dump();
-            EXPECT_EQ(target["conversions"] .get<int>() + target["constantConversions"].get<int>(), 0) << name << " " << language;
+            EXPECT_EQ(target["conversions"].get<int>() + target["constantConversions"].get<int>(), 0) << name << " " << language;
         }
     }
 }

@@ -80,20 +80,30 @@ TEST(Diagnose, EachBugClassIsNamed)
     expectDiagnosis({"half_kernel.glsl", kIsotropic, {"coefficient"}, {"1/2 the average kernel"}});
     expectDiagnosis({"missing_clamp.glsl", kIsotropic, {"clamp"}, {"missing clamp"}});
     // A clamp on the sum narrows rough inputs: the contract says so too, with the zero-derivative case.
-    expectDiagnosis({"misplaced_clamp.glsl", kIsotropic, {"clamp", "contract", "contract"},
+    expectDiagnosis({"misplaced_clamp.glsl",
+                     kIsotropic,
+                     {"clamp", "contract", "contract"},
                      {"misplaced clamp", "alpha2 + kernel", "returns less than its input", "where both derivatives are zero"}});
-    expectDiagnosis({"threshold_not_squared.glsl", "--kind isotropic --entry portIsotropic --sigma2 0.25 --kappa 0.04", {"clamp"},
+    expectDiagnosis({"threshold_not_squared.glsl",
+                     "--kind isotropic --entry portIsotropic --sigma2 0.25 --kappa 0.04",
+                     {"clamp"},
                      {"threshold not squared", "sqrt(kappa) = 0.2"}});
     expectDiagnosis({"dndx_twice.glsl", kIsotropic, {"contract", "derivatives"}, {"only dndx is used", "not symmetric in dndx and dndy"}});
     expectDiagnosis({"nan_at_zero.glsl", kIsotropic + " --roughness-out alpha", {"nan-inf"}, {"NaN or Inf outputs", "yours NaN"}});
     expectDiagnosis({"fp16_relative.glsl", kIsotropic + " --precision fp16", {"fp16"}, {"fp16 failure", "follows the shipped filter"}});
     expectDiagnosis({"axis_swapped.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"derivatives"}, {"swapped axes"}});
     expectDiagnosis({"axis_missing_abs.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"derivatives"}, {"missing abs()"}});
-    expectDiagnosis({"negative_output.glsl", kIsotropic, {"range", "contract", "contract", "coefficient", "clamp"},
+    expectDiagnosis({"negative_output.glsl",
+                     kIsotropic,
+                     {"range", "contract", "contract", "coefficient", "clamp"},
                      {"negative outputs", "negative kernel", "missing saturate"}});
-    expectDiagnosis({"negative_kernel.glsl", kIsotropic, {"contract", "contract", "coefficient"},
+    expectDiagnosis({"negative_kernel.glsl",
+                     kIsotropic,
+                     {"contract", "contract", "coefficient"},
                      {"negative kernel", "returns less than its input roughness", "doubling them lowers the output"}});
-    expectDiagnosis({"aniso_transposed.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {"contract", "contract", "derivatives"},
+    expectDiagnosis({"aniso_transposed.glsl",
+                     "--kind anisotropic --entry portAnisotropic --sigma2 0.25",
+                     {"contract", "contract", "derivatives"},
                      {"transposed delta matrix", "not symmetric in deltaU and deltaV", "rotating the screen axes"}});
 }
 
@@ -104,13 +114,16 @@ TEST(Diagnose, EngineFormulas)
                      "--kind isotropic --entry engineUnityHdrp --roughness-in smoothness --roughness-out smoothness --sigma2 0.1 --kappa 0.2",
                      {"coefficient", "clamp"},
                      {"2x the average kernel", "threshold squared"}});
-    expectDiagnosis({"engine_filament.glsl", "--kind isotropic --entry engineFilament --sigma2 0.15 --kappa 0.2" + kPerceptual,
+    expectDiagnosis({"engine_filament.glsl",
+                     "--kind isotropic --entry engineFilament --sigma2 0.15 --kappa 0.2" + kPerceptual,
                      {"coefficient", "clamp"},
                      {"2x the average kernel", "threshold squared"}});
-    expectDiagnosis({"engine_godot.glsl", "--kind isotropic --entry engineGodot --sigma2 0.25 --kappa 0.18" + kPerceptual,
+    expectDiagnosis({"engine_godot.glsl",
+                     "--kind isotropic --entry engineGodot --sigma2 0.25 --kappa 0.18" + kPerceptual,
                      {"domain", "coefficient"},
                      {"kernel added to alpha (GGX roughness)", "2x the average kernel"}});
-    expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de --sigma2 0.25 --kappa 0.18", {"coefficient"}, {"2x the average kernel"}});
+    expectDiagnosis(
+        {"engine_o3de.hlsl", "--kind isotropic --entry engineO3de --sigma2 0.25 --kappa 0.18", {"coefficient"}, {"2x the average kernel"}});
     expectDiagnosis({"engine_bevy_24427.glsl", "--kind isotropic --entry engineBevy --sigma2 0.25 --kappa 0.18", {}, {"matches within"}});
 }
 
@@ -118,27 +131,40 @@ TEST(Diagnose, EngineFormulas)
 // diagnosis made by hand before the tool ran): each gets exactly that diagnosis.
 TEST(Diagnose, RealEnginesCodeGetsItsHandDiagnosis)
 {
-    expectDiagnosis({"engine_threejs.glsl", "--kind isotropic --entry engineThreejs" + kPerceptual, {"contract", "contract", "domain", "floor", "kernel", "clamp"},
+    expectDiagnosis({"engine_threejs.glsl",
+                     "--kind isotropic --entry engineThreejs" + kPerceptual,
+                     {"contract", "contract", "domain", "floor", "kernel", "clamp"},
                      {"changes the roughness where both derivatives are zero", "not invariant under rotating both derivative vectors",
                       "kernel added to perceptual roughness", "raised to at least 0.0525 before the kernel is added",
                       "linear in the largest derivative component: k = 1 ", "missing clamp"}});
-    expectDiagnosis({"engine_galacean.glsl", "--kind isotropic --entry engineGalacean" + kPerceptual, {"contract", "contract", "domain", "floor", "kernel", "clamp"},
+    expectDiagnosis({"engine_galacean.glsl",
+                     "--kind isotropic --entry engineGalacean" + kPerceptual,
+                     {"contract", "contract", "domain", "floor", "kernel", "clamp"},
                      {"raised to at least 0.045 after the kernel", "linear in the largest derivative component: k = 1 "}});
     expectDiagnosis({"engine_unity_hdrp_projected.hlsl",
                      "--kind isotropic --entry engineHdrpProjected --roughness-in smoothness --roughness-out smoothness --sigma2 0.1 --kappa 0.2",
                      {"contract", "contract", "domain", "coefficient", "clamp"},
                      {"kernel added in projected space", "alpha2' never exceeds 1/2", "2x the average kernel", "kappa^2 = 0.04",
                       "returns less than its input roughness"}});
-    expectDiagnosis({"engine_babylon.glsl", "--kind isotropic --entry engineBabylon" + kPerceptual, {"combine", "kernel", "derivatives", "clamp"},
-                     {"combined by max(roughness, kernel)", "power law", "in the port's perceptual roughness: k = 1 m^0.333", "the larger of |dndx|^2 and |dndy|^2"}});
+    expectDiagnosis({"engine_babylon.glsl",
+                     "--kind isotropic --entry engineBabylon" + kPerceptual,
+                     {"combine", "kernel", "derivatives", "clamp"},
+                     {"combined by max(roughness, kernel)", "power law", "in the port's perceptual roughness: k = 1 m^0.333",
+                      "the larger of |dndx|^2 and |dndy|^2"}});
 }
 
 // The contract comes before any fit, and a port no known deviation explains is "unexplained", its
 // nearest hypothesis shown as closest and never as a deviation.
 TEST(Diagnose, ContractBreachesAndUnexplainedPortsAreSaidAsSuch)
 {
-    expectDiagnosis({"contract_floor.glsl", kIsotropic, {"contract", "floor"}, {"changes the roughness where both derivatives are zero", "raised to at least 0.002 after the kernel"}});
-    expectDiagnosis({"contract_cap.glsl", kIsotropic, {"contract", "contract", "unexplained"}, {"returns less than its input roughness", "e.g. alpha2 ", "closest: "}});
+    expectDiagnosis({"contract_floor.glsl",
+                     kIsotropic,
+                     {"contract", "floor"},
+                     {"changes the roughness where both derivatives are zero", "raised to at least 0.002 after the kernel"}});
+    expectDiagnosis({"contract_cap.glsl",
+                     kIsotropic,
+                     {"contract", "contract", "unexplained"},
+                     {"returns less than its input roughness", "e.g. alpha2 ", "closest: "}});
 }
 
 // Kernels engines ship that are not the shipped quadratic: each named as what it is, its constants
@@ -146,16 +172,24 @@ TEST(Diagnose, ContractBreachesAndUnexplainedPortsAreSaidAsSuch)
 TEST(Diagnose, OtherKernelFormsAreNamed)
 {
     expectDiagnosis({"linear_length.glsl", kIsotropic, {"kernel", "clamp"}, {"linear in |d|: k = 0.5 sqrt(|dndx|^2 + |dndy|^2)", "missing clamp"}});
-    expectDiagnosis({"aniso_projected.glsl", "--kind anisotropic --entry portAnisotropic --sigma2 0.25", {"contract", "domain"},
+    expectDiagnosis({"aniso_projected.glsl",
+                     "--kind anisotropic --entry portAnisotropic --sigma2 0.25",
+                     {"contract", "domain"},
                      {"kernel added in projected space, P' = P + K", "rotating the screen axes"}});
-    expectDiagnosis({"axis_linear_bound.glsl", "--kind axis-aligned --entry portAxisAligned --sigma2 0.25", {"kernel", "clamp"},
+    expectDiagnosis({"axis_linear_bound.glsl",
+                     "--kind axis-aligned --entry portAxisAligned --sigma2 0.25",
+                     {"kernel", "clamp"},
                      {"linear in the bound: k = 0.5 (|deltaU.x| + |deltaV.x|) per axis", "missing clamp"}});
     const std::string anisotropic = "--kind anisotropic --entry portAnisotropic --sigma2 0.25";
-    expectDiagnosis({"aniso_max_combine.glsl", anisotropic, {"contract", "combine"},
+    expectDiagnosis({"aniso_max_combine.glsl",
+                     anisotropic,
+                     {"contract", "combine"},
                      {"returns less than its input roughness", "combined by max per diagonal entry, max(alpha2.x, K.xx)"}});
     expectDiagnosis({"aniso_power.glsl", anisotropic, {"kernel"}, {"power law: K = 0.5 t^-0.25 M, tr K = 0.5 t^0.75"}});
     expectDiagnosis({"aniso_linear.glsl", anisotropic, {"kernel"}, {"linear in |d|: K = 0.5 M / sqrt(tr M)"}});
-    expectDiagnosis({"linear_component_max.glsl", "--kind isotropic --entry portThree" + kPerceptual, {"contract", "domain", "kernel", "clamp"},
+    expectDiagnosis({"linear_component_max.glsl",
+                     "--kind isotropic --entry portThree" + kPerceptual,
+                     {"contract", "domain", "kernel", "clamp"},
                      {"not invariant under rotating both derivative vectors", "linear in the largest derivative component: k = 1 ",
                       "kernel added to perceptual roughness"}});
 }
@@ -173,10 +207,14 @@ TEST(Diagnose, NormalMapTermsAreNamed)
                      {"the term's constant is 0.5, 0.25 times the shipped 2 (a quarter)", "clamped at kappa^2 = 0.04"}});
     // --kind lean-map: the LEAN term on the slope moments against specaaNormalMapCovarianceAlpha2.
     expectDiagnosis({"lean_correct.glsl", "--kind lean-map --entry portLean", {}, {"lean-map", "matches within"}});
-    expectDiagnosis({"lean_beckmann.glsl", "--kind lean-map --entry portLean", {"contract", "constant", "clamp", "clamp"},
+    expectDiagnosis({"lean_beckmann.glsl",
+                     "--kind lean-map --entry portLean",
+                     {"contract", "constant", "clamp", "clamp"},
                      {"not positive semidefinite", "the term's constant is 1, 0.5 times the shipped 2 (a half", "variances are not clamped at 0",
                       "covariance is not clamped"}});
-    expectDiagnosis({"lean_raw_moments.glsl", "--kind lean-map --entry portLean", {"contract", "term"},
+    expectDiagnosis({"lean_raw_moments.glsl",
+                     "--kind lean-map --entry portLean",
+                     {"contract", "term"},
                      {"gives a term where the map is flat", "the raw second moments E[b b^T]"}});
     expectOneLineError(runSpecaa("diagnose " + fixture("lean_correct.glsl") + " --entry portLean --kind lean-map --kappa 0.2"),
                        "a LEAN term has no constant to set");
@@ -191,7 +229,9 @@ TEST(Diagnose, NormalMapTermsAreNamed)
 // Constants the port does not name: the fitted ones are reported, and naming the right ones matches.
 TEST(Diagnose, UnnamedConstantsAreFittedAndReported)
 {
-    expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de", {"coefficient"},
+    expectDiagnosis({"engine_o3de.hlsl",
+                     "--kind isotropic --entry engineO3de",
+                     {"coefficient"},
                      {"coefficient 0.5 on |d|^2", "at --sigma2 0.5 --kappa 0.18: confirm with `specaa diagnose"}});
     expectDiagnosis({"engine_o3de.hlsl", "--kind isotropic --entry engineO3de --sigma2 0.5 --kappa 0.18", {}, {"matches within"}});
 }
@@ -213,11 +253,12 @@ TEST(Diagnose, BadInputIsOneLineAndExitTwo)
                        "does not have the signature of an anisotropic port, mat2 portIsotropic(vec2 roughnessXY, vec2 deltaU, vec2 deltaV)");
     expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --parameters"),
                        "float portIsotropic(float roughness, vec3 dndx, vec3 dndy, float sigma2, float kappa)");
-    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --precision fp16"),
-                       "f16vec3 dndx");
+    expectOneLineError(runSpecaa("diagnose " + correct + " --entry portIsotropic --kind isotropic --precision fp16"), "f16vec3 dndx");
     const auto broken = writeFile(dir / "broken.glsl", "float broken(float a { return a; }\n");
     expectOneLineError(runSpecaa("diagnose " + broken.string() + " --entry broken --kind isotropic"), "broken.glsl' does not compile: ");
-    const auto binary = writeFile(dir / "binary.glsl", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 12));
+    const auto binary = writeFile(dir / "binary.glsl", std::string("\x7f"
+                                                                   "ELF\x02\x01\x01\0\0\0\xff\xfe",
+                                                                   12));
     expectOneLineError(runSpecaa("diagnose " + binary.string() + " --entry f --kind isotropic"), "binary.glsl' does not compile: ");
     // Just under the cap, all blanks after a '#': scanned in bounded stack (a std::regex over it overflowed).
     const auto blanks = writeFile(dir / "blanks.glsl", "#" + std::string((std::size_t{1} << 20) - 2, ' '));

@@ -43,8 +43,8 @@ std::string crossCompile(const std::vector<std::uint32_t>& spirv, const std::str
     const auto output = kScratch / (stem + "." + target.name + ".txt");
     const auto log = kScratch / (stem + "." + target.name + ".log");
     writeSpirv(input, spirv);
-    const std::string command = std::string("spirv-cross ") + target.arguments + " --output '" + output.string() + "' '" + input.string() +
-                                "' > '" + log.string() + "' 2>&1";
+    const std::string command =
+        std::string("spirv-cross ") + target.arguments + " --output '" + output.string() + "' '" + input.string() + "' > '" + log.string() + "' 2>&1";
     const int status = std::system(command.c_str());
     std::ifstream logFile(log);
     std::string messages((std::istreambuf_iterator<char>(logFile)), std::istreambuf_iterator<char>());

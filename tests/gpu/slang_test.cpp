@@ -47,12 +47,15 @@ const std::string kCompute = "RWStructuredBuffer<float> v;\n[numthreads(1, 1, 1)
 
 TEST(Slang, CoreAndFragmentHeadersCompile)
 {
-    EXPECT_FALSE(compileWithSlang(Stage::Compute, "#include \"specaa.hlsl\"\n" + kCompute +
-                                                      "v[0] = specaaFilterIsotropic(v[1], n, n) + specaaGgxMatrixD(float2x2(v[1], 0.0, 0.0, v[1]), n); }\n")
-                     .empty());
-    EXPECT_FALSE(compileWithSlang(Stage::Fragment, "#include \"specaa_fragment.hlsl\"\n"
-                                                   "float4 main(float3 normalWS : NORMAL) : SV_Target { return specaaFilterIsotropicFragment(0.25, normalWS).xxxx; }\n")
-                     .empty());
+    EXPECT_FALSE(
+        compileWithSlang(Stage::Compute, "#include \"specaa.hlsl\"\n" + kCompute +
+                                             "v[0] = specaaFilterIsotropic(v[1], n, n) + specaaGgxMatrixD(float2x2(v[1], 0.0, 0.0, v[1]), n); }\n")
+            .empty());
+    EXPECT_FALSE(
+        compileWithSlang(Stage::Fragment,
+                         "#include \"specaa_fragment.hlsl\"\n"
+                         "float4 main(float3 normalWS : NORMAL) : SV_Target { return specaaFilterIsotropicFragment(0.25, normalWS).xxxx; }\n")
+            .empty());
 }
 
 TEST(Slang, Float16OverloadsAreRealHalf)
@@ -96,8 +99,8 @@ TEST(Slang, ComputeDerivativePathCompiles)
     for (std::size_t at = 5; at < spirv.size() && (spirv[at] >> 16) != 0; at += spirv[at] >> 16) {
         const std::uint32_t opcode = spirv[at] & 0xffffU;
         if (opcode == 17 && spirv[at + 1] == 5350) ++linearGroups; // OpCapability ComputeDerivativeGroupLinearKHR
-        fineX += opcode == 210;                                     // OpDPdxFine
-        fineY += opcode == 211;                                     // OpDPdyFine
+        fineX += opcode == 210;                                    // OpDPdxFine
+        fineY += opcode == 211;                                    // OpDPdyFine
     }
     EXPECT_EQ(linearGroups, 1);
     EXPECT_GT(fineX, 0);
@@ -143,8 +146,8 @@ TEST(Slang, OneSourceBuildsSpirvMetalAndWgslWithoutADefine)
     // 'fragment' stage for 'metal' compilation target"); the header picks per target: fine
     // derivatives in SPIR-V, Metal's only kind (dfdx), WGSL's dpdxFine.
     const auto spirv = specaa::compileToSpirv(slangSource(Stage::Fragment, kFragmentForms));
-    EXPECT_GT(countOpcode(spirv, 210), 0); // OpDPdxFine
-    EXPECT_GT(countOpcode(spirv, 211), 0); // OpDPdyFine
+    EXPECT_GT(countOpcode(spirv, 210), 0);                           // OpDPdxFine
+    EXPECT_GT(countOpcode(spirv, 211), 0);                           // OpDPdyFine
     EXPECT_EQ(countOpcode(spirv, 207) + countOpcode(spirv, 208), 0); // OpDPdx, OpDPdy
 
     const std::string metal = specaa::compileHlslWithSlangToText(slangSource(Stage::Fragment, kFragmentForms), specaa::SlangTextTarget::Metal);

@@ -71,8 +71,9 @@ bool usesFineDerivatives(const std::vector<std::uint32_t>& spirv)
 const std::string kGlslFragmentBody = "#extension GL_GOOGLE_include_directive : require\n#include \"specaa_fragment.glsl\"\n"
                                       "layout(location = 0) in vec3 normalWS;\nlayout(location = 0) out vec4 colour;\n"
                                       "void main() { colour = vec4(specaaFilterIsotropicFragment(0.25, normalWS)); }\n";
-const std::string kHlslFragment = "#include \"specaa_fragment.hlsl\"\n"
-                                  "float4 main(float3 normalWS : NORMAL) : SV_Target { return specaaFilterIsotropicFragment(0.25, normalWS).xxxx; }\n";
+const std::string kHlslFragment =
+    "#include \"specaa_fragment.hlsl\"\n"
+    "float4 main(float3 normalWS : NORMAL) : SV_Target { return specaaFilterIsotropicFragment(0.25, normalWS).xxxx; }\n";
 
 TEST(Targets, DesktopGlsl450DefaultsToFineDerivatives)
 {
@@ -89,19 +90,18 @@ TEST(Targets, GlslEs310DefaultsToPlainDerivatives)
 TEST(Targets, PlainDerivativesOptionDropsFineDerivatives)
 {
     // For SPIR-V that SPIRV-Cross will turn into GLSL ES or MSL.
-    EXPECT_FALSE(usesFineDerivatives(
-        compile(Language::Glsl, Stage::Fragment, "#version 450\n#define SPECAA_PLAIN_DERIVATIVES 1\n" + kGlslFragmentBody)));
+    EXPECT_FALSE(
+        usesFineDerivatives(compile(Language::Glsl, Stage::Fragment, "#version 450\n#define SPECAA_PLAIN_DERIVATIVES 1\n" + kGlslFragmentBody)));
     EXPECT_TRUE(usesFineDerivatives(compile(Language::Hlsl, Stage::Fragment, kHlslFragment)));
     EXPECT_FALSE(usesFineDerivatives(compile(Language::Hlsl, Stage::Fragment, "#define SPECAA_PLAIN_DERIVATIVES 1\n" + kHlslFragment)));
 }
 
 TEST(Targets, OverriddenDerivativesAreUsed)
 {
-    const std::string text = "#version 450\n#define SPECAA_DDX(value) dFdxCoarse(value)\n#define SPECAA_DDY(value) dFdyCoarse(value)\n" +
-                             kGlslFragmentBody;
+    const std::string text =
+        "#version 450\n#define SPECAA_DDX(value) dFdxCoarse(value)\n#define SPECAA_DDY(value) dFdyCoarse(value)\n" + kGlslFragmentBody;
     EXPECT_TRUE(usesFineDerivatives(compile(Language::Glsl, Stage::Fragment, text))); // Coarse is DerivativeControl too
-    const std::string plain = "#version 450\n#define SPECAA_DDX(value) dFdx(value)\n#define SPECAA_DDY(value) dFdy(value)\n" +
-                              kGlslFragmentBody;
+    const std::string plain = "#version 450\n#define SPECAA_DDX(value) dFdx(value)\n#define SPECAA_DDY(value) dFdy(value)\n" + kGlslFragmentBody;
     EXPECT_FALSE(usesFineDerivatives(compile(Language::Glsl, Stage::Fragment, plain)));
 }
 
@@ -140,8 +140,8 @@ TEST(Targets, GlslFloat16WithoutTheShadersExtensionCompiles)
 
 TEST(Targets, HlslFloat16WithoutHalfTypesSaysWhatToDo)
 {
-    const std::string message =
-        compileError(Language::Hlsl, Stage::Compute, "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n");
+    const std::string message = compileError(Language::Hlsl, Stage::Compute,
+                                             "#define SPECAA_ENABLE_FLOAT16 1\n#include \"specaa.hlsl\"\n[numthreads(1, 1, 1)] void main() {}\n");
     EXPECT_NE(message.find("SPECAA_ENABLE_FLOAT16_needs_16bit_types_compile_with_enable_16bit_types"), std::string::npos) << message;
     EXPECT_NE(message.find("specaa.hlsl"), std::string::npos) << message; // the first error, not one of the collisions after it
     // With real 16-bit types the probe pair is two distinct overloads.
@@ -160,8 +160,8 @@ TEST(Targets, IncludingTheBodyDirectlySaysWhatToInclude)
     const std::string hlsl =
         compileError(Language::Hlsl, Stage::Compute, "#include \"../include/specaa/shader/specaa_body.h\"\n[numthreads(1, 1, 1)] void main() {}\n");
     EXPECT_NE(hlsl.find("do not include specaa_body.h directly: include specaa.glsl / specaa.hlsl"), std::string::npos) << hlsl;
-    const std::string fragment = compileError(Language::Hlsl, Stage::Fragment,
-                                              "#include \"../include/specaa/shader/specaa_fragment_body.h\"\nfloat4 main() : SV_Target { return 0; }\n");
+    const std::string fragment = compileError(
+        Language::Hlsl, Stage::Fragment, "#include \"../include/specaa/shader/specaa_fragment_body.h\"\nfloat4 main() : SV_Target { return 0; }\n");
     EXPECT_NE(fragment.find("do not include specaa_fragment_body.h directly"), std::string::npos) << fragment;
 }
 
@@ -188,16 +188,14 @@ TEST(Targets, Float16DerivativesAreInvalidAndTheFp32RouteWorks)
     // Vulkan's derivative instructions take 32-bit floats only: dFdxFine(f16vec3) gives SPIR-V
     // that the validator rejects. docs/filters.md shows the route that works: differentiate in
     // fp32, then convert.
-    const std::string wrong = kFloat16Fragment +
-                              "void main() { f16vec3 n = f16vec3(normalWS);\n"
-                              "colour = vec4(float(specaaFilterIsotropic(float16_t(0.25), dFdxFine(n), dFdyFine(n)))); }\n";
+    const std::string wrong = kFloat16Fragment + "void main() { f16vec3 n = f16vec3(normalWS);\n"
+                                                 "colour = vec4(float(specaaFilterIsotropic(float16_t(0.25), dFdxFine(n), dFdyFine(n)))); }\n";
     const std::string message = compileError(Language::Glsl, Stage::Fragment, wrong);
     EXPECT_NE(message.find("SPIR-V generation failed"), std::string::npos) << message;
     EXPECT_NE(message.find("width must be 32 bits"), std::string::npos) << message;
-    const std::string right = kFloat16Fragment +
-                              "void main() { f16vec3 n = f16vec3(normalWS);\n"
-                              "f16vec3 deltaU = f16vec3(dFdxFine(vec3(n))), deltaV = f16vec3(dFdyFine(vec3(n)));\n"
-                              "colour = vec4(float(specaaFilterIsotropic(float16_t(0.25), deltaU, deltaV))); }\n";
+    const std::string right = kFloat16Fragment + "void main() { f16vec3 n = f16vec3(normalWS);\n"
+                                                 "f16vec3 deltaU = f16vec3(dFdxFine(vec3(n))), deltaV = f16vec3(dFdyFine(vec3(n)));\n"
+                                                 "colour = vec4(float(specaaFilterIsotropic(float16_t(0.25), deltaU, deltaV))); }\n";
     EXPECT_EQ(compileError(Language::Glsl, Stage::Fragment, right), "");
 }
 
@@ -277,20 +275,25 @@ TEST(Targets, ComputeDerivativePathCompilesAndValidates)
     // Compiled only: lavapipe has no VK_NV/KHR_compute_shader_derivatives to run it on.
     const std::string prefix = "#version 450\n#extension GL_GOOGLE_include_directive : require\n";
     const auto derivatives = compile(Language::Glsl, Stage::Compute,
-                                     prefix + "#extension GL_NV_compute_shader_derivatives : require\n"
-                                              "#define SPECAA_COMPUTE_DERIVATIVES 1\n#include \"specaa_compute.glsl\"\n"
-                                              "layout(local_size_x = 64) in;\nlayout(derivative_group_linearNV) in;\n" + kComputeDerivativeMain);
+                                     prefix +
+                                         "#extension GL_NV_compute_shader_derivatives : require\n"
+                                         "#define SPECAA_COMPUTE_DERIVATIVES 1\n#include \"specaa_compute.glsl\"\n"
+                                         "layout(local_size_x = 64) in;\nlayout(derivative_group_linearNV) in;\n" +
+                                         kComputeDerivativeMain);
     EXPECT_EQ(countOf(derivatives, 17, 5350), 1); // OpCapability ComputeDerivativeGroupLinearNV
     EXPECT_GT(countOf(derivatives, 210), 0);      // OpDPdxFine
     EXPECT_GT(countOf(derivatives, 211), 0);      // OpDPdyFine
     // The default path differences with quad swaps only.
-    const auto swaps = compile(Language::Glsl, Stage::Compute, prefix + "#include \"specaa_compute.glsl\"\nlayout(local_size_x = 64) in;\n" + kComputeDerivativeMain);
+    const auto swaps = compile(Language::Glsl, Stage::Compute,
+                               prefix + "#include \"specaa_compute.glsl\"\nlayout(local_size_x = 64) in;\n" + kComputeDerivativeMain);
     EXPECT_EQ(countOf(swaps, 210) + countOf(swaps, 211), 0);
     EXPECT_GT(countOf(swaps, 366), 0); // OpGroupNonUniformQuadSwap
     // The option without the extension: glslang names the extension the derivative needs.
     const std::string message = compileError(Language::Glsl, Stage::Compute,
-                                             prefix + "#define SPECAA_COMPUTE_DERIVATIVES 1\n#include \"specaa_compute.glsl\"\n"
-                                                          "layout(local_size_x = 64) in;\n" + kComputeDerivativeMain);
+                                             prefix +
+                                                 "#define SPECAA_COMPUTE_DERIVATIVES 1\n#include \"specaa_compute.glsl\"\n"
+                                                 "layout(local_size_x = 64) in;\n" +
+                                                 kComputeDerivativeMain);
     EXPECT_NE(message.find("compute_shader_derivatives"), std::string::npos) << message;
 }
 
@@ -419,11 +422,13 @@ TEST(Targets, WebPasteHoldsTheFp32FormsOnly)
             std::smatch found;
             EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\b(float16_t|f16vec[234]|f16mat2|half[234]?(x2)?|min16float[234]?)\b)")))
                 << name << ": " << found.str();
-            EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\bspecaaImpl(Min|Max|Abs|Saturate|Dot|Normalize)\b)"))) << name << ": " << found.str();
+            EXPECT_FALSE(std::regex_search(code, found, std::regex(R"(\bspecaaImpl(Min|Max|Abs|Saturate|Dot|Normalize)\b)")))
+                << name << ": " << found.str();
             // Every function of the full copy is in the web-size copy, building blocks aside, but for
             // what the paste leaves out: exactly the functions docs/adoption.md lists.
             std::set<std::string> fullNames = definedNames(full), webNames = definedNames(web);
-            for (const char* impl : {"specaaImplMin", "specaaImplMax", "specaaImplAbs", "specaaImplSaturate", "specaaImplDot", "specaaImplNormalize"}) {
+            for (const char* impl :
+                 {"specaaImplMin", "specaaImplMax", "specaaImplAbs", "specaaImplSaturate", "specaaImplDot", "specaaImplNormalize"}) {
                 fullNames.erase(impl);
             }
             if (header == "specaa_fragment") {
@@ -545,8 +550,8 @@ TEST(Targets, FragmentFormsCompileToFineDerivativesOnly)
         EXPECT_EQ(counts.coarse, 0) << specaa::languageName(language);
         EXPECT_EQ(counts.plain, 0) << specaa::languageName(language);
     }
-    const auto es = specaa::spirv::countDerivatives(
-        compile(Language::Glsl, Stage::Fragment, "#version 310 es\nprecision highp float;\n" + kGlslFragmentBody));
+    const auto es =
+        specaa::spirv::countDerivatives(compile(Language::Glsl, Stage::Fragment, "#version 310 es\nprecision highp float;\n" + kGlslFragmentBody));
     EXPECT_GT(es.plain, 0);
     EXPECT_EQ(es.fine + es.coarse, 0);
     // The planted bug: one coarse call in the GLSL forms is counted.

@@ -318,8 +318,10 @@ TEST(EigenSplit, ReconstructsTheMatrixAndFindsItsEigenvalues)
         EXPECT_NEAR(std::max(split.x, split.y), 0.5 * trace + radius, tolerance);
         EXPECT_NEAR(std::min(split.x, split.y), 0.5 * trace - radius, tolerance);
         // The order: the larger first exactly when a >= d (up to the tolerance where they are close).
-        if (a[0][0] >= a[1][1]) EXPECT_GE(split.x, split.y - tolerance);
-        else EXPECT_LE(split.x, split.y + tolerance);
+        if (a[0][0] >= a[1][1])
+            EXPECT_GE(split.x, split.y - tolerance);
+        else
+            EXPECT_LE(split.x, split.y + tolerance);
     }
 }
 

@@ -236,7 +236,8 @@ TEST(Interval, FloatEvaluationsOfTheMatrixGgxAndStableFiltersLieInside)
         }
         {
             SCOPED_TRACE("specaaGgxMatrixMixtureD");
-            check(ggxMatrixMixtureD(aInterval, mInterval, asInterval(v)), ggxMatrixMixtureD(a, m, v), ggxMatrixMixtureD(aDouble, mDouble, asDouble(v)));
+            check(ggxMatrixMixtureD(aInterval, mInterval, asInterval(v)), ggxMatrixMixtureD(a, m, v),
+                  ggxMatrixMixtureD(aDouble, mDouble, asDouble(v)));
         }
         {
             SCOPED_TRACE("specaaGgxMatrixSpecularFilteredMixture");
@@ -249,8 +250,9 @@ TEST(Interval, FloatEvaluationsOfTheMatrixGgxAndStableFiltersLieInside)
         for (int k = 0; k < 4; ++k) check(split[k], splitFloat[k], splitDouble[k]);
         const Vec2<float> alpha2(static_cast<float>(unit(rng)), static_cast<float>(unit(rng)));
         const Vec2<float> du(v.x, l.y), dv(l.x, v.y);
-        const Mat2<Interval32> stable = filterAnisotropicStable(Vec2<Interval32>(i32(alpha2.x), i32(alpha2.y)), Vec2<Interval32>(i32(du.x), i32(du.y)),
-                                                                Vec2<Interval32>(i32(dv.x), i32(dv.y)), Interval32(0.25));
+        const Mat2<Interval32> stable =
+            filterAnisotropicStable(Vec2<Interval32>(i32(alpha2.x), i32(alpha2.y)), Vec2<Interval32>(i32(du.x), i32(du.y)),
+                                    Vec2<Interval32>(i32(dv.x), i32(dv.y)), Interval32(0.25));
         const Mat2<float> stableFloat = filterAnisotropicStable(alpha2, du, dv, 0.25F);
         const Mat2<double> stableDouble = filterAnisotropicStable(Vec2<double>(alpha2), Vec2<double>(du), Vec2<double>(dv), 0.25);
         for (int col = 0; col < 2; ++col) {

@@ -33,8 +33,12 @@ RandomFootprint randomFootprint(std::mt19937_64& rng)
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::uniform_real_distribution<double> exponent(-12.0, 2.0);
     auto derivative = [&] { return (unit(rng) < 0.5 ? -1.0 : 1.0) * std::exp2(exponent(rng)); };
-    return {{unit(rng), unit(rng)}, {derivative(), derivative()}, {derivative(), derivative()}, unit(rng),
-            {derivative(), derivative(), derivative()}, {derivative(), derivative(), derivative()}};
+    return {{unit(rng), unit(rng)},
+            {derivative(), derivative()},
+            {derivative(), derivative()},
+            unit(rng),
+            {derivative(), derivative(), derivative()},
+            {derivative(), derivative(), derivative()}};
 }
 
 class ModelProperties : public ::testing::Test {
@@ -89,10 +93,10 @@ TEST_F(ModelProperties, SaturatingFiltersStayInTheUnitIntervalAndAddAtMostKappa)
         RandomFootprint f = randomFootprint(rng);
         f.deltaU *= 64.0; // push many kernels into the clamp
         f.dndx *= 64.0;
-        for (double value : {filterIsotropic(f.alpha2, f.dndx, f.dndy, kSigma2, kKappa),
-                             filterIsotropicMaxEigenvalue(f.alpha2, f.dndx, f.dndy, kSigma2, kKappa),
-                             filterIsotropicSumEigenvalues(f.alpha2, f.dndx, f.dndy, kSigma2, kKappa),
-                             filterKaplanyan2016Deferred(f.alpha2, f.deltaU, f.deltaV, kSigma2, kKappa)}) {
+        for (double value :
+             {filterIsotropic(f.alpha2, f.dndx, f.dndy, kSigma2, kKappa), filterIsotropicMaxEigenvalue(f.alpha2, f.dndx, f.dndy, kSigma2, kKappa),
+              filterIsotropicSumEigenvalues(f.alpha2, f.dndx, f.dndy, kSigma2, kKappa),
+              filterKaplanyan2016Deferred(f.alpha2, f.deltaU, f.deltaV, kSigma2, kKappa)}) {
             EXPECT_GE(value, 0.0);
             EXPECT_LE(value, 1.0);
             EXPECT_LE(value, f.alpha2 + kKappa);
@@ -161,7 +165,7 @@ TEST(ModelOrientation, AnisotropicKernelIsTheSumOfOuterProductsNotTheGramMatrix)
     const V2 zero(0.0);
     const M2 model = filterAnisotropic(zero, deltaU, deltaV, kSigma2);
     const M2 outerProducts = 2.0 * kSigma2 * (glm::outerProduct(deltaU, deltaU) + glm::outerProduct(deltaV, deltaV));
-    const M2 columnsD(deltaU, deltaV);                                  // GLSL mat2(deltaU, deltaV): columns
+    const M2 columnsD(deltaU, deltaV);                                                // GLSL mat2(deltaU, deltaV): columns
     const M2 portedLiterally = 2.0 * kSigma2 * (glm::transpose(columnsD) * columnsD); // the Gram matrix
     for (int col = 0; col < 2; ++col) {
         for (int row = 0; row < 2; ++row) EXPECT_DOUBLE_EQ(model[col][row], outerProducts[col][row]);
@@ -268,8 +272,8 @@ TEST(ModelFragment, Kaplanyan2016QuadAverageUsesHorizontalAndVerticalNeighbours)
         fragCoord[i] = V2(x, y);
     }
     for (int p = 0; p < 4; ++p) {
-        const double filtered = filterKaplanyan2016DeferredFragment(0.01, normal, tangent, bitangent, frameNormal, fragCoord,
-                                                                    QuadPixel{p & 1, p >> 1}, 0.25, 0.18);
+        const double filtered =
+            filterKaplanyan2016DeferredFragment(0.01, normal, tangent, bitangent, frameNormal, fragCoord, QuadPixel{p & 1, p >> 1}, 0.25, 0.18);
         EXPECT_NEAR(filtered, 0.01, 1e-15);
     }
 }
@@ -282,8 +286,8 @@ TEST(RayDifferentials, TransferLandsOnTheTangentPlaneAlongTheRay)
     const V3 ray = glm::normalize(V3(0.5, 0.1, -0.8));
     const V3 offset(0.01, -0.02, 0.005);
     const V3 delta = rayDifferentialSurfaceDelta(offset, ray, normal);
-    EXPECT_NEAR(glm::dot(delta, normal), 0.0, 1e-15);                             // on the plane
-    EXPECT_NEAR(glm::length(glm::cross(offset - delta, ray)), 0.0, 1e-15);        // moved along the ray
+    EXPECT_NEAR(glm::dot(delta, normal), 0.0, 1e-15);                      // on the plane
+    EXPECT_NEAR(glm::length(glm::cross(offset - delta, ray)), 0.0, 1e-15); // moved along the ray
 }
 
 TEST(RayDifferentials, ConeFootprintStretchesByOneOverCosine)

@@ -32,8 +32,8 @@ enum class Storage { Unorm8, Unorm16, Float };
 
 // Writes `values` (channels per texel, decoded values: normals in [-1, 1]) as 8- or 16-bit unorm
 // (code = round((v + 1) / 2 (2^n - 1))) or as float; `raw` writes the values as they are.
-void writeImage(const std::filesystem::path& path, int width, int height, int channels, const std::vector<double>& values,
-                Storage storage, bool raw = false)
+void writeImage(const std::filesystem::path& path, int width, int height, int channels, const std::vector<double>& values, Storage storage,
+                bool raw = false)
 {
     auto out = OIIO::ImageOutput::create(path.string());
     ASSERT_TRUE(out) << OIIO::geterror();
@@ -49,7 +49,8 @@ void writeImage(const std::filesystem::path& path, int width, int height, int ch
     } else {
         const double maxCode = storage == Storage::Unorm8 ? 255.0 : 65535.0;
         std::vector<std::uint16_t> codes(values.size());
-        for (std::size_t i = 0; i < values.size(); ++i) codes[i] = static_cast<std::uint16_t>(std::lround((raw ? values[i] : (values[i] + 1.0) / 2.0) * maxCode));
+        for (std::size_t i = 0; i < values.size(); ++i)
+            codes[i] = static_cast<std::uint16_t>(std::lround((raw ? values[i] : (values[i] + 1.0) / 2.0) * maxCode));
         if (storage == Storage::Unorm8) {
             std::vector<std::uint8_t> bytes(codes.begin(), codes.end());
             ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
@@ -68,7 +69,7 @@ constexpr int kSide = 256;
 constexpr int kPeriod = 16;
 constexpr double kAmplitude = 0.25;
 constexpr double kSlopeVariance = kAmplitude * kAmplitude / 2.0; // s^2 = 1/32
-constexpr int kFirstWholeLevel = 3;                               // 2^3 = P / 2 texels per block side
+constexpr int kFirstWholeLevel = 3;                              // 2^3 = P / 2 texels per block side
 
 std::vector<double> sinusoidNormals(int channels = 3)
 {
@@ -94,9 +95,12 @@ const char* extension(Storage storage) { return storage == Storage::Float ? ".ex
 double componentError(Storage storage)
 {
     switch (storage) {
-    case Storage::Unorm8: return 1.0 / 255.0;
-    case Storage::Unorm16: return 1.0 / 65535.0;
-    case Storage::Float: break;
+    case Storage::Unorm8:
+        return 1.0 / 255.0;
+    case Storage::Unorm16:
+        return 1.0 / 65535.0;
+    case Storage::Float:
+        break;
     }
     return 4.0 * 0x1p-24;
 }
@@ -417,7 +421,8 @@ TEST_F(PrefilterBadInput, BadOptions)
 {
     expectOneLineError(runSpecaa("prefilter " + good() + out() + " --what roughness"), "needs a base");
     expectOneLineError(runSpecaa("prefilter " + good() + out() + " --alpha 2"), "outside [0, 1]");
-    expectOneLineError(runSpecaa("prefilter " + good() + out() + " --alpha nan"), "--alpha: not a finite number"); // refused at parsing, as every number option
+    expectOneLineError(runSpecaa("prefilter " + good() + out() + " --alpha nan"),
+                       "--alpha: not a finite number"); // refused at parsing, as every number option
     expectOneLineError(runSpecaa("prefilter " + good() + out() + " --green sideways"), "--green");
     expectOneLineError(runSpecaa("prefilter " + good() + out() + " --what everything"), "--what");
     expectOneLineError(runSpecaa("prefilter " + good()), "--output");
@@ -472,8 +477,8 @@ TEST_F(PrefilterBadInput, AFailedRunLeavesNothingBehind)
     // Into an existing folder: what was there stays, nothing new is added, no temporary is left.
     std::filesystem::create_directories(dir / "kept");
     std::ofstream(dir / "kept" / "notes.txt") << "mine\n";
-    const auto fullKept = runSpecaa("prefilter " + (dir / "noisy.exr").string() + " --output " + (dir / "kept").string(), "",
-                                    "ulimit -f 1; trap '' XFSZ; ");
+    const auto fullKept =
+        runSpecaa("prefilter " + (dir / "noisy.exr").string() + " --output " + (dir / "kept").string(), "", "ulimit -f 1; trap '' XFSZ; ");
     expectOneLineError(fullKept, "cannot write");
     std::vector<std::string> left;
     for (const auto& entry : std::filesystem::directory_iterator(dir / "kept")) left.push_back(entry.path().filename().string());

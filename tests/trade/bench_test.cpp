@@ -38,7 +38,8 @@ const SmallBench& smallBench()
     static SmallBench bench = [] {
         const auto dir = scratchDirectory("bench-small-" + std::to_string(getpid()));
         auto result = runSpecaa("bench --validation --scene sparkle --scene brushed --size 128x128 --lights 1 --lights 4 --frames 5 --check-size 32 "
-                                "--fp32-lanes 64 --clock-mhz 1000 --json " + (dir / "bench.json").string());
+                                "--fp32-lanes 64 --clock-mhz 1000 --json " +
+                                (dir / "bench.json").string());
         EXPECT_EQ(result.exitCode, 0) << result.err << result.out;
         return SmallBench{json::parse(readFile(dir / "bench.json"), nullptr, false), result.out};
     }();
@@ -124,9 +125,8 @@ TEST(Bench, SmallRunOnTheTestDevice)
 
 TEST(Bench, BadOptionsAreOneLineAndExitTwo)
 {
-    for (const char* arguments : {"bench --size 10x10", "bench --size 3840", "bench --fp32-lanes 100", "bench --clock-mhz 1000",
-                                  "bench --lights 0", "bench --lights 300", "bench --check-size 33", "bench --scene nowhere",
-                                  "bench --frames 0"}) {
+    for (const char* arguments : {"bench --size 10x10", "bench --size 3840", "bench --fp32-lanes 100", "bench --clock-mhz 1000", "bench --lights 0",
+                                  "bench --lights 300", "bench --check-size 33", "bench --scene nowhere", "bench --frames 0"}) {
         auto result = runSpecaa(arguments);
         EXPECT_EQ(result.exitCode, kUsageOrSetupError) << arguments << ": " << result.err;
         EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << arguments << ": " << result.err;

@@ -59,8 +59,7 @@ std::string base64(const std::string& bytes)
     return out;
 }
 
-template <typename T>
-std::string bytesOf(const std::vector<T>& values)
+template <typename T> std::string bytesOf(const std::vector<T>& values)
 {
     return std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
 }
@@ -85,8 +84,11 @@ std::filesystem::path writeQuad(const std::filesystem::path& dir, const std::str
     document["buffers"] = json::array({json{{"byteLength", buffer.size()}, {"uri", "data:application/octet-stream;base64," + base64(buffer)}}});
     auto view = [](int offset, int length) { return json{{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}}; };
     document["bufferViews"] = json::array({view(0, 48), view(48, 48), view(96, 32), view(128, 12)});
-    auto accessor = [](int view, int type, int count, const char* shape) { return json{{"bufferView", view}, {"componentType", type}, {"count", count}, {"type", shape}}; };
-    document["accessors"] = json::array({accessor(0, 5126, 4, "VEC3"), accessor(1, 5126, 4, "VEC3"), accessor(2, 5126, 4, "VEC2"), accessor(3, 5123, 6, "SCALAR")});
+    auto accessor = [](int view, int type, int count, const char* shape) {
+        return json{{"bufferView", view}, {"componentType", type}, {"count", count}, {"type", shape}};
+    };
+    document["accessors"] =
+        json::array({accessor(0, 5126, 4, "VEC3"), accessor(1, 5126, 4, "VEC3"), accessor(2, 5126, 4, "VEC2"), accessor(3, 5123, 6, "SCALAR")});
     document["accessors"][0]["min"] = {0, 0, 0};
     document["accessors"][0]["max"] = {1, 1, 0};
     edit(document);
@@ -134,7 +136,8 @@ TEST(Model, ReadsThePackagedSamplesWithTheirNodesAndMaps)
     // roughness (0.03, raised to the floor), roughness texture and normal map.
     std::map<std::string, const specaa::trade::ModelMaterial*> byName;
     for (const specaa::trade::ModelMaterial& m : coat.materials) byName[m.name] = &m;
-    for (const char* name : {"Simple_Coated", "Partial_Coated", "RoughVariations_Coated", "BaseNorm_Coated", "CoatNorm_Coated", "SharedNorm_Coated"}) {
+    for (const char* name :
+         {"Simple_Coated", "Partial_Coated", "RoughVariations_Coated", "BaseNorm_Coated", "CoatNorm_Coated", "SharedNorm_Coated"}) {
         ASSERT_TRUE(byName.count(name)) << name;
         ASSERT_TRUE(byName[name]->coat) << name << " is coated";
         EXPECT_EQ(byName[name]->clearcoat, 1.0) << name;
@@ -146,10 +149,12 @@ TEST(Model, ReadsThePackagedSamplesWithTheirNodesAndMaps)
     EXPECT_FALSE(byName["Simple_Coated"]->coat->normalTexels) << "no clearcoatNormalTexture: the coat has the vertex normal";
     EXPECT_TRUE(byName["CoatNorm_Coated"]->coat->normalTexture.has_value()) << "clearcoatNormalTexture";
     EXPECT_FALSE(byName["CoatNorm_Coated"]->normalTexture.has_value()) << "the base under it has no normal map";
-    EXPECT_TRUE(byName["BaseNorm_Coated"]->normalTexture.has_value() && !byName["BaseNorm_Coated"]->coat->normalTexels) << "a mapped base under a smooth coat";
+    EXPECT_TRUE(byName["BaseNorm_Coated"]->normalTexture.has_value() && !byName["BaseNorm_Coated"]->coat->normalTexels)
+        << "a mapped base under a smooth coat";
     EXPECT_TRUE(byName["RoughVariations_Coated"]->coat->roughnessTexels) << "clearcoatRoughnessTexture";
     bool notedCoatTexture = false;
-    for (const std::string& note : coat.notes) notedCoatTexture |= note.find("'Partial_Coated' KHR_materials_clearcoat: clearcoatTexture ignored") != std::string::npos;
+    for (const std::string& note : coat.notes)
+        notedCoatTexture |= note.find("'Partial_Coated' KHR_materials_clearcoat: clearcoatTexture ignored") != std::string::npos;
     EXPECT_TRUE(notedCoatTexture) << "what is not modelled is said";
 }
 
@@ -187,10 +192,19 @@ TEST(Model, HostileAssetsOfItsOwnEndInOneLine)
         {"buffer-4gb", [](json& d) { d["buffers"][0]["byteLength"] = std::uint64_t{1} << 32; }, "Failed to decode"},
         {"uri-not-base64", [](json& d) { d["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@@ not base64 @@@@"; }, "Failed to decode"},
         {"image-not-an-image", [](json& d) { addNormalTexture(d, "not-an-image.png"); }, "not a PNG or JPEG"},
-        {"texture-past-the-end", [](json& d) { d["materials"][0]["normalTexture"] = {{"index", 5}}; }, "texture 5 does not exist"},
+        {"texture-past-the-end",
+         [](json& d) {
+             d["materials"][0]["normalTexture"] = {{"index", 5}};
+         },
+         "texture 5 does not exist"},
         {"zero-triangles", [](json& d) { d["accessors"][3]["count"] = 2; }, "no triangles"},
         {"view-past-the-buffer", [](json& d) { d["bufferViews"][0]["byteLength"] = 4096; }, "ends at byte 4096 of a 140-byte buffer"},
-        {"required-extension", [](json& d) { d["extensionsRequired"] = {"KHR_mesh_quantization"}; d["extensionsUsed"] = {"KHR_mesh_quantization"}; }, "KHR_mesh_quantization"},
+        {"required-extension",
+         [](json& d) {
+             d["extensionsRequired"] = {"KHR_mesh_quantization"};
+             d["extensionsUsed"] = {"KHR_mesh_quantization"};
+         },
+         "KHR_mesh_quantization"},
     };
     for (const auto& [name, edit, cause] : cases) {
         const std::string error = loadError(writeQuad(dir, name, edit));
@@ -199,7 +213,8 @@ TEST(Model, HostileAssetsOfItsOwnEndInOneLine)
         EXPECT_LT(error.size(), 400U) << name;
     }
     // Every corner at one UV: no tangent can be formed for the normal map.
-    const std::string degenerate = loadError(writeQuad(dir, "degenerate-uv", [](json& d) { addNormalTexture(d, "flat.png"); }, {0.5F, 0.5F, 0.5F, 0.5F, 0.5F, 0.5F, 0.5F, 0.5F}));
+    const std::string degenerate = loadError(
+        writeQuad(dir, "degenerate-uv", [](json& d) { addNormalTexture(d, "flat.png"); }, {0.5F, 0.5F, 0.5F, 0.5F, 0.5F, 0.5F, 0.5F, 0.5F}));
     EXPECT_NE(degenerate.find("degenerate UV layout"), std::string::npos) << degenerate;
     // The same quad with a real layout loads, its generated tangent along +u; the quad's v grows
     // along +y, so the bitangent (image-up, against glTF's v) is -y = -cross(n, t): w = -1.
@@ -218,7 +233,8 @@ TEST(Model, BadAssetsEndBeforeAnyDeviceWorkAndWriteNothing)
         expectOneLineError(result, "model ");
         EXPECT_FALSE(std::filesystem::exists(out)) << file << ": nothing is written for an asset that is refused";
     }
-    auto camera = runSpecaa("trade --no-progress --no-images --model " + sample("BoxTextured-glTF-Binary/BoxTextured.glb").string() + " --camera 1,2,3");
+    auto camera =
+        runSpecaa("trade --no-progress --no-images --model " + sample("BoxTextured-glTF-Binary/BoxTextured.glb").string() + " --camera 1,2,3");
     expectOneLineError(camera, "--camera: expected PX,PY,PZ,TX,TY,TZ,FOV");
 }
 
@@ -263,20 +279,24 @@ TEST(Model, ClearCoatLayersItsOwnLobeUnderItsFresnelWeight)
 {
     const auto dir = scratchDirectory("model-coat-" + std::to_string(getpid()));
     auto material = [](double baseColor, double roughness, bool coated) {
-        json m = {{"name", "quad"}, {"pbrMetallicRoughness", {{"baseColorFactor", {baseColor, baseColor, baseColor, 1.0}}, {"metallicFactor", 1.0}, {"roughnessFactor", roughness}}}};
+        json m = {{"name", "quad"},
+                  {"pbrMetallicRoughness",
+                   {{"baseColorFactor", {baseColor, baseColor, baseColor, 1.0}}, {"metallicFactor", 1.0}, {"roughnessFactor", roughness}}}};
         if (coated) m["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 1.0}, {"clearcoatRoughnessFactor", 0.3}};
         return m;
     };
     // The base: a rough dark metal (f0 0.2); the bare lobe: the coat's roughness at f0 1.
-    const std::vector<std::pair<std::string, json>> quads{{"coated", material(0.2, 0.8, true)}, {"base", material(0.2, 0.8, false)}, {"bare", material(1.0, 0.3, false)}};
+    const std::vector<std::pair<std::string, json>> quads{
+        {"coated", material(0.2, 0.8, true)}, {"base", material(0.2, 0.8, false)}, {"bare", material(1.0, 0.3, false)}};
     std::map<std::string, double> mean;
     for (const auto& [name, m] : quads) {
         const auto file = writeQuad(dir, name, [&](json& d) {
             d["materials"][0] = m;
             if (name == "coated") d["extensionsUsed"] = {"KHR_materials_clearcoat"};
         });
-        auto result = runSpecaa("trade --validation --no-progress --no-images --no-timing --size 32 --reference-samples 16 --frames 2 --variant none --model " +
-                                file.string() + " --camera 0.5,0.5,3,0.5,0.5,0,30 --light 0,0,1 --json " + (dir / (name + ".json")).string());
+        auto result =
+            runSpecaa("trade --validation --no-progress --no-images --no-timing --size 32 --reference-samples 16 --frames 2 --variant none --model " +
+                      file.string() + " --camera 0.5,0.5,3,0.5,0.5,0,30 --light 0,0,1 --json " + (dir / (name + ".json")).string());
         ASSERT_EQ(result.exitCode, 0) << result.out << result.err;
         const json report = json::parse(readFile(dir / (name + ".json")), nullptr, false);
         ASSERT_TRUE(report.is_object());

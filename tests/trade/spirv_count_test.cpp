@@ -16,7 +16,8 @@ InstructionClasses classesOf(const std::string& body)
     source.language = specaa::Language::Glsl;
     source.stage = specaa::Stage::Compute;
     source.name = "spirv-count-test";
-    source.text = "#version 450\nlayout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { vec4 v[]; };\nvoid main()\n{\n" + body + "\n}\n";
+    source.text =
+        "#version 450\nlayout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer B { vec4 v[]; };\nvoid main()\n{\n" + body + "\n}\n";
     return specaa::trade::countOptimizedInstructions(specaa::compileToSpirv(source)).classes;
 }
 
@@ -40,7 +41,7 @@ TEST(SpirvCount, LanesGoToTheUnitThatRunsThem)
     const specaa::trade::ClassRates& h200 = specaa::trade::classRatesByName("h200");
     std::string limiting;
     InstructionClasses work;
-    work.fp32 = 128; // one clock of FP32
+    work.fp32 = 128;   // one clock of FP32
     work.special = 32; // two clocks of the special-function unit: it limits
     EXPECT_DOUBLE_EQ(specaa::trade::classClocksPerPixel(work, h200, &limiting), 2.0);
     EXPECT_EQ(limiting, "special-function");

@@ -9,8 +9,8 @@
 namespace {
 
 using specaa::trade::Image;
-using specaa::trade::TaaResolve;
 using specaa::trade::taaJitter;
+using specaa::trade::TaaResolve;
 
 Image filled(int width, int height, float value) { return {width, height, std::vector<float>(std::size_t(width) * height * 3, value)}; }
 

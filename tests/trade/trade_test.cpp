@@ -184,7 +184,8 @@ const json& mapRun()
     static json report = [] {
         const auto dir = scratchDirectory("trade-maps-" + std::to_string(getpid()));
         auto result = runSpecaa("trade --validation --scene map-hammered-far --scene materials --size 32 --reference-samples 64 --frames 4"
-                                " --no-timing --no-progress --no-images --json " + (dir / "m.json").string());
+                                " --no-timing --no-progress --no-images --json " +
+                                (dir / "m.json").string());
         EXPECT_EQ(result.exitCode, 0) << result.err << result.out;
         return json::parse(readFile(dir / "m.json"), nullptr, false);
     }();
@@ -204,7 +205,8 @@ TEST(Trade, MapVarianceIsWhatAMinifiedNormalMapNeeds)
     EXPECT_TRUE(scene["normalMapped"].get<bool>());
     for (const char* mapped : {"map-variance", "map-and-geometric", "lean-anisotropic", "baked-roughness"}) {
         for (const char* other : {"none", "isotropic-jcgt"}) {
-            EXPECT_LT(double(variantOf(scene, mapped)["rmseToneMapped"]), double(variantOf(scene, other)["rmseToneMapped"])) << mapped << " " << other;
+            EXPECT_LT(double(variantOf(scene, mapped)["rmseToneMapped"]), double(variantOf(scene, other)["rmseToneMapped"]))
+                << mapped << " " << other;
             EXPECT_LT(std::abs(double(variantOf(scene, mapped)["bias"]) - 1.0), std::abs(double(variantOf(scene, other)["bias"]) - 1.0))
                 << mapped << " " << other;
         }
@@ -250,7 +252,8 @@ TEST(Trade, AFlatNormalMapChangesNothing)
     const json report = json::parse(readFile(dir / "f.json"), nullptr, false);
     ASSERT_TRUE(report.is_object());
     const json& scene = report["scenes"][0];
-    for (const auto& [mapped, twin] : {std::pair{"map-variance", "none"}, {"map-and-geometric", "isotropic-jcgt"}, {"lean-anisotropic", "anisotropic"}}) {
+    for (const auto& [mapped, twin] :
+         {std::pair{"map-variance", "none"}, {"map-and-geometric", "isotropic-jcgt"}, {"lean-anisotropic", "anisotropic"}}) {
         EXPECT_EQ(variantOf(scene, mapped)["rmseToneMapped"], variantOf(scene, twin)["rmseToneMapped"]) << mapped;
         EXPECT_EQ(variantOf(scene, mapped)["flicker"], variantOf(scene, twin)["flicker"]) << mapped;
     }
@@ -302,7 +305,8 @@ TEST(Trade, ReferenceAgreesWhereNothingAliases)
     std::ofstream(dir / "flat.json") << R"({"name": "flat", "camera": {"position": [0, -1, 4], "target": [0, 0, 0]},
         "light": {"direction": [0, 0.3, 1]}, "surface": {"shape": "plane"}, "material": {"alphaX": 0.5, "diffuse": 0.2}})";
     auto result = runSpecaa("trade --validation --no-progress --no-images --no-timing --size 32 --reference-samples 64 --frames 2"
-                            " --scene " + (dir / "flat.json").string() + " --json " + (dir / "f.json").string());
+                            " --scene " +
+                            (dir / "flat.json").string() + " --json " + (dir / "f.json").string());
     ASSERT_EQ(result.exitCode, 0) << result.err << result.out;
     const json report = json::parse(readFile(dir / "f.json"), nullptr, false);
     ASSERT_TRUE(report.is_object());
@@ -310,8 +314,7 @@ TEST(Trade, ReferenceAgreesWhereNothingAliases)
     const json& unfiltered = variantOf(scene, "none");
     EXPECT_LT(double(unfiltered["rmseToneMapped"]), 1e-3);
     EXPECT_NEAR(double(unfiltered["bias"]), 1.0, 1e-3);
-    for (const char* id : {"isotropic-jcgt", "isotropic-i3d", "max-eigenvalue", "sum-eigenvalues", "peer-unity-hdrp", "peer-filament",
-                           "peer-o3de"}) {
+    for (const char* id : {"isotropic-jcgt", "isotropic-i3d", "max-eigenvalue", "sum-eigenvalues", "peer-unity-hdrp", "peer-filament", "peer-o3de"}) {
         EXPECT_EQ(variantOf(scene, id)["rmseToneMapped"], unfiltered["rmseToneMapped"]) << id;
         EXPECT_EQ(variantOf(scene, id)["rmseLinear"], unfiltered["rmseLinear"]) << id;
     }
@@ -375,7 +378,8 @@ TEST(Trade, MalformedSceneFailsWithOneLine)
     expectSceneError(edited("0.1", "7"), "field material.alphaX: must be a number in [0.001, 1]");
     expectSceneError(edited("\"shape\"", "\"colour\": 1, \"shape\""), "unknown field surface.colour");
     expectSceneError(edited("plane", "torus"), "field surface.shape: must be one of plane, sphere");
-    expectSceneError(edited("\"alphaX\": 0.1", "\"alphaX\": 0.1, \"normalMap\": {\"builtin\": \"velvet\"}"), "field material.normalMap.builtin: must be one of");
+    expectSceneError(edited("\"alphaX\": 0.1", "\"alphaX\": 0.1, \"normalMap\": {\"builtin\": \"velvet\"}"),
+                     "field material.normalMap.builtin: must be one of");
     expectSceneError(edited("\"alphaX\": 0.1", "\"alphaX\": 0.1, \"normalMap\": {\"builtin\": \"hammered\", \"green\": \"directx\"}"),
                      "field material.normalMap.green: applies to map files");
     expectSceneError(edited("\"alphaX\": 0.1", "\"alphaX\": 0.1, \"roughnessMap\": {\"builtin\": \"clearcoat-roughness-stripes\"}"),
@@ -468,7 +472,8 @@ TEST(Trade, EveryFigureCanBeRecomputedFromTheFrameImages)
     const auto dir = scratchDirectory("trade-frame-images");
     constexpr int kFrames = 3, kSize = 16;
     const auto result = runSpecaa("trade --validation --no-progress --no-timing --size 16 --reference-samples 16 --frames 3 --scene sparkle "
-                                  "--variant isotropic-jcgt --frame-images --output " + dir.string());
+                                  "--variant isotropic-jcgt --frame-images --output " +
+                                  dir.string());
     ASSERT_EQ(result.exitCode, 0) << result.err;
     const json report = json::parse(readFile(dir / "trade.json"));
     const json& scene = report["scenes"][0];

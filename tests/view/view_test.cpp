@@ -39,16 +39,12 @@ constexpr int kUsageOrSetupError = 2;
 constexpr double kStartSeconds = 30;
 constexpr double kExitSeconds = 20;
 
-bool onPath(const std::string& program)
-{
-    return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
-}
+bool onPath(const std::string& program) { return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0; }
 
 // A child process with its stdout on a pipe (read line by line) and its stderr in a file.
 class Child {
 public:
-    Child(const std::vector<std::string>& arguments, const std::vector<std::string>& extraEnvironment, const std::string& errPath,
-          int displayFd = -1)
+    Child(const std::vector<std::string>& arguments, const std::vector<std::string>& extraEnvironment, const std::string& errPath, int displayFd = -1)
     {
         int out[2];
         if (pipe(out) != 0) return;
@@ -168,8 +164,9 @@ protected:
     // xdotool against the viewer's window (found by its title); true when it succeeded.
     bool xdotool(const std::string& arguments)
     {
-        return std::system(("DISPLAY=" + display_ + " timeout 10 xdotool search --sync --name 'specaa view' " + arguments +
-                            " >>" + (dir_ / "xdotool.log").string() + " 2>&1").c_str()) == 0;
+        return std::system(("DISPLAY=" + display_ + " timeout 10 xdotool search --sync --name 'specaa view' " + arguments + " >>" +
+                            (dir_ / "xdotool.log").string() + " 2>&1")
+                               .c_str()) == 0;
     }
     // trade's frame-0 images of `variant` (and of none) in sparkle at size x size.
     void renderWithTrade(const std::string& variant, int size)
@@ -265,10 +262,11 @@ TEST_F(ViewTest, ModelIsShownAsTradeRendersIt)
     ASSERT_TRUE(onPath("xdotool")) << "xdotool is missing (Debian: apt-get install xdotool; bootstrap.sh installs it)";
     const std::string model = "/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf";
     ASSERT_TRUE(std::filesystem::exists(model)) << model << " is missing: apt-get install assimp-testmodels";
-    const auto trade = runSpecaa("trade --no-progress --no-timing --model " + model + " --variant map-variance --size 64 --reference-samples 16 --frames 2 --output " +
-                                 (dir_ / "trade").string());
+    const auto trade = runSpecaa("trade --no-progress --no-timing --model " + model +
+                                 " --variant map-variance --size 64 --reference-samples 16 --frames 2 --output " + (dir_ / "trade").string());
     ASSERT_EQ(trade.exitCode, 0) << trade.err;
-    auto viewer = startViewer("--model " + model + " --variant isotropic-jcgt-albedo --size 64x64 --paused --screenshot " + (dir_ / "view.png").string());
+    auto viewer =
+        startViewer("--model " + model + " --variant isotropic-jcgt-albedo --size 64x64 --paused --screenshot " + (dir_ / "view.png").string());
     ASSERT_TRUE(viewer->started());
     ASSERT_TRUE(viewer->waitFor("showing ClearCoatTest | isotropic-jcgt-albedo ", kStartSeconds)) << viewer->output() << readFile(dir_ / "view.err");
     ASSERT_TRUE(xdotool("windowfocus --sync key Right")) << readFile(dir_ / "xdotool.log");
@@ -276,7 +274,8 @@ TEST_F(ViewTest, ModelIsShownAsTradeRendersIt)
     xdotool("windowfocus --sync key Escape");
     ASSERT_EQ(viewer->wait(kExitSeconds), 0) << readFile(dir_ / "view.err") << readFile(dir_ / "xdotool.log");
     EXPECT_LE(compareImages(dir_ / "view.png", dir_ / "trade" / "ClearCoatTest" / "map-variance.png").maxerror, kOneLevel);
-    EXPECT_GT(compareImages(dir_ / "view.png", dir_ / "trade" / "ClearCoatTest" / "none.png").rms_error, 1e-4) << "the filter changes the mapped materials";
+    EXPECT_GT(compareImages(dir_ / "view.png", dir_ / "trade" / "ClearCoatTest" / "none.png").rms_error, 1e-4)
+        << "the filter changes the mapped materials";
     expectNoValidationMessages(*viewer);
 }
 
@@ -293,7 +292,7 @@ TEST_F(ViewTest, ParameterAndSceneKeysChangeWhatIsShown)
         {"d", "alpha 0.0375 x 0.0375, sigma2 0.1989, kappa 0.16"}, // - 0.02
         {"0", "alpha 0.03 x 0.03, sigma2 0.1592, kappa 0.18"},     // the scene's own
         {"h", "heat map | paused | live RMSE"},
-        {"Tab", "showing horizon | none "},                         // the next built-in scene
+        {"Tab", "showing horizon | none "}, // the next built-in scene
     };
     for (const auto& [key, expected] : steps) {
         const std::size_t from = viewer->output().size();
@@ -364,8 +363,8 @@ TEST_F(ViewTest, CloseButtonExitsCleanly)
     auto viewer = startViewer("--size 64x64 --paused --screenshot " + (dir_ / "view.png").string());
     ASSERT_TRUE(viewer->started());
     ASSERT_TRUE(viewer->waitFor("64x64 px", kStartSeconds)) << viewer->output() << readFile(dir_ / "view.err");
-    ASSERT_EQ(std::system(("DISPLAY=" + display_ + " timeout 10 xdotool search --sync --name 'specaa view' >" +
-                           (dir_ / "window-id").string() + " 2>>" + (dir_ / "xdotool.log").string())
+    ASSERT_EQ(std::system(("DISPLAY=" + display_ + " timeout 10 xdotool search --sync --name 'specaa view' >" + (dir_ / "window-id").string() +
+                           " 2>>" + (dir_ / "xdotool.log").string())
                               .c_str()),
               0)
         << readFile(dir_ / "xdotool.log");

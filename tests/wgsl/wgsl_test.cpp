@@ -173,8 +173,10 @@ void expectTwins(const Twins& twins)
     for (const Signature& g : glsl) {
         std::string name = g.name;
         if (overloads[g.name] > 1) {
-            if (g.name == "specaaAlpha2QuadraticForm") name += g.args.size() == mostArgs[g.name] ? "WithDeterminant" : "";
-            else if (g.args.size() < mostArgs[g.name]) name += "Default";
+            if (g.name == "specaaAlpha2QuadraticForm")
+                name += g.args.size() == mostArgs[g.name] ? "WithDeterminant" : "";
+            else if (g.args.size() < mostArgs[g.name])
+                name += "Default";
         }
         if (twins.half) name += "F16";
         const auto found = byName.find(name);
@@ -211,10 +213,7 @@ TEST(WgslParity, CoreFormsHaveTheirTwinsWithTheSameArgumentsAndContracts)
     expectTwins({kSource / "include/specaa/shader/specaa_body.h", kSource / "wgsl/specaa.wgsl", false});
 }
 
-TEST(WgslParity, F16FormsHaveTheirTwins)
-{
-    expectTwins({kSource / "include/specaa/shader/specaa_body.h", kSource / "wgsl/specaa_f16.wgsl", true});
-}
+TEST(WgslParity, F16FormsHaveTheirTwins) { expectTwins({kSource / "include/specaa/shader/specaa_body.h", kSource / "wgsl/specaa_f16.wgsl", true}); }
 
 TEST(WgslParity, FragmentFormsHaveTheirTwinsAndUseFineDerivatives)
 {
