@@ -33,7 +33,7 @@ packages=(
   python3-venv                                   # Slang (second HLSL compiler) and naga (WGSL, in wgpu-native) come
                                                  # from PyPI's slangpy and wgpu wheels, each in a venv
   ca-certificates                                # pip's HTTPS to PyPI (and the npm registry's, for three.js)
-  chromium firefox-esr                           # the browser check (tests/web, docs/web.md): Chromium's ANGLE on SwiftShader
+  chromium chromium-sandbox firefox-esr          # the browser check (tests/web, docs/web.md): Chromium's ANGLE on SwiftShader (its setuid sandbox where user namespaces are not available: a chroot, most containers)
   libegl1 libegl-mesa0 libgl1-mesa-dri           # and Tint; Firefox's WebGL 2 on Mesa llvmpipe through EGL, and naga
   clang-format                                   # the format check (./bootstrap.sh format, .clang-format)
 )
