@@ -12,12 +12,80 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <optional>
+#include <utility>
 #include <string>
 
 namespace specaa::diagnosis {
 
 namespace {
+
+// A clause of a map kind's contract: how many inputs break it, and the first that does.
+struct Clause {
+    explicit Clause(const char* text) : words(text) {}
+    void record(bool violated, const std::string& example)
+    {
+        if (violated && count++ == 0) this->example = example;
+    }
+    const char* words;
+    std::size_t count = 0;
+    std::string example;
+};
+
+void addContractWords(std::vector<std::string>& words, std::initializer_list<const Clause*> clauses)
+{
+    for (const Clause* c : clauses) {
+        if (c->count) words.push_back(std::string("[contract] ") + c->words + ": on " + std::to_string(c->count) + " inputs, e.g. " + c->example);
+    }
+}
+
+// The hypothesis that explains the most finite outputs (ties: the fewest deviations), and how many.
+template <class Hypothesis, class Explains>
+std::pair<const Hypothesis*, std::size_t> closestHypothesis(const std::vector<Hypothesis>& hypotheses, std::size_t samples, Explains explains)
+{
+    const Hypothesis* best = nullptr;
+    std::size_t bestExplained = 0;
+    for (const Hypothesis& h : hypotheses) {
+        std::size_t explained = 0;
+        for (std::size_t i = 0; i < samples; ++i) explained += explains(h, i) ? 1 : 0;
+        if (!best || explained > bestExplained || (explained == bestExplained && h.deviations() < best->deviations())) {
+            best = &h;
+            bestExplained = explained;
+        }
+    }
+    return {best, bestExplained};
+}
+
+// The verdict's lines after the contract's: the closest hypothesis's deviations where it explains
+// every finite output, else [unexplained]; then the validation layers' messages.
+void addVerdictWords(std::vector<std::string>& words, const std::vector<std::string>& deviations, std::size_t explained, std::size_t finite,
+                     const char* term, const std::vector<std::string>& messages)
+{
+    if (explained == finite) {
+        words.insert(words.end(), deviations.begin(), deviations.end());
+    } else {
+        words.push_back("[unexplained] no known " + std::string(term) + " explains every output: the closest explains " + std::to_string(explained) +
+                        " of " + std::to_string(finite));
+    }
+    if (!messages.empty()) {
+        words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
+    }
+}
+
+// "deviates from SHIPPED:" and the lines, with the closest hypothesis's deviations as closest: where
+// none explains every output (never as the port's deviations).
+void printDeviation(std::ostream& out, const char* shipped, const std::vector<std::string>& words, const std::vector<std::string>& deviations,
+                    bool explainedAll)
+{
+    requireCatalogued(words);
+    out << "deviates from " << shipped << ":\n";
+    for (const std::string& w : words) out << "  " << w << "\n";
+    if (explainedAll) return;
+    for (const std::string& c : deviations.empty() ? std::vector<std::string>{"the shipped term"} : deviations) {
+        out << "    closest: " << (c.front() == '[' ? c.substr(c.find("] ") + 2) : c) << "\n";
+    }
+}
 
 // A map term on the filtered normal's length r, R NAME(R roughness, T averageNormalLength), against
 // saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)) (specaaFilterIsotropicNormalMapped with no
@@ -157,32 +225,21 @@ int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, 
         words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite) + " of " + std::to_string(samples.size()) + " inputs");
     // The contract: a flat map (r >= 1) leaves the roughness alone; the term never narrows; a shorter
     // average normal (more spread) never lowers the output.
-    struct Clause {
-        explicit Clause(const char* text) : words(text) {}
-        const char* words;
-        std::size_t count = 0;
-        std::string example;
-    };
     Clause flat{"changes the roughness where the map is flat (r >= 1: a map term is 0 there)"};
     Clause widens{"returns less than its input roughness (a map term only widens the lobe)"};
     Clause monotone{"is not monotone in r: a shorter average normal (more spread) lowers the output"};
-    auto record = [](Clause& c, bool violated, const std::string& example) {
-        if (violated && c.count++ == 0) c.example = example;
-    };
     for (std::size_t i = 0; i < samples.size(); ++i) {
         if (!finite[i]) continue;
         const double a = samples[i].alpha2;
         const std::string example = describe(i) + ": yours alpha2 " + number(outAlpha2[i]);
-        if (samples[i].r >= 1) record(flat, !close(outAlpha2[i], a, a), example);
-        record(widens, outAlpha2[i] < a - (t.relative * a + t.floor), example);
+        if (samples[i].r >= 1) flat.record(!close(outAlpha2[i], a, a), example);
+        widens.record(outAlpha2[i] < a - (t.relative * a + t.floor), example);
         if (i > 0 && samples[i - 1].alpha2 == a && samples[i].r < samples[i - 1].r && finite[i - 1]) {
-            record(monotone, outAlpha2[i] < outAlpha2[i - 1] - (t.relative * outAlpha2[i - 1] + t.floor),
-                   example + "; at r " + number(samples[i - 1].rIn) + ", alpha2 " + number(outAlpha2[i - 1]));
+            monotone.record(outAlpha2[i] < outAlpha2[i - 1] - (t.relative * outAlpha2[i - 1] + t.floor),
+                            example + "; at r " + number(samples[i - 1].rIn) + ", alpha2 " + number(outAlpha2[i - 1]));
         }
     }
-    for (const Clause* c : {&flat, &widens, &monotone}) {
-        if (c->count) words.push_back(std::string("[contract] ") + c->words + ": on " + std::to_string(c->count) + " inputs, e.g. " + c->example);
-    }
+    addContractWords(words, {&flat, &widens, &monotone});
 
     // The hypotheses, with constants and a plateau fitted per domain and shape from the smooth
     // (alpha2 = 0) inputs with 1/2 <= r < 1 and an unsaturated output.
@@ -222,42 +279,19 @@ int runNormalMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, 
         }
     }
     const std::size_t finiteCount = samples.size() - nonFinite;
-    const MapHypothesis* best = nullptr;
-    std::size_t bestExplained = 0;
-    for (const MapHypothesis& h : hypotheses) {
-        std::size_t explained = 0;
-        for (std::size_t i = 0; i < samples.size(); ++i) {
-            const double predicted = predictMap(h, samples[i].alpha2, samples[i].r);
-            if (finite[i] && close(outAlpha2[i], predicted, std::max(std::abs(predicted), samples[i].alpha2))) ++explained;
-        }
-        if (!best || explained > bestExplained || (explained == bestExplained && h.deviations() < best->deviations())) {
-            best = &h;
-            bestExplained = explained;
-        }
-    }
+    const auto [best, bestExplained] = closestHypothesis(hypotheses, samples.size(), [&](const MapHypothesis& h, std::size_t i) {
+        const double predicted = predictMap(h, samples[i].alpha2, samples[i].r);
+        return finite[i] && close(outAlpha2[i], predicted, std::max(std::abs(predicted), samples[i].alpha2));
+    });
     const std::vector<std::string> bugs = mapDeviationWords(*best);
-    if (bestExplained == finiteCount) {
-        words.insert(words.end(), bugs.begin(), bugs.end());
-    } else {
-        words.push_back("[unexplained] no known map term explains every output: the closest explains " + std::to_string(bestExplained) + " of " +
-                        std::to_string(finiteCount));
-    }
-    if (!messages.empty())
-        words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
+    addVerdictWords(words, bugs, bestExplained, finiteCount, "map term", messages);
     if (words.empty()) {
         out << "matches within " << static_cast<long long>(std::ceil(portUlp))
             << " ulp of the double-precision model (the shipped function on this device: " << static_cast<long long>(std::ceil(shippedUlp))
             << " ulp)\n";
         return kExitPassed;
     }
-    requireCatalogued(words);
-    out << "deviates from saturate(alpha2 + specaaNormalMapVarianceAlpha2(r)):\n";
-    for (const std::string& w : words) out << "  " << w << "\n";
-    if (bestExplained != finiteCount) {
-        for (const std::string& c : bugs.empty() ? std::vector<std::string>{"the shipped term"} : bugs) {
-            out << "    closest: " << (c.front() == '[' ? c.substr(c.find("] ") + 2) : c) << "\n";
-        }
-    }
+    printDeviation(out, "saturate(alpha2 + specaaNormalMapVarianceAlpha2(r))", words, bugs, bestExplained == finiteCount);
     // The inputs that show it: the largest departures from the shipped term, one per roughness.
     std::vector<std::size_t> order(samples.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -451,31 +485,20 @@ int runLeanMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, co
         words.push_back("[nan-inf] NaN or Inf outputs on " + std::to_string(nonFinite) + " of " + std::to_string(samples.size()) + " inputs");
     // The contract: a flat map (no spread) adds nothing; the term is a symmetric matrix, and positive
     // semidefinite on every input, the rounded moments included (else it narrows the lobe somewhere).
-    struct Clause {
-        explicit Clause(const char* text) : words(text) {}
-        const char* words;
-        std::size_t count = 0;
-        std::string example;
-    };
     Clause flat{"gives a term where the map is flat (the second moments are the mean's square: no spread, so no term)"};
     Clause symmetry{"returns a matrix that is not symmetric"};
     Clause semidefinite{"returns a term that is not positive semidefinite (it narrows the lobe in some direction)"};
     for (std::size_t i = 0; i < samples.size(); ++i) {
         if (!finite[i]) continue;
         const std::string example = describe(i) + ": yours " + matrix(port[i]);
-        auto record = [&](Clause& c, bool violated) {
-            if (violated && c.count++ == 0) c.example = example;
-        };
         const double scale = scaleOf(samples[i], model[i]);
         const auto& a = port[i];
         const double slack = t.relative * scale + t.floor;
-        record(flat, samples[i].flat && !close(a, {0, 0, 0}, scale));
-        record(symmetry, !symmetric[i]);
-        record(semidefinite, a[0] < -slack || a[2] < -slack || a[1] * a[1] > (std::max(a[0], 0.0) + slack) * (std::max(a[2], 0.0) + slack));
+        flat.record(samples[i].flat && !close(a, {0, 0, 0}, scale), example);
+        symmetry.record(!symmetric[i], example);
+        semidefinite.record(a[0] < -slack || a[2] < -slack || a[1] * a[1] > (std::max(a[0], 0.0) + slack) * (std::max(a[2], 0.0) + slack), example);
     }
-    for (const Clause* c : {&flat, &symmetry, &semidefinite}) {
-        if (c->count) words.push_back(std::string("[contract] ") + c->words + ": on " + std::to_string(c->count) + " inputs, e.g. " + c->example);
-    }
+    addContractWords(words, {&flat, &symmetry, &semidefinite});
 
     // The hypotheses, the constant fitted from the inputs that describe a spread (their trace).
     std::vector<double> ratios;
@@ -502,41 +525,18 @@ int runLeanMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, co
         }
     }
     const std::size_t finiteCount = samples.size() - nonFinite;
-    const LeanHypothesis* best = nullptr;
-    std::size_t bestExplained = 0;
-    for (const LeanHypothesis& h : hypotheses) {
-        std::size_t explained = 0;
-        for (std::size_t i = 0; i < samples.size(); ++i) {
-            const auto predicted = predictLean(h, samples[i]);
-            if (finite[i] && close(port[i], predicted, scaleOf(samples[i], predicted))) ++explained;
-        }
-        if (!best || explained > bestExplained || (explained == bestExplained && h.deviations() < best->deviations())) {
-            best = &h;
-            bestExplained = explained;
-        }
-    }
+    const auto [best, bestExplained] = closestHypothesis(hypotheses, samples.size(), [&](const LeanHypothesis& h, std::size_t i) {
+        const auto predicted = predictLean(h, samples[i]);
+        return finite[i] && close(port[i], predicted, scaleOf(samples[i], predicted));
+    });
     const std::vector<std::string> bugs = leanDeviationWords(*best);
-    if (bestExplained == finiteCount) {
-        words.insert(words.end(), bugs.begin(), bugs.end());
-    } else {
-        words.push_back("[unexplained] no known LEAN term explains every output: the closest explains " + std::to_string(bestExplained) + " of " +
-                        std::to_string(finiteCount));
-    }
-    if (!messages.empty())
-        words.push_back("[validation] " + std::to_string(messages.size()) + " validation messages, the first: " + boundedLine(messages.front(), 300));
+    addVerdictWords(words, bugs, bestExplained, finiteCount, "LEAN term", messages);
     if (words.empty()) {
         out << "matches within " << static_cast<long long>(std::ceil(portUlp)) << " ulp of the second moments' size, against the double-precision "
             << "model (the shipped function on this device: " << static_cast<long long>(std::ceil(shippedUlp)) << " ulp)\n";
         return kExitPassed;
     }
-    requireCatalogued(words);
-    out << "deviates from specaaNormalMapCovarianceAlpha2:\n";
-    for (const std::string& w : words) out << "  " << w << "\n";
-    if (bestExplained != finiteCount) {
-        for (const std::string& c : bugs.empty() ? std::vector<std::string>{"the shipped term"} : bugs) {
-            out << "    closest: " << (c.front() == '[' ? c.substr(c.find("] ") + 2) : c) << "\n";
-        }
-    }
+    printDeviation(out, "specaaNormalMapCovarianceAlpha2", words, bugs, bestExplained == finiteCount);
     // The inputs that show it: the four largest departures from the shipped term.
     std::vector<std::size_t> order(samples.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
