@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # specaa on a fresh Debian 12 machine, as root or as a user with sudo (apt-get runs through sudo):
 #   ./bootstrap.sh              install the Debian packages, build, run `specaa conform` on lavapipe
-#   ./bootstrap.sh test         install, build, run the test suite (ctest), then the browser check
-#                               (ctest -L web): the README's test command
+#   ./bootstrap.sh test         install, build, run the test suite (ctest): the README's test command
+#   ./bootstrap.sh web          install, build, run the browser check (ctest -L web: headless Chromium
+#                               and Firefox, docs/web.md)
 #   ./bootstrap.sh sanitize     the test suite again in a build with ASan + UBSan (build-sanitize/)
 #   ./bootstrap.sh fresh-root   the fresh-root check: the two commands above in a new Debian 12 root
 #                               (debootstrap minbase + chroot; needs root: without root or debootstrap
 #                               it says so in one line and passes, except under CI=true, where it fails)
 #   ./bootstrap.sh format       the format check: the C++ as .clang-format has it (clang-format --dry-run -Werror)
-#   ./bootstrap.sh ci           everything CI runs (.ci/run): format, test, sanitize, fresh-root
+#   ./bootstrap.sh ci           everything CI runs (.ci/run): format, test, web, sanitize, fresh-root
 #   ./bootstrap.sh deps         install the Debian packages only
 # Extra arguments after `conform` go to specaa conform (e.g. ./bootstrap.sh conform --count 4096).
 set -euo pipefail
@@ -83,10 +84,14 @@ build() {
   cmake --build build
 }
 
-# The suite, then the browser check as a stage of its own (label web: two browsers on software
-# rendering, one at a time, about 50 s on 2 cores; docs/web.md).
+# The suite (everything but label web).
 run_tests() {
   ctest --test-dir build --output-on-failure -j"$(nproc)" -LE web
+}
+
+# The browser check, a stage of its own (label web: two browsers on software rendering, one at a
+# time, 41 s on 2 cores; docs/web.md), so that the test command stays within its 8 minutes.
+run_web_check() {
   ctest --test-dir build --output-on-failure -L web
 }
 
@@ -130,10 +135,11 @@ mode="${1:-conform}"
 case "$mode" in
   deps) install_packages ;;
   test | check) install_packages; build; run_tests ;; # check: the old name, kept for one release
+  web) install_packages; build; run_web_check ;;
   sanitize) install_packages; install_slang; install_wgpu; install_web; run_sanitized_tests ;;
   fresh-root) run_fresh_root_check ;;
   format) install_packages; run_format_check ;;
-  ci) install_packages; run_format_check; build; run_tests; run_sanitized_tests; run_fresh_root_check ;;
+  ci) install_packages; run_format_check; build; run_tests; run_web_check; run_sanitized_tests; run_fresh_root_check ;;
   conform) install_packages; build; exec ./build/specaa conform --device llvmpipe "$@" ;;
-  *) echo "usage: $0 [conform [specaa conform options] | test | sanitize | fresh-root | format | ci | deps]" >&2; exit 2 ;;
+  *) echo "usage: $0 [conform [specaa conform options] | test | web | sanitize | fresh-root | format | ci | deps]" >&2; exit 2 ;;
 esac

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's two commands on a Debian 12 machine that never had the packages: a minimal root made
-# by debootstrap (variant minbase), this checkout copied in, then `./bootstrap.sh` and
-# `./bootstrap.sh test` run inside it with chroot. A package missing from bootstrap.sh fails here,
+# by debootstrap (variant minbase), this checkout copied in, then `./bootstrap.sh`,
+# `./bootstrap.sh test` and `./bootstrap.sh web` run inside it with chroot. A package missing from bootstrap.sh fails here,
 # where a machine that already has it would pass (glslang-dev's CMake package names
 # glslangValidator, which only glslang-tools ships). SPECAA_FRESH_ROOT_SANITIZE=1 also runs
 # `./bootstrap.sh sanitize` inside (the sanitizer stage on the fresh root's libraries and drivers).
@@ -83,5 +83,6 @@ run_inside() {
 }
 run_inside ./bootstrap.sh
 run_inside ./bootstrap.sh test
+run_inside ./bootstrap.sh web # the browsers, their sandboxes and three.js on a machine that never had them
 [ "${SPECAA_FRESH_ROOT_SANITIZE:-0}" = 1 ] && run_inside ./bootstrap.sh sanitize
 echo "fresh-root check: passed in $((SECONDS - start)) s"
