@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 namespace specaa::diagnosis {
 
@@ -115,6 +117,21 @@ bool explains(PortKind kind, const std::array<double, 3>& predicted, const PortO
 
 namespace {
 
+// k = c m^p by least squares in log-log over (m, k) points, m and k > 0: {c, p}, or NaNs where the
+// points do not determine a slope (every m the same), which no fit accepts.
+std::pair<double, double> fitPowerLaw(const std::vector<std::pair<double, double>>& points)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [m, k] : points) {
+        const double x = std::log(m), y = std::log(k);
+        sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    const double n = double(points.size()), denominator = n * sxx - sx * sx;
+    if (!(std::abs(denominator) > 0)) return {std::nan(""), std::nan("")};
+    const double exponent = (n * sxy - sx * sy) / denominator;
+    return {std::exp((sy - exponent * sx) / n), exponent};
+}
+
 // Kernels engines ship that are not quadratic in |d| (isotropic ports): each form's constants fitted
 // from the smooth (alpha2 = 0) inputs in each domain, where the output is the kernel itself whether
 // it is added or combined by max, from the unsaturated outputs (a power law by least squares in
@@ -151,15 +168,7 @@ void addAnisotropicKernelForms(const std::vector<Sample>& samples, const std::ve
             h.formWords = "linear in |d|: K = " + number(h.coefficient) + " M / sqrt(tr M), tr K = " + number(h.coefficient) +
                           " sqrt(|deltaU|^2 + |deltaV|^2) (fitted), not quadratic (M = dU dU^T + dV dV^T)";
         } else {
-            double sx = 0, sy = 0, sxx = 0, sxy = 0;
-            for (const auto& [t, k] : points) {
-                const double x = std::log(t), y = std::log(k);
-                sx += x, sy += y, sxx += x * x, sxy += x * y;
-            }
-            const double n = double(points.size()), denominator = n * sxx - sx * sx;
-            if (!(std::abs(denominator) > 0)) continue;
-            h.exponent = (n * sxy - sx * sy) / denominator;
-            h.coefficient = std::exp((sy - h.exponent * sx) / n);
+            std::tie(h.coefficient, h.exponent) = fitPowerLaw(points);
             h.formWords = "power law: K = " + number(h.coefficient) + " t^" + number(h.exponent - 1) + " M, tr K = " + number(h.coefficient) + " t^" +
                           number(h.exponent) + " of t = |deltaU|^2 + |deltaV|^2 (fitted), not 2 sigma2 M (M = dU dU^T + dV dV^T)";
         }
@@ -228,15 +237,7 @@ void addOtherKernelForms(PortKind kind, const std::vector<Sample>& samples, cons
                 if (points.size() < 3) continue;
                 double coefficient = 0, exponent = 1;
                 if (form == KernelForm::PowerOfSum || form == KernelForm::PowerOfLarger) {
-                    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-                    for (const auto& [m, k] : points) {
-                        const double x = std::log(m), y = std::log(k);
-                        sx += x, sy += y, sxx += x * x, sxy += x * y;
-                    }
-                    const double n = double(points.size()), denominator = n * sxx - sx * sx;
-                    if (!(std::abs(denominator) > 0)) continue;
-                    exponent = (n * sxy - sx * sy) / denominator;
-                    coefficient = std::exp((sy - exponent * sx) / n);
+                    std::tie(coefficient, exponent) = fitPowerLaw(points);
                 } else {
                     std::vector<double> ratios;
                     for (const auto& [m, k] : points) ratios.push_back(k / m);

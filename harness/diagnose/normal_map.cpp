@@ -437,7 +437,6 @@ int runLeanMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, co
     // spread, above it on the inputs that show it).
     const Tolerance t = toleranceOf(o.precision);
     const FloatFormat& format = formatOf(o.precision);
-    const LeanHypothesis shippedHypothesis;
     auto scaleOf = [](const LeanSample& s, const std::array<double, 3>& a) {
         return std::max({std::abs(a[0]), std::abs(a[2]), 2 * std::abs(s.secondMoments[0]), 2 * std::abs(s.secondMoments[2])});
     };
@@ -454,7 +453,13 @@ int runLeanMapDiagnose(const DiagnoseOptions& o, const CompileRecipe& recipe, co
         const float* y = portOutputs.data() + 4 * i;
         finite[i] = std::isfinite(y[0]) && std::isfinite(y[1]) && std::isfinite(y[2]) && std::isfinite(y[3]);
         port[i] = {y[0], 0.5 * (double(y[1]) + double(y[2])), y[3]};
-        model[i] = predictLean(shippedHypothesis, samples[i]);
+        // The reference is the catalogue's double-precision model of the shipped function; the
+        // shipped hypothesis below predicts the same values, as every hypothesis is a variant of it.
+        const LeanSample& sample = samples[i];
+        const double in[5] = {sample.meanSlope[0], sample.meanSlope[1], sample.secondMoments[0], sample.secondMoments[1], sample.secondMoments[2]};
+        double ideal[4] = {};
+        shipped->evaluateDouble(in, ideal);
+        model[i] = {ideal[0], ideal[1], ideal[3]};
         const double scale = scaleOf(samples[i], model[i]);
         symmetric[i] = !finite[i] || std::abs(double(y[1]) - double(y[2])) <= t.relative * scale + t.floor;
         const float* z = shippedOutputs.data() + 4 * i;

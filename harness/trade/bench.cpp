@@ -6,6 +6,7 @@
 #include "gpu/device.hpp"
 #include "gpu/options.hpp"
 #include "trade/maps.hpp"
+#include "trade/metrics.hpp"
 #include "trade/passes.hpp"
 #include "trade/renderer.hpp"
 #include "trade/scene.hpp"
@@ -126,20 +127,18 @@ struct ComparedPasses {
     std::size_t pixels = 0;
 };
 
-// RMSE of a's RGB against b's over the pixels both shade (alpha >= 0), relative to b's RMS there:
-// how far a shading strays from a reference, whatever the scene's brightness.
-double relativeRmse(const std::vector<float>& a, const std::vector<float>& b)
+// RMSE of a's RGB against b's over the pixels both shade (alpha >= 0), relative to b's RMS there
+// (metrics.hpp's rmse, against black for the RMS): how far a shading strays from a reference,
+// whatever the scene's brightness. RGBA32F images of size x size.
+double relativeRmse(const std::vector<float>& a, const std::vector<float>& b, std::uint32_t size)
 {
-    double squaredError = 0, squaredReference = 0;
-    for (std::size_t p = 0; p + 3 < std::min(a.size(), b.size()); p += 4) {
-        if (a[p + 3] < 0 || b[p + 3] < 0) continue;
-        for (int c = 0; c < 3; ++c) {
-            const double d = double(a[p + c]) - double(b[p + c]);
-            squaredError += d * d;
-            squaredReference += double(b[p + c]) * double(b[p + c]);
-        }
-    }
-    return squaredReference > 0 ? std::sqrt(squaredError / squaredReference) : 0;
+    const int side = static_cast<int>(size);
+    PixelMask shaded(std::size_t{size} * size);
+    for (std::size_t p = 0; p < shaded.size(); ++p) shaded[p] = a[4 * p + 3] >= 0 && b[4 * p + 3] >= 0;
+    const Image reference = linearImage(b, side, side);
+    const Image black{side, side, std::vector<float>(reference.rgb.size(), 0.0F)};
+    const double scale = rmse(reference, black, shaded);
+    return scale > 0 ? rmse(linearImage(a, side, side), reference, shaded) / scale : 0;
 }
 
 ComparedPasses comparePasses(const std::vector<float>& fragment, const std::vector<float>& compute, std::uint32_t size)
@@ -440,7 +439,7 @@ int runBench(const BenchOptions& options, const CompileRecipe& recipe, std::ostr
                     const LightRow& row = lightRows[i + k];
                     const double fragmentAdded = medianOf(ns[i + k]) - fragmentBase,
                                  computeAdded = medianOf(ns[lightRows.size() + i + k]) - computeBase;
-                    const double error = relativeRmse(row.image, exact.image);
+                    const double error = relativeRmse(row.image, exact.image, options.checkSize);
                     auto cell = [&](double added, double base) {
                         return k == 0 ? formatNumber(base / 1e6, 3) + " ms"
                                       : formatNumber(added / 1e3, 1) + " (" + formatNumber(added / pixels, 4) + ")";
