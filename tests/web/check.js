@@ -2,6 +2,8 @@
 // WebGPU, and posts every log, readback and capture to run_browser_check.py, which judges them.
 // Nothing here decides pass or fail: the page reports, the Python side compares with the model.
 
+import { glslProbe, glslVertex } from '/harness/web/shaders.js';
+
 const browser = new URLSearchParams(location.search).get('browser');
 const post = (what, body) => fetch(`/__check/${what}/${browser}`, { method: 'POST', body });
 const progress = (text) => post('progress', text);
@@ -27,11 +29,9 @@ const literal = (value) => Number(value).toPrecision(17);
 // WebGL 2
 // ---------------------------------------------------------------------------------------------
 
-const fullScreenVertex = `#version 300 es
-void main() {
-  vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-  gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
-}`;
+// The full-screen triangle and the WebGL 2 derivative probe are the page's own (harness/web), so
+// the probe checked here is the one the page shows.
+const fullScreenVertex = glslVertex;
 
 // The analytic field of field_model.py, in the same operations (X, Y, q exact in fp32). highp
 // even in the mediump render: the field is the model's input, the filter is what runs relaxed.
@@ -58,15 +58,6 @@ void main() {
 }`;
 }
 
-// dFdx of x*y is the row's y with fine derivatives and the same for all four pixels of a quad
-// with coarse ones (dFdy likewise with columns): field_model.derivative_mode reads it.
-const glslProbe = `#version 300 es
-precision highp float;
-out vec4 derivatives;
-void main() {
-  float f = gl_FragCoord.x * gl_FragCoord.y;
-  derivatives = vec4(dFdx(f), dFdy(f), 0.0, 1.0);
-}`;
 
 function compileProgram(gl, vertexSource, fragmentSource) {
   const compile = (type, source) => {
