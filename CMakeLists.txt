@@ -60,6 +60,8 @@ find_package(glslang CONFIG REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
+# Python runs at build time: the single files below and the harness's embedded pass shaders.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_subdirectory(harness)
 
 # The single-file copies (single/ in the source tree, committed for users who paste; single/web/ the
@@ -67,7 +69,6 @@ add_subdirectory(harness)
 # writes them to build/single from the headers; a test requires the committed ones to be equal,
 # and `cmake --build build --target specaa_update_single_files` refreshes them (and
 # wgsl/specaa_f16.wgsl, made the same way).
-find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(SPECAA_SINGLE_FILES)
 foreach(file glsl/specaa.glsl glsl/specaa_fragment.glsl glsl/specaa_compute.glsl hlsl/specaa.hlsl hlsl/specaa_fragment.hlsl
              hlsl/specaa_compute.hlsl)

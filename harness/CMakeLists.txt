@@ -45,7 +45,32 @@ add_library(specaa_catalogue STATIC
 target_compile_options(specaa_catalogue PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(specaa_catalogue PUBLIC specaa_gpu specaa_model nlohmann_json::nlohmann_json)
 
+# The fragment and compute pass shaders (conform/shaders), carried in the binary: conform runs them
+# against any --shader-root, a single-file tree included.
+set(SPECAA_PASS_SHADERS
+  kFullscreenTriangleVert=conform/shaders/fullscreen_triangle.vert
+  kFragmentFormsGlsl=conform/shaders/fragment_forms.frag
+  kFragmentFormsHlsl=conform/shaders/fragment_forms.hlsl
+  kFragmentFormsWgsl=conform/shaders/fragment_forms.wgsl
+  kComputeFormsGlsl=conform/shaders/compute_forms.comp
+  kComputeFormsHlsl=conform/shaders/compute_forms.hlsl)
+set(SPECAA_PASS_SHADER_ARGUMENTS)
+set(SPECAA_PASS_SHADER_FILES)
+foreach(entry IN LISTS SPECAA_PASS_SHADERS)
+  string(REPLACE "=" ";" pair "${entry}")
+  list(GET pair 0 symbol)
+  list(GET pair 1 file)
+  list(APPEND SPECAA_PASS_SHADER_ARGUMENTS ${symbol}=${CMAKE_CURRENT_SOURCE_DIR}/${file})
+  list(APPEND SPECAA_PASS_SHADER_FILES ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+endforeach()
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/conform/pass_shaders.cpp
+  COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/embed_text.py ${CMAKE_CURRENT_BINARY_DIR}/conform/pass_shaders.cpp
+          conform/pass_shaders.hpp specaa::passshaders ${SPECAA_PASS_SHADER_ARGUMENTS}
+  DEPENDS ${PROJECT_SOURCE_DIR}/cmake/embed_text.py ${SPECAA_PASS_SHADER_FILES}
+  COMMENT "the conform pass shaders, embedded")
+
 add_library(specaa_conform STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/conform/pass_shaders.cpp
   conform/gate.cpp
   conform/conform.cpp
   conform/form_pass.cpp

@@ -35,7 +35,7 @@ string(REPLACE ";" "," SPECAA_WEB_PASTE_SKIPPED_TEXT "${SPECAA_WEB_PASTE_SKIPPED
 # These need a Vulkan device (lavapipe in CI) and the validation layers; a missing one fails them.
 add_executable(specaa_harness_tests
   gpu/targets_test.cpp gpu/cross_compile_test.cpp gpu/slang_test.cpp
-  conform/headers_test.cpp conform/conform_test.cpp conform/filtered_specular_test.cpp
+  conform/headers_test.cpp conform/conform_test.cpp conform/filtered_specular_test.cpp conform/form_pass_test.cpp
   cli/cli_test.cpp cli/bad_input_test.cpp)
 target_include_directories(specaa_harness_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(specaa_harness_tests PRIVATE specaa_conform GTest::gtest_main)

@@ -2,6 +2,7 @@
 
 #include "common/error.hpp"
 #include "conform/form_pass.hpp"
+#include "conform/pass_shaders.hpp"
 #include "catalogue/inputs.hpp"
 #include "specaa/model_compute.hpp"
 
@@ -17,132 +18,39 @@ using namespace formpass; // the constants and image size shared with the fragme
 // kImageSize^2 pixels: 8 x 8 tiles of 8 x 8 pixels, one workgroup of 64 lanes each.
 constexpr std::uint32_t kTiles = (kImageSize / 8) * (kImageSize / 8);
 
-// Per pixel the shader writes its inputs, then each case's result.
-constexpr int kNormal = 0, kTangent = 3, kBitangent = 6, kHalfvector = 9, kSurfaceId = 12, kTileIndex = 13;
-constexpr int kInputs = 14;
-constexpr int kModelValues = 31; // the cases' result floats, in kCases order
-constexpr int kStride = kInputs + kModelValues;
-const std::vector<FormCase> kCases{{{"specaaFilterAnisotropicCompute", 4},
-                                    {"specaaFilterAxisAlignedCompute", 2},
-                                    {"specaaFilterAnisotropicStableCompute", 4},
-                                    {"specaaFilterAxisAlignedStableCompute", 2},
-                                    {"specaaFilterKaplanyan2016Compute", 2},
-                                    {"specaaFilterIsotropicCompute", 1},
-                                    {"specaaFilterIsotropicMaxEigenvalueCompute", 1},
-                                    {"specaaFilterIsotropicSumEigenvaluesCompute", 1},
-                                    {"specaaFilterKaplanyan2016DeferredCompute", 1},
-                                    {"specaaFilterIsotropicNormalMappedCompute", 1},
-                                    {"specaaFilterAnisotropicNormalMappedCompute", 4},
-                                    {"specaaQuadDeltaX", 3},
-                                    {"specaaQuadDeltaY", 3},
-                                    {"specaaQuadTilePixel", 2}}};
+// Per pixel the shader (conform/shaders/compute_forms.*) stores its inputs, then each case's
+// result, in this order.
+using enum ValueShape;
+constexpr PassValue kValues[] = {
+    {"normalWS", Vec3, nullptr},
+    {"tangentWS", Vec3, nullptr},
+    {"bitangentWS", Vec3, nullptr},
+    {"halfvectorTS", Vec3, nullptr},
+    {"surfaceId", Scalar, nullptr, true},
+    {"tileIndex", Scalar, nullptr, true},
+    {"anisotropic", Mat2, "specaaFilterAnisotropicCompute"},
+    {"axisAligned", Vec2, "specaaFilterAxisAlignedCompute"},
+    {"anisotropicStable", Mat2, "specaaFilterAnisotropicStableCompute"},
+    {"axisAlignedStable", Vec2, "specaaFilterAxisAlignedStableCompute"},
+    {"kaplanyan", Vec2, "specaaFilterKaplanyan2016Compute"},
+    {"isotropic", Scalar, "specaaFilterIsotropicCompute"},
+    {"maxEigenvalue", Scalar, "specaaFilterIsotropicMaxEigenvalueCompute"},
+    {"sumEigenvalues", Scalar, "specaaFilterIsotropicSumEigenvaluesCompute"},
+    {"deferred", Scalar, "specaaFilterKaplanyan2016DeferredCompute"},
+    {"normalMapped", Scalar, "specaaFilterIsotropicNormalMappedCompute"},
+    {"anisotropicNormalMapped", Mat2, "specaaFilterAnisotropicNormalMappedCompute"},
+    {"deltaX", Vec3, "specaaQuadDeltaX"},
+    {"deltaY", Vec3, "specaaQuadDeltaY"},
+    {"pixel", Vec2, "specaaQuadTilePixel", true},
+};
+const std::vector<FormCase> kCases = casesOf(kValues);
+constexpr int kStride = strideOf(kValues);
+constexpr int kInputs = inputCountOf(kValues);
+constexpr int kSurfaceId = offsetOf(kValues, "surfaceId");
+constexpr int kTileIndex = offsetOf(kValues, "tileIndex");
+constexpr int kModelValues = resultCountOf(kValues); // the gate's arrays are sized at compile time
 
 constexpr std::uint32_t kBackground = 65535; // no surface: NaN attributes, which must reach no neighbour
-
-// The fragment pass's height field, cut into surfaces: in the top half slanted bands (triangle
-// edges at two angles, meeting in every shape a quad can straddle), in the bottom half a hash of
-// the pixel over three surfaces and the background (every mix of IDs in a quad, diagonals
-// included). Each surface tilts the normal its own way, so a difference across two surfaces is
-// far from one within a surface. The IDs stay below 2^16 so that they travel exactly as floats.
-const char* kGlslCompute = R"(#version 450
-#extension GL_GOOGLE_include_directive : require
-#include "specaa_compute.glsl"
-layout(local_size_x = 64) in;
-layout(std430, set = 0, binding = 0) writeonly buffer SpecaaPixels { float specaaPixels[]; };
-void main()
-{
-    uint tileIndex = gl_SubgroupID * gl_SubgroupSize + gl_SubgroupInvocationID;
-    uvec2 pixel = uvec2(gl_WorkGroupID.x % TILES_X, gl_WorkGroupID.x / TILES_X) * 8u + specaaQuadTilePixel(tileIndex);
-    vec2 centre = vec2(pixel) + 0.5;
-    uint surfaceId;
-    if (pixel.y < SIZE / 2u) {
-        surfaceId = uint(floor((centre.x * 0.61 + centre.y * 0.37) / 6.0)) + 16u * uint(floor((centre.y * 0.83 - centre.x * 0.29 + 64.0) / 7.0));
-    } else {
-        uint hash = (pixel.x * 73856093u) ^ (pixel.y * 19349663u);
-        surfaceId = (hash >> 13u) % 9u == 0u ? BACKGROUND : 1000u + (hash >> 7u) % 3u;
-    }
-    const vec2 frequency = vec2(0.29, 0.19);
-    const float amplitude = 2.5;
-    vec2 phase = centre * frequency;
-    vec2 tilt = 0.15 * vec2(float(surfaceId % 3u) - 1.0, float((surfaceId / 3u) % 3u) - 1.0);
-    vec2 slope = amplitude * frequency * vec2(cos(phase.x) * sin(phase.y), sin(phase.x) * cos(phase.y)) + tilt;
-    vec3 normalWS = surfaceId == BACKGROUND ? vec3(uintBitsToFloat(0x7fc00000u)) : normalize(vec3(-slope, 1.0));
-    vec3 tangentWS = normalize(vec3(1.0, 0.0, slope.x));
-    vec3 bitangentWS = cross(normalWS, tangentWS);
-    vec3 halfvectorTS = specaaHalfvectorTS(tangentWS, bitangentWS, normalWS, vec3(0.0, 0.0, 1.0), normalize(vec3(0.3, 0.2, 1.0)));
-    mat2 anisotropic = specaaFilterAnisotropicCompute(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId, SIGMA2);
-    vec2 axisAligned = specaaFilterAxisAlignedCompute(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId, SIGMA2, KAPPA);
-    mat2 anisotropicStable = specaaFilterAnisotropicStableCompute(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId, SIGMA2);
-    vec2 axisAlignedStable = specaaFilterAxisAlignedStableCompute(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId);
-    vec2 kaplanyan = specaaFilterKaplanyan2016Compute(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId);
-    float isotropic = specaaFilterIsotropicCompute(ALPHA2, normalWS, surfaceId);
-    float maxEigenvalue = specaaFilterIsotropicMaxEigenvalueCompute(ALPHA2, normalWS, surfaceId, SIGMA2, KAPPA);
-    float sumEigenvalues = specaaFilterIsotropicSumEigenvaluesCompute(ALPHA2, normalWS, surfaceId, SIGMA2, KAPPA);
-    float deferred = specaaFilterKaplanyan2016DeferredCompute(ALPHA2, normalWS, tangentWS, bitangentWS, normalWS, surfaceId, SIGMA2, KAPPA);
-    float normalMapped = specaaFilterIsotropicNormalMappedCompute(ALPHA2, normalWS, AVERAGE_NORMAL_LENGTH, surfaceId);
-    mat2 anisotropicNormalMapped = specaaFilterAnisotropicNormalMappedCompute(vec2(ALPHA2X, ALPHA2Y), halfvectorTS, mat2(MAP_XX, MAP_XY, MAP_XY, MAP_YY), surfaceId, SIGMA2);
-    vec3 deltaX = specaaQuadDeltaX(normalWS, surfaceId);
-    vec3 deltaY = specaaQuadDeltaY(normalWS, surfaceId);
-    float values[STRIDE] = float[STRIDE](normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
-        bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, float(surfaceId), float(tileIndex),
-        anisotropic[0][0], anisotropic[1][0], anisotropic[0][1], anisotropic[1][1], axisAligned.x, axisAligned.y,
-        anisotropicStable[0][0], anisotropicStable[1][0], anisotropicStable[0][1], anisotropicStable[1][1],
-        axisAlignedStable.x, axisAlignedStable.y,
-        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred, normalMapped,
-        anisotropicNormalMapped[0][0], anisotropicNormalMapped[1][0], anisotropicNormalMapped[0][1], anisotropicNormalMapped[1][1],
-        deltaX.x, deltaX.y, deltaX.z, deltaY.x, deltaY.y, deltaY.z, float(pixel.x), float(pixel.y));
-    uint base = (pixel.y * SIZE + pixel.x) * uint(STRIDE);
-    for (int i = 0; i < STRIDE; ++i) specaaPixels[base + uint(i)] = values[i];
-}
-)";
-
-const char* kHlslCompute = R"(#include "specaa_compute.hlsl"
-[[vk::binding(0, 0)]] RWStructuredBuffer<float> specaaPixels;
-[numthreads(64, 1, 1)] void main(uint3 group : SV_GroupID, uint tileIndex : SV_GroupIndex)
-{
-    uint2 pixel = uint2(group.x % TILES_X, group.x / TILES_X) * 8u + specaaQuadTilePixel(tileIndex);
-    float2 centre = float2(pixel) + 0.5;
-    uint surfaceId;
-    if (pixel.y < SIZE / 2u) {
-        surfaceId = uint(floor((centre.x * 0.61 + centre.y * 0.37) / 6.0)) + 16u * uint(floor((centre.y * 0.83 - centre.x * 0.29 + 64.0) / 7.0));
-    } else {
-        uint hash = (pixel.x * 73856093u) ^ (pixel.y * 19349663u);
-        surfaceId = (hash >> 13u) % 9u == 0u ? BACKGROUND : 1000u + (hash >> 7u) % 3u;
-    }
-    const float2 frequency = float2(0.29, 0.19);
-    const float amplitude = 2.5;
-    float2 phase = centre * frequency;
-    float2 tilt = 0.15 * float2(float(surfaceId % 3u) - 1.0, float((surfaceId / 3u) % 3u) - 1.0);
-    float2 slope = amplitude * frequency * float2(cos(phase.x) * sin(phase.y), sin(phase.x) * cos(phase.y)) + tilt;
-    float3 normalWS = surfaceId == BACKGROUND ? asfloat(uint3(0x7fc00000u, 0x7fc00000u, 0x7fc00000u)) : normalize(float3(-slope, 1.0));
-    float3 tangentWS = normalize(float3(1.0, 0.0, slope.x));
-    float3 bitangentWS = cross(normalWS, tangentWS);
-    float3 halfvectorTS = specaaHalfvectorTS(tangentWS, bitangentWS, normalWS, float3(0.0, 0.0, 1.0), normalize(float3(0.3, 0.2, 1.0)));
-    float2x2 anisotropic = specaaFilterAnisotropicCompute(float2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId, SIGMA2);
-    float2 axisAligned = specaaFilterAxisAlignedCompute(float2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId, SIGMA2, KAPPA);
-    float2x2 anisotropicStable = specaaFilterAnisotropicStableCompute(float2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId, SIGMA2);
-    float2 axisAlignedStable = specaaFilterAxisAlignedStableCompute(float2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId);
-    float2 kaplanyan = specaaFilterKaplanyan2016Compute(float2(ALPHA2X, ALPHA2Y), halfvectorTS, surfaceId);
-    float isotropic = specaaFilterIsotropicCompute(ALPHA2, normalWS, surfaceId);
-    float maxEigenvalue = specaaFilterIsotropicMaxEigenvalueCompute(ALPHA2, normalWS, surfaceId, SIGMA2, KAPPA);
-    float sumEigenvalues = specaaFilterIsotropicSumEigenvaluesCompute(ALPHA2, normalWS, surfaceId, SIGMA2, KAPPA);
-    float deferred = specaaFilterKaplanyan2016DeferredCompute(ALPHA2, normalWS, tangentWS, bitangentWS, normalWS, surfaceId, SIGMA2, KAPPA);
-    float normalMapped = specaaFilterIsotropicNormalMappedCompute(ALPHA2, normalWS, AVERAGE_NORMAL_LENGTH, surfaceId);
-    float2x2 anisotropicNormalMapped = specaaFilterAnisotropicNormalMappedCompute(float2(ALPHA2X, ALPHA2Y), halfvectorTS, float2x2(MAP_XX, MAP_XY, MAP_XY, MAP_YY), surfaceId, SIGMA2);
-    float3 deltaX = specaaQuadDeltaX(normalWS, surfaceId);
-    float3 deltaY = specaaQuadDeltaY(normalWS, surfaceId);
-    float values[STRIDE] = {normalWS.x, normalWS.y, normalWS.z, tangentWS.x, tangentWS.y, tangentWS.z,
-        bitangentWS.x, bitangentWS.y, bitangentWS.z, halfvectorTS.x, halfvectorTS.y, halfvectorTS.z, float(surfaceId), float(tileIndex),
-        anisotropic[0][0], anisotropic[0][1], anisotropic[1][0], anisotropic[1][1], axisAligned.x, axisAligned.y,
-        anisotropicStable[0][0], anisotropicStable[0][1], anisotropicStable[1][0], anisotropicStable[1][1],
-        axisAlignedStable.x, axisAlignedStable.y,
-        kaplanyan.x, kaplanyan.y, isotropic, maxEigenvalue, sumEigenvalues, deferred, normalMapped,
-        anisotropicNormalMapped[0][0], anisotropicNormalMapped[0][1], anisotropicNormalMapped[1][0], anisotropicNormalMapped[1][1],
-        deltaX.x, deltaX.y, deltaX.z, deltaY.x, deltaY.y, deltaY.z, float(pixel.x), float(pixel.y)};
-    uint base = (pixel.y * SIZE + pixel.x) * uint(STRIDE);
-    for (int i = 0; i < STRIDE; ++i) specaaPixels[base + uint(i)] = values[i];
-}
-)";
 
 // The pass's own defines beside the shared ones: tiles per row and the background's ID.
 std::string quadDefines()
@@ -150,7 +58,7 @@ std::string quadDefines()
     return "#define TILES_X " + std::to_string(kImageSize / 8) + "u\n#define BACKGROUND " + std::to_string(kBackground) + "u\n";
 }
 
-const float* pixelAt(const float* pixels, std::uint32_t x, std::uint32_t y) { return pixels + (y * kImageSize + x) * kStride; }
+const float* pixelAt(const float* pixels, std::uint32_t x, std::uint32_t y) { return pixels + (std::size_t{y} * kImageSize + x) * kStride; }
 
 // Every case's model at one pixel from its quad's shader inputs and surface IDs.
 template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std::uint32_t y, T* out)
@@ -161,7 +69,8 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     auto quadPixel = [&](int i) {
         return pixelAt(pixels, (x & ~1U) + static_cast<std::uint32_t>(i & 1), (y & ~1U) + static_cast<std::uint32_t>(i >> 1));
     };
-    auto load3 = [&](int offset) {
+    auto load3 = [&](const char* variable) {
+        const int offset = offsetOf(kValues, variable);
         Quad<Vec3<T>> quad;
         for (int i = 0; i < 4; ++i) {
             const float* p = quadPixel(i) + offset;
@@ -172,60 +81,34 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     model::QuadSurfaces surfaces;
     for (int i = 0; i < 4; ++i) surfaces[i] = static_cast<std::uint32_t>(quadPixel(i)[kSurfaceId]);
     const model::QuadPixel pixel{static_cast<int>(x & 1U), static_cast<int>(y & 1U)};
-    const auto normal = load3(kNormal);
-    const auto tangent = load3(kTangent);
-    const auto bitangent = load3(kBitangent);
-    const auto halfvector = load3(kHalfvector);
+    const auto normal = load3("normalWS");
+    const auto tangent = load3("tangentWS");
+    const auto bitangent = load3("bitangentWS");
+    const auto halfvector = load3("halfvectorTS");
     const Vec2<T> alpha2XY{T(kAlpha2X), T(kAlpha2Y)};
     const T sigma2 = T(kSigma2), kappa = T(kKappa), alpha2 = T(kAlpha2);
     const T defaultSigma2 = T(model::kDefaultSigma2), defaultKappa = T(model::kDefaultKappa);
-    const model::Mat2<T> anisotropic = model::filterAnisotropicCompute(alpha2XY, halfvector, surfaces, pixel, sigma2);
-    const Vec2<T> axisAligned = model::filterAxisAlignedCompute(alpha2XY, halfvector, surfaces, pixel, sigma2, kappa);
-    const model::Mat2<T> anisotropicStable = model::filterAnisotropicStableCompute(alpha2XY, halfvector, surfaces, pixel, sigma2);
-    const Vec2<T> axisAlignedStable = model::filterAxisAlignedStableCompute(alpha2XY, halfvector, surfaces, pixel, defaultSigma2, defaultKappa);
-    const Vec2<T> kaplanyan = model::filterKaplanyan2016Compute(alpha2XY, halfvector, surfaces, pixel, defaultSigma2, defaultKappa);
     const model::Mat2<T> mapMatrix{Vec2<T>{T(kMapXX), T(kMapXY)}, Vec2<T>{T(kMapXY), T(kMapYY)}};
-    const model::Mat2<T> anisotropicNormalMapped =
-        model::filterAnisotropicNormalMappedCompute(alpha2XY, halfvector, mapMatrix, surfaces, pixel, sigma2);
-    const Vec3<T> deltaX = model::quadDeltaX(normal, surfaces, pixel);
-    const Vec3<T> deltaY = model::quadDeltaY(normal, surfaces, pixel);
+    ModelValues<T> values(kValues, out);
+    values.putMat2("anisotropic", model::filterAnisotropicCompute(alpha2XY, halfvector, surfaces, pixel, sigma2));
+    values.putVec2("axisAligned", model::filterAxisAlignedCompute(alpha2XY, halfvector, surfaces, pixel, sigma2, kappa));
+    values.putMat2("anisotropicStable", model::filterAnisotropicStableCompute(alpha2XY, halfvector, surfaces, pixel, sigma2));
+    values.putVec2("axisAlignedStable", model::filterAxisAlignedStableCompute(alpha2XY, halfvector, surfaces, pixel, defaultSigma2, defaultKappa));
+    values.putVec2("kaplanyan", model::filterKaplanyan2016Compute(alpha2XY, halfvector, surfaces, pixel, defaultSigma2, defaultKappa));
+    values.put("isotropic", model::filterIsotropicCompute(alpha2, normal, surfaces, pixel, defaultSigma2, defaultKappa));
+    values.put("maxEigenvalue", model::filterIsotropicMaxEigenvalueCompute(alpha2, normal, surfaces, pixel, sigma2, kappa));
+    values.put("sumEigenvalues", model::filterIsotropicSumEigenvaluesCompute(alpha2, normal, surfaces, pixel, sigma2, kappa));
+    values.put("deferred", model::filterKaplanyan2016DeferredCompute(alpha2, normal, tangent, bitangent, normal, surfaces, pixel, sigma2, kappa));
+    values.put("normalMapped",
+               model::filterIsotropicNormalMappedCompute(alpha2, normal, T(kAverageNormalLength), surfaces, pixel, defaultSigma2, defaultKappa));
+    values.putMat2("anisotropicNormalMapped", model::filterAnisotropicNormalMappedCompute(alpha2XY, halfvector, mapMatrix, surfaces, pixel, sigma2));
+    values.putVec3("deltaX", model::quadDeltaX(normal, surfaces, pixel));
+    values.putVec3("deltaY", model::quadDeltaY(normal, surfaces, pixel));
     // The tile pixel: where lane `index` of workgroup (tile) `tile` belongs, from the index the shader used.
     const std::uint32_t tileIndex = static_cast<std::uint32_t>(pixelAt(pixels, x, y)[kTileIndex]);
     const model::TilePixel inTile = model::quadTilePixel(tileIndex);
-    const T pixelX = T(static_cast<double>((x & ~7U) + inTile.x)), pixelY = T(static_cast<double>((y & ~7U) + inTile.y));
-    const T values[kModelValues] = {
-        anisotropic[0][0],
-        anisotropic[1][0],
-        anisotropic[0][1],
-        anisotropic[1][1],
-        axisAligned.x,
-        axisAligned.y,
-        anisotropicStable[0][0],
-        anisotropicStable[1][0],
-        anisotropicStable[0][1],
-        anisotropicStable[1][1],
-        axisAlignedStable.x,
-        axisAlignedStable.y,
-        kaplanyan.x,
-        kaplanyan.y,
-        model::filterIsotropicCompute(alpha2, normal, surfaces, pixel, defaultSigma2, defaultKappa),
-        model::filterIsotropicMaxEigenvalueCompute(alpha2, normal, surfaces, pixel, sigma2, kappa),
-        model::filterIsotropicSumEigenvaluesCompute(alpha2, normal, surfaces, pixel, sigma2, kappa),
-        model::filterKaplanyan2016DeferredCompute(alpha2, normal, tangent, bitangent, normal, surfaces, pixel, sigma2, kappa),
-        model::filterIsotropicNormalMappedCompute(alpha2, normal, T(kAverageNormalLength), surfaces, pixel, defaultSigma2, defaultKappa),
-        anisotropicNormalMapped[0][0],
-        anisotropicNormalMapped[1][0],
-        anisotropicNormalMapped[0][1],
-        anisotropicNormalMapped[1][1],
-        deltaX.x,
-        deltaX.y,
-        deltaX.z,
-        deltaY.x,
-        deltaY.y,
-        deltaY.z,
-        pixelX,
-        pixelY};
-    for (int i = 0; i < kModelValues; ++i) out[i] = values[i];
+    values.putVec2("pixel", Vec2<T>{T(static_cast<double>((x & ~7U) + inTile.x)), T(static_cast<double>((y & ~7U) + inTile.y))});
+    if (!values.complete()) throw Error("internal: the compute model leaves a stored result unwritten");
 }
 
 // How each in-surface pixel's x and y differences were taken: own pair, the other pair, or none.
@@ -268,17 +151,18 @@ QuadPass runQuadCheck(const VulkanContext& context, const CompileRecipe& recipe,
         throw Error("device " + context.info().name +
                     " lacks subgroup quad operations in compute, needed by the compute-form pass (--no-fragment skips it)");
     }
+    const char* text = language == Language::Glsl ? passshaders::kComputeFormsGlsl : passshaders::kComputeFormsHlsl;
     ShaderSource source{language,
                         Stage::Compute,
-                        withConstants(language == Language::Glsl ? kGlslCompute : kHlslCompute, kStride, quadDefines()),
-                        std::string("compute-forms.") + languageName(language),
+                        withConstants(withPassValues(text, kValues, language), kStride, quadDefines()),
+                        std::string("harness/conform/shaders/compute_forms.") + (language == Language::Glsl ? "comp" : "hlsl"),
                         {}};
     QuadPass pass;
     pass.computeModule = recipe.compile(source);
     ComputePipeline pipeline = context.createComputePipeline(pass.computeModule, 1);
 
-    HostBuffer pixels =
-        context.createHostBuffer(std::uint64_t{kImageSize} * kImageSize * kStride * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer);
+    HostBuffer pixels = context.createHostBuffer(std::uint64_t{kImageSize} * kImageSize * static_cast<std::uint64_t>(kStride) * sizeof(float),
+                                                 vk::BufferUsageFlagBits::eStorageBuffer);
     std::memset(pixels.mapped, 0xff, pixels.size); // NaN: a pixel no lane wrote cannot pass
     VulkanContext::Submission submission(context);
     submission.dispatch(pipeline, {&pixels}, kTiles);
