@@ -72,9 +72,13 @@ install_web() {
 }
 
 # Where ccache is installed (not a requirement), builds go through it: CI's repeated builds of the
-# same sources then take seconds.
+# same sources then take seconds. Paths are hashed relative to the checkout (and the sanitizer
+# build's -g without its folder), so that a new clone elsewhere hits what an earlier one compiled.
 launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+fi
 
 build() {
   install_slang
