@@ -67,7 +67,8 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/conform/pass_shaders.cpp
   COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/cmake/embed_text.py ${CMAKE_CURRENT_BINARY_DIR}/conform/pass_shaders.cpp
           conform/pass_shaders.hpp specaa::passshaders ${SPECAA_PASS_SHADER_ARGUMENTS}
   DEPENDS ${PROJECT_SOURCE_DIR}/cmake/embed_text.py ${SPECAA_PASS_SHADER_FILES}
-  COMMENT "the conform pass shaders, embedded")
+  COMMENT "the conform pass shaders, embedded"
+  VERBATIM)
 
 add_library(specaa_conform STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/conform/pass_shaders.cpp

@@ -3,25 +3,38 @@
 #include <array>
 #include <cstdio>
 #include <string_view>
+#include <utility>
 
 namespace specaa::formpass {
 
-std::string withConstants(const std::string& text, int stride, const std::string& extraDefines)
+std::string withConstants(const std::string& text, Language language, int stride, const std::string& extraDefines)
 {
-    char defines[512];
-    std::snprintf(defines, sizeof defines,
-                  "#define ALPHA2 %.9g\n#define ALPHA2X %.9g\n#define ALPHA2Y %.9g\n#define SIGMA2 %.9g\n#define KAPPA %.9g\n"
-                  "#define AVERAGE_NORMAL_LENGTH %.9g\n#define MAP_XX %.9g\n#define MAP_XY %.9g\n#define MAP_YY %.9g\n"
-                  "#define SIZE %uu\n#define STRIDE %d\n",
-                  static_cast<double>(kAlpha2), static_cast<double>(kAlpha2X), static_cast<double>(kAlpha2Y), static_cast<double>(kSigma2),
-                  static_cast<double>(kKappa), static_cast<double>(kAverageNormalLength), static_cast<double>(kMapXX), static_cast<double>(kMapXY),
-                  static_cast<double>(kMapYY), kImageSize, stride);
-    std::string source = text;
-    const bool versionFirst = source.rfind("#version", 0) == 0;
-    const std::size_t insertAt = versionFirst ? source.find('\n') + 1 : 0;
-    // #line: a compile error names the file's own line, after the lines put in front of it.
-    source.insert(insertAt, defines + extraDefines + (versionFirst ? "#line 2\n" : "#line 1\n"));
-    return source;
+    const std::pair<const char*, float> constants[] = {{"ALPHA2", kAlpha2}, {"ALPHA2X", kAlpha2X}, {"ALPHA2Y", kAlpha2Y},
+                                                       {"SIGMA2", kSigma2}, {"KAPPA", kKappa},     {"AVERAGE_NORMAL_LENGTH", kAverageNormalLength},
+                                                       {"MAP_XX", kMapXX},  {"MAP_XY", kMapXY},    {"MAP_YY", kMapYY}};
+    const bool wgsl = language == Language::Wgsl;
+    auto declaration = [&](const char* name, const std::string& value) {
+        return wgsl ? std::string("const ") + name + " = " + value + ";\n" : std::string("#define ") + name + " " + value + "\n";
+    };
+    std::string declarations;
+    for (const auto& [name, value] : constants) {
+        char digits[32];
+        std::snprintf(digits, sizeof digits, "%.9g", static_cast<double>(value)); // 9 digits: every float exactly
+        declarations += declaration(name, digits);
+    }
+    declarations += declaration("SIZE", std::to_string(kImageSize) + "u") + declaration("STRIDE", std::to_string(stride));
+    if (wgsl) {
+        if (!extraDefines.empty()) throw Error("internal: WGSL has no #define for a pass's extra defines");
+        return text + (text.empty() || text.back() == '\n' ? "" : "\n") + declarations;
+    }
+    if (language == Language::Glsl) {
+        const std::size_t versionEnd = text.find('\n');
+        if (text.rfind("#version", 0) != 0 || versionEnd == std::string::npos) {
+            throw Error("internal: a GLSL pass shader that does not open with its #version line");
+        }
+        return text.substr(0, versionEnd + 1) + declarations + extraDefines + "#line 2\n" + text.substr(versionEnd + 1);
+    }
+    return declarations + extraDefines + "#line 1\n" + text;
 }
 
 std::vector<FormCase> casesOf(PassValues values)

@@ -1,8 +1,8 @@
 // What the fragment pass (fragment_check.cpp) and the quad pass (quad_check.cpp) share: the
-// constants their shaders and the model both read, the shader text with those constants and the
-// stored values filled in, and the gate over every pixel's results. Each pass keeps only what
-// differs: its shaders (conform/shaders), its value list, how it draws or dispatches, and its
-// model of a pixel.
+// constants their shaders and the model both read, the value list that says what a pass stores
+// per pixel, the shader text with the constants and the stored values filled in, and the gate over
+// every pixel's results. Each pass keeps only what differs: its shaders (conform/shaders), its
+// value list, how it draws or dispatches, and its model of a pixel.
 #pragma once
 
 #include "common/error.hpp"
@@ -17,7 +17,7 @@
 
 namespace specaa::formpass {
 
-// Roughness and filter parameters, the same in the shader text (as #defines) and the model.
+// Roughness and filter parameters, the same in the shader text (withConstants) and the model.
 inline constexpr float kAlpha2 = 0.0004F;
 inline constexpr float kAlpha2X = 0.0001F, kAlpha2Y = 0.0025F;
 inline constexpr float kSigma2 = 0.25F;
@@ -29,10 +29,14 @@ inline constexpr float kMapXX = 0.01F, kMapXY = 0.002F, kMapYY = 0.004F;
 // The image both passes cover: even, so every 2x2 quad is whole.
 inline constexpr std::uint32_t kImageSize = 64;
 
-// `text` with the constants above, SIZE, STRIDE and `extraDefines` (whole #define lines) defined
-// after its #version line (GLSL requires that first; HLSL has none), then a #line directive that
-// keeps the file's line numbers in compile errors.
-[[nodiscard]] std::string withConstants(const std::string& text, int stride, const std::string& extraDefines = "");
+// `text` with the constants above as ALPHA2, ALPHA2X, ALPHA2Y, SIGMA2, KAPPA,
+// AVERAGE_NORMAL_LENGTH, MAP_XX, MAP_XY and MAP_YY, with SIZE (kImageSize), STRIDE (`stride`) and
+// `extraDefines` (whole #define lines), so that compile errors still name the file's own lines:
+// GLSL and HLSL get #define lines (after GLSL's #version line, which must open the text) and a
+// #line directive; WGSL, which has no #define, gets `const` declarations after the text (its
+// module-scope declarations may come in any order) and takes no extraDefines. Throws
+// specaa::Error (internal) on a GLSL text that does not open with #version.
+[[nodiscard]] std::string withConstants(const std::string& text, Language language, int stride, const std::string& extraDefines = "");
 
 // One checked function: its name and how many result floats it writes.
 struct FormCase {
@@ -40,10 +44,10 @@ struct FormCase {
     int width;
 };
 
-// One value a pass's shader stores per pixel. A pass's list of them is its output order, written
-// once: the shader's SPECAA_PASS_VALUES is generated from it (withPassValues), the model reads
-// its inputs and writes its results by name through it (offsetOf, ModelValues), and its cases
-// are the results in list order (casesOf).
+// One value a pass's shader stores per pixel. A pass's list of them (its kValues) is its output
+// order, written once: the shader's SPECAA_PASS_VALUES is generated from it (withPassValues), the
+// model reads its inputs at offsetOf and writes its results by name through ModelValues, and its
+// cases are the results in list order (casesOf). Inputs come first (isWellFormed).
 enum class ValueShape { Scalar, Vec2, Vec3, Mat2 };
 struct PassValue {
     const char* variable; // the shader variable
@@ -53,9 +57,10 @@ struct PassValue {
     int callArguments = 0; // the arguments the shader passes `function` (a skipped form's macro)
 };
 
-// A pass's list, as its kValues array (constexpr, so that the gate's arrays are sized from it).
+// A pass's list, viewed from its constexpr kValues array.
 using PassValues = std::span<const PassValue>;
 
+// The floats a value of `shape` takes: 1, 2, 3 or 4.
 [[nodiscard]] constexpr int widthOf(ValueShape shape)
 {
     switch (shape) {
@@ -69,6 +74,25 @@ using PassValues = std::span<const PassValue>;
         return 4;
     }
     throw Error("internal: a value shape without a width");
+}
+
+// The most values a list may hold (ModelValues keeps one bit per value).
+inline constexpr std::size_t kMaxPassValues = 64;
+
+// Whether `values` can be a pass's list: at most kMaxPassValues, every input before the first
+// result, and no variable twice. The passes static_assert it.
+[[nodiscard]] constexpr bool isWellFormed(PassValues values)
+{
+    if (values.size() > kMaxPassValues) return false;
+    bool resultSeen = false;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        if (resultSeen && !values[i].function) return false;
+        resultSeen = resultSeen || values[i].function != nullptr;
+        for (std::size_t j = 0; j < i; ++j) {
+            if (std::string_view(values[j].variable) == values[i].variable) return false;
+        }
+    }
+    return true;
 }
 
 // Floats per pixel: every value's width.
@@ -93,7 +117,8 @@ using PassValues = std::span<const PassValue>;
 // The results' floats per pixel.
 [[nodiscard]] constexpr int resultCountOf(PassValues values) { return strideOf(values) - inputCountOf(values); }
 
-// Where `variable` starts within a pixel's floats. Throws specaa::Error (internal) when absent.
+// Where `variable` starts within a pixel's floats. Throws specaa::Error (internal) when absent; in
+// a constant expression, that is a compile error.
 [[nodiscard]] constexpr int offsetOf(PassValues values, std::string_view variable)
 {
     int offset = 0;
@@ -111,14 +136,19 @@ using PassValues = std::span<const PassValue>;
 // list order, on one line (the shader file's line numbers stay). A matrix goes row by row: m[0][0],
 // m[0][1], m[1][0], m[1][1] in HLSL's row-major indexing, the same entries as m[0][0], m[1][0],
 // m[0][1], m[1][1] in GLSL's and WGSL's column-major one (and the model's, which indexes as GLSL).
+// Throws specaa::Error (internal) unless the marker occurs exactly once.
 [[nodiscard]] std::string withPassValues(const std::string& text, PassValues values, Language language);
 
-// The model's results of one pixel, written by variable into `out` (the results' floats in list
-// order); complete() says whether every result was written (each at most once: a second write
-// throws). Lists of up to 64 values.
+// The model's results of one pixel, written by variable into `out` (resultCountOf(values) floats,
+// in list order), matrices in withPassValues' order. Writing an input, a variable the list lacks,
+// a value of another shape or one value twice throws specaa::Error (internal); complete() says
+// whether every result was written.
 template <class T> class ModelValues {
 public:
-    ModelValues(PassValues values, T* out) : values_(values), out_(out), inputs_(inputCountOf(values)) {}
+    ModelValues(PassValues values, T* out) : values_(values), out_(out), inputs_(inputCountOf(values))
+    {
+        if (!isWellFormed(values)) throw Error("internal: a pass's value list is not well formed");
+    }
 
     void put(const char* variable, const T& scalar) { *slot(variable, ValueShape::Scalar) = scalar; }
     template <class V2> void putVec2(const char* variable, const V2& v)
@@ -153,13 +183,14 @@ private:
     T* slot(const char* variable, ValueShape shape)
     {
         int offset = 0;
-        for (std::size_t i = 0; i < values_.size() && i < 64; ++i) {
+        for (std::size_t i = 0; i < values_.size(); ++i) {
             const PassValue& value = values_[i];
             if (std::string_view(value.variable) == variable) {
                 const std::uint64_t bit = std::uint64_t{1} << i;
-                if (!value.function || value.shape != shape || (written_ & bit)) {
-                    throw Error(std::string("internal: the model writes ") + variable + " twice, as another shape or as an input");
-                }
+                const std::string what = std::string("internal: the model writes ") + variable;
+                if (!value.function) throw Error(what + ", an input the shader stores");
+                if (value.shape != shape) throw Error(what + " as another shape than the shader stores");
+                if (written_ & bit) throw Error(what + " twice");
                 written_ |= bit;
                 return out_ + (offset - inputs_);
             }
@@ -174,15 +205,17 @@ private:
     std::uint64_t written_ = 0; // bit i: values_[i] written
 };
 
-// Gates every pixel of `data` (kImageSize^2 pixels of `stride` floats: `inputCount` inputs, then
-// each case's `width` results in `cases` order) against the model, which `model(data, x, y, out)`
-// evaluates for out of double (ideal), float (the CPU's rounding) and Interval32 (the allowed
-// range), kValues floats each. `contract(pixel, caseIndex)` says whether that pixel is in the case's
-// contract and whether it is gated. Returns one CaseResult per case, of `kind` in `language`.
-template <int kValues, class Model, class Contract>
-[[nodiscard]] std::vector<CaseResult> gatePixels(const float* data, int stride, int inputCount, const std::vector<FormCase>& cases, Language language,
-                                                 const char* kind, const Model& model, const Contract& contract)
+// Gates every pixel of `data` (kImageSize^2 pixels, each strideOf(values) floats in list order)
+// against the model, which `model(data, x, y, out)` evaluates for out of double (ideal), float
+// (the CPU's rounding) and Interval32 (the allowed range), kResultFloats floats each (the list's
+// resultCountOf). `contract(pixel, formCase)` says whether that pixel is in the case's contract
+// and whether it is gated. Returns one CaseResult per result of the list, of `kind` in `language`.
+template <int kResultFloats, class Model, class Contract> [[nodiscard]] std::vector<CaseResult>
+gatePixels(const float* data, PassValues values, Language language, const char* kind, const Model& model, const Contract& contract)
 {
+    if (resultCountOf(values) != kResultFloats) throw Error("internal: the model's result count is not its value list's");
+    const std::vector<FormCase> cases = casesOf(values);
+    const int stride = strideOf(values), inputCount = inputCountOf(values);
     std::vector<CaseResult> results(cases.size());
     for (std::size_t c = 0; c < cases.size(); ++c) {
         results[c].function = cases[c].name;
@@ -191,15 +224,15 @@ template <int kValues, class Model, class Contract>
     }
     for (std::uint32_t y = 0; y < kImageSize; ++y) {
         for (std::uint32_t x = 0; x < kImageSize; ++x) {
-            double ideal[kValues];
-            float cpuFloat[kValues];
-            double cpu[kValues];
-            Interval32 intervals[kValues];
-            AllowedRange allowed[kValues];
+            double ideal[kResultFloats];
+            float cpuFloat[kResultFloats];
+            double cpu[kResultFloats];
+            Interval32 intervals[kResultFloats];
+            AllowedRange allowed[kResultFloats];
             model(data, x, y, ideal);
             model(data, x, y, cpuFloat);
             model(data, x, y, intervals);
-            for (int i = 0; i < kValues; ++i) {
+            for (int i = 0; i < kResultFloats; ++i) {
                 cpu[i] = cpuFloat[i];
                 allowed[i] = AllowedRange::of(intervals[i]);
             }
@@ -217,11 +250,10 @@ template <int kValues, class Model, class Contract>
                 check.cpu = cpu + offset;
                 check.allowed = allowed + offset;
                 check.outputCount = cases[c].width;
-                std::tie(check.inContract, check.gated) = contract(pixel, c);
+                std::tie(check.inContract, check.gated) = contract(pixel, cases[c]);
                 (void)recordOutput(results[c], check);
                 offset += cases[c].width;
             }
-            if (offset != kValues) throw Error("internal: the cases' widths do not add up to the model's values");
         }
     }
     return results;

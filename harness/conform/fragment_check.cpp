@@ -7,8 +7,8 @@
 #include "specaa/model_fragment.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <array>
-#include <cstdio>
 #include <cstring>
 
 namespace specaa {
@@ -38,24 +38,16 @@ constexpr PassValue kValues[] = {
     {"normalMapped", Scalar, "specaaFilterIsotropicNormalMappedFragment", false, 3},
     {"anisotropicNormalMapped", Mat2, "specaaFilterAnisotropicNormalMappedFragment", false, 4},
 };
+static_assert(isWellFormed(kValues));
+static_assert(std::all_of(std::begin(kValues), std::end(kValues), [](const PassValue& value) { return !value.function || value.callArguments > 0; }),
+              "every fragment form needs its call's argument count, for the macro that stands in for a skipped form");
 const std::vector<FormCase> kForms = casesOf(kValues);
 constexpr int kStride = strideOf(kValues);
 constexpr int kInputs = inputCountOf(kValues);
-constexpr int kModelValues = resultCountOf(kValues); // the gate's arrays are sized at compile time
-
-// withConstants for WGSL, which has no #define: the same names as `const` declarations.
-std::string wgslConstants(const std::string& text, int stride)
-{
-    char constants[512];
-    std::snprintf(constants, sizeof constants,
-                  "const ALPHA2 = %.9g;\nconst ALPHA2X = %.9g;\nconst ALPHA2Y = %.9g;\nconst SIGMA2 = %.9g;\nconst KAPPA = %.9g;\n"
-                  "const AVERAGE_NORMAL_LENGTH = %.9g;\nconst MAP_XX = %.9g;\nconst MAP_XY = %.9g;\nconst MAP_YY = %.9g;\n"
-                  "const SIZE = %uu;\nconst STRIDE = %d;\n",
-                  static_cast<double>(kAlpha2), static_cast<double>(kAlpha2X), static_cast<double>(kAlpha2Y), static_cast<double>(kSigma2),
-                  static_cast<double>(kKappa), static_cast<double>(kAverageNormalLength), static_cast<double>(kMapXX), static_cast<double>(kMapXY),
-                  static_cast<double>(kMapYY), kImageSize, stride);
-    return constants + text;
-}
+constexpr int kResultFloats = resultCountOf(kValues); // the gate's arrays are sized at compile time
+constexpr int kNormal = offsetOf(kValues, "normalWS"), kTangent = offsetOf(kValues, "tangentWS");
+constexpr int kBitangent = offsetOf(kValues, "bitangentWS"), kHalfvector = offsetOf(kValues, "halfvectorTS");
+constexpr int kFragCoord = offsetOf(kValues, "fragCoord");
 
 // Evaluates every fragment form's model at one pixel from its quad's shader inputs.
 template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std::uint32_t y, T* out)
@@ -68,8 +60,7 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
         const std::uint32_t py = (y & ~1U) + static_cast<std::uint32_t>(i >> 1);
         return pixels + (std::size_t{py} * kImageSize + px) * kStride;
     };
-    auto load3 = [&](const char* variable) {
-        const int offset = offsetOf(kValues, variable);
+    auto load3 = [&](int offset) {
         Quad<Vec3<T>> quad;
         for (int i = 0; i < 4; ++i) {
             const float* p = quadPixel(i) + offset;
@@ -79,14 +70,14 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     };
     Quad<Vec2<T>> fragCoord;
     for (int i = 0; i < 4; ++i) {
-        const float* p = quadPixel(i) + offsetOf(kValues, "fragCoord");
+        const float* p = quadPixel(i) + kFragCoord;
         fragCoord[i] = Vec2<T>(T(p[0]), T(p[1]));
     }
     const model::QuadPixel pixel{static_cast<int>(x & 1U), static_cast<int>(y & 1U)};
-    const auto normal = load3("normalWS");
-    const auto tangent = load3("tangentWS");
-    const auto bitangent = load3("bitangentWS");
-    const auto halfvector = load3("halfvectorTS");
+    const auto normal = load3(kNormal);
+    const auto tangent = load3(kTangent);
+    const auto bitangent = load3(kBitangent);
+    const auto halfvector = load3(kHalfvector);
     const Vec2<T> alpha2XY{T(kAlpha2X), T(kAlpha2Y)};
     const T sigma2 = T(kSigma2), kappa = T(kKappa), alpha2 = T(kAlpha2);
     const T defaultSigma2 = T(model::kDefaultSigma2), defaultKappa = T(model::kDefaultKappa);
@@ -120,9 +111,21 @@ std::string skipDefines(const std::vector<std::string>& skipped, Language langua
         std::string parameters;
         for (int a = 0; a < value.callArguments; ++a) parameters += (a ? ", p" : "p") + std::to_string(a);
         const bool glsl = language == Language::Glsl;
-        const std::string zero = value.shape == Scalar ? "0.0"
-                                 : value.shape == Vec2 ? (glsl ? "vec2(0.0)" : "float2(0.0, 0.0)")
-                                                       : (glsl ? "mat2(0.0)" : "float2x2(0.0, 0.0, 0.0, 0.0)");
+        std::string zero;
+        switch (value.shape) {
+        case Scalar:
+            zero = "0.0";
+            break;
+        case Vec2:
+            zero = glsl ? "vec2(0.0)" : "float2(0.0, 0.0)";
+            break;
+        case Vec3:
+            zero = glsl ? "vec3(0.0)" : "float3(0.0, 0.0, 0.0)";
+            break;
+        case Mat2:
+            zero = glsl ? "mat2(0.0)" : "float2x2(0.0, 0.0, 0.0, 0.0)";
+            break;
+        }
         defines += std::string("#define ") + value.function + "(" + parameters + ") " + zero + "\n";
     }
     return defines;
@@ -144,9 +147,10 @@ std::size_t fragmentCaseCount(const std::vector<std::string>& skipped)
 std::string fragmentPassSource(Language language, const std::vector<std::string>& skipped)
 {
     using namespace passshaders;
-    if (language == Language::Wgsl) return wgslConstants(withPassValues(kFragmentFormsWgsl, kValues, language), kStride);
-    const char* text = language == Language::Glsl ? kFragmentFormsGlsl : kFragmentFormsHlsl;
-    return withConstants(withPassValues(text, kValues, language), kStride, skipDefines(skipped, language));
+    const char* text = language == Language::Glsl ? kFragmentFormsGlsl : language == Language::Hlsl ? kFragmentFormsHlsl : kFragmentFormsWgsl;
+    // WGSL takes no skips (commands.cpp refuses them): it has no preprocessor to stand in for a form.
+    return withConstants(withPassValues(text, kValues, language), language, kStride,
+                         language == Language::Wgsl ? std::string() : skipDefines(skipped, language));
 }
 
 FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe& recipe, Language language, const std::vector<std::string>& skipped)
@@ -156,11 +160,12 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
     }
     const vk::raii::Device& device = context.device();
     // Both stages by the recipe the compute wrappers take, so --compiler and --precise reach this pass.
-    ShaderSource vertex{Language::Glsl, Stage::Vertex, passshaders::kFullscreenTriangleVert, "harness/conform/shaders/fullscreen_triangle.vert", {}};
+    ShaderSource vertex{Language::Glsl, Stage::Vertex, passshaders::kFullscreenTriangleVert, "fullscreen_triangle.vert", {}};
     ShaderSource fragment{language,
                           Stage::Fragment,
                           fragmentPassSource(language, skipped),
-                          std::string("harness/conform/shaders/fragment_forms.") + (language == Language::Glsl ? "frag" : languageName(language)),
+                          // A name without a folder: #include looks beside the includer's folder first.
+                          std::string("fragment_forms.") + (language == Language::Glsl ? "frag" : languageName(language)),
                           {}};
     FragmentPass pass;
     pass.fragmentModule = recipe.compile(fragment);
@@ -217,10 +222,10 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
 
     // A smooth surface, unit normals, a fixed light: every pixel is in contract, and one the draw
     // missed (still NaN) fails as a non-finite result.
-    pass.cases = gatePixels<kModelValues>(
-        static_cast<const float*>(pixels.mapped), kStride, kInputs, kForms, language, "fragment",
+    pass.cases = gatePixels<kResultFloats>(
+        static_cast<const float*>(pixels.mapped), kValues, language, "fragment",
         [](const float* data, std::uint32_t x, std::uint32_t y, auto* out) { evaluateModel(data, x, y, out); },
-        [](const float* pixel, std::size_t) {
+        [](const float* pixel, const FormCase&) {
             return std::pair{true, allFinite(pixel, kInputs)};
         });
     // A skipped form wrote zeros: its case is no result.

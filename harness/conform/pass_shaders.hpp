@@ -1,6 +1,7 @@
 // The fragment and compute pass shaders (harness/conform/shaders), carried in the binary by
 // cmake/embed_text.py: conform runs them against any --shader-root, a single-file tree included.
-// Each is the file's whole text; the passes add their #defines and SPECAA_PASS_VALUES.
+// Each is the file's whole text; the passes add their constants (withConstants) and replace the
+// values marker (withPassValues).
 #pragma once
 
 namespace specaa::passshaders {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstring>
+#include <string_view>
 
 namespace specaa {
 
@@ -43,12 +44,15 @@ constexpr PassValue kValues[] = {
     {"deltaY", Vec3, "specaaQuadDeltaY"},
     {"pixel", Vec2, "specaaQuadTilePixel", true},
 };
+static_assert(isWellFormed(kValues));
 const std::vector<FormCase> kCases = casesOf(kValues);
 constexpr int kStride = strideOf(kValues);
 constexpr int kInputs = inputCountOf(kValues);
 constexpr int kSurfaceId = offsetOf(kValues, "surfaceId");
 constexpr int kTileIndex = offsetOf(kValues, "tileIndex");
-constexpr int kModelValues = resultCountOf(kValues); // the gate's arrays are sized at compile time
+constexpr int kResultFloats = resultCountOf(kValues); // the gate's arrays are sized at compile time
+constexpr int kNormal = offsetOf(kValues, "normalWS"), kTangent = offsetOf(kValues, "tangentWS");
+constexpr int kBitangent = offsetOf(kValues, "bitangentWS"), kHalfvector = offsetOf(kValues, "halfvectorTS");
 
 constexpr std::uint32_t kBackground = 65535; // no surface: NaN attributes, which must reach no neighbour
 
@@ -69,8 +73,7 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     auto quadPixel = [&](int i) {
         return pixelAt(pixels, (x & ~1U) + static_cast<std::uint32_t>(i & 1), (y & ~1U) + static_cast<std::uint32_t>(i >> 1));
     };
-    auto load3 = [&](const char* variable) {
-        const int offset = offsetOf(kValues, variable);
+    auto load3 = [&](int offset) {
         Quad<Vec3<T>> quad;
         for (int i = 0; i < 4; ++i) {
             const float* p = quadPixel(i) + offset;
@@ -81,10 +84,10 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     model::QuadSurfaces surfaces;
     for (int i = 0; i < 4; ++i) surfaces[i] = static_cast<std::uint32_t>(quadPixel(i)[kSurfaceId]);
     const model::QuadPixel pixel{static_cast<int>(x & 1U), static_cast<int>(y & 1U)};
-    const auto normal = load3("normalWS");
-    const auto tangent = load3("tangentWS");
-    const auto bitangent = load3("bitangentWS");
-    const auto halfvector = load3("halfvectorTS");
+    const auto normal = load3(kNormal);
+    const auto tangent = load3(kTangent);
+    const auto bitangent = load3(kBitangent);
+    const auto halfvector = load3(kHalfvector);
     const Vec2<T> alpha2XY{T(kAlpha2X), T(kAlpha2Y)};
     const T sigma2 = T(kSigma2), kappa = T(kKappa), alpha2 = T(kAlpha2);
     const T defaultSigma2 = T(model::kDefaultSigma2), defaultKappa = T(model::kDefaultKappa);
@@ -104,7 +107,7 @@ template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std:
     values.putMat2("anisotropicNormalMapped", model::filterAnisotropicNormalMappedCompute(alpha2XY, halfvector, mapMatrix, surfaces, pixel, sigma2));
     values.putVec3("deltaX", model::quadDeltaX(normal, surfaces, pixel));
     values.putVec3("deltaY", model::quadDeltaY(normal, surfaces, pixel));
-    // The tile pixel: where lane `index` of workgroup (tile) `tile` belongs, from the index the shader used.
+    // The tile pixel: where the lane with the stored tile index belongs within this pixel's 8x8 tile.
     const std::uint32_t tileIndex = static_cast<std::uint32_t>(pixelAt(pixels, x, y)[kTileIndex]);
     const model::TilePixel inTile = model::quadTilePixel(tileIndex);
     values.putVec2("pixel", Vec2<T>{T(static_cast<double>((x & ~7U) + inTile.x)), T(static_cast<double>((y & ~7U) + inTile.y))});
@@ -154,8 +157,9 @@ QuadPass runQuadCheck(const VulkanContext& context, const CompileRecipe& recipe,
     const char* text = language == Language::Glsl ? passshaders::kComputeFormsGlsl : passshaders::kComputeFormsHlsl;
     ShaderSource source{language,
                         Stage::Compute,
-                        withConstants(withPassValues(text, kValues, language), kStride, quadDefines()),
-                        std::string("harness/conform/shaders/compute_forms.") + (language == Language::Glsl ? "comp" : "hlsl"),
+                        withConstants(withPassValues(text, kValues, language), language, kStride, quadDefines()),
+                        // A name without a folder: #include looks beside the includer's folder first.
+                        std::string("compute_forms.") + (language == Language::Glsl ? "comp" : "hlsl"),
                         {}};
     QuadPass pass;
     pass.computeModule = recipe.compile(source);
@@ -171,16 +175,15 @@ QuadPass runQuadCheck(const VulkanContext& context, const CompileRecipe& recipe,
 
     const auto* data = static_cast<const float*>(pixels.mapped);
     requireEveryDifferenceSource(data);
-    pass.cases = gatePixels<kModelValues>(
-        data, kStride, kInputs, kCases, language, "quad",
-        [](const float* pixels, std::uint32_t x, std::uint32_t y, auto* out) { evaluateModel(pixels, x, y, out); },
-        [](const float* pixel, std::size_t c) {
+    pass.cases = gatePixels<kResultFloats>(
+        data, kValues, language, "quad", [](const float* pixels, std::uint32_t x, std::uint32_t y, auto* out) { evaluateModel(pixels, x, y, out); },
+        [](const float* pixel, const FormCase& formCase) {
             // The background's own results are NaN by construction: not in contract, not gated. A
             // pixel no lane wrote has a NaN surface ID, so it is neither background nor gated out:
             // it fails as a non-finite in-contract result. The tile pixel holds for every lane,
             // the background's included.
             const bool background = pixel[kSurfaceId] == static_cast<float>(kBackground);
-            const bool tileCase = std::string(kCases[c].name) == "specaaQuadTilePixel";
+            const bool tileCase = std::string_view(formCase.name) == "specaaQuadTilePixel";
             const bool inContract = tileCase || !background;
             return std::pair{inContract, inContract && (tileCase ? allFinite(pixel + kTileIndex, 1) : allFinite(pixel, kInputs))};
         });

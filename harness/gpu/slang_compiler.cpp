@@ -123,8 +123,9 @@ std::string compileWithSlang(const ShaderSource& source, SlangCompileTarget form
 
     SlangRef<slang::IBlob> diagnostics;
     // The .hlsl path makes Slang read the text as HLSL.
-    slang::IModule* module =
-        session->loadModuleFromSourceString("specaa_shader", (source.name + ".hlsl").c_str(), source.text.c_str(), diagnostics.write());
+    const bool named = source.name.size() >= 5 && source.name.compare(source.name.size() - 5, 5, ".hlsl") == 0;
+    const std::string path = named ? source.name : source.name + ".hlsl";
+    slang::IModule* module = session->loadModuleFromSourceString("specaa_shader", path.c_str(), source.text.c_str(), diagnostics.write());
     if (!module) throw Error("shader compile error (Slang): " + firstError(blobText(diagnostics.object)));
     SlangRef<slang::IEntryPoint> entryPoint;
     SlangRef<slang::IBlob> entryDiagnostics;

@@ -22,6 +22,7 @@ constexpr PassValue kList[] = {
 
 TEST(FormPass, SizesAndOffsetsFollowTheList)
 {
+    static_assert(isWellFormed(kList));
     static_assert(strideOf(kList) == 3 + 4 + 2);
     static_assert(inputCountOf(kList) == 3);
     static_assert(resultCountOf(kList) == 6);
@@ -32,6 +33,35 @@ TEST(FormPass, SizesAndOffsetsFollowTheList)
     EXPECT_STREQ(cases[0].name, "specaaFilterSomething");
     EXPECT_EQ(cases[0].width, 4);
     EXPECT_EQ(cases[1].width, 2);
+}
+
+// An input after a result would shift every result the model writes; a name twice is ambiguous.
+TEST(FormPass, AListWithAnInputAfterAResultOrANameTwiceIsRefused)
+{
+    constexpr PassValue inputLast[] = {{"filtered", Mat2, "specaaFilterSomething"}, {"normalWS", Vec3, nullptr}};
+    constexpr PassValue nameTwice[] = {{"normalWS", Vec3, nullptr}, {"normalWS", Vec2, "specaaFilterSomething"}};
+    static_assert(!isWellFormed(inputLast) && !isWellFormed(nameTwice));
+    std::array<double, 4> out{};
+    EXPECT_THROW(ModelValues<double>(inputLast, out.data()), specaa::Error);
+}
+
+// The constants go where each language allows and compile errors still name the file's lines:
+// GLSL's after its #version line with `#line 2`, HLSL's in front with `#line 1`, WGSL's `const`
+// declarations after the text.
+TEST(FormPass, ConstantsKeepTheFilesLineNumbers)
+{
+    const std::string glsl = withConstants("#version 450\nbody\n", Language::Glsl, 37, "#define EXTRA 1\n");
+    EXPECT_EQ(glsl.rfind("#version 450\n#define ALPHA2 ", 0), 0U) << glsl;
+    EXPECT_NE(glsl.find("#define STRIDE 37\n#define EXTRA 1\n#line 2\nbody\n"), std::string::npos) << glsl;
+    const std::string hlsl = withConstants("body\n", Language::Hlsl, 37);
+    EXPECT_EQ(hlsl.rfind("#define ALPHA2 ", 0), 0U) << hlsl;
+    EXPECT_NE(hlsl.find("#define SIZE 64u\n#define STRIDE 37\n#line 1\nbody\n"), std::string::npos) << hlsl;
+    const std::string wgsl = withConstants("body", Language::Wgsl, 37);
+    EXPECT_EQ(wgsl.rfind("body\nconst ALPHA2 = ", 0), 0U) << wgsl;
+    EXPECT_NE(wgsl.find("const STRIDE = 37;\n"), std::string::npos) << wgsl;
+    // A comment before #version would put the defines first, which GLSL rejects; WGSL has no #define.
+    EXPECT_THROW((void)withConstants("// comment\n#version 450\nbody\n", Language::Glsl, 37), specaa::Error);
+    EXPECT_THROW((void)withConstants("body", Language::Wgsl, 37, "#define EXTRA 1\n"), specaa::Error);
 }
 
 // A matrix is stored row by row: HLSL indexes m[row][column], GLSL and WGSL m[column][row].

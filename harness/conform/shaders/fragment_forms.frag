@@ -5,10 +5,9 @@
 // The surface: a height field z = A sin(kx x) sin(ky y) over pixel coordinates, seen from above, lit
 // from a fixed direction, so that curvature varies in strength and orientation across the image.
 //
-// The pass defines, after the #version line: ALPHA2, ALPHA2X, ALPHA2Y, SIGMA2, KAPPA,
-// AVERAGE_NORMAL_LENGTH, MAP_XX, MAP_XY, MAP_YY (conform/form_pass.hpp), SIZE (the image's side),
-// STRIDE (floats per pixel), and a zero macro per skipped form. The values array's marker is
-// replaced by the stored values in the order fragment_check.cpp's value list gives, which the model
+// The pass defines the upper-case constants after the #version line (withConstants in
+// harness/conform/form_pass.hpp), and a zero macro per skipped form. The values array's marker is
+// replaced by the stored values in the order of fragment_check.cpp's value list, which the model
 // reads too.
 #extension GL_GOOGLE_include_directive : require
 #include "specaa_fragment.glsl"

@@ -1,6 +1,6 @@
 // specaa conform, the fragment-form pass in WGSL: fragment_forms.frag's surface and calls, with the
 // Default forms where GLSL takes the short overloads. WGSL has no #define: the pass's constants come
-// as `const` declarations in front, the #include lines as the paste of those files, and the
+// as `const` declarations after the text, the #include lines as the paste of those files, and the
 // values array's marker is replaced as in the other languages.
 #include "specaa.wgsl"
 #include "specaa_fragment.wgsl"
