@@ -131,6 +131,61 @@ std::string skipDefines(const std::vector<std::string>& skipped, Language langua
     return defines;
 }
 
+// The fragment pass's shader compiled. A header that lacks forms, or that declares a skipped one,
+// is the usual cause of a failure here (a web paste, a trimmed copy): such a failure becomes one
+// line that names the forms and the options that check the others.
+std::vector<std::uint32_t> compileFragmentPass(const CompileRecipe& recipe, Language language, const std::vector<std::string>& skipped)
+{
+    auto compile = [&](const std::vector<std::string>& skipping) {
+        // A name without a folder: #include looks beside the includer's folder first.
+        const std::string name = std::string("fragment_forms.") + (language == Language::Glsl ? "frag" : languageName(language));
+        return recipe.compile({language, Stage::Fragment, fragmentPassSource(language, skipping), name, {}});
+    };
+    try {
+        return compile(skipped);
+    } catch (const Error& error) {
+        const std::string message = error.what();
+        if (language == Language::Wgsl) throw;
+        // A skipped form the header declares: the macro standing in for it breaks the declaration.
+        for (const std::string& name : skipped) {
+            if (message.find(name) != std::string::npos && message.find("macro") != std::string::npos) {
+                throw Error("--skip-fragment-form " + name + ": the headers declare " + name + "; skip only the forms they lack");
+            }
+        }
+        // Forms the header lacks: each compile names one, glslang as 'NAME', Slang as an undefined
+        // identifier whose source line it echoes (the quoted name may be cut off the end); skip it
+        // and compile again, at most once per form, to name them all.
+        auto namesForm = [](const std::string& failure, const char* name) {
+            return failure.find(std::string("'") + name + "'") != std::string::npos ||
+                   (failure.find("undefined identifier") != std::string::npos && failure.find(std::string(name) + "(") != std::string::npos);
+        };
+        std::vector<std::string> missing, skipping = skipped;
+        std::string failure = message;
+        for (std::size_t attempt = 0; attempt < kForms.size(); ++attempt) {
+            const auto named = std::find_if(kForms.begin(), kForms.end(),
+                                            [&](const FormCase& form) { return !isSkipped(skipping, form.name) && namesForm(failure, form.name); });
+            if (named == kForms.end()) break;
+            missing.push_back(named->name);
+            skipping.push_back(named->name);
+            try {
+                (void)compile(skipping);
+                failure.clear();
+                break;
+            } catch (const Error& next) {
+                failure = next.what();
+            }
+        }
+        if (missing.empty() || !failure.empty()) throw;
+        std::string names, options;
+        for (const std::string& name : missing) {
+            names += (names.empty() ? "" : ", ") + name;
+            options += " --skip-fragment-form " + name;
+        }
+        throw Error("the " + std::string(languageName(language)) + " headers lack the fragment form" + (missing.size() > 1 ? "s " : " ") + names +
+                    ";" + options + " checks the others");
+    }
+}
+
 } // namespace
 
 bool isFragmentForm(const std::string& name)
@@ -161,14 +216,8 @@ FragmentPass runFragmentCheck(const VulkanContext& context, const CompileRecipe&
     const vk::raii::Device& device = context.device();
     // Both stages by the recipe the compute wrappers take, so --compiler and --precise reach this pass.
     ShaderSource vertex{Language::Glsl, Stage::Vertex, passshaders::kFullscreenTriangleVert, "fullscreen_triangle.vert", {}};
-    ShaderSource fragment{language,
-                          Stage::Fragment,
-                          fragmentPassSource(language, skipped),
-                          // A name without a folder: #include looks beside the includer's folder first.
-                          std::string("fragment_forms.") + (language == Language::Glsl ? "frag" : languageName(language)),
-                          {}};
     FragmentPass pass;
-    pass.fragmentModule = recipe.compile(fragment);
+    pass.fragmentModule = compileFragmentPass(recipe, language, skipped);
     vk::raii::ShaderModule vertexModule = context.createShaderModule(recipe.compile(vertex));
     vk::raii::ShaderModule fragmentModule = context.createShaderModule(pass.fragmentModule);
 

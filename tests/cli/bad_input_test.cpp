@@ -3,6 +3,8 @@
 #include "common/process.hpp"
 
 #include <gtest/gtest.h>
+
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
@@ -350,9 +352,35 @@ TEST(BadInput, SkippedFragmentFormMustBeOneTheHeaderLacks)
     expectOneLineError(runSpecaa("conform --skip-fragment-form specaaFilterIsotropic"), "is not a fragment form");
     expectOneLineError(runSpecaa("conform --skip-fragment-form specaaFilterIsotropicFragment --skip-fragment-form specaaFilterIsotropicFragment"),
                        "given twice");
-    expectOneLineError(
-        runSpecaa("conform --language glsl --precision fp32 --count 16 --no-preserve --skip-fragment-form specaaFilterIsotropicFragment"),
-        "Too many args in macro specaaFilterIsotropicFragment");
+    for (const char* compiler : {"--language glsl", "--language hlsl", "--language hlsl --compiler slang"}) {
+        expectOneLineError(runSpecaa(std::string("conform ") + compiler +
+                                     " --precision fp32 --count 16 --no-preserve --skip-fragment-form specaaFilterIsotropicFragment"),
+                           "--skip-fragment-form specaaFilterIsotropicFragment: the headers declare specaaFilterIsotropicFragment");
+    }
+}
+
+// The web paste without its skips: the one line names every form it lacks (tests/CMakeLists.txt:
+// SPECAA_WEB_PASTE_SKIPPED_FORMS) as the options that check the others, from each compiler's errors.
+TEST(BadInput, AHeaderWithoutSomeFragmentFormsNamesThemAll)
+{
+    std::vector<std::string> lacking;
+    std::istringstream list(SPECAA_WEB_PASTE_SKIPPED_FORMS);
+    for (std::string name; std::getline(list, name, ',');) lacking.push_back(name);
+    ASSERT_FALSE(lacking.empty());
+    const std::string webRoot = std::string(SPECAA_SOURCE_DIR) + "/single/web";
+    for (const char* compiler : {"--language glsl", "--language hlsl", "--language hlsl --compiler slang"}) {
+        const auto result = runSpecaa(std::string("conform ") + compiler + " --precision fp32 --count 16 --no-preserve --shader-root " + webRoot);
+        expectOneLineError(result, "headers lack the fragment forms");
+        for (const std::string& name : lacking) {
+            EXPECT_NE(result.err.find("--skip-fragment-form " + name + " "), std::string::npos) << compiler << ": " << name << "\n" << result.err;
+        }
+        std::size_t options = 0;
+        for (std::size_t at = result.err.find("--skip-fragment-form "); at != std::string::npos;
+             at = result.err.find("--skip-fragment-form ", at + 1)) {
+            ++options;
+        }
+        EXPECT_EQ(options, lacking.size()) << compiler << ": " << result.err;
+    }
 }
 
 // ---- 8. long runs -------------------------------------------------------------------------------
