@@ -9,9 +9,11 @@ namespace specaa::formpass {
 
 std::string withConstants(const std::string& text, Language language, int stride, const std::string& extraDefines)
 {
-    const std::pair<const char*, float> constants[] = {{"ALPHA2", kAlpha2}, {"ALPHA2X", kAlpha2X}, {"ALPHA2Y", kAlpha2Y},
-                                                       {"SIGMA2", kSigma2}, {"KAPPA", kKappa},     {"AVERAGE_NORMAL_LENGTH", kAverageNormalLength},
-                                                       {"MAP_XX", kMapXX},  {"MAP_XY", kMapXY},    {"MAP_YY", kMapYY}};
+    const std::pair<const char*, float> constants[] = {
+        {"ALPHA2", kAlpha2}, {"ALPHA2X", kAlpha2X}, {"ALPHA2Y", kAlpha2Y},
+        {"SIGMA2", kSigma2}, {"KAPPA", kKappa},     {"AVERAGE_NORMAL_LENGTH", kAverageNormalLength},
+        {"MAP_XX", kMapXX},  {"MAP_XY", kMapXY},    {"MAP_YY", kMapYY},
+    };
     const bool wgsl = language == Language::Wgsl;
     auto declaration = [&](const char* name, const std::string& value) {
         return wgsl ? std::string("const ") + name + " = " + value + ";\n" : std::string("#define ") + name + " " + value + "\n";
