@@ -7,8 +7,9 @@ set(SPECAA_TEST_ENVIRONMENT
   "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/cache")
 if(SPECAA_SANITIZE)
   # Leak detection stays on, with no suppressions: see pinLoadedLibraries in harness/gpu/device.cpp
-  # for the one false report (an unloaded driver's globals) and how it is avoided. The one run that
-  # meets a third-party leak (OpenImageIO's, on a truncated PNG) passes tests/lsan.supp itself.
+  # for the one false report (an unloaded driver's globals) and how it is avoided. The two runs that
+  # meet a third-party leak (OpenImageIO's on a truncated PNG, Slang's on a macro given the wrong
+  # number of arguments) pass tests/lsan.supp themselves.
   list(APPEND SPECAA_TEST_ENVIRONMENT
     "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1"
     "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")

@@ -352,9 +352,14 @@ TEST(BadInput, SkippedFragmentFormMustBeOneTheHeaderLacks)
     expectOneLineError(runSpecaa("conform --skip-fragment-form specaaFilterIsotropic"), "is not a fragment form");
     expectOneLineError(runSpecaa("conform --skip-fragment-form specaaFilterIsotropicFragment --skip-fragment-form specaaFilterIsotropicFragment"),
                        "given twice");
+    // Under the sanitizers: Slang's own leak on that macro error is suppressed (tests/lsan.supp). The
+    // fast unwinder reaches Slang's frames; the full one would take minutes over its allocations.
+    const std::string slangLeak = "LSAN_OPTIONS=suppressions=" + std::string(SPECAA_SOURCE_DIR) + "/tests/lsan.supp:print_suppressions=0";
     for (const char* compiler : {"--language glsl", "--language hlsl", "--language hlsl --compiler slang"}) {
+        const bool slang = std::string(compiler).find("slang") != std::string::npos;
         expectOneLineError(runSpecaa(std::string("conform ") + compiler +
-                                     " --precision fp32 --count 16 --no-preserve --skip-fragment-form specaaFilterIsotropicFragment"),
+                                         " --precision fp32 --count 16 --no-preserve --skip-fragment-form specaaFilterIsotropicFragment",
+                                     slang ? slangLeak : ""),
                            "--skip-fragment-form specaaFilterIsotropicFragment: the headers declare specaaFilterIsotropicFragment");
     }
 }
