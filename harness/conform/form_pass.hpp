@@ -7,7 +7,9 @@
 
 #include "common/error.hpp"
 #include "conform/gate.hpp"
+#include "specaa/model_fragment.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -187,10 +189,11 @@ private:
             const PassValue& value = values_[i];
             if (std::string_view(value.variable) == variable) {
                 const std::uint64_t bit = std::uint64_t{1} << i;
-                const std::string what = std::string("internal: the model writes ") + variable;
-                if (!value.function) throw Error(what + ", an input the shader stores");
-                if (value.shape != shape) throw Error(what + " as another shape than the shader stores");
-                if (written_ & bit) throw Error(what + " twice");
+                const char* wrong = !value.function        ? ", an input the shader stores"
+                                    : value.shape != shape ? " as another shape than the shader stores"
+                                    : (written_ & bit)     ? " twice"
+                                                           : nullptr;
+                if (wrong) throw Error(std::string("internal: the model writes ") + variable + wrong);
                 written_ |= bit;
                 return out_ + (offset - inputs_);
             }
@@ -204,6 +207,29 @@ private:
     int inputs_;
     std::uint64_t written_ = 0; // bit i: values_[i] written
 };
+
+// Where the floats of the four pixels of the 2x2 quad holding pixel (x, y) start in `data`
+// (kImageSize^2 pixels of `stride` floats), in the model's order: i & 1 along x, i >> 1 along y.
+[[nodiscard]] inline std::array<const float*, 4> quadOf(const float* data, int stride, std::uint32_t x, std::uint32_t y)
+{
+    std::array<const float*, 4> quad{};
+    for (std::uint32_t i = 0; i < 4; ++i) quad[i] = data + (std::size_t{(y & ~1U) + (i >> 1)} * kImageSize + (x & ~1U) + (i & 1)) * stride;
+    return quad;
+}
+
+// The quad's vectors stored at `offset` (offsetOf), as the model's quad values.
+template <class T> [[nodiscard]] model::Quad<model::Vec3<T>> quadVec3(const std::array<const float*, 4>& quad, int offset)
+{
+    model::Quad<model::Vec3<T>> values;
+    for (int i = 0; i < 4; ++i) values[i] = model::Vec3<T>(T(quad[i][offset]), T(quad[i][offset + 1]), T(quad[i][offset + 2]));
+    return values;
+}
+template <class T> [[nodiscard]] model::Quad<model::Vec2<T>> quadVec2(const std::array<const float*, 4>& quad, int offset)
+{
+    model::Quad<model::Vec2<T>> values;
+    for (int i = 0; i < 4; ++i) values[i] = model::Vec2<T>(T(quad[i][offset]), T(quad[i][offset + 1]));
+    return values;
+}
 
 // Gates every pixel of `data` (kImageSize^2 pixels, each strideOf(values) floats in list order)
 // against the model, which `model(data, x, y, out)` evaluates for out of double (ideal), float

@@ -7,9 +7,9 @@
 #include "specaa/model_fragment.hpp"
 
 #include <algorithm>
-#include <iterator>
 #include <array>
 #include <cstring>
+#include <iterator>
 
 namespace specaa {
 
@@ -52,32 +52,14 @@ constexpr int kFragCoord = offsetOf(kValues, "fragCoord");
 // Evaluates every fragment form's model at one pixel from its quad's shader inputs.
 template <class T> void evaluateModel(const float* pixels, std::uint32_t x, std::uint32_t y, T* out)
 {
-    using model::Quad;
     using model::Vec2;
-    using model::Vec3;
-    auto quadPixel = [&](int i) {
-        const std::uint32_t px = (x & ~1U) + static_cast<std::uint32_t>(i & 1);
-        const std::uint32_t py = (y & ~1U) + static_cast<std::uint32_t>(i >> 1);
-        return pixels + (std::size_t{py} * kImageSize + px) * kStride;
-    };
-    auto load3 = [&](int offset) {
-        Quad<Vec3<T>> quad;
-        for (int i = 0; i < 4; ++i) {
-            const float* p = quadPixel(i) + offset;
-            quad[i] = Vec3<T>(T(p[0]), T(p[1]), T(p[2]));
-        }
-        return quad;
-    };
-    Quad<Vec2<T>> fragCoord;
-    for (int i = 0; i < 4; ++i) {
-        const float* p = quadPixel(i) + kFragCoord;
-        fragCoord[i] = Vec2<T>(T(p[0]), T(p[1]));
-    }
+    const auto quad = quadOf(pixels, kStride, x, y);
+    const auto fragCoord = quadVec2<T>(quad, kFragCoord);
     const model::QuadPixel pixel{static_cast<int>(x & 1U), static_cast<int>(y & 1U)};
-    const auto normal = load3(kNormal);
-    const auto tangent = load3(kTangent);
-    const auto bitangent = load3(kBitangent);
-    const auto halfvector = load3(kHalfvector);
+    const auto normal = quadVec3<T>(quad, kNormal);
+    const auto tangent = quadVec3<T>(quad, kTangent);
+    const auto bitangent = quadVec3<T>(quad, kBitangent);
+    const auto halfvector = quadVec3<T>(quad, kHalfvector);
     const Vec2<T> alpha2XY{T(kAlpha2X), T(kAlpha2Y)};
     const T sigma2 = T(kSigma2), kappa = T(kKappa), alpha2 = T(kAlpha2);
     const T defaultSigma2 = T(model::kDefaultSigma2), defaultKappa = T(model::kDefaultKappa);

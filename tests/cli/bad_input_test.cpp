@@ -345,6 +345,9 @@ TEST(BadInput, NothingCheckedIsNotASuccess)
     expectOneLineError(runSpecaa("conform --function specaaFilterIsotropic --function specaaFilterIsotropic"), "given twice");
 }
 
+// The fragment pass's three ways in: glslang for GLSL and for HLSL, and Slang for HLSL.
+constexpr const char* kFragmentPassCompilers[] = {"--language glsl", "--language hlsl", "--language hlsl --compiler slang"};
+
 TEST(BadInput, SkippedFragmentFormMustBeOneTheHeaderLacks)
 {
     // Names are checked before any device work; a form the headers declare cannot be skipped
@@ -355,7 +358,7 @@ TEST(BadInput, SkippedFragmentFormMustBeOneTheHeaderLacks)
     // Under the sanitizers: Slang's own leak on that macro error is suppressed (tests/lsan.supp). The
     // fast unwinder reaches Slang's frames; the full one would take minutes over its allocations.
     const std::string slangLeak = "LSAN_OPTIONS=suppressions=" + std::string(SPECAA_SOURCE_DIR) + "/tests/lsan.supp:print_suppressions=0";
-    for (const char* compiler : {"--language glsl", "--language hlsl", "--language hlsl --compiler slang"}) {
+    for (const char* compiler : kFragmentPassCompilers) {
         const bool slang = std::string(compiler).find("slang") != std::string::npos;
         expectOneLineError(runSpecaa(std::string("conform ") + compiler +
                                          " --precision fp32 --count 16 --no-preserve --skip-fragment-form specaaFilterIsotropicFragment",
@@ -373,7 +376,7 @@ TEST(BadInput, AHeaderWithoutSomeFragmentFormsNamesThemAll)
     for (std::string name; std::getline(list, name, ',');) lacking.push_back(name);
     ASSERT_FALSE(lacking.empty());
     const std::string webRoot = std::string(SPECAA_SOURCE_DIR) + "/single/web";
-    for (const char* compiler : {"--language glsl", "--language hlsl", "--language hlsl --compiler slang"}) {
+    for (const char* compiler : kFragmentPassCompilers) {
         const auto result = runSpecaa(std::string("conform ") + compiler + " --precision fp32 --count 16 --no-preserve --shader-root " + webRoot);
         expectOneLineError(result, "headers lack the fragment forms");
         for (const std::string& name : lacking) {
